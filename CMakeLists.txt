@@ -1,0 +1,49 @@
+cmake_minimum_required(VERSION 3.25)
+project(rotbench VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+option(ROTBENCH_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(ROTBENCH_BUILD_TESTS "Build the GoogleTest suite" ON)
+
+find_package(Vulkan REQUIRED)
+find_package(glm REQUIRED)
+find_package(benchmark REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json REQUIRED)
+find_package(Threads REQUIRED)
+
+add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
+if(ROTBENCH_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+# The second lavapipe (Mesa from bookworm-backports), unpacked by scripts/setup.sh. Its ICD file
+# is added to the loader's driver list at start-up when present (src/vk/loader.cpp).
+set(ROTBENCH_EXTRA_ICD "${CMAKE_SOURCE_DIR}/.deps/mesa-25.0.7/icd.json" CACHE FILEPATH
+    "Vulkan ICD manifest added beside the system drivers when it exists")
+
+include(cmake/Shaders.cmake)
+rotbench_shader(NAME copy SOURCE copy.comp DEFINES POINT_DIM=3)
+rotbench_shader(NAME copy2 SOURCE copy.comp DEFINES POINT_DIM=2)
+foreach(kernel mat3 quat_sandwich quat_fast axis_angle mat2 complex)
+  rotbench_shader(NAME ${kernel} SOURCE ${kernel}.comp)
+endforeach()
+add_custom_target(rotbench_shaders DEPENDS ${ROTBENCH_SPIRV_HEADERS})
+
+execute_process(COMMAND git rev-parse --short HEAD WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
+                OUTPUT_VARIABLE ROTBENCH_GIT_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+
+add_subdirectory(src)
+add_subdirectory(bench)
+if(ROTBENCH_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

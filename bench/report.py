@@ -1,0 +1,698 @@
+#!/usr/bin/python3
+"""Turn rotbench Google Benchmark JSON files into per-device Markdown reports with plots.
+
+Usage:
+    report.py RUN.json [RUN2.json ...] [--out results] [--command "the command line"]
+
+Runs are grouped by device and driver (context rotbench_device, rotbench_driver_info);
+each group gets results/<slug>/REPORT.md with PNG plots beside it. When one device name
+appears with more than one driver (say lavapipe on Mesa 22.3.6 and on Mesa 25.0.7),
+results/comparison/REPORT.md compares them and every report links to it.
+
+All inputs are validated before anything is written, and every file is written to a
+temporary file in its final folder and renamed into place, so a failed or interrupted
+run leaves existing reports intact. Bad input: one stderr line, exit status 2.
+"""
+from __future__ import annotations
+
+import io
+import math
+import os
+import re
+import sys
+import tempfile
+from dataclasses import dataclass, field
+from typing import Optional
+
+import numpy as np
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import rotbench_json as rj  # noqa: E402
+
+PROG = "report.py"
+DASH = "\u2014"
+COMPARISON_DIR = "comparison"
+FAMILY_ORDER = ("gpu", "cpu_simd", "cpu_glm", "cpu_copy")
+CPU_REFERENCES = ("cpu_simd", "cpu_glm")  # the families a device kernel is measured against
+LAYOUT_ORDER = ("padded", "packed", "soa")
+
+
+# --------------------------------------------------------------------------- grouping
+
+@dataclass
+class Group:
+    """The runs of one device + driver: they share one report folder."""
+
+    device: str
+    driver: str
+    runs: list = field(default_factory=list)
+    slug: str = ""
+
+    def entries(self) -> list:
+        """(benchmark, run) pairs; a run_name given by several files comes from the last."""
+        chosen = {}
+        for run in self.runs:
+            for name, bench in run.benchmarks.items():
+                chosen[name] = (bench, run)
+        return list(chosen.values())
+
+    def find(self, family, kernel, layout, points, dim, prefer: Optional[rj.Run] = None):
+        """A counterpart benchmark, preferring the same file (same process, same drift)."""
+        runs = ([prefer] if any(run is prefer for run in self.runs) else []) + self.runs[::-1]
+        for run in runs:
+            bench = run.find(family, kernel, layout, points, dim=dim)
+            if bench is not None:
+                return bench
+        return None
+
+    @property
+    def primary(self) -> str:
+        """The family the report is about: the device if it ran, else the best CPU one."""
+        families = {bench.family for bench, _ in self.entries()}
+        ranked = [f for f in FAMILY_ORDER if f in families] + sorted(families)
+        return ranked[0] if ranked else "gpu"
+
+    def layouts(self) -> list:
+        present = {bench.layout for bench, _ in self.entries()}
+        return [l for l in LAYOUT_ORDER if l in present] + sorted(present - set(LAYOUT_ORDER))
+
+    def workload_points(self, layout: str) -> int:
+        """The largest point count of a layout, taken from the primary family if it has one."""
+        mine = [b.points for b, _ in self.entries() if b.layout == layout]
+        primary = [b.points for b, _ in self.entries()
+                   if b.layout == layout and b.family == self.primary]
+        return max(primary or mine)
+
+    def at(self, family: str, layout: str, points: Optional[int] = None) -> list:
+        """(benchmark, run) pairs of a family and layout (and points), in table order."""
+        pairs = [(b, r) for b, r in self.entries() if b.family == family and b.layout == layout
+                 and (points is None or b.points == points)]
+        return sorted(pairs, key=lambda pair: kernel_order(pair[0]))
+
+
+def kernel_order(bench: rj.Benchmark):
+    """3D before 2D, each ceiling before its kernels, then by name."""
+    return (-bench.dim, not bench.is_ceiling, bench.kernel, bench.points, bench.run_name)
+
+
+def short_name(text: str) -> str:
+    """Drop parenthesised detail: 'llvmpipe (LLVM 15.0.6, 256 bits)' -> 'llvmpipe'."""
+    return re.sub(r"\s*\([^)]*\)", "", text).strip() or text.strip()
+
+
+def slugify(text: str) -> str:
+    """Lowercase [a-z0-9.-] only, no leading dots (no hidden folders, no '..')."""
+    slug = re.sub(r"[^a-z0-9.]+", "-", text.lower())
+    return re.sub(r"-{2,}", "-", slug).strip("-.") or "unknown"
+
+
+def driver_of(run: rj.Run) -> str:
+    return run.context_str("rotbench_driver_info") or run.context_str("rotbench_driver_name")
+
+
+def group_runs(runs: list) -> list:
+    """Group runs by (device, driver) in first-seen order and give each a unique slug."""
+    groups = {}
+    for run in runs:
+        device, driver = run.context_str("rotbench_device"), driver_of(run)
+        if not device:
+            raise rj.BadInput(run.path, "context has no rotbench_device (not a rotbench run?)")
+        if not driver:
+            raise rj.BadInput(run.path, "context has no rotbench_driver_info or "
+                                        "rotbench_driver_name")
+        groups.setdefault((device, driver), Group(device, driver)).runs.append(run)
+    assign_slugs(list(groups.values()))
+    return list(groups.values())
+
+
+def assign_slugs(groups: list) -> None:
+    """`<device>-<driver>` without parenthesised detail; fuller or numbered on collision."""
+    taken = {COMPARISON_DIR}
+    for group in groups:
+        candidates = [slugify(f"{short_name(group.device)} {short_name(group.driver)}"),
+                      slugify(f"{group.device} {group.driver}")]
+        slug = next((c for c in candidates if c not in taken), None)
+        number = 2
+        while slug is None:
+            slug = f"{candidates[0]}-{number}" if f"{candidates[0]}-{number}" not in taken else None
+            number += 1
+        taken.add(slug)
+        group.slug = slug
+
+
+def comparison_sets(groups: list) -> list:
+    """(device short name, groups) for every device that ran under more than one driver."""
+    by_device = {}
+    for group in groups:
+        by_device.setdefault(short_name(group.device), []).append(group)
+    return [(name, sorted(members, key=lambda g: natural_key(g.driver)))
+            for name, members in by_device.items() if len(members) > 1]
+
+
+def natural_key(text: str):
+    """Sort 'Mesa 9.0' before 'Mesa 22.3.6' (numbers compared as numbers)."""
+    return [(0, int(part), "") if part.isdigit() else (1, 0, part)
+            for part in re.split(r"(\d+)", text) if part]
+
+
+# --------------------------------------------------------------------------- numbers
+
+@dataclass
+class Numbers:
+    """Everything a table row shows for one benchmark; NaN marks a missing counterpart."""
+
+    gpts: float
+    gbps: float
+    pct_copy: float
+    pct_cpu_copy: float
+    x_glm: float
+    x_simd: float
+    max_err: float
+    rms_err: float
+    bound: float
+    cv: float
+
+
+def pct_of_copy(bench: rj.Benchmark, run: rj.Run) -> float:
+    """Median of per-repetition bytes/s over the same-family copy ceiling, in percent."""
+    return float(np.median(rj.fraction_of_ceiling(bench, run.ceiling_of(bench)))) * 100.0
+
+
+def ratio_of_medians(bench: rj.Benchmark, other: Optional[rj.Benchmark], counter: str) -> float:
+    """Across families there is no repetition pairing, so compare medians."""
+    if other is None:
+        return math.nan
+    return bench.median(counter) / other.median(counter)
+
+
+def numbers(group: Group, bench: rj.Benchmark, run: rj.Run) -> Numbers:
+    def counterpart(family, kernel):
+        if family == bench.family:
+            return None  # "speedup over itself" is noise in a table
+        return group.find(family, kernel, bench.layout, bench.points, bench.dim, prefer=run)
+
+    cpu_copy = group.find("cpu_copy", rj.CEILING_KERNEL[bench.dim], bench.layout,
+                          bench.points, bench.dim, prefer=run)
+    return Numbers(
+        gpts=bench.median("points_per_second") / 1e9,
+        gbps=bench.median("bytes_per_second") / 1e9,
+        pct_copy=pct_of_copy(bench, run),
+        pct_cpu_copy=ratio_of_medians(bench, cpu_copy, "bytes_per_second") * 100.0,
+        x_glm=ratio_of_medians(bench, counterpart("cpu_glm", bench.kernel), "points_per_second"),
+        x_simd=ratio_of_medians(bench, counterpart("cpu_simd", bench.kernel),
+                                "points_per_second"),
+        max_err=bench.worst("max_err_eps"),
+        rms_err=bench.worst("rms_err_eps"),
+        bound=bench.worst("error_bound_eps"),
+        cv=bench.cv_percent("points_per_second"),
+    )
+
+
+# --------------------------------------------------------------------------- markdown
+
+def fmt(value: float, spec: str, suffix: str = "") -> str:
+    return DASH if value is None or not math.isfinite(value) else f"{value:{spec}}{suffix}"
+
+
+def fmt_err(value: float, bound: float) -> str:
+    """Errors above their declared bound are bold, so a broken kernel is hard to miss."""
+    text = fmt(value, ".3g")
+    over = math.isfinite(value) and math.isfinite(bound) and value > bound
+    return f"**{text}** (over bound)" if over else text
+
+
+def points_text(points: int) -> str:
+    exponent = points.bit_length() - 1
+    return f"{points:,} (2^{exponent})" if points > 1 and points == 1 << exponent else f"{points:,}"
+
+
+def md_table(header: list, rows: list) -> str:
+    def line(cells):
+        return "| " + " | ".join(str(c).replace("|", "\\|") for c in cells) + " |"
+    return "\n".join([line(header), line(["---"] * len(header))] + [line(r) for r in rows])
+
+
+def code_block(text: str) -> str:
+    fence = "`" * max(3, 1 + max((len(m) for m in re.findall(r"`+", text)), default=0))
+    return f"{fence}\n{text}\n{fence}"
+
+
+def result_table(group: Group, pairs: list, copy_header: str, with_family: bool) -> str:
+    header = (["family"] if with_family else []) + [
+        "kernel", "dim", "Gpoints/s (median)", "GB/s", copy_header, "% of CPU copy pass",
+        "\u00d7 cpu_glm", "\u00d7 cpu_simd", "max err (eps\u00b7|v|)", "bound", "cv %"]
+    rows = []
+    for bench, run in pairs:
+        n = numbers(group, bench, run)
+        rows.append(([bench.family] if with_family else []) + [
+            bench.kernel, bench.dim, fmt(n.gpts, ".4g"), fmt(n.gbps, ".4g"),
+            fmt(n.pct_copy, ".1f"), fmt(n.pct_cpu_copy, ".1f"), fmt(n.x_glm, ".2f", "\u00d7"),
+            fmt(n.x_simd, ".2f", "\u00d7"), fmt_err(n.max_err, n.bound), fmt(n.bound, ".3g"),
+            fmt(n.cv, ".1f")])
+    return md_table(header, rows)
+
+
+def workload_section(group: Group, layout: str) -> str:
+    points = group.workload_points(layout)
+    primary = group.at(group.primary, layout, points)
+    cpu = [pair for family in FAMILY_ORDER if family != group.primary
+           for pair in group.at(family, layout, points)]
+    copy_header = "% of device copy" if group.primary == "gpu" else f"% of {group.primary} copy"
+    parts = [f"### {layout}, {points_text(points)} points"]
+    if primary:
+        parts += [f"{group.primary}:", result_table(group, primary, copy_header, False)]
+    if cpu:
+        parts += ["CPU references (% of copy: of the same family's copy):",
+                  result_table(group, cpu, "% of own copy", True)]
+    return "\n\n".join(parts)
+
+
+def sweep_section(group: Group, layout: str) -> str:
+    """Gpoints/s of the primary family at every point count, one row per kernel."""
+    pairs = group.at(group.primary, layout)
+    all_points = sorted({b.points for b, _ in pairs})
+    cells = {}
+    for bench, _ in pairs:
+        cells.setdefault((bench.kernel, bench.dim), {})[bench.points] = \
+            bench.median("points_per_second") / 1e9
+    rows = [[kernel, dim] + [fmt(values.get(p, math.nan), ".4g") for p in all_points]
+            for (kernel, dim), values in cells.items()]
+    return f"### {layout}\n\n" + md_table(["kernel", "dim"] + [f"{p:,}" for p in all_points], rows)
+
+
+def context_rows(group: Group) -> list:
+    """Context facts; differing values across a group's files are all shown."""
+    items = [("Device", "rotbench_device"), ("Device type", "rotbench_device_type"),
+             ("Driver", "rotbench_driver_name"), ("Driver info", "rotbench_driver_info"),
+             ("Vulkan API version", "rotbench_api_version"),
+             ("Subgroup size", "rotbench_subgroup_size"),
+             ("Float controls", "rotbench_float_controls"),
+             ("CPU model", "rotbench_cpu_model"), ("LP_NUM_THREADS", "rotbench_lp_num_threads"),
+             ("Compiler", "rotbench_compiler"), ("Build type", "rotbench_build_type"),
+             ("Git commit", "rotbench_git_commit"), ("Timing", "rotbench_timing"),
+             ("Date", "date"), ("Host", "host_name"),
+             ("CPUs", "num_cpus")]
+    return [[label, "; ".join(unique(run.context_str(key) for run in group.runs)) or DASH]
+            for label, key in items]
+
+
+def unique(values) -> list:
+    seen = []
+    for value in values:
+        if value and value not in seen:
+            seen.append(value)
+    return seen
+
+
+def command_text(group: Group, command: Optional[str]) -> str:
+    if command:
+        return command
+    return "\n".join(unique(run.context_str("rotbench_command") for run in group.runs))
+
+
+def legend(group: Group) -> str:
+    device = group.primary
+    return "\n".join([
+        "- Gpoints/s, GB/s: median over repetitions of points_per_second / bytes_per_second.",
+        f"- % of device copy: median over repetitions of bytes/s divided by the {device} copy "
+        "(3D) or copy2 (2D) of the same layout and points at the same repetition, i.e. the "
+        "share of the bandwidth a pure copy reaches; stable across processes.",
+        "- % of CPU copy pass: median bytes/s over the median bytes/s of cpu_copy with the "
+        "same layout, points and dim.",
+        "- \u00d7 cpu_glm, \u00d7 cpu_simd: median points/s over that of the same kernel, "
+        "layout and points on the CPU reference.",
+        "- max err: max_err_eps, in units of eps\u00b7|v| with eps = 2^-23; bold when above "
+        "the kernel's declared bound.",
+        "- cv %: standard deviation over mean of points/s across repetitions.",
+        f"- {DASH}: no counterpart benchmark in the input (or fewer than 2 repetitions).",
+    ])
+
+
+def render_report(group: Group, plots: list, command: Optional[str],
+                  comparison_link: bool) -> str:
+    cmd = command_text(group, command)
+    parts = [
+        f"# rotbench: {group.device} \u2014 {group.driver}",
+        "Inputs: " + ", ".join(f"`{run.path}`" for run in group.runs),
+        "## Command\n\n" + (code_block(cmd) if cmd else f"{DASH} (not recorded)"),
+        "## Context\n\n" + md_table(["", ""], context_rows(group)),
+        "## How to read the tables\n\n" + legend(group),
+        "## Results at the largest point count\n\n" + "\n\n".join(
+            workload_section(group, layout) for layout in group.layouts()),
+        f"## Point-count sweep ({group.primary}, Gpoints/s)\n\n" + "\n\n".join(
+            sweep_section(group, layout) for layout in group.layouts()),
+        "## Plots\n\n" + ("\n\n".join(f"![{title}]({name})" for name, _, title in plots)
+                          or f"{DASH} (nothing to plot)"),
+    ]
+    if comparison_link:
+        parts.append("## Driver comparison\n\nOther drivers of this device: see "
+                     f"[the driver comparison](../{COMPARISON_DIR}/REPORT.md).")
+    failed = failed_lines(group)
+    if failed:
+        parts.append("## Failed benchmarks\n\n" + failed)
+    return "\n\n".join(parts) + "\n"
+
+
+def failed_lines(group: Group) -> str:
+    return "\n".join(f"- `{name}`: {message}" for run in group.runs
+                     for name, message in sorted(run.failed.values()))
+
+
+# --------------------------------------------------------------------------- plots
+
+def pyplot():
+    """Import matplotlib lazily with the file-only Agg backend (CI has no display)."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    return plt
+
+
+def png_bytes(fig) -> bytes:
+    buffer = io.BytesIO()
+    fig.savefig(buffer, format="png", dpi=110, bbox_inches="tight")
+    pyplot().close(fig)
+    return buffer.getvalue()
+
+
+def legend_outside(ax, title: Optional[str] = None) -> None:
+    """Legends right of the axes never hide a ceiling line, a bar or a bound marker."""
+    ax.legend(fontsize="small", title=title, loc="upper left", bbox_to_anchor=(1.01, 1.0))
+
+
+def plain_log_ticks(ax) -> None:
+    """Label log y ticks as 0.5 or 20, not 5x10^-1; minor ticks only at 2 and 5 per decade."""
+    from matplotlib.ticker import FuncFormatter
+
+    def minor(value, _pos):
+        mantissa = value / 10 ** math.floor(math.log10(value)) if value > 0 else 0
+        return f"{value:g}" if round(mantissa, 6) in (2.0, 5.0) else ""
+
+    ax.yaxis.set_major_formatter(FuncFormatter(lambda value, _pos: f"{value:g}"))
+    ax.yaxis.set_minor_formatter(FuncFormatter(minor))
+
+
+def series(pairs: list) -> tuple:
+    ordered = sorted(pairs, key=lambda pair: pair[0].points)
+    return ([b.points for b, _ in ordered],
+            [b.median("points_per_second") / 1e9 for b, _ in ordered])
+
+
+def plot_throughput(group: Group, layout: str) -> Optional[bytes]:
+    """Gpoints/s vs points per kernel (log-log), with device and CPU copy ceilings."""
+    pairs = group.at(group.primary, layout)
+    dims = sorted({b.dim for b, _ in pairs}, reverse=True)
+    if not dims:
+        return None
+    plt = pyplot()
+    fig, axes = plt.subplots(1, len(dims), figsize=(6.4 * len(dims), 4.8), squeeze=False)
+    for ax, dim in zip(axes[0], dims):
+        for kernel in sorted({b.kernel for b, _ in pairs if b.dim == dim and not b.is_ceiling}):
+            ax.plot(*series([p for p in pairs if p[0].kernel == kernel]), marker="o",
+                    label=kernel)
+        ceiling = [p for p in pairs if p[0].kernel == rj.CEILING_KERNEL[dim]]
+        if ceiling:
+            ax.plot(*series(ceiling), "k--", linewidth=2,
+                    label=f"{group.primary} {rj.CEILING_KERNEL[dim]} (ceiling)")
+        cpu_copy = [p for p in group.at("cpu_copy", layout) if p[0].dim == dim]
+        if cpu_copy and group.primary != "cpu_copy":
+            ax.plot(*series(cpu_copy), color="grey", linestyle="-.", linewidth=2,
+                    label="CPU copy pass")
+        ax.set_xscale("log", base=2)
+        ax.set_yscale("log")
+        plain_log_ticks(ax)
+        ax.set_title(f"{layout}, {dim}D points")
+        ax.set_xlabel("points per dispatch")
+        ax.set_ylabel("throughput (Gpoints/s, median)")
+        ax.grid(True, which="both", alpha=0.3)
+        legend_outside(ax)
+    fig.suptitle(f"Throughput vs points \u2014 {short_name(group.device)}, "
+                 f"{short_name(group.driver)}")
+    fig.tight_layout()
+    return png_bytes(fig)
+
+
+def common_points(group: Group, layout: str) -> Optional[int]:
+    """The largest point count where a primary kernel also ran on a CPU reference."""
+    best = None
+    for bench, run in group.at(group.primary, layout):
+        if bench.is_ceiling:
+            continue
+        if any(group.find(f, bench.kernel, layout, bench.points, bench.dim, prefer=run)
+               for f in CPU_REFERENCES if f != group.primary):
+            best = max(best or 0, bench.points)
+    return best
+
+
+def grouped_bars(ax, labels: list, series_by_name: dict, log: bool) -> None:
+    """Side-by-side bars per label, one colour per series name in every subplot.
+
+    Series without any value are dropped (no empty slots); a missing single value leaves
+    its bar out rather than drawing it as zero.
+    """
+    drawable = {name: values for name, values in series_by_name.items()
+                if any(math.isfinite(v) and (v > 0 or not log) for v in values)}
+    width = 0.8 / max(1, len(drawable))
+    for i, (name, values) in enumerate(drawable.items()):
+        xs = [x + (i - (len(drawable) - 1) / 2) * width for x in range(len(labels))]
+        keep = [(x, v) for x, v in zip(xs, values) if math.isfinite(v) and (v > 0 or not log)]
+        ax.bar([x for x, _ in keep], [v for _, v in keep], width, label=name,
+               color=series_colour(name, list(series_by_name).index(name)))
+    ax.set_xticks(range(len(labels)))
+    ax.set_xticklabels(labels, rotation=30, ha="right")
+    if log:
+        ax.set_yscale("log")
+        plain_log_ticks(ax)
+    ax.grid(True, axis="y", which="both", alpha=0.3)
+
+
+SERIES_COLOURS = {"gpu": "tab:blue", "cpu_simd": "tab:orange", "cpu_glm": "tab:green",
+                  "cpu_copy": "tab:grey", "max err": "tab:purple", "RMS err": "tab:cyan"}
+
+
+def series_colour(name: str, index: int) -> str:
+    return SERIES_COLOURS.get(name, f"C{index % 10}")
+
+
+def plot_device_vs_cpu(group: Group) -> Optional[bytes]:
+    """Device and CPU reference Gpoints/s per kernel at the largest common point count."""
+    layouts = [(l, common_points(group, l)) for l in group.layouts()]
+    layouts = [(l, p) for l, p in layouts if p]
+    if not layouts:
+        return None
+    plt = pyplot()
+    fig, axes = plt.subplots(1, len(layouts), figsize=(6.4 * len(layouts), 4.8), squeeze=False)
+    families = [group.primary] + [f for f in CPU_REFERENCES if f != group.primary]
+    for ax, (layout, points) in zip(axes[0], layouts):
+        kernels = [b for b, _ in group.at(group.primary, layout, points) if not b.is_ceiling]
+        values = {f: [_gpts(group.find(f, b.kernel, layout, points, b.dim)) for b in kernels]
+                  for f in families}
+        grouped_bars(ax, [b.kernel for b in kernels], values, log=True)
+        ax.set_title(f"{layout}, {points:,} points")
+        ax.set_ylabel("throughput (Gpoints/s, median, log)")
+        ax.set_xlabel("kernel")
+        legend_outside(ax)
+    fig.suptitle(f"Device vs CPU references \u2014 {short_name(group.device)}, "
+                 f"{short_name(group.driver)}")
+    fig.tight_layout()
+    return png_bytes(fig)
+
+
+def _gpts(bench: Optional[rj.Benchmark]) -> float:
+    return math.nan if bench is None else bench.median("points_per_second") / 1e9
+
+
+def draw_bounds(ax, bounds: list) -> None:
+    """A red bar across each kernel's slot at its declared bound; one legend entry."""
+    label = "declared bound"
+    for x, bound in enumerate(bounds):
+        if math.isfinite(bound) and bound > 0:
+            ax.hlines(bound, x - 0.45, x + 0.45, colors="red", linewidth=2, label=label)
+            label = None
+
+
+def plot_accuracy(group: Group) -> Optional[bytes]:
+    """Max and RMS error per kernel against its declared bound (log y)."""
+    layouts = [(l, group.workload_points(l)) for l in group.layouts()]
+    layouts = [(l, p, [b for b, _ in group.at(group.primary, l, p) if not b.is_ceiling])
+               for l, p in layouts]
+    layouts = [item for item in layouts if item[2]]
+    if not layouts:
+        return None
+    plt = pyplot()
+    fig, axes = plt.subplots(1, len(layouts), figsize=(6.4 * len(layouts), 4.8), squeeze=False)
+    for ax, (layout, points, kernels) in zip(axes[0], layouts):
+        grouped_bars(ax, [b.kernel for b in kernels], {
+            "max err": [b.worst("max_err_eps") for b in kernels],
+            "RMS err": [b.worst("rms_err_eps") for b in kernels]}, log=True)
+        draw_bounds(ax, [b.worst("error_bound_eps") for b in kernels])
+        ax.set_title(f"{group.primary}, {layout}, {points:,} points")
+        ax.set_ylabel("error (eps\u00b7|v|, eps = 2^-23, log)")
+        ax.set_xlabel("kernel (bars missing where the error is 0)")
+        legend_outside(ax)
+    fig.suptitle(f"Accuracy vs float64 oracle \u2014 {short_name(group.device)}, "
+                 f"{short_name(group.driver)}")
+    fig.tight_layout()
+    return png_bytes(fig)
+
+
+def report_plots(group: Group) -> list:
+    """(file name, PNG bytes, title) of every plot that has data."""
+    candidates = [(f"throughput-{slugify(layout)}.png", plot_throughput(group, layout),
+                   f"Throughput vs points, {layout}") for layout in group.layouts()]
+    candidates += [("device-vs-cpu.png", plot_device_vs_cpu(group),
+                    "Device vs CPU references at the largest common point count"),
+                   ("accuracy.png", plot_accuracy(group), "Max and RMS error vs bound")]
+    return [(name, data, title) for name, data, title in candidates if data]
+
+
+# --------------------------------------------------------------------------- comparison
+
+def comparison_points(groups: list, layout: str) -> Optional[int]:
+    """The largest point count every driver ran for this layout."""
+    sets = [{b.points for b, _ in g.at(g.primary, layout)} for g in groups]
+    common = set.intersection(*sets) if sets else set()
+    return max(common) if common else None
+
+
+def comparison_cells(groups: list, layout: str, points: int):
+    """kernel -> per-driver (Gpoints/s, % of copy), NaN where a driver lacks the kernel."""
+    kernels = {}
+    for index, group in enumerate(groups):
+        for bench, run in group.at(group.primary, layout, points):
+            kernels.setdefault((bench.dim, bench.kernel),
+                               [(math.nan, math.nan)] * len(groups))[index] = (
+                bench.median("points_per_second") / 1e9, pct_of_copy(bench, run))
+    return sorted(kernels.items(), key=lambda kv: (-kv[0][0], kv[0][1] not in rj.CEILING_KERNELS,
+                                                     kv[0][1]))
+
+
+def comparison_section(device: str, groups: list) -> tuple:
+    """Markdown and one PNG comparing the drivers of one device."""
+    drivers = [short_name(g.driver) for g in groups]
+    layouts = [l for l in unique(l for g in groups for l in g.layouts())
+               if comparison_points(groups, l)]
+    links = ", ".join(f"[{g.driver}](../{g.slug}/REPORT.md)" for g in groups)
+    parts = [f"## {device}", f"Reports: {links}"]
+    for layout in layouts:
+        points = comparison_points(groups, layout)
+        header = ["kernel"] + [f"Gpoints/s {d}" for d in drivers] + \
+            [f"% of copy {d}" for d in drivers] + [f"{drivers[-1]} / {drivers[0]}"]
+        rows = [[kernel] + [fmt(g, ".4g") for g, _ in cells] + [fmt(c, ".1f") for _, c in cells]
+                + [fmt(cells[-1][0] / cells[0][0], ".2f", "\u00d7")]
+                for (_, kernel), cells in comparison_cells(groups, layout, points)]
+        parts += [f"### {layout}, {points_text(points)} points", md_table(header, rows)]
+    name = f"comparison-{slugify(device)}.png"
+    png = plot_comparison(device, groups, layouts) if layouts else None
+    if png:
+        parts.append(f"![Gpoints/s per kernel and driver, {device}]({name})")
+    return "\n\n".join(parts), ([(name, png)] if png else [])
+
+
+def plot_comparison(device: str, groups: list, layouts: list) -> bytes:
+    plt = pyplot()
+    fig, axes = plt.subplots(1, len(layouts), figsize=(6.4 * len(layouts), 4.8), squeeze=False)
+    for ax, layout in zip(axes[0], layouts):
+        points = comparison_points(groups, layout)
+        cells = comparison_cells(groups, layout, points)
+        values = {short_name(g.driver): [c[i][0] for _, c in cells] for i, g in enumerate(groups)}
+        grouped_bars(ax, [kernel for (_, kernel), _ in cells], values, log=False)
+        ax.set_title(f"{layout}, {points:,} points")
+        ax.set_ylabel("throughput (Gpoints/s, median)")
+        ax.set_xlabel("kernel")
+        legend_outside(ax, title="driver")
+    fig.suptitle(f"Driver comparison \u2014 {device}")
+    fig.tight_layout()
+    return png_bytes(fig)
+
+
+def render_comparison(sets: list) -> tuple:
+    parts = ["# rotbench driver comparison",
+             "Gpoints/s are raw medians from different processes, which can differ up to 2x "
+             "on a shared machine; % of copy (median of bytes/s over the same run's copy "
+             "ceiling, per repetition) is the like-for-like figure."]
+    files = []
+    for device, groups in sets:
+        text, pngs = comparison_section(device, groups)
+        parts.append(text)
+        files += pngs
+    return "\n\n".join(parts) + "\n", files
+
+
+# --------------------------------------------------------------------------- writing
+
+def write_atomic(path: str, data: bytes) -> None:
+    """Write beside the target and os.replace it in: readers see old or new, never half."""
+    folder = os.path.dirname(path) or "."
+    try:
+        os.makedirs(folder, exist_ok=True)
+        fd, tmp = tempfile.mkstemp(dir=folder, prefix=f".{os.path.basename(path)}.", suffix=".tmp")
+    except OSError as err:
+        raise rj.BadInput(folder, f"cannot create output: {err.strerror or err}") from None
+    try:
+        with os.fdopen(fd, "wb") as handle:
+            handle.write(data)
+        os.chmod(tmp, 0o644)
+        os.replace(tmp, path)
+    except BaseException as err:
+        try:
+            os.unlink(tmp)
+        except OSError:
+            pass
+        if isinstance(err, OSError):
+            raise rj.BadInput(path, f"cannot write: {err.strerror or err}") from None
+        raise
+
+
+def plan(groups: list, out: str, command: Optional[str]) -> list:
+    """Every (path, bytes) to write, computed before anything touches the disk.
+
+    Plots come before the REPORT.md that shows them, so a reader never sees a report
+    pointing at a picture that is not there yet.
+    """
+    sets = comparison_sets(groups)
+    compared = {g.slug for _, members in sets for g in members}
+    files = []
+    for group in groups:
+        plots = report_plots(group)
+        folder = os.path.join(out, group.slug)
+        files += [(os.path.join(folder, name), data) for name, data, _ in plots]
+        text = render_report(group, plots, command, group.slug in compared)
+        files.append((os.path.join(folder, "REPORT.md"), text.encode("utf-8")))
+    if sets:
+        text, pngs = render_comparison(sets)
+        folder = os.path.join(out, COMPARISON_DIR)
+        files += [(os.path.join(folder, name), data) for name, data in pngs]
+        files.append((os.path.join(folder, "REPORT.md"), text.encode("utf-8")))
+    return files
+
+
+def parse_args(argv):
+    parser = rj.OneLineArgumentParser(
+        prog=PROG, description="Write per-device Markdown reports from rotbench JSON runs.")
+    parser.add_argument("runs", nargs="+", metavar="RUN.json")
+    parser.add_argument("--out", default="results", help="output folder (default: results)")
+    parser.add_argument("--command", default=None,
+                        help="command line to quote in the report (default: context "
+                             "rotbench_command)")
+    return parser.parse_args(argv)
+
+
+def main(argv) -> int:
+    args = parse_args(argv)
+    runs = rj.load_runs(args.runs)
+    for run in runs:
+        run.require_ceilings(run.benchmarks.values())
+    groups = group_runs(runs)
+    files = plan(groups, args.out, args.command)
+    for path, data in files:
+        write_atomic(path, data)
+    for group in groups:
+        print(os.path.join(args.out, group.slug, "REPORT.md"))
+    if any(path.endswith(os.path.join(COMPARISON_DIR, "REPORT.md")) for path, _ in files):
+        print(os.path.join(args.out, COMPARISON_DIR, "REPORT.md"))
+    return 0
+
+
+if __name__ == "__main__":
+    rj.run_main(PROG, main)

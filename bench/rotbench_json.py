@@ -1,0 +1,389 @@
+"""Load and validate rotbench's Google Benchmark 1.7.1 JSON (see docs/benchmark-json.md).
+
+compare.py and report.py both import this module so that they accept and reject exactly
+the same files, find a benchmark's copy ceiling the same way, and compute the fraction of
+ceiling the same way. Everything a user can get wrong about an input file surfaces as
+BadInput, which the scripts print as one line and turn into exit status 2.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import re
+import sys
+from dataclasses import dataclass, field
+from typing import Callable, Iterable, Optional, Sequence
+
+import numpy as np
+
+#: The kernel that is the memory-bandwidth ceiling of a benchmark, keyed by its `dim`.
+CEILING_KERNEL = {3: "copy", 2: "copy2"}
+CEILING_KERNELS = frozenset(CEILING_KERNEL.values())
+
+#: Counters every iteration entry must carry: throughput, shape and the accuracy verdict.
+#: The contract promises more (rms_err_eps, e2e_seconds, ...); those stay optional so a
+#: missing optional counter degrades a report cell instead of rejecting the file.
+REQUIRED_COUNTERS = (
+    "bytes_per_second",
+    "points_per_second",
+    "dim",
+    "points",
+    "max_err_eps",
+    "error_bound_eps",
+)
+
+#: Rates that divide other rates: zero, negative or non-finite values would make every
+#: derived ratio meaningless, so they are rejected up front.
+POSITIVE_COUNTERS = ("bytes_per_second", "points_per_second")
+
+#: Keys Google Benchmark writes next to the counters; everything else numeric is a counter.
+_STANDARD_KEYS = frozenset({
+    "name", "family_index", "per_family_instance_index", "run_name", "run_type",
+    "repetitions", "repetition_index", "threads", "iterations", "real_time", "cpu_time",
+    "time_unit", "aggregate_name", "aggregate_unit", "error_occurred", "error_message",
+    "label", "big_o", "rms", "complexity_n",
+})
+
+CONTEXT_KEYS = (
+    "rotbench_device", "rotbench_device_type", "rotbench_driver_name",
+    "rotbench_driver_info", "rotbench_api_version", "rotbench_subgroup_size",
+    "rotbench_float_controls", "rotbench_lp_num_threads", "rotbench_cpu_model",
+    "rotbench_compiler", "rotbench_build_type", "rotbench_git_commit", "rotbench_command",
+)
+
+
+class BadInput(Exception):
+    """A problem with an input file (or output path) that the user has to fix.
+
+    The message always starts with the offending path so that a single stderr line is
+    enough to act on, which is what CI logs need.
+    """
+
+    def __init__(self, path: str, problem: str):
+        super().__init__(f"{path}: {problem}")
+
+
+@dataclass(frozen=True)
+class Key:
+    """The identity of a benchmark parsed from `<family>/<kernel>/<layout>/<points>[/...]`.
+
+    `suffix` keeps whatever Google Benchmark appended (`manual_time`, `real_time`,
+    `threads:N`, ...) so two variants of one workload never collapse into one.
+    """
+
+    family: str
+    kernel: str
+    layout: str
+    points: int
+    suffix: str = ""
+
+
+@dataclass
+class Benchmark:
+    """All iteration entries of one run_name, indexed by repetition_index."""
+
+    run_name: str
+    key: Key
+    source: str
+    reps: dict = field(default_factory=dict)  # repetition_index -> {counter: float}
+
+    @property
+    def family(self) -> str:
+        return self.key.family
+
+    @property
+    def kernel(self) -> str:
+        return self.key.kernel
+
+    @property
+    def layout(self) -> str:
+        return self.key.layout
+
+    @property
+    def points(self) -> int:
+        return self.key.points
+
+    @property
+    def dim(self) -> int:
+        return int(self.reps[min(self.reps)]["dim"])
+
+    @property
+    def is_ceiling(self) -> bool:
+        """Copy kernels are the yardstick, not a subject: nothing gates their throughput."""
+        return self.kernel in CEILING_KERNELS
+
+    def samples(self, counter: str) -> np.ndarray:
+        """Per-repetition values in repetition order; NaN where the counter is absent."""
+        return np.array([self.reps[i].get(counter, math.nan) for i in sorted(self.reps)],
+                        dtype=float)
+
+    def median(self, counter: str) -> float:
+        values = self.samples(counter)
+        return float(np.median(values)) if values.size else math.nan
+
+    def worst(self, counter: str) -> float:
+        """The largest value over repetitions; NaN if any repetition is NaN.
+
+        Accuracy counters are measured once per benchmark and repeated in every entry, so
+        this is just "the" value, but taking the max keeps a disagreeing entry visible.
+        """
+        values = self.samples(counter)
+        if values.size == 0 or np.isnan(values).any():
+            return math.nan
+        return float(values.max())
+
+    def cv_percent(self, counter: str = "points_per_second") -> float:
+        """Coefficient of variation over repetitions, in percent (NaN below 2 repetitions)."""
+        values = self.samples(counter)
+        if values.size < 2 or not np.isfinite(values).all() or values.mean() == 0:
+            return math.nan
+        return float(values.std(ddof=1) / values.mean() * 100.0)
+
+
+@dataclass
+class Run:
+    """One benchmark output file: its context, its benchmarks and its failed benchmarks."""
+
+    path: str
+    context: dict
+    benchmarks: dict  # run_name -> Benchmark
+    failed: dict  # Key -> (run_name, error_message), benchmarks that called SkipWithError
+
+    def find(self, family: str, kernel: str, layout: str, points: int,
+             dim: Optional[int] = None, suffix: Optional[str] = None) -> Optional[Benchmark]:
+        """The benchmark with these coordinates, preferring the same name suffix."""
+        matches = [b for b in self.benchmarks.values()
+                   if (b.family, b.kernel, b.layout, b.points) == (family, kernel, layout, points)
+                   and (dim is None or b.dim == dim)]
+        same_suffix = [b for b in matches if b.key.suffix == suffix]
+        chosen = same_suffix or sorted(matches, key=lambda b: b.run_name)
+        return chosen[0] if chosen else None
+
+    def ceiling_of(self, bench: Benchmark) -> Optional[Benchmark]:
+        """The copy/copy2 benchmark of the same family, layout and points with equal dim."""
+        kernel = CEILING_KERNEL[bench.dim]
+        return self.find(bench.family, kernel, bench.layout, bench.points,
+                         dim=bench.dim, suffix=bench.key.suffix)
+
+    def require_ceilings(self, benches: Iterable[Benchmark]) -> None:
+        """Reject the file if a benchmark's ceiling is absent: every ratio needs one."""
+        for bench in benches:
+            if self.ceiling_of(bench) is not None:
+                continue
+            kernel = CEILING_KERNEL[bench.dim]
+            want = f"{bench.family}/{kernel}/{bench.layout}/{bench.points}"
+            failure = self._failure_of(bench.family, kernel, bench.layout, bench.points)
+            if failure:
+                raise BadInput(self.path, f"ceiling {failure[0]} of {bench.run_name} "
+                                          f"failed: {failure[1]}")
+            raise BadInput(self.path, f"{bench.run_name} has no ceiling benchmark {want} "
+                                      f"(dim {bench.dim}) in the same file")
+
+    def _failure_of(self, family, kernel, layout, points):
+        for key, failure in sorted(self.failed.items(), key=lambda kv: kv[1][0]):
+            if (key.family, key.kernel, key.layout, key.points) == (family, kernel, layout, points):
+                return failure
+        return None
+
+    def select(self, families: Optional[Sequence[str]] = None) -> dict:
+        """Benchmarks whose family is in `families` (all when None), by run_name."""
+        return {name: b for name, b in self.benchmarks.items()
+                if families is None or b.family in families}
+
+    def context_str(self, key: str) -> str:
+        """A context value as text, '' when absent, so callers can fall back cleanly."""
+        value = self.context.get(key)
+        return "" if value is None else str(value).strip()
+
+
+def fraction_of_ceiling(bench: Benchmark, ceiling: Benchmark) -> np.ndarray:
+    """Per-repetition bytes/s divided by the ceiling's bytes/s at the same repetition_index.
+
+    Throughput of one process drifts up to 2x between processes on shared machines, but a
+    kernel and its copy ceiling measured in the same process drift together; the ratio
+    cancels that. When the repetition sets differ there is no pairing, so each repetition
+    is divided by the ceiling's median instead.
+    """
+    if bench.reps.keys() == ceiling.reps.keys():
+        order = sorted(bench.reps)
+        return np.array([bench.reps[i]["bytes_per_second"] / ceiling.reps[i]["bytes_per_second"]
+                         for i in order], dtype=float)
+    return bench.samples("bytes_per_second") / ceiling.median("bytes_per_second")
+
+
+# --------------------------------------------------------------------------- loading
+
+def read_json(path: str):
+    """Parse a file as JSON, turning every way it can fail into a one-line BadInput."""
+    try:
+        with open(path, "rb") as handle:
+            raw = handle.read()
+    except FileNotFoundError:
+        raise BadInput(path, "no such file") from None
+    except IsADirectoryError:
+        raise BadInput(path, "is a directory, expected a JSON file") from None
+    except OSError as err:
+        raise BadInput(path, f"cannot read: {err.strerror or err}") from None
+    if not raw.strip():
+        raise BadInput(path, "empty file, expected Google Benchmark JSON")
+    try:
+        text = raw.decode("utf-8")
+    except UnicodeDecodeError:
+        raise BadInput(path, "not UTF-8 text, expected Google Benchmark JSON") from None
+    try:
+        return json.loads(text)
+    except json.JSONDecodeError as err:
+        raise BadInput(path, _describe_json_error(text, err)) from None
+    except (RecursionError, ValueError) as err:
+        raise BadInput(path, f"not valid JSON: {err}") from None
+
+
+def _describe_json_error(text: str, err: json.JSONDecodeError) -> str:
+    """Tell a truncated file (interrupted benchmark run) apart from one that is not JSON."""
+    if err.pos >= len(text.rstrip()) or err.msg.startswith("Unterminated string"):
+        return f"truncated JSON (input ends at line {err.lineno} column {err.colno})"
+    if not text.lstrip().startswith(("{", "[")):
+        return "not JSON (expected Google Benchmark JSON output)"
+    return f"not valid JSON: {err.msg} at line {err.lineno} column {err.colno}"
+
+
+def load_run(path: str) -> Run:
+    """Read and validate one rotbench output file (benchmark shape, names, counters)."""
+    doc = read_json(path)
+    if not isinstance(doc, dict):
+        raise BadInput(path, f"top level is a JSON {_json_type(doc)}, expected an object "
+                             "with 'context' and 'benchmarks'")
+    entries = doc.get("benchmarks")
+    if not isinstance(entries, list):
+        raise BadInput(path, "no 'benchmarks' list (not Google Benchmark JSON output)")
+    if not entries:
+        raise BadInput(path, "'benchmarks' list is empty")
+    context = doc.get("context", {})
+    if not isinstance(context, dict):
+        raise BadInput(path, "'context' is not an object")
+    benchmarks, failed = _parse_entries(path, entries)
+    if not benchmarks and not failed:
+        raise BadInput(path, "no iteration entries, only aggregates (run without "
+                             "--benchmark_report_aggregates_only)")
+    return Run(path=path, context=context, benchmarks=benchmarks, failed=failed)
+
+
+def load_runs(paths: Sequence[str]) -> list:
+    return [load_run(path) for path in paths]
+
+
+def _json_type(value) -> str:
+    return {list: "array", str: "string", int: "number", float: "number",
+            bool: "boolean", type(None): "null"}.get(type(value), type(value).__name__)
+
+
+def _parse_entries(path: str, entries: list):
+    """Group iteration entries by run_name; skip aggregates; collect failed benchmarks."""
+    benchmarks: dict = {}
+    failed: dict = {}
+    for position, entry in enumerate(entries):
+        if not isinstance(entry, dict):
+            raise BadInput(path, f"benchmarks[{position}] is not an object")
+        run_name = entry.get("run_name")
+        if not isinstance(run_name, str) or not run_name:
+            raise BadInput(path, f"benchmarks[{position}] has no run_name")
+        run_type = entry.get("run_type")
+        if run_type == "aggregate":
+            continue
+        if run_type != "iteration":
+            raise BadInput(path, f"{run_name}: run_type is {run_type!r}, expected "
+                                 "'iteration' or 'aggregate'")
+        key = parse_name(path, run_name)
+        if entry.get("error_occurred"):
+            message = str(entry.get("error_message") or "error_occurred").replace("\n", " ")
+            failed[key] = (run_name, message)
+            continue
+        bench = benchmarks.setdefault(run_name, Benchmark(run_name, key, path))
+        _add_repetition(path, bench, entry)
+    for key, (run_name, _) in failed.items():
+        benchmarks.pop(run_name, None)  # a benchmark that failed once is not trustworthy
+    return benchmarks, failed
+
+
+def parse_name(path: str, run_name: str) -> Key:
+    """Split `<family>/<kernel>/<layout>/<points>[/suffix...]`, rejecting other names."""
+    parts = run_name.split("/")
+    if len(parts) < 4 or not all(parts[:3]) or not parts[3].isdigit():
+        raise BadInput(path, f"benchmark name {run_name!r} is not "
+                             "<family>/<kernel>/<layout>/<points>")
+    return Key(parts[0], parts[1], parts[2], int(parts[3]), "/".join(parts[4:]))
+
+
+def _add_repetition(path: str, bench: Benchmark, entry: dict) -> None:
+    index = entry.get("repetition_index", len(bench.reps))
+    if isinstance(index, bool) or not isinstance(index, int) or index < 0:
+        raise BadInput(path, f"{bench.run_name}: repetition_index {index!r} is not a "
+                             "non-negative integer")
+    if index in bench.reps:
+        raise BadInput(path, f"{bench.run_name}: repetition_index {index} appears twice")
+    bench.reps[index] = _counters(path, bench.run_name, entry)
+
+
+def _counters(path: str, run_name: str, entry: dict) -> dict:
+    """The numeric top-level keys of an entry, checked against REQUIRED_COUNTERS."""
+    counters = {}
+    for name, value in entry.items():
+        if name in _STANDARD_KEYS:
+            continue
+        if isinstance(value, bool) or not isinstance(value, (int, float)):
+            raise BadInput(path, f"{run_name}: counter {name!r} is not a number")
+        counters[name] = float(value)
+    missing = [name for name in REQUIRED_COUNTERS if name not in counters]
+    if missing:
+        raise BadInput(path, f"{run_name}: missing counter{'s' if len(missing) > 1 else ''} "
+                             f"{', '.join(missing)}")
+    for name in POSITIVE_COUNTERS:
+        if not (math.isfinite(counters[name]) and counters[name] > 0):
+            raise BadInput(path, f"{run_name}: {name} is {counters[name]!r}, expected a "
+                                 "positive finite rate")
+    if counters["dim"] not in (2.0, 3.0):
+        raise BadInput(path, f"{run_name}: dim is {counters['dim']!r}, expected 2 or 3")
+    return counters
+
+
+# --------------------------------------------------------------------------- CLI plumbing
+
+class OneLineArgumentParser(argparse.ArgumentParser):
+    """argparse prints usage plus an error over several lines; CI wants one line, exit 2."""
+
+    def error(self, message):  # noqa: D401 - argparse API
+        self.exit(2, f"{self.prog}: {message} (see --help)\n")
+
+
+def parse_families(text: Optional[str]) -> Optional[list]:
+    """`gpu,cpu_simd` -> ['gpu', 'cpu_simd']; None means every family."""
+    if text is None:
+        return None
+    families = [part.strip() for part in text.split(",") if part.strip()]
+    if not families:
+        raise argparse.ArgumentTypeError("--families needs at least one family name")
+    return families
+
+
+def run_main(prog: str, main: Callable[[list], int]) -> None:
+    """Run a script's main and exit with its status; bad input becomes one stderr line.
+
+    Unexpected exceptions are bugs, but CI parses stderr, so they are also printed as one
+    line (with the exception type) rather than a traceback.
+    """
+    try:
+        status = main(sys.argv[1:])
+    except BadInput as err:
+        _die(prog, str(err))
+    except KeyboardInterrupt:
+        _die(prog, "interrupted", status=130)
+    except Exception as err:  # pragma: no cover - only reached on a bug
+        _die(prog, f"internal error: {type(err).__name__}: {err}")
+    sys.exit(status)
+
+
+def _die(prog: str, message: str, status: int = 2) -> None:
+    one_line = re.sub(r"\s*\n\s*", " ", message).strip()
+    print(f"{prog}: {one_line}", file=sys.stderr)
+    sys.exit(status)

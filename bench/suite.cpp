@@ -1,0 +1,390 @@
+#include "suite.hpp"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <bit>
+#include <cstring>
+#include <fstream>
+#include <functional>
+#include <iostream>
+#include <thread>
+
+#include "accuracy/inputs.hpp"
+#include "kernels/batch.hpp"
+#include "math/oracle.hpp"
+#include "report/npy.hpp"
+#include "vk/error.hpp"
+
+#ifndef ROTBENCH_GIT_COMMIT
+#define ROTBENCH_GIT_COMMIT "unknown"
+#endif
+#ifndef ROTBENCH_BUILD_TYPE
+#define ROTBENCH_BUILD_TYPE "unknown"
+#endif
+
+namespace rotbench {
+
+namespace {
+
+// Device memory kept for cached cases; past it the cache is emptied before a new case.
+constexpr std::size_t kCacheBytes = std::size_t{6} << 30;
+
+std::size_t device_bytes(const Kernel& k, Layout layout, std::size_t n) {
+  return 2 * n * shape_of(layout, k.dim).floats_per_point * sizeof(float);
+}
+
+std::string cpu_model() {
+  std::ifstream in("/proc/cpuinfo");
+  for (std::string line; std::getline(in, line);) {
+    if (line.rfind("model name", 0) == 0) return line.substr(line.find(':') + 2);
+  }
+  return "unknown";
+}
+
+std::uint64_t physical_memory() {
+  return static_cast<std::uint64_t>(sysconf(_SC_PHYS_PAGES)) *
+         static_cast<std::uint64_t>(sysconf(_SC_PAGE_SIZE));
+}
+
+std::string gib(double bytes) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.1f GiB", bytes / double(1ULL << 30));
+  return buf;
+}
+
+// Runs f(begin, end) over [0, n) on every core.
+template <typename F>
+void parallel_for(std::size_t n, F&& f) {
+  const std::size_t threads = std::max(1U, std::thread::hardware_concurrency());
+  std::vector<std::jthread> pool;
+  const std::size_t step = (n + threads - 1) / threads;
+  for (std::size_t begin = 0; begin < n; begin += step) {
+    pool.emplace_back([&f, begin, end = std::min(n, begin + step)] { f(begin, end); });
+  }
+}
+
+const std::string kGpu = "gpu";
+const std::string kCpuGlm = "cpu_glm";
+const std::string kCpuSimd = "cpu_simd";
+const std::string kCpuCopy = "cpu_copy";
+
+}  // namespace
+
+RotationParams case_params(const Kernel& kernel, const glm::dquat& rotation, bool inexact) {
+  RotationParams p = kernel.params(rotation);
+  if (inexact) {
+    for (glm::vec4& v : p) {
+      for (int c = 0; c < 4; ++c) {
+        v[c] = std::bit_cast<float>(std::bit_cast<std::uint32_t>(v[c]) & 0xffffff00U);
+      }
+    }
+  }
+  return p;
+}
+
+// The inputs of every case with this dimension and point count: the same points for every kernel
+// and layout, special points first, and host arrays for the CPU families.
+struct Suite::Inputs {
+  std::vector<glm::vec3> points;
+  glm::dquat rotation;
+  std::vector<float> packed_in, packed_out;     // cpu_glm: float3 (2D: float2) interleaved
+  std::vector<float> planar_in, planar_out;     // cpu_simd: soa
+};
+
+Suite::Suite(SuiteOptions options) : options_(std::move(options)), context_(options_.context) {
+  // Refuse, before allocating anything, a point count this machine cannot hold: device buffers
+  // for input and output, their host copies, and the CPU families' arrays.
+  const std::uint64_t ram = physical_memory();
+  const std::uint64_t heap = context_.info().heap_bytes;
+  for (std::size_t n : options_.points) {
+    const double need = static_cast<double>(n) * (2 * 16 + 2 * 16 + 12 + 4 * 12);
+    const double device_need = static_cast<double>(n) * 2 * 16;
+    if (need > 0.9 * static_cast<double>(ram) || device_need > static_cast<double>(heap)) {
+      throw Error(ExitCode::usage,
+                  "--points " + std::to_string(n) + " needs about " + gib(need) +
+                      " of memory; this machine has " + gib(static_cast<double>(ram)) +
+                      " and device '" + context_.info().name + "' a heap of " +
+                      gib(static_cast<double>(heap)));
+    }
+  }
+}
+
+Suite::~Suite() = default;
+
+const Suite::Inputs& Suite::inputs(int dim, std::size_t n) {
+  auto& slot = inputs_[{dim, n}];
+  if (slot) return *slot;
+  auto in = std::make_unique<Inputs>();
+  in->points = random_points(n, dim, options_.seed);
+  const auto special = special_points(dim);
+  std::copy_n(special.begin(), std::min(n, special.size()), in->points.begin());
+  Random random(options_.seed + 1);
+  in->rotation = dim == 3 ? uniform_rotation(random)
+                          : math::rotation_about_z(random.uniform(-3.14159, 3.14159));
+  if (options_.cpu) {
+    in->packed_in = encode_points(Layout::packed, dim, in->points);
+    in->planar_in = encode_points(Layout::soa, dim, in->points);
+    in->packed_out.assign(in->packed_in.size(), 0.0F);
+    in->planar_out.assign(in->planar_in.size(), 0.0F);
+  }
+  slot = std::move(in);
+  return *slot;
+}
+
+void Suite::release_all_but(std::size_t n) {
+  std::erase_if(runs_, [n](const auto& r) { return std::get<2>(r.first) != n; });
+  std::erase_if(inputs_, [n](const auto& i) { return i.first.second != n; });
+}
+
+KernelRun& Suite::kernel_run(const Kernel& kernel, Layout layout, std::size_t n) {
+  auto& slot = runs_[{kernel.name, layout, n}];
+  if (slot) return *slot;
+  std::size_t cached = 0;
+  for (const auto& [key, run] : runs_) {
+    if (run) cached += device_bytes(run->kernel(), run->layout(), run->count());
+  }
+  if (cached + device_bytes(kernel, layout, n) > kCacheBytes) {
+    std::erase_if(runs_, [](const auto& r) { return r.second != nullptr; });
+  }
+  RunOptions run_options = options_.run;
+  if (kernel.name == options_.slow_kernel) run_options.extra_work = options_.slow_extra_work;
+  auto run = std::make_unique<KernelRun>(context_, kernel, layout, n, run_options);
+  const Inputs& in = inputs(kernel.dim, n);
+  run->set_points(in.points);
+  run->set_rotation(case_params(kernel, in.rotation, kernel.name == options_.inexact_kernel));
+  auto& fresh = runs_[{kernel.name, layout, n}];
+  fresh = std::move(run);
+  return *fresh;
+}
+
+namespace {
+
+void set_counters(benchmark::State& state, const Kernel& kernel, Layout layout, std::size_t n,
+                  const ErrorStats& e) {
+  using benchmark::Counter;
+  const auto points = static_cast<double>(n);
+  const double bytes = 2.0 * shape_of(layout, kernel.dim).floats_per_point * sizeof(float);
+  state.SetBytesProcessed(static_cast<std::int64_t>(static_cast<double>(state.iterations()) * points * bytes));
+  state.counters["points_per_second"] = Counter(points, Counter::kIsIterationInvariantRate);
+  state.counters["flops_per_second"] =
+      Counter(points * kernel.flops_per_point, Counter::kIsIterationInvariantRate);
+  state.counters["dim"] = kernel.dim;
+  state.counters["points"] = points;
+  state.counters["bytes_per_point"] = bytes;
+  state.counters["flops_per_point"] = kernel.flops_per_point;
+  state.counters["max_err_eps"] = e.max_err_eps;
+  state.counters["rms_err_eps"] = e.rms_err_eps;
+  state.counters["max_abs_err"] = e.max_abs_err;
+  state.counters["max_norm_err_eps"] = e.max_norm_err_eps;
+  state.counters["error_bound_eps"] = kernel.error_bound_eps;
+}
+
+std::string check_errors(const ErrorStats& e) {
+  if (e.unwritten > 0) return std::to_string(e.unwritten) + " output floats were not written";
+  if (!std::isfinite(e.max_err_eps)) return "a zero input gave a nonzero output";
+  return {};
+}
+
+void dump_case(const std::filesystem::path& dir, const std::string& name, const Kernel& kernel,
+               Layout layout, std::span<const glm::vec3> points, const glm::dquat& rotation,
+               const RotationParams& params, std::span<const float> output) {
+  std::string folder = name;
+  std::replace(folder.begin(), folder.end(), '/', '_');
+  const std::filesystem::path d = dir / folder;
+  std::error_code ec;
+  std::filesystem::create_directories(d, ec);
+  if (ec) throw Error(ExitCode::usage, "cannot create '" + d.string() + "': " + ec.message());
+  const std::size_t n = points.size();
+  const auto dim = static_cast<std::size_t>(kernel.dim);
+  std::vector<float> in(n * dim), out(n * dim);
+  std::vector<double> oracle(n * dim);
+  for (std::size_t i = 0; i < n; ++i) {
+    const glm::vec3 o = decode_point(layout, kernel.dim, output, n, i);
+    const glm::dvec3 r = math::oracle_rotate(rotation, glm::dvec3(points[i]));
+    for (std::size_t c = 0; c < dim; ++c) {
+      in[i * dim + c] = points[i][static_cast<int>(c)];
+      out[i * dim + c] = o[static_cast<int>(c)];
+      oracle[i * dim + c] = r[static_cast<int>(c)];
+    }
+  }
+  const std::array<double, 4> q{rotation.x, rotation.y, rotation.z, rotation.w};
+  write_npy(d / "input.npy", in, {n, dim});
+  write_npy(d / "output.npy", out, {n, dim});
+  write_npy(d / "oracle.npy", oracle, {n, dim});
+  write_npy(d / "rotation_xyzw.npy", q, {4});
+  write_npy(d / "params.npy", std::span<const float>(&params[0].x, 12), {3, 4});
+}
+
+}  // namespace
+
+void Suite::fail(benchmark::State& state, const std::string& name, const std::string& why) {
+  failures_.push_back(name + ": " + why);
+  state.SkipWithError(why.c_str());
+}
+
+void Suite::gpu_case(benchmark::State& state, const std::string& name, const Kernel& kernel,
+                     Layout layout, std::size_t n) {
+  try {
+    release_all_but(n);
+    KernelRun& run = kernel_run(kernel, layout, n);
+    const auto key = std::make_tuple(kGpu, kernel.name, layout, n);
+    auto found = errors_.find(key);
+    if (found == errors_.end()) {
+      // The first run compiles the shader on lavapipe; it is also the checked one.
+      run.poison_output();
+      run.run();
+      const std::vector<float> out = run.output();
+      const Inputs& in = inputs(kernel.dim, n);
+      const ErrorStats e = measure_output(layout, kernel.dim, in.points,
+                                         kernel.oracle_rotation(in.rotation), out);
+      if (options_.dump) {
+        dump_case(*options_.dump, name, kernel, layout, in.points, kernel.oracle_rotation(in.rotation),
+                  case_params(kernel, in.rotation, kernel.name == options_.inexact_kernel), out);
+      }
+      found = errors_.emplace(key, e).first;
+    } else {
+      run.run();  // warm-up after another case ran
+    }
+    if (const std::string why = check_errors(found->second); !why.empty()) {
+      return fail(state, name, why);
+    }
+    double host_seconds = 0;
+    for (auto _ : state) {
+      const Timing t = run.run();
+      state.SetIterationTime(t.device_seconds.value_or(t.host_seconds));
+      host_seconds += t.host_seconds;
+    }
+    set_counters(state, kernel, layout, n, found->second);
+    state.counters["e2e_seconds"] =
+        host_seconds / static_cast<double>(std::max<benchmark::IterationCount>(1, state.iterations()));
+  } catch (const Error& e) {
+    if (e.code() == ExitCode::timeout) {
+      // Work may still be in flight on the device: no destructor may free its memory.
+      std::cerr << "rotbench: " << e.what() << "\n";
+      std::_Exit(static_cast<int>(ExitCode::timeout));
+    }
+    fail(state, name, e.what());
+  }
+}
+
+void Suite::cpu_case(benchmark::State& state, const std::string& name, const std::string& family,
+                     const Kernel& kernel, Layout layout, std::size_t n) {
+  release_all_but(n);
+  Inputs& in = const_cast<Inputs&>(inputs(kernel.dim, n));
+  const RotationParams params =
+      case_params(kernel, in.rotation, kernel.name == options_.inexact_kernel);
+  // cpu_copy moves the bytes of the case's own layout with memcpy on every core (STREAM copy);
+  // cpu_glm runs the reference loop on packed points on one thread; cpu_simd on soa, every core.
+  std::vector<float> copy_src, copy_dst;
+  Layout measured = layout;
+  std::function<void()> work;
+  std::span<float> dst;
+  if (family == kCpuCopy) {
+    copy_src = encode_points(layout, kernel.dim, in.points);
+    copy_dst.assign(copy_src.size(), 0.0F);
+    dst = copy_dst;
+    work = [&] {
+      parallel_for(copy_src.size(), [&](std::size_t b, std::size_t e) {
+        std::memcpy(copy_dst.data() + b, copy_src.data() + b, (e - b) * sizeof(float));
+      });
+    };
+  } else {
+    const bool planar = family == kCpuSimd;
+    measured = planar ? Layout::soa : Layout::packed;
+    std::vector<float>& src = planar ? in.planar_in : in.packed_in;
+    std::vector<float>& out = planar ? in.planar_out : in.packed_out;
+    dst = out;
+    StridedArrays arrays{};
+    for (int c = 0; c < 3; ++c) {
+      const std::size_t at = static_cast<std::size_t>(std::min(c, kernel.dim - 1)) * (planar ? n : 1);
+      arrays.in[c] = src.data() + at;
+      arrays.out[c] = out.data() + at;
+    }
+    arrays.stride = planar ? 1 : static_cast<std::size_t>(kernel.dim);
+    if (planar) {
+      work = [&kernel, params, arrays, n] {
+        parallel_for(n, [&](std::size_t b, std::size_t e) { kernel.batch(params, arrays, b, e, kernel.dim); });
+      };
+    } else {
+      work = [&kernel, params, arrays, n] { kernel.batch(params, arrays, 0, n, kernel.dim); };
+    }
+  }
+  const auto key = std::make_tuple(family, kernel.name, layout, n);
+  auto found = errors_.find(key);
+  if (found == errors_.end()) {
+    std::fill(dst.begin(), dst.end(), std::bit_cast<float>(kPoisonBits));
+    work();
+    found = errors_
+                .emplace(key, measure_output(measured, kernel.dim, in.points,
+                                             kernel.oracle_rotation(in.rotation), dst))
+                .first;
+  }
+  if (const std::string why = check_errors(found->second); !why.empty()) {
+    return fail(state, name, why);
+  }
+  for (auto _ : state) {
+    work();
+    benchmark::ClobberMemory();
+  }
+  set_counters(state, kernel, layout, n, found->second);
+}
+
+void Suite::register_benchmarks() {
+  const vk::DeviceInfo& d = context_.info();
+  benchmark::AddCustomContext("rotbench_device", d.name);
+  benchmark::AddCustomContext("rotbench_device_type", d.type);
+  benchmark::AddCustomContext("rotbench_driver_name", d.driver_name);
+  benchmark::AddCustomContext("rotbench_driver_info", d.driver_info);
+  benchmark::AddCustomContext("rotbench_api_version", d.api_version);
+  benchmark::AddCustomContext("rotbench_subgroup_size", std::to_string(d.subgroup_size));
+  benchmark::AddCustomContext("rotbench_float_controls", d.float_controls);
+  const char* lp = std::getenv("LP_NUM_THREADS");
+  benchmark::AddCustomContext("rotbench_lp_num_threads", lp != nullptr ? lp : "default");
+  benchmark::AddCustomContext("rotbench_cpu_model", cpu_model());
+  benchmark::AddCustomContext("rotbench_compiler", "g++ " __VERSION__);
+  benchmark::AddCustomContext("rotbench_build_type", ROTBENCH_BUILD_TYPE);
+  benchmark::AddCustomContext("rotbench_git_commit", ROTBENCH_GIT_COMMIT);
+  benchmark::AddCustomContext("rotbench_timing", d.timestamps ? "timestamp queries" : "host clock");
+
+  const auto name = [](const std::string& family, const Kernel& k, Layout l, std::size_t n) {
+    return family + "/" + std::string(k.name) + "/" + std::string(to_string(l)) + "/" + std::to_string(n);
+  };
+  for (std::size_t n : options_.points) {
+    for (const Kernel* k : options_.kernels) {
+      for (Layout layout : layouts_for(k->dim)) {
+        if (!options_.layouts.empty() &&
+            std::find(options_.layouts.begin(), options_.layouts.end(), layout) == options_.layouts.end()) {
+          continue;
+        }
+        const std::string gpu_name = name(kGpu, *k, layout, n);
+        benchmark::RegisterBenchmark(gpu_name.c_str(), [this, gpu_name, k, layout, n](benchmark::State& s) {
+          gpu_case(s, gpu_name, *k, layout, n);
+        })
+            ->UseManualTime()
+            ->Unit(benchmark::kMillisecond);
+        ++cases_;
+        if (!options_.cpu) continue;
+        // The CPU families run where their layout is natural: the reference loop on packed
+        // points, the vectorised loop on soa; the copy pass over the bytes of every layout.
+        const Layout packed = k->dim == 3 ? Layout::packed : Layout::padded;
+        const std::vector<std::pair<const std::string*, bool>> cpu_families{
+            {&kCpuGlm, layout == packed}, {&kCpuSimd, layout == Layout::soa},
+            {&kCpuCopy, k->is_copy()}};
+        for (const auto& [family, wanted] : cpu_families) {
+          if (!wanted) continue;
+          const std::string cpu_name = name(*family, *k, layout, n);
+          benchmark::RegisterBenchmark(cpu_name.c_str(),
+                                       [this, cpu_name, family = *family, k, layout, n](benchmark::State& s) {
+                                         cpu_case(s, cpu_name, family, *k, layout, n);
+                                       })
+              ->Unit(benchmark::kMillisecond)
+              ->UseRealTime();
+          ++cases_;
+        }
+      }
+    }
+  }
+}
+
+}  // namespace rotbench

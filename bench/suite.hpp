@@ -1,0 +1,74 @@
+// The benchmark suite on Google Benchmark: from the kernel table it registers, for one device,
+// every kernel x layout x point count on the device, and the same work on native CPU references
+// in the same process, so every report has its ceilings measured beside it
+// (docs/benchmark-json.md lists the names and counters).
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <tuple>
+#include <vector>
+
+#include <benchmark/benchmark.h>
+
+#include "accuracy/error_stats.hpp"
+#include "runner/kernel_run.hpp"
+#include "vk/context.hpp"
+
+namespace rotbench {
+
+struct SuiteOptions {
+  vk::ContextOptions context;
+  std::vector<const Kernel*> kernels;  // in table order
+  std::vector<Layout> layouts;         // empty: every layout each kernel has
+  std::vector<std::size_t> points;
+  bool cpu = true;                     // register the cpu_glm, cpu_simd and cpu_copy families
+  RunOptions run;
+  std::uint64_t seed = 1;
+  std::optional<std::filesystem::path> dump;  // write each case's arrays as .npy here
+  // Test hooks for the regression gate (README "CI regression gate").
+  std::string slow_kernel;      // this kernel gets run.extra_work more work
+  double slow_extra_work = 0;
+  std::string inexact_kernel;   // this kernel's rotation loses its low 8 mantissa bits
+};
+
+class Suite {
+ public:
+  explicit Suite(SuiteOptions options);
+  ~Suite();
+
+  const vk::DeviceInfo& device() const { return context_.info(); }
+  // Registers the cases and adds the device and build facts to the JSON context.
+  void register_benchmarks();
+  std::size_t cases() const { return cases_; }
+  // Cases that failed (their benchmark was skipped with the error), with the reason.
+  const std::vector<std::string>& failures() const { return failures_; }
+
+ private:
+  struct Inputs;
+  const Inputs& inputs(int dim, std::size_t n);
+  KernelRun& kernel_run(const Kernel& kernel, Layout layout, std::size_t n);
+  void gpu_case(benchmark::State& state, const std::string& name, const Kernel& kernel,
+                Layout layout, std::size_t n);
+  void cpu_case(benchmark::State& state, const std::string& name, const std::string& family,
+                const Kernel& kernel, Layout layout, std::size_t n);
+  void release_all_but(std::size_t n);
+  void fail(benchmark::State& state, const std::string& name, const std::string& why);
+
+  SuiteOptions options_;
+  vk::Context context_;
+  std::map<std::pair<int, std::size_t>, std::unique_ptr<Inputs>> inputs_;
+  std::map<std::tuple<std::string_view, Layout, std::size_t>, std::unique_ptr<KernelRun>> runs_;
+  std::map<std::tuple<std::string, std::string_view, Layout, std::size_t>, ErrorStats> errors_;
+  std::vector<std::string> failures_;
+  std::size_t cases_ = 0;
+};
+
+// The rotation a case applies, after the test hooks.
+RotationParams case_params(const Kernel& kernel, const glm::dquat& rotation, bool inexact);
+
+}  // namespace rotbench

@@ -1,0 +1,84 @@
+#include "table_reporter.hpp"
+
+#include <cstdio>
+#include <iostream>
+#include <sstream>
+
+namespace rotbench {
+
+namespace {
+
+struct Name {
+  std::string family, kernel, layout, points;
+};
+
+Name split(const std::string& s) {
+  Name n;
+  std::istringstream in(s);
+  std::getline(in, n.family, '/');
+  std::getline(in, n.kernel, '/');
+  std::getline(in, n.layout, '/');
+  std::getline(in, n.points, '/');
+  return n;
+}
+
+double seconds_of(const benchmark::BenchmarkReporter::Run& run) {
+  return run.GetAdjustedRealTime() / benchmark::GetTimeUnitMultiplier(run.time_unit);
+}
+
+}  // namespace
+
+bool TableReporter::ReportContext(const Context&) { return true; }
+
+void TableReporter::ReportRuns(const std::vector<Run>& runs) {
+  for (const Run& run : runs) {
+    // function_name drops Google Benchmark's /manual_time and /real_time suffixes.
+    const std::string name = run.run_name.function_name;
+    if (run.error_occurred) {
+      errors_.push_back(name + ": " + run.error_message);
+      std::cerr << "rotbench: " << name << " failed: " << run.error_message << "\n";
+      continue;
+    }
+    const bool single = run.run_type == Run::RT_Iteration && run.repetitions <= 1;
+    const bool median = run.run_type == Run::RT_Aggregate && run.aggregate_name == "median";
+    const bool cv = run.run_type == Run::RT_Aggregate && run.aggregate_name == "cv";
+    if (!rows_.count(name)) order_.push_back(name);
+    Row& row = rows_[name];
+    if (cv) row.cv = run.GetAdjustedRealTime();
+    if (!single && !median) continue;
+    row.seconds = seconds_of(run);
+    for (const auto& [key, counter] : run.counters) row.counters[key] = counter.value;
+    row.e2e_seconds = row.counters.count("e2e_seconds") ? row.counters["e2e_seconds"] : row.seconds;
+    ++done_;
+    std::fprintf(stderr, "[%zu/%zu] %s: %.3f ms\n", done_, cases_, name.c_str(), row.seconds * 1e3);
+  }
+}
+
+void TableReporter::Finalize() {
+  std::printf("%-24s %-7s %10s %10s %10s %9s %8s %8s %10s %7s\n", "kernel", "layout", "points",
+              "median ms", "e2e ms", "Gpoint/s", "GB/s", "% copy", "max err", "bound");
+  for (const std::string& name : order_) {
+    const Name n = split(name);
+    const Row& row = rows_[name];
+    if (row.counters.empty()) continue;
+    const std::string ceiling_kernel = row.counters.at("dim") == 3 ? "copy" : "copy2";
+    const std::string ceiling = n.family + "/" + ceiling_kernel + "/" + n.layout + "/" + n.points;
+    char pct[16] = "-";
+    if (auto c = rows_.find(ceiling); c != rows_.end() && !c->second.counters.empty()) {
+      std::snprintf(pct, sizeof pct, "%.0f%%",
+                    100.0 * row.counters.at("bytes_per_second") / c->second.counters.at("bytes_per_second"));
+    }
+    const std::string label = n.family == "gpu" ? n.kernel : n.family + "/" + n.kernel;
+    std::printf("%-24s %-7s %10s %10.3f %10.3f %9.3f %8.2f %8s %10.2f %7.1f\n", label.c_str(),
+                n.layout.c_str(), n.points.c_str(), row.seconds * 1e3, row.e2e_seconds * 1e3,
+                row.counters.at("points_per_second") * 1e-9, row.counters.at("bytes_per_second") * 1e-9,
+                pct, row.counters.at("max_err_eps"), row.counters.at("error_bound_eps"));
+  }
+  std::printf("(median ms: device time from timestamp queries; e2e: host submit to fence; GB/s read + "
+              "written; %% copy: of the copy kernel of the same family, layout and points in this run; "
+              "errors in eps*|v| against the float64 oracle)\n");
+  for (const std::string& e : errors_) std::printf("FAILED %s\n", e.c_str());
+  std::fflush(stdout);
+}
+
+}  // namespace rotbench

@@ -1,0 +1,35 @@
+// rotbench's console table: one row per device case, from Google Benchmark's own runs and
+// aggregates (the median when there are repetitions), with each case's percent of the copy
+// kernel measured in the same run. Progress goes to stderr as cases finish.
+#pragma once
+
+#include <map>
+#include <string>
+#include <vector>
+
+#include <benchmark/benchmark.h>
+
+namespace rotbench {
+
+class TableReporter : public benchmark::BenchmarkReporter {
+ public:
+  explicit TableReporter(std::size_t cases) : cases_(cases) {}
+  bool ReportContext(const Context& context) override;
+  void ReportRuns(const std::vector<Run>& runs) override;
+  void Finalize() override;
+
+ private:
+  struct Row {
+    double seconds = 0;  // median device time per iteration
+    double e2e_seconds = 0;
+    double cv = 0;       // coefficient of variation of the time over repetitions
+    std::map<std::string, double> counters;
+  };
+  std::size_t cases_;
+  std::size_t done_ = 0;
+  std::vector<std::string> order_;
+  std::map<std::string, Row> rows_;
+  std::vector<std::string> errors_;
+};
+
+}  // namespace rotbench

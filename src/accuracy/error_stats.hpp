@@ -1,0 +1,43 @@
+// Error of a kernel's output against the float64 oracle, in units of eps |v|, eps = 2^-23
+// (FLT_EPSILON, one ulp at 1): a rotation is linear, so its rounding error scales with |v|.
+#pragma once
+
+#include <cstddef>
+#include <span>
+
+#include <glm/glm.hpp>
+#include <glm/gtc/quaternion.hpp>
+
+#include "kernels/layout.hpp"
+
+namespace rotbench {
+
+inline constexpr double kEps = 0x1p-23;
+
+struct ErrorStats {
+  std::size_t points = 0;
+  std::size_t unwritten = 0;  // output floats still holding the poison pattern, or not finite
+  double max_err_eps = 0;     // max |out - oracle| / (eps |v|)
+  double rms_err_eps = 0;
+  double max_abs_err = 0;     // max |out - oracle|
+  double max_norm_err_eps = 0;  // max ||out| - |v|| / (eps |v|)
+};
+
+class ErrorAccumulator {
+ public:
+  // A zero input must give an exactly zero output (any error counts as infinite).
+  void add(const glm::dvec3& input, const glm::dvec3& oracle, const glm::dvec3& output);
+  void add_unwritten(std::size_t n) { stats_.unwritten += n; }
+  ErrorStats result() const;
+
+ private:
+  ErrorStats stats_;
+  double sum_sq_ = 0;
+};
+
+// Decodes a kernel's output (encode_points() encoding), checks every float was written and
+// measures it against oracle_rotate(rotation, input).
+ErrorStats measure_output(Layout layout, int dim, std::span<const glm::vec3> inputs,
+                          const glm::dquat& rotation, std::span<const float> output);
+
+}  // namespace rotbench

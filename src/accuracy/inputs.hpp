@@ -1,0 +1,45 @@
+// Seeded, reproducible inputs: random points, uniformly random rotations (Shoemake), and the
+// fixed cases that break careless rotation code.
+#pragma once
+
+#include <cstdint>
+#include <random>
+#include <string>
+#include <vector>
+
+#include <glm/glm.hpp>
+#include <glm/gtc/quaternion.hpp>
+
+namespace rotbench {
+
+// std::mt19937_64 is specified bit for bit; the distributions of <random> are not, so uniform
+// numbers are built from its bits here and the inputs are the same with every standard library.
+class Random {
+ public:
+  explicit Random(std::uint64_t seed) : engine_(seed) {}
+  double uniform();  // [0, 1), 53 random bits
+  double uniform(double lo, double hi) { return lo + (hi - lo) * uniform(); }
+
+ private:
+  std::mt19937_64 engine_;
+};
+
+// Shoemake, "Uniform random rotations" (Graphics Gems III, 1992): uniform on SO(3).
+glm::dquat uniform_rotation(Random& random);
+
+struct RotationCase {
+  std::string name;
+  glm::dquat rotation;
+};
+
+// 3D: identity, 180 degrees about x, y, z and a random axis, near-identity turns, and random
+// rotations. 2D (rotations about z): identity, quarter and half turns, near-identity, random.
+std::vector<RotationCase> rotation_cases(int dim, std::uint64_t seed);
+
+// n points uniform in [-1, 1]^dim (z = 0 in 2D).
+std::vector<glm::vec3> random_points(std::size_t n, int dim, std::uint64_t seed);
+
+// Axis-aligned points, the zero vector, and lengths from 1e-30 to 1e30.
+std::vector<glm::vec3> special_points(int dim);
+
+}  // namespace rotbench

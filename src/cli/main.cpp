@@ -1,0 +1,232 @@
+// rotbench: `devices` lists the Vulkan devices, `kernels` the kernel table, `run` benchmarks
+// kernels on a device beside native CPU references (Google Benchmark underneath: every
+// --benchmark_* flag passes through).
+#include <csignal>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+
+#include <CLI/CLI.hpp>
+
+#include "cli/points.hpp"
+#include "suite.hpp"
+#include "table_reporter.hpp"
+#include "vk/error.hpp"
+
+namespace rotbench {
+namespace {
+
+struct RunFlags {
+  std::string device;
+  std::string kernels = "*";
+  std::string layouts;
+  std::string points;
+  int repetitions = 5;
+  std::string json;
+  std::string dump;
+  std::string memory = "auto";
+  bool validation = false;
+  bool no_cpu = false;
+  bool quick = false;
+  bool sweep = false;
+  std::uint32_t workgroup_size = 256;
+  std::uint32_t points_per_invocation = 4;
+  std::int64_t fence_timeout_ms = 60000;
+  std::uint64_t seed = 1;
+  std::string slow_kernel;
+  double slow_extra_work = 0;
+  std::string inexact_kernel;
+};
+
+std::vector<std::string> kernel_names() {
+  std::vector<std::string> names;
+  for (const Kernel& k : kernels()) names.emplace_back(k.name);
+  return names;
+}
+
+int list_devices_command() {
+  const auto devices = vk::list_devices();
+  if (devices.empty()) throw Error(ExitCode::unsupported, "no Vulkan device found (is an ICD installed?)");
+  std::printf("%-3s %-10s %-36s %-10s %-10s %s\n", "#", "type", "name", "api", "driver", "driver info");
+  for (const vk::DeviceInfo& d : devices) {
+    std::printf("%-3u %-10s %-36s %-10s %-10s %s\n", d.index, d.type.c_str(), d.name.c_str(),
+                d.api_version.c_str(), d.driver_name.c_str(), d.driver_info.c_str());
+  }
+  return 0;
+}
+
+int list_kernels_command() {
+  std::printf("%-14s %-3s %-6s %-9s %s\n", "kernel", "dim", "FLOPs", "bound", "formula");
+  for (const Kernel& k : kernels()) {
+    std::printf("%-14s %-3d %-6d %-9.2f %s\n", std::string(k.name).c_str(), k.dim, k.flops_per_point,
+                k.error_bound_eps, std::string(k.formula).c_str());
+  }
+  return 0;
+}
+
+// The JSON goes to FILE.tmp and is renamed over FILE only after a complete run: an interrupted
+// run leaves an existing results file as it was.
+void check_writable(const std::filesystem::path& path) {
+  std::filesystem::path tmp = path;
+  tmp += ".tmp";
+  std::ofstream probe(tmp);
+  if (!probe) throw Error(ExitCode::usage, "cannot write --json '" + path.string() + "'");
+  probe.close();
+  std::filesystem::remove(tmp);
+}
+
+int run_command(const RunFlags& f, const std::vector<std::string>& passthrough, const std::string& command) {
+  SuiteOptions options;
+  options.context = {f.device, f.validation};
+  // Each kernel brings its copy ceiling: every "% of copy" is measured in the same run.
+  for (const std::string& name : match_names(f.kernels, kernel_names(), "kernel")) {
+    for (const Kernel* k : {find_kernel(name), &ceiling_of(*find_kernel(name))}) {
+      if (std::find(options.kernels.begin(), options.kernels.end(), k) == options.kernels.end()) {
+        options.kernels.push_back(k);
+      }
+    }
+  }
+  // Table order: kernels as declared, so each copy ceiling runs beside its kernels.
+  std::sort(options.kernels.begin(), options.kernels.end());
+  if (!f.layouts.empty()) {
+    for (const std::string& name : match_names(f.layouts, {"padded", "packed", "soa"}, "layout")) {
+      options.layouts.push_back(*parse_layout(name));
+    }
+  }
+  if (f.quick) {
+    options.points = {1U << 18};
+  } else if (f.sweep) {
+    for (std::size_t n = 1U << 12; n <= (1U << 26); n *= 4) options.points.push_back(n);
+  } else {
+    options.points = parse_point_list(f.points.empty() ? "16Mi" : f.points);
+  }
+  options.cpu = !f.no_cpu;
+  if (f.memory == "mapped") {
+    options.run.memory = vk::MemoryMode::mapped;
+  } else if (f.memory == "staged") {
+    options.run.memory = vk::MemoryMode::staged;
+  }
+  options.run.variant = {f.workgroup_size, f.points_per_invocation};
+  options.run.fence_timeout = std::chrono::milliseconds(f.fence_timeout_ms);
+  options.seed = f.seed;
+  if (!f.dump.empty()) options.dump = f.dump;
+  options.slow_kernel = f.slow_kernel;
+  options.slow_extra_work = f.slow_extra_work;
+  options.inexact_kernel = f.inexact_kernel;
+  for (const std::string* hook : {&f.slow_kernel, &f.inexact_kernel}) {
+    if (!hook->empty() && find_kernel(*hook) == nullptr) {
+      throw Error(ExitCode::usage, "unknown kernel '" + *hook + "' in a test hook flag");
+    }
+  }
+  if (!f.json.empty()) check_writable(f.json);
+
+  Suite suite(options);
+  std::printf("rotbench: device %u: %s (%s, Vulkan %s)%s\n", suite.device().index,
+               suite.device().name.c_str(), suite.device().driver_info.c_str(),
+               suite.device().api_version.c_str(), f.validation ? ", validation on" : "");
+  suite.register_benchmarks();
+  benchmark::AddCustomContext("rotbench_command", command);
+
+  std::vector<std::string> args{"rotbench",
+                                "--benchmark_repetitions=" + std::to_string(f.repetitions),
+                                "--benchmark_display_aggregates_only=true"};
+  if (f.quick) {
+    args.emplace_back("--benchmark_enable_random_interleaving=true");
+    args.emplace_back("--benchmark_min_time=0.05");
+  }
+  const std::string tmp = f.json + ".tmp";
+  if (!f.json.empty()) {
+    args.push_back("--benchmark_out=" + tmp);
+    args.emplace_back("--benchmark_out_format=json");
+  }
+  args.insert(args.end(), passthrough.begin(), passthrough.end());
+  std::vector<char*> argv;
+  for (std::string& a : args) argv.push_back(a.data());
+  int argc = static_cast<int>(argv.size());
+  benchmark::Initialize(&argc, argv.data());
+  if (argc > 1) throw Error(ExitCode::usage, std::string("unrecognized benchmark flag '") + argv[1] + "'");
+  TableReporter table(suite.cases() * static_cast<std::size_t>(f.repetitions));
+  const std::size_t ran = benchmark::RunSpecifiedBenchmarks(&table);
+  benchmark::Shutdown();
+  if (!f.json.empty()) std::filesystem::rename(tmp, f.json);
+  if (ran == 0) return static_cast<int>(ExitCode::usage);  // Google Benchmark said which filter
+  if (!suite.failures().empty()) {
+    std::fprintf(stderr, "rotbench: %zu case(s) failed\n", suite.failures().size());
+    return static_cast<int>(ExitCode::failure);
+  }
+  return 0;
+}
+
+int main_impl(int argc, char** argv) {
+  CLI::App app{"rotbench: rotations on Vulkan compute, measured against native CPU references"};
+  app.require_subcommand(1);
+  app.add_subcommand("devices", "list Vulkan devices");
+  app.add_subcommand("kernels", "list the kernel table");
+  CLI::App* run = app.add_subcommand("run", "benchmark kernels on a device (Google Benchmark --benchmark_* flags pass through)");
+  run->allow_extras();
+  RunFlags f;
+  run->add_option("--device", f.device, "device index or name/driver substring (default: newest lavapipe)");
+  run->add_option("--kernels", f.kernels, "kernel names or globs, comma-separated");
+  run->add_option("--layouts", f.layouts, "padded, packed, soa (default: every layout a kernel has)");
+  auto* points = run->add_option("--points", f.points, "point counts, comma-separated: 65536, 1M, 16Mi, 2^20 (default 16Mi)");
+  run->add_option("--repetitions", f.repetitions, "repetitions per case (median and spread reported)")
+      ->check(CLI::Range(1, 1000));
+  run->add_option("--json", f.json, "write Google Benchmark JSON here (atomically)");
+  run->add_option("--dump", f.dump, "write each device case's input, rotation, output and oracle as .npy here");
+  run->add_option("--memory", f.memory, "auto, mapped (host-visible) or staged (device-local + staging)")
+      ->check(CLI::IsMember({"auto", "mapped", "staged"}));
+  run->add_flag("--validation", f.validation, "enable the Khronos validation layer (also ROTBENCH_VALIDATION=1)");
+  run->add_flag("--no-cpu", f.no_cpu, "skip the native CPU references");
+  auto* quick = run->add_flag("--quick", f.quick, "the CI suite: 2^18 points, interleaved repetitions");
+  auto* sweep = run->add_flag("--sweep", f.sweep, "points 2^12 to 2^26 in powers of 4");
+  quick->excludes(sweep);
+  points->excludes(quick)->excludes(sweep);
+  run->add_option("--workgroup-size", f.workgroup_size)->check(CLI::Range(1, 1024));
+  run->add_option("--points-per-invocation", f.points_per_invocation)->check(CLI::Range(1, 64));
+  run->add_option("--fence-timeout-ms", f.fence_timeout_ms, "fail a case whose submit takes longer")
+      ->check(CLI::Range(std::int64_t{0}, std::int64_t{3600000}));
+  run->add_option("--seed", f.seed);
+  run->add_option("--slow-kernel", f.slow_kernel, "test hook: give this kernel --slow-extra-work more work");
+  run->add_option("--slow-extra-work", f.slow_extra_work, "fraction of the points dispatched again (1 = twice)")
+      ->check(CLI::Range(0.0, 10.0));
+  run->add_option("--inexact-kernel", f.inexact_kernel, "test hook: drop 8 mantissa bits of this kernel's rotation");
+  const std::string first = argc > 1 ? argv[1] : "";
+  if (!first.empty() && first[0] != '-' && first != "devices" && first != "kernels" && first != "run") {
+    throw Error(ExitCode::usage, std::string("unknown command '") + argv[1] + "' (devices, kernels, run)");
+  }
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    if (e.get_exit_code() == 0) return app.exit(e);
+    std::cerr << "rotbench: " << e.what() << "\n";
+    return static_cast<int>(ExitCode::usage);
+  }
+  if (app.got_subcommand("devices")) return list_devices_command();
+  if (app.got_subcommand("kernels")) return list_kernels_command();
+  std::vector<std::string> extras = run->remaining();
+  for (const std::string& e : extras) {
+    if (e.rfind("--benchmark_", 0) != 0) throw Error(ExitCode::usage, "unknown argument '" + e + "'");
+  }
+  std::string command;
+  for (int i = 0; i < argc; ++i) command += (i ? " " : "") + std::string(argv[i]);
+  return run_command(f, extras, command);
+}
+
+}  // namespace
+}  // namespace rotbench
+
+int main(int argc, char** argv) {
+  try {
+    return rotbench::main_impl(argc, argv);
+  } catch (const rotbench::Error& e) {
+    std::cerr << "rotbench: " << e.what() << "\n";
+    return static_cast<int>(e.code());
+  } catch (const vk::SystemError& e) {
+    std::cerr << "rotbench: Vulkan error: " << e.what() << "\n";
+    return static_cast<int>(rotbench::ExitCode::failure);
+  } catch (const std::exception& e) {
+    std::cerr << "rotbench: " << e.what() << "\n";
+    return static_cast<int>(rotbench::ExitCode::failure);
+  }
+}

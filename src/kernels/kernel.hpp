@@ -1,0 +1,54 @@
+// The kernel table: the one declaration of every rotbench kernel. The benchmark, the tests, the
+// accuracy checks and the report all read it; adding a kernel is one shader in shaders/kernels/,
+// one rotbench_shader() line in CMakeLists.txt and one row in kernel.cpp.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <span>
+#include <string_view>
+
+#include <glm/glm.hpp>
+#include <glm/gtc/quaternion.hpp>
+
+namespace rotbench {
+
+// The rotation as the kernel reads it: three vec4 of push constants, built on the host in double
+// and rounded once to float, so shaders only multiply and add (GLSL sin/cos are only specified
+// to 2^-11 absolute and are no reference).
+using RotationParams = std::array<glm::vec4, 3>;
+
+struct StridedArrays;  // kernels/batch.hpp
+
+struct Kernel {
+  std::string_view name;
+  int dim;                   // 3: points are vec3; 2: vec2 (the oracle sees (x, y, 0))
+  std::string_view formula;  // as the lecture writes it
+  std::string_view glsl;     // the rotation.glsl function the kernel calls
+  std::span<const std::uint32_t> spirv;
+  int flops_per_point;       // as the formula is written: mul, add and sub each count one
+  // Bound on max |out - oracle| / (eps |v|), eps = 2^-23, for every finite input with no
+  // intermediate overflow or underflow; error_bound_why gives the derivation.
+  double error_bound_eps;
+  std::string_view error_bound_why;
+  RotationParams (*params)(const glm::dquat& rotation);
+  // The float CPU reference: the kernel's own formula (rotation.glsl through math/glsl.hpp).
+  glm::vec3 (*reference)(const RotationParams& params, const glm::vec3& v);
+  // The same reference over whole arrays, points [begin, end) (kernels/batch.hpp).
+  void (*batch)(const RotationParams& params, const StridedArrays& arrays, std::size_t begin,
+                std::size_t end, int dim);
+
+  bool is_copy() const { return flops_per_point == 0; }
+  // What the oracle applies: the case's rotation, or the identity for the copy kernels.
+  glm::dquat oracle_rotation(const glm::dquat& rotation) const {
+    return is_copy() ? glm::dquat(1, 0, 0, 0) : rotation;
+  }
+};
+
+std::span<const Kernel> kernels();
+// nullptr when no kernel has that name.
+const Kernel* find_kernel(std::string_view name);
+// The copy kernel that moves the same bytes: the ceiling this kernel is measured against.
+const Kernel& ceiling_of(const Kernel& kernel);
+
+}  // namespace rotbench

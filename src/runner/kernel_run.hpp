@@ -1,0 +1,79 @@
+// One kernel, in one layout and variant, over one point array on one device: the object the
+// benchmark times and the tests check. The command buffer is recorded once and resubmitted.
+#pragma once
+
+#include <chrono>
+#include <optional>
+#include <span>
+#include <vector>
+
+#include "kernels/kernel.hpp"
+#include "vk/pipeline.hpp"
+#include "vk/point_storage.hpp"
+
+namespace rotbench {
+
+struct Variant {
+  std::uint32_t workgroup_size = 256;
+  std::uint32_t points_per_invocation = 4;
+};
+
+struct RunOptions {
+  Variant variant;
+  vk::MemoryMode memory = vk::MemoryMode::automatic;
+  std::chrono::milliseconds fence_timeout{60000};
+  // Test hook for the regression gate: dispatch this fraction of the points again after the
+  // real work (1.0 does the work twice, 0.1 adds 10%). Results are unchanged.
+  double extra_work = 0.0;
+  // Test hooks that force the large-run paths at small sizes: 0 keeps the device's limits
+  // (maxComputeWorkGroupCount, maxMemoryAllocationSize).
+  std::size_t max_points_per_dispatch = 0;
+  std::size_t max_segment_bytes = 0;
+};
+
+struct Timing {
+  std::optional<double> device_seconds;  // timestamps around the dispatches, when available
+  double host_seconds = 0;               // submit to fence signalled, transfers included
+};
+
+// The bit pattern written over every output float before a run: a NaN no kernel produces from
+// finite input, so a float still holding it was not written.
+inline constexpr std::uint32_t kPoisonBits = 0x7fc0dead;
+
+class KernelRun {
+ public:
+  KernelRun(const vk::Context& context, const Kernel& kernel, Layout layout, std::size_t count,
+            const RunOptions& options = {});
+
+  const Kernel& kernel() const { return kernel_; }
+  Layout layout() const { return layout_; }
+  std::size_t count() const { return count_; }
+  std::size_t dispatches() const { return dispatches_; }
+
+  void set_points(std::span<const glm::vec3> points);
+  void set_rotation(const RotationParams& params);
+  void poison_output();
+  Timing run();
+  std::vector<float> output() const;  // in encode_points()'s encoding
+
+ private:
+  void record();
+  void submit_and_wait(const ::vk::raii::CommandBuffer& cmd, std::string_view what) const;
+
+  const vk::Context& context_;
+  const Kernel& kernel_;
+  Layout layout_;
+  std::size_t count_;
+  RunOptions options_;
+  vk::ComputePipeline pipeline_;
+  vk::PointStorage input_;
+  vk::PointStorage output_;
+  RotationParams params_{};
+  ::vk::raii::CommandBuffer commands_;
+  ::vk::raii::QueryPool queries_;
+  ::vk::raii::Fence fence_;
+  bool recorded_ = false;
+  std::size_t dispatches_ = 0;
+};
+
+}  // namespace rotbench

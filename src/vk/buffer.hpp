@@ -1,0 +1,30 @@
+// A VkBuffer with its own memory, addressable from shaders (buffer device address) and mapped
+// when host-visible.
+#pragma once
+
+#include <cstddef>
+
+#include "vk/context.hpp"
+
+namespace rotbench::vk {
+
+class Buffer {
+ public:
+  Buffer(const Context& context, ::vk::DeviceSize size, ::vk::BufferUsageFlags usage,
+         ::vk::MemoryPropertyFlags properties);
+
+  const ::vk::raii::Buffer& buffer() const { return buffer_; }
+  ::vk::DeviceAddress address() const { return address_; }
+  ::vk::DeviceSize size() const { return size_; }
+  // nullptr unless the memory is host-visible (it is then also host-coherent).
+  std::byte* mapped() const { return mapped_; }
+
+ private:
+  ::vk::DeviceSize size_;
+  ::vk::raii::Buffer buffer_;
+  ::vk::raii::DeviceMemory memory_;
+  ::vk::DeviceAddress address_ = 0;
+  std::byte* mapped_ = nullptr;
+};
+
+}  // namespace rotbench::vk

@@ -1,0 +1,75 @@
+// The Vulkan instance, the chosen physical device and its compute queue, with the Khronos
+// validation layer on request. Everything is Vulkan-Hpp RAII: no destroy call is written by hand.
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <vulkan/vulkan_raii.hpp>
+
+namespace rotbench::vk {
+
+struct DeviceInfo {
+  std::uint32_t index = 0;
+  std::string name;
+  std::string type;         // cpu, discrete, integrated, virtual, other
+  std::string driver_name;  // e.g. llvmpipe
+  std::string driver_info;  // e.g. Mesa 25.0.7-2~bpo12+1 (LLVM 15.0.6)
+  std::string api_version;  // e.g. 1.4.305
+  std::uint32_t api_version_raw = 0;
+  std::uint32_t subgroup_size = 0;
+  std::string float_controls;  // denormal and rounding-mode support for fp32
+  bool shader_float64 = false;
+  bool timestamps = false;
+  float timestamp_period_ns = 0;
+  std::uint32_t timestamp_valid_bits = 0;
+  std::uint64_t heap_bytes = 0;             // the largest device-local heap
+  std::uint64_t max_allocation_bytes = 0;   // maxMemoryAllocationSize
+  std::uint32_t max_workgroups_x = 0;       // maxComputeWorkGroupCount[0]
+  std::uint32_t max_workgroup_size_x = 0;
+  bool unified_memory = false;  // a device-local, host-visible, host-coherent memory type exists
+};
+
+struct ContextOptions {
+  std::string device;       // index, or a case-insensitive substring of "name driver_info"
+  bool validation = false;  // also on with ROTBENCH_VALIDATION=1
+};
+
+// Every device the loader reports; no device is opened.
+std::vector<DeviceInfo> list_devices();
+
+class Context {
+ public:
+  explicit Context(const ContextOptions& options);
+  Context(const Context&) = delete;
+  Context& operator=(const Context&) = delete;
+
+  const DeviceInfo& info() const { return info_; }
+  const ::vk::raii::Device& device() const { return device_; }
+  const ::vk::raii::PhysicalDevice& physical_device() const { return physical_device_; }
+  const ::vk::raii::Queue& queue() const { return queue_; }
+  const ::vk::raii::CommandPool& command_pool() const { return command_pool_; }
+  bool validation() const { return messenger_.has_value(); }
+  // Validation messages (warnings and errors) received so far; each is also printed on stderr.
+  std::uint32_t validation_messages() const { return *messages_; }
+
+  std::optional<std::uint32_t> find_memory_type(std::uint32_t type_bits,
+                                                ::vk::MemoryPropertyFlags flags) const;
+
+ private:
+  ::vk::raii::Context context_;
+  ::vk::raii::Instance instance_;
+  std::unique_ptr<std::atomic<std::uint32_t>> messages_;
+  std::optional<::vk::raii::DebugUtilsMessengerEXT> messenger_;
+  ::vk::raii::PhysicalDevice physical_device_;
+  DeviceInfo info_;
+  std::uint32_t queue_family_ = 0;
+  ::vk::raii::Device device_;
+  ::vk::raii::Queue queue_;
+  ::vk::raii::CommandPool command_pool_;
+};
+
+}  // namespace rotbench::vk

@@ -1,0 +1,94 @@
+#include "vk/point_storage.hpp"
+
+#include <algorithm>
+#include <cstring>
+
+namespace rotbench::vk {
+
+namespace {
+constexpr auto kStorage = ::vk::BufferUsageFlagBits::eStorageBuffer;
+constexpr auto kTransferSrc = ::vk::BufferUsageFlagBits::eTransferSrc;
+constexpr auto kTransferDst = ::vk::BufferUsageFlagBits::eTransferDst;
+constexpr auto kHost = ::vk::MemoryPropertyFlagBits::eHostVisible |
+                       ::vk::MemoryPropertyFlagBits::eHostCoherent;
+}  // namespace
+
+PointStorage::PointStorage(const Context& context, Layout layout, int dim, std::size_t count,
+                           MemoryMode mode, std::size_t max_segment_bytes)
+    : count_(count) {
+  const LayoutShape shape = shape_of(layout, dim);
+  planar_ = shape.planar;
+  planes_ = shape.planar ? static_cast<std::uint32_t>(dim) : 1U;
+  plane_stride_ = shape.planar ? 1U : shape.floats_per_point;
+  staged_ = mode == MemoryMode::staged ||
+            (mode == MemoryMode::automatic && !context.info().unified_memory);
+  std::uint64_t limit = std::min<std::uint64_t>(context.info().max_allocation_bytes, 1ULL << 31);
+  if (max_segment_bytes > 0) limit = std::min<std::uint64_t>(limit, max_segment_bytes);
+  // Segments hold a multiple of 1024 points (whole workgroups of the default variant).
+  const std::size_t point_bytes = plane_stride_ * sizeof(float);
+  segment_points_ = std::max<std::size_t>(1024, (limit / point_bytes) / 1024 * 1024);
+  segments_per_plane_ = (count + segment_points_ - 1) / segment_points_;
+  const auto device_memory = staged_ ? ::vk::MemoryPropertyFlags(::vk::MemoryPropertyFlagBits::eDeviceLocal)
+                                     : ::vk::MemoryPropertyFlags(kHost);
+  for (std::uint32_t p = 0; p < planes_; ++p) {
+    for (std::size_t s = 0; s < segments_per_plane_; ++s) {
+      const std::size_t points = std::min(segment_points_, count - s * segment_points_);
+      const std::size_t floats = points * plane_stride_;
+      const ::vk::DeviceSize bytes = floats * sizeof(float);
+      Segment seg{Buffer(context, bytes, kStorage | kTransferSrc | kTransferDst, device_memory),
+                  std::nullopt, p * count * plane_stride_ + s * segment_points_ * plane_stride_,
+                  floats};
+      if (staged_) seg.staging.emplace(context, bytes, kTransferSrc | kTransferDst, kHost);
+      segments_.push_back(std::move(seg));
+    }
+  }
+}
+
+::vk::DeviceAddress PointStorage::address(int c, std::size_t i) const {
+  const std::size_t plane = planar_ ? static_cast<std::size_t>(c) : 0;
+  const std::size_t lane = planar_ ? 0 : static_cast<std::size_t>(c);
+  const std::size_t s = i / segment_points_;
+  const Segment& seg = segments_[plane * segments_per_plane_ + s];
+  return seg.device.address() + ((i - s * segment_points_) * plane_stride_ + lane) * sizeof(float);
+}
+
+template <typename F>
+void PointStorage::for_each_host_slice(F&& f) const {
+  for (const Segment& seg : segments_) {
+    f(seg.staging ? seg.staging->mapped() : seg.device.mapped(), seg.first_float, seg.floats);
+  }
+}
+
+void PointStorage::write(std::span<const float> encoded) {
+  for_each_host_slice([&](std::byte* dst, std::size_t first, std::size_t floats) {
+    std::memcpy(dst, encoded.data() + first, floats * sizeof(float));
+  });
+}
+
+void PointStorage::read(std::span<float> encoded) const {
+  for_each_host_slice([&](const std::byte* src, std::size_t first, std::size_t floats) {
+    std::memcpy(encoded.data() + first, src, floats * sizeof(float));
+  });
+}
+
+void PointStorage::fill(float value) {
+  for_each_host_slice([&](std::byte* dst, std::size_t, std::size_t floats) {
+    std::fill_n(reinterpret_cast<float*>(dst), floats, value);
+  });
+}
+
+void PointStorage::record_upload(const ::vk::raii::CommandBuffer& cmd) const {
+  for (const Segment& seg : segments_) {
+    cmd.copyBuffer(*seg.staging->buffer(), *seg.device.buffer(),
+                   ::vk::BufferCopy(0, 0, seg.device.size()));
+  }
+}
+
+void PointStorage::record_download(const ::vk::raii::CommandBuffer& cmd) const {
+  for (const Segment& seg : segments_) {
+    cmd.copyBuffer(*seg.device.buffer(), *seg.staging->buffer(),
+                   ::vk::BufferCopy(0, 0, seg.device.size()));
+  }
+}
+
+}  // namespace rotbench::vk

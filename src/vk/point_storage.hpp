@@ -1,0 +1,58 @@
+// One point array on the device, in a data layout, split into allocations no larger than the
+// device allows (maxMemoryAllocationSize is 2 GiB on lavapipe: 64M padded points need 1 GiB,
+// 256M need 4 GiB). Mapped on unified memory; device-local with host-visible staging otherwise.
+#pragma once
+
+#include <span>
+#include <vector>
+
+#include "kernels/layout.hpp"
+#include "vk/buffer.hpp"
+
+namespace rotbench::vk {
+
+enum class MemoryMode { automatic, mapped, staged };
+
+class PointStorage {
+ public:
+  // max_segment_bytes: 0 for the device's limit; smaller values split the array further.
+  PointStorage(const Context& context, Layout layout, int dim, std::size_t count, MemoryMode mode,
+               std::size_t max_segment_bytes = 0);
+
+  std::size_t count() const { return count_; }
+  bool staged() const { return staged_; }
+  // Points of one allocation: a dispatch never crosses a segment boundary.
+  std::size_t segment_points() const { return segment_points_; }
+  // Device address of coordinate c of point i.
+  ::vk::DeviceAddress address(int c, std::size_t i) const;
+
+  // Host data is encode_points()'s encoding: planes one after another.
+  void write(std::span<const float> encoded);
+  void read(std::span<float> encoded) const;
+  void fill(float value);
+
+  // Staged mode: copies between the staging buffers and the device buffers.
+  void record_upload(const ::vk::raii::CommandBuffer& cmd) const;
+  void record_download(const ::vk::raii::CommandBuffer& cmd) const;
+
+ private:
+  struct Segment {
+    Buffer device;
+    std::optional<Buffer> staging;
+    std::size_t first_float;  // in the host encoding
+    std::size_t floats;
+  };
+  template <typename F>
+  void for_each_host_slice(F&& f) const;
+
+  std::size_t count_;
+  std::uint32_t plane_stride_;  // floats per point in one plane
+  std::uint32_t planes_;
+  bool planar_;
+  bool staged_;
+  std::size_t segment_points_;
+  std::size_t segments_per_plane_;
+  std::vector<Segment> segments_;  // plane-major
+};
+
+}  // namespace rotbench::vk

@@ -1,0 +1,25 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# Pure math: the lecture's identities and the CPU references against independent formulas.
+add_executable(rotbench_math_tests test_identities.cpp test_inputs.cpp test_points_parsing.cpp)
+target_link_libraries(rotbench_math_tests PRIVATE rotbench_core GTest::gtest_main)
+gtest_discover_tests(rotbench_math_tests DISCOVERY_TIMEOUT 60)
+
+# Every kernel on lavapipe (every CPU Vulkan device present), with the validation layer on.
+add_executable(rotbench_gpu_tests test_kernels_gpu.cpp)
+target_link_libraries(rotbench_gpu_tests PRIVATE rotbench_core GTest::gtest_main)
+gtest_discover_tests(rotbench_gpu_tests DISCOVERY_TIMEOUT 120
+                     PROPERTIES ENVIRONMENT "ROTBENCH_VALIDATION=1;XDG_RUNTIME_DIR=/tmp" TIMEOUT 900)
+
+# The real binaries on bad input: every row of docs/bad-input.md.
+add_test(NAME cli_bad_input
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_bad_input.py
+                 $<TARGET_FILE:rotbench> ${CMAKE_SOURCE_DIR}/docs/bad-input.md)
+set_tests_properties(cli_bad_input PROPERTIES TIMEOUT 600 ENVIRONMENT "XDG_RUNTIME_DIR=/tmp")
+
+# The Python tools (bench/compare.py, bench/report.py).
+add_test(NAME python_tools
+         COMMAND /usr/bin/python3 -m unittest discover -s ${CMAKE_CURRENT_SOURCE_DIR}/python -v
+         WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+set_tests_properties(python_tools PROPERTIES TIMEOUT 300)

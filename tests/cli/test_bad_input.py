@@ -1,0 +1,93 @@
+"""Runs every row of docs/bad-input.md through the real programs.
+
+usage: test_bad_input.py ROTBENCH_BINARY docs/bad-input.md
+
+Each row must exit with its code and print exactly one stderr line containing its text; no row
+may crash, hang or print a sanitizer report or a Python traceback.
+"""
+import os
+import re
+import shlex
+import subprocess
+import sys
+import tempfile
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+REPO = os.path.dirname(os.path.dirname(HERE))
+sys.path.insert(0, os.path.join(REPO, "tests", "python"))
+import fixtures  # noqa: E402
+
+ROW = re.compile(r"^\|\s*(\d+)\s*\|\s*`(.+)`\s*\|\s*(\d+)\s*\|\s*(.+?)\s*\|\s*$")
+FORBIDDEN = ("Sanitizer", "Traceback", "terminate called", "Segmentation", "core dumped")
+
+
+def write_files(tmp):
+    """The input files the table names, built from the synthetic-run fixtures."""
+    good, _ = fixtures.build(fixtures.suite(kernels=("mat3", "complex")))
+    other, _ = fixtures.build(fixtures.suite(kernels=("quat_fast",), layouts=("padded",), points=(4096,)))
+    noceiling = dict(good, benchmarks=[b for b in good["benchmarks"] if "/copy" not in b["name"]])
+    files = {name: os.path.join(tmp, name + ".json") for name in
+             ("good", "other", "empty", "truncated", "notjson", "schema", "noceiling")}
+    fixtures.write(files["good"], good)
+    fixtures.write(files["other"], other)
+    fixtures.write(files["noceiling"], noceiling)
+    text = open(files["good"]).read()
+    open(files["empty"], "w").close()
+    with open(files["truncated"], "w") as f:
+        f.write(text[: len(text) // 2])
+    with open(files["notjson"], "w") as f:
+        f.write("median 12.5 ms\n")
+    with open(files["schema"], "w") as f:
+        f.write('{"context": {}, "runs": []}\n')
+    files["missing"] = os.path.join(tmp, "missing.json")
+    files["notdir"] = os.path.join(tmp, "notdir")
+    open(files["notdir"], "w").close()
+    files["tmp"] = tmp
+    return files
+
+
+def main():
+    binary, table = sys.argv[1], sys.argv[2]
+    rows = [m.groups() for m in map(ROW.match, open(table)) if m]
+    assert len(rows) >= 25, f"{table} has {len(rows)} rows"
+    failures = 0
+    with tempfile.TemporaryDirectory() as tmp:
+        files = write_files(tmp)
+        for number, command, code, says in rows:
+            for key, path in files.items():
+                command = command.replace("{" + key + "}", path)
+                says = says.replace("{" + key + "}", path)
+            words = shlex.split(command)
+            env = dict(os.environ)
+            while "=" in words[0]:
+                key, value = words.pop(0).split("=", 1)
+                env[key] = value
+            program = {"rotbench": [binary],
+                       "compare": ["/usr/bin/python3", os.path.join(REPO, "bench", "compare.py")],
+                       "report": ["/usr/bin/python3", os.path.join(REPO, "bench", "report.py")]}[words[0]]
+            try:
+                r = subprocess.run(program + words[1:], env=env, capture_output=True, text=True,
+                                   timeout=300, stdin=subprocess.DEVNULL)
+            except subprocess.TimeoutExpired:
+                print(f"row {number}: FAIL: hung: {command}")
+                failures += 1
+                continue
+            lines = [l for l in r.stderr.splitlines() if l.strip()]
+            problems = []
+            if r.returncode != int(code):
+                problems.append(f"exit {r.returncode}, want {code}")
+            if len(lines) != 1:
+                problems.append(f"{len(lines)} stderr lines, want 1")
+            if says not in r.stderr:
+                problems.append(f"stderr lacks {says!r}")
+            if any(f in r.stderr + r.stdout for f in FORBIDDEN):
+                problems.append("crash, sanitizer report or traceback")
+            status = "ok" if not problems else "FAIL: " + "; ".join(problems)
+            print(f"row {number}: {status}: {command}\n    -> exit {r.returncode}: {r.stderr.strip()[:300]}")
+            failures += bool(problems)
+    print(f"bad input: {len(rows) - failures} passed, {failures} failed")
+    sys.exit(1 if failures else 0)
+
+
+if __name__ == "__main__":
+    main()

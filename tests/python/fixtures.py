@@ -1,0 +1,218 @@
+"""Synthetic rotbench output in the exact shape Google Benchmark 1.7.1 writes.
+
+Every number comes from a seeded generator, and build() returns the generated
+per-repetition samples beside the JSON document, so tests derive their expected values
+from the same samples instead of typing numbers in.
+"""
+from __future__ import annotations
+
+import json
+import os
+import subprocess
+import sys
+from dataclasses import dataclass, replace
+
+import numpy as np
+
+REPO = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+BENCH = os.path.join(REPO, "bench")
+PYTHON = "/usr/bin/python3"
+
+KERNEL_DIM = {"copy": 3, "copy2": 2, "mat3": 3, "quat_fast": 3, "quat_exact": 3,
+              "complex": 2, "mat2": 2}
+BYTES_PER_POINT = {("padded", 3): 32, ("packed", 3): 24, ("soa", 3): 24,
+                   ("padded", 2): 16, ("packed", 2): 16, ("soa", 2): 16}
+#: Ceiling bytes/s of each family, so families differ the way real runs do.
+FAMILY_CEILING = {"gpu": 40e9, "cpu_simd": 12e9, "cpu_glm": 3e9, "cpu_copy": 15e9}
+#: What Google Benchmark appends to the name (UseManualTime / UseRealTime).
+FAMILY_SUFFIX = {"gpu": "/manual_time", "cpu_simd": "/real_time", "cpu_glm": "",
+                 "cpu_copy": "/real_time"}
+DEFAULT_CONTEXT = {
+    "rotbench_device": "llvmpipe (LLVM 15.0.6, 256 bits)",
+    "rotbench_device_type": "cpu",
+    "rotbench_driver_name": "llvmpipe",
+    "rotbench_driver_info": "Mesa 25.0.7 (LLVM 15.0.6)",
+    "rotbench_api_version": "1.3.289",
+    "rotbench_subgroup_size": "8",
+    "rotbench_float_controls": "denorm-preserve",
+    "rotbench_lp_num_threads": "2",
+    "rotbench_cpu_model": "Synthetic CPU @ 2.1GHz",
+    "rotbench_compiler": "GCC 12.2.0",
+    "rotbench_build_type": "Release",
+    "rotbench_git_commit": "0123456789abcdef",
+    "rotbench_command": "rotbench run --json out.json --benchmark_repetitions=5",
+}
+
+
+@dataclass(frozen=True)
+class Spec:
+    """One benchmark of a synthetic run: where it sits and how it behaves."""
+
+    family: str
+    kernel: str
+    layout: str = "soa"
+    points: int = 1 << 20
+    fraction: float = 1.0  # mean bytes/s as a fraction of the family's ceiling
+    max_err: float = 0.0
+    rms_err: float = 0.0
+    bound: float = 0.0
+
+    @property
+    def dim(self) -> int:
+        return KERNEL_DIM[self.kernel]
+
+    @property
+    def run_name(self) -> str:
+        return (f"{self.family}/{self.kernel}/{self.layout}/{self.points}"
+                f"{FAMILY_SUFFIX.get(self.family, '')}")
+
+
+def suite(kernels=("mat3", "quat_fast", "complex"), families=("gpu",), layouts=("soa",),
+          points=(1 << 20,), seed=1):
+    """Kernels of every family/layout/points plus the copy/copy2 ceilings they need.
+
+    Per-kernel efficiency and errors are drawn from `seed`, so different kernels differ
+    without anybody choosing their numbers.
+    """
+    rng = np.random.default_rng(seed)
+    traits = {k: (rng.uniform(0.4, 0.9), rng.uniform(0.5, 3.0)) for k in kernels}
+    specs = []
+    for family in families:
+        for layout in layouts:
+            for n in points:
+                specs += _ceilings(family, layout, n, kernels)
+                if family == "cpu_copy":
+                    continue
+                for kernel in kernels:
+                    fraction, err = traits[kernel]
+                    specs.append(Spec(family, kernel, layout, n, fraction,
+                                      max_err=err, rms_err=err / 4, bound=4 * err))
+    return specs
+
+
+def registered(specs):
+    """Only the benchmarks rotbench registers (bench/suite.cpp): scalar GLM on the packed
+    3D / padded 2D layout, SIMD on soa, the CPU copy pass on every layout, no 2D packed."""
+    def wanted(spec):
+        if spec.dim == 2 and spec.layout == "packed":
+            return False
+        if spec.family == "cpu_glm":
+            return spec.layout == ("packed" if spec.dim == 3 else "padded")
+        if spec.family == "cpu_simd":
+            return spec.layout == "soa"
+        return True
+    return [spec for spec in specs if wanted(spec)]
+
+
+def _ceilings(family, layout, n, kernels):
+    dims = sorted({KERNEL_DIM[k] for k in kernels}, reverse=True)
+    return [Spec(family, "copy" if d == 3 else "copy2", layout, n) for d in dims]
+
+
+def modify(specs, kernel, family="gpu", **changes):
+    """The specs with `changes` applied to one kernel of one family."""
+    return [replace(s, **changes) if (s.kernel, s.family) == (kernel, family) else s
+            for s in specs]
+
+
+def build(specs, reps=5, noise=0.02, seed=0, scale=1.0, slow=None, context=None):
+    """A Google-Benchmark-shaped document and its per-repetition bytes/s samples.
+
+    `scale` multiplies every throughput (a slower process); `slow` maps a kernel name
+    ("mat3", every family) or "family/kernel" ("gpu/mat3") to an extra factor for it; `noise` is the relative standard deviation of
+    independent Gaussian noise on each repetition.
+    """
+    rng = np.random.default_rng(seed)
+    slow = slow or {}
+    entries, samples = [], {}
+    for family_index, spec in enumerate(specs):
+        factor = slow.get(f"{spec.family}/{spec.kernel}", slow.get(spec.kernel, 1.0))
+        mean = FAMILY_CEILING[spec.family] * spec.fraction * scale * factor
+        bps = mean * (1.0 + noise * rng.standard_normal(reps))
+        samples[spec.run_name] = bps
+        entries += _entries(spec, bps, family_index)
+    ctx = dict(DEFAULT_CONTEXT, **(context or {}))
+    doc = {"context": dict(_gbench_context(), **ctx), "benchmarks": entries}
+    return doc, samples
+
+
+def _gbench_context():
+    return {"date": "2025-06-01T12:00:00+00:00", "host_name": "ci", "executable": "rotbench",
+            "num_cpus": 2, "mhz_per_cpu": 2096, "cpu_scaling_enabled": False,
+            "caches": [], "load_avg": [0.1, 0.2, 0.3], "library_build_type": "release"}
+
+
+def _counters(spec, bps):
+    bpp = BYTES_PER_POINT[(spec.layout, spec.dim)]
+    return {"bytes_per_second": bps, "points_per_second": bps / bpp,
+            "flops_per_second": bps / bpp * 20, "dim": spec.dim, "points": spec.points,
+            "bytes_per_point": bpp, "flops_per_point": 20, "max_err_eps": spec.max_err,
+            "rms_err_eps": spec.rms_err, "max_abs_err": spec.max_err * 2.0 ** -23,
+            "max_norm_err_eps": spec.max_err / 2, "error_bound_eps": spec.bound,
+            "e2e_seconds": spec.points * bpp / bps * 3}
+
+
+def _entries(spec, bps, family_index):
+    """R iteration entries then mean/median/stddev/cv aggregates, as libbenchmark does."""
+    common = {"family_index": family_index, "per_family_instance_index": 0,
+              "run_name": spec.run_name, "repetitions": len(bps), "threads": 1}
+    out = []
+    for index, value in enumerate(bps):
+        out.append(dict({"name": spec.run_name, **common, "run_type": "iteration",
+                         "repetition_index": index, "iterations": 100,
+                         "real_time": spec.points / value * 1e9, "cpu_time": 1e3,
+                         "time_unit": "ns"}, **_counters(spec, float(value))))
+    spread = float(np.std(bps, ddof=1)) if len(bps) > 1 else 0.0
+    stats = {"mean": np.mean(bps), "median": np.median(bps), "stddev": spread}
+    for name, value in stats.items():
+        counters = _counters(spec, float(value))
+        if name == "stddev":  # libbenchmark takes the stddev of every counter: zeros/NaN
+            counters = {k: (float("nan") if k == "max_abs_err" else 0.0) for k in counters}
+            counters["bytes_per_second"] = float(value)
+        out.append(dict({"name": f"{spec.run_name}_{name}", **common, "run_type": "aggregate",
+                         "aggregate_name": name, "aggregate_unit": "time",
+                         "iterations": len(bps), "real_time": 1.0, "cpu_time": 1.0,
+                         "time_unit": "ns"}, **counters))
+    return out
+
+
+def write(path, doc):
+    """Write like libbenchmark: indented, NaN/Infinity as bare tokens."""
+    with open(path, "w", encoding="utf-8") as handle:
+        json.dump(doc, handle, indent=2, allow_nan=True)
+    return path
+
+
+def run_script(script, *args, timeout=60):
+    """Run bench/<script> as a subprocess, as CI does; returns CompletedProcess."""
+    return subprocess.run([PYTHON, os.path.join(BENCH, script), *map(str, args)],
+                          capture_output=True, text=True, timeout=timeout, cwd=REPO,
+                          env=dict(os.environ, PYTHONDONTWRITEBYTECODE="1"))
+
+
+def assert_bad_input(test, result, path):
+    """The bad-input contract: exit 2, exactly one stderr line naming the file, no traceback."""
+    test.assertEqual(result.returncode, 2, result.stdout + result.stderr)
+    test.assertTrue(result.stderr.endswith("\n"), repr(result.stderr))
+    test.assertEqual(len(result.stderr.splitlines()), 1, repr(result.stderr))
+    test.assertNotIn("Traceback", result.stderr)
+    test.assertIn(str(path), result.stderr)
+
+
+def fail(doc, run_name, message="device lost"):
+    """Turn one benchmark into what SkipWithError produces: error entries, no counters."""
+    out = []
+    for entry in doc["benchmarks"]:
+        if entry["run_name"] != run_name:
+            out.append(entry)
+        elif entry["run_type"] == "iteration":
+            out.append({k: entry[k] for k in ("name", "family_index", "per_family_instance_index",
+                                              "run_name", "run_type", "repetitions",
+                                              "repetition_index", "threads")}
+                       | {"error_occurred": True, "error_message": message, "iterations": 1,
+                          "real_time": 0.0, "cpu_time": 0.0, "time_unit": "ns"})
+    return dict(doc, benchmarks=out)
+
+
+if __name__ == "__main__":  # handy for eyeballing: fixtures.py OUT.json
+    write(sys.argv[1], build(suite(families=("gpu", "cpu_simd", "cpu_glm", "cpu_copy")))[0])

@@ -1,0 +1,219 @@
+// Every kernel, in every layout, on every CPU Vulkan device present (both lavapipes when
+// scripts/setup.sh installed them), against the float64 oracle within its declared bound, with
+// the output poisoned first and every float checked written, and the Khronos validation layer
+// on (synchronization validation included): any validation message fails the test.
+#include <gtest/gtest.h>
+
+#include <map>
+#include <cstring>
+#include <memory>
+
+#include "accuracy/error_stats.hpp"
+#include "accuracy/inputs.hpp"
+#include "runner/kernel_run.hpp"
+#include "vk/context.hpp"
+#include "vk/error.hpp"
+
+namespace rotbench {
+namespace {
+
+std::vector<std::uint32_t> test_devices() {
+  std::vector<std::uint32_t> out;
+  for (const vk::DeviceInfo& d : vk::list_devices()) {
+    if (d.type == "cpu") out.push_back(d.index);
+  }
+  return out;
+}
+
+// One context per device for the whole run, destroyed by the environment's TearDown: Vulkan
+// devices must not outlive main() (lavapipe's own exit handlers have run by then).
+std::map<std::uint32_t, std::unique_ptr<vk::Context>>& contexts() {
+  static std::map<std::uint32_t, std::unique_ptr<vk::Context>> c;
+  return c;
+}
+
+class ContextEnvironment : public ::testing::Environment {
+ public:
+  void TearDown() override { contexts().clear(); }
+};
+const auto* const kEnvironment = ::testing::AddGlobalTestEnvironment(new ContextEnvironment);
+
+vk::Context& context_for(std::uint32_t device) {
+  auto& c = contexts()[device];
+  if (!c) c = std::make_unique<vk::Context>(vk::ContextOptions{std::to_string(device), true});
+  return *c;
+}
+
+struct Case {
+  const Kernel* kernel;
+  Layout layout;
+};
+
+// gtest prints the case by name, not as bytes.
+void PrintTo(const Case& c, std::ostream* os) { *os << c.kernel->name << "/" << to_string(c.layout); }
+
+std::vector<Case> all_cases() {
+  std::vector<Case> cases;
+  for (const Kernel& k : kernels()) {
+    for (Layout l : layouts_for(k.dim)) cases.push_back({&k, l});
+  }
+  return cases;
+}
+
+// Runs the kernel on `points` for every rotation case and checks each output.
+void check_kernel(vk::Context& context, const Kernel& kernel, Layout layout,
+                  const std::vector<glm::vec3>& points, const RunOptions& options,
+                  const std::vector<RotationCase>& rotations) {
+  KernelRun run(context, kernel, layout, points.size(), options);
+  run.set_points(points);
+  for (const RotationCase& c : rotations) {
+    run.set_rotation(kernel.params(c.rotation));
+    run.poison_output();
+    const Timing t = run.run();
+    EXPECT_GT(t.host_seconds, 0.0);
+    if (context.info().timestamps) {
+      ASSERT_TRUE(t.device_seconds.has_value());
+      EXPECT_GT(*t.device_seconds, 0.0);
+    }
+    const ErrorStats e = measure_output(layout, kernel.dim, points, kernel.oracle_rotation(c.rotation), run.output());
+    EXPECT_EQ(e.unwritten, 0U) << c.name;
+    EXPECT_EQ(e.points, points.size());
+    EXPECT_LE(e.max_err_eps, kernel.error_bound_eps) << c.name;
+    if (kernel.is_copy()) {
+      EXPECT_EQ(e.max_abs_err, 0.0) << c.name;
+    }
+  }
+  EXPECT_EQ(context.validation_messages(), 0U);
+}
+
+std::vector<glm::vec3> points_with_specials(std::size_t n, int dim) {
+  auto points = random_points(n, dim, n);
+  const auto special = special_points(dim);
+  std::copy_n(special.begin(), std::min(n, special.size()), points.begin());
+  return points;
+}
+
+class KernelOnDevice : public ::testing::TestWithParam<Case> {};
+
+// On every CPU device (both lavapipes when installed): the devices are found at run time, so
+// the test list does not depend on the machine that built it.
+TEST_P(KernelOnDevice, MatchesOracleWithinBound) {
+  const Case& c = GetParam();
+  const auto devices = test_devices();
+  ASSERT_FALSE(devices.empty()) << "no CPU Vulkan device: run scripts/setup.sh";
+  for (std::uint32_t device : devices) {
+    vk::Context& context = context_for(device);
+    SCOPED_TRACE(context.info().driver_info);
+    ASSERT_TRUE(context.validation());
+    const auto rotations = rotation_cases(c.kernel->dim, 17);
+    // Not multiples of the workgroup (256 x 4 points), and one a prime past a million.
+    for (std::size_t n : {1UL, 63UL, 64UL, 1000003UL}) {
+      SCOPED_TRACE("points " + std::to_string(n));
+      check_kernel(context, *c.kernel, c.layout, points_with_specials(n, c.kernel->dim), {}, rotations);
+    }
+  }
+}
+
+std::string case_name(const ::testing::TestParamInfo<Case>& info) {
+  return std::string(info.param.kernel->name) + "_" + std::string(to_string(info.param.layout));
+}
+
+INSTANTIATE_TEST_SUITE_P(AllKernels, KernelOnDevice, ::testing::ValuesIn(all_cases()), case_name);
+
+// The default device (the newest lavapipe), kept under the key past any device index.
+vk::Context& default_context() {
+  auto& c = contexts()[~0U];
+  if (!c) c = std::make_unique<vk::Context>(vk::ContextOptions{"", true});
+  return *c;
+}
+
+TEST(KernelRun, DefaultDeviceIsTheNewestCpuDevice) {
+  const auto devices = vk::list_devices();
+  ASSERT_FALSE(devices.empty()) << "no Vulkan device: install mesa-vulkan-drivers (scripts/setup.sh)";
+  std::uint32_t newest = 0;
+  for (const auto& d : devices) {
+    if (d.type == "cpu") newest = std::max(newest, d.api_version_raw);
+  }
+  EXPECT_EQ(default_context().info().api_version_raw, newest);
+  EXPECT_EQ(default_context().info().type, "cpu");
+}
+
+// Small allocations and dispatches force the paths that 256M points take on lavapipe: a point
+// array split over many allocations, and many dispatches per run.
+TEST(KernelRun, ChunkedDispatchesAndSegmentsGiveTheSameResult) {
+  RunOptions options;
+  options.max_points_per_dispatch = 5000;
+  options.max_segment_bytes = 64 * 1024;
+  const auto rotations = rotation_cases(3, 2);
+  for (Layout layout : layouts_for(3)) {
+    const auto points = points_with_specials(100003, 3);
+    KernelRun probe(default_context(), *find_kernel("quat_fast"), layout, points.size(), options);
+    probe.set_points(points);
+    probe.set_rotation(find_kernel("quat_fast")->params(rotations[1].rotation));
+    probe.run();
+    EXPECT_GT(probe.dispatches(), 20U);
+    check_kernel(default_context(), *find_kernel("quat_fast"), layout, points, options, rotations);
+    check_kernel(default_context(), *find_kernel("complex"), layout == Layout::packed ? Layout::padded : layout,
+                 points_with_specials(100003, 2), options, rotation_cases(2, 2));
+  }
+}
+
+TEST(KernelRun, StagedMemoryGivesTheSameBitsAsMapped) {
+  const Kernel& k = *find_kernel("quat_sandwich");
+  const auto points = points_with_specials(300007, 3);
+  const auto q = rotation_cases(3, 8)[7].rotation;
+  std::vector<float> results[2];
+  int i = 0;
+  for (vk::MemoryMode mode : {vk::MemoryMode::mapped, vk::MemoryMode::staged}) {
+    RunOptions options;
+    options.memory = mode;
+    KernelRun run(default_context(), k, Layout::soa, points.size(), options);
+    run.set_points(points);
+    run.set_rotation(k.params(q));
+    run.poison_output();
+    run.run();
+    results[i++] = run.output();
+  }
+  EXPECT_EQ(std::memcmp(results[0].data(), results[1].data(), results[0].size() * sizeof(float)), 0);
+  EXPECT_EQ(default_context().validation_messages(), 0U);
+}
+
+TEST(KernelRun, ExtraWorkLeavesResultsUnchanged) {
+  RunOptions options;
+  options.extra_work = 1.0;
+  check_kernel(default_context(), *find_kernel("mat3"), Layout::padded, points_with_specials(70001, 3), options,
+               rotation_cases(3, 3));
+}
+
+// Past maxStorageBufferRange (128 MiB): 20M padded points are 320 MiB per array, 64M are 1 GiB.
+TEST(KernelRun, TwentyMillionPointsEveryKernel) {
+  for (const Kernel& k : kernels()) {
+    SCOPED_TRACE(std::string(k.name));
+    check_kernel(default_context(), k, Layout::padded, points_with_specials(20000000, k.dim), {},
+                 {rotation_cases(k.dim, 5).back()});
+  }
+}
+
+TEST(KernelRun, SixtyFourMillionPointsValidationSilent) {
+  check_kernel(default_context(), *find_kernel("quat_fast"), Layout::padded,
+               points_with_specials(64U << 20, 3), {}, {rotation_cases(3, 6).back()});
+}
+
+TEST(KernelRun, FenceTimeoutIsAnErrorNotAHang) {
+  RunOptions options;
+  options.fence_timeout = std::chrono::milliseconds(0);
+  const auto points = random_points(4U << 20, 3, 1);
+  KernelRun run(default_context(), *find_kernel("quat_sandwich"), Layout::padded, points.size(), options);
+  run.set_points(points);
+  try {
+    run.run();
+    // A device that finishes 4M points before the first poll is legal; the wait path then ran.
+  } catch (const Error& e) {
+    EXPECT_EQ(e.code(), ExitCode::timeout);
+    EXPECT_NE(std::string(e.what()).find("timed out"), std::string::npos);
+  }
+  default_context().device().waitIdle();
+}
+
+}  // namespace
+}  // namespace rotbench
