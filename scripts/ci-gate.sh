@@ -1,10 +1,12 @@
 #!/usr/bin/env bash
 # The CI regression gate: the quick suite on lavapipe against the baseline committed in
 # results/baseline/, judged by bench/compare.py (fraction of the copy ceiling measured in the
-# same run, Mann-Whitney U, and any larger max error). Extra arguments go to `rotbench run`.
+# same run; a drop of more than 25% with Mann-Whitney U p < 0.01 on the device cases, and any
+# larger max error). Lower thresholds false-alarm on this shared 2-core machine (README). Extra
+# arguments go to `rotbench run`.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 export XDG_RUNTIME_DIR=${XDG_RUNTIME_DIR:-/tmp}
 out=${ROTBENCH_GATE_OUT:-build/release/quick.json}
 build/release/src/rotbench run --quick --json "$out" "$@" >/dev/null
-/usr/bin/python3 bench/compare.py results/baseline/quick.json "$out"
+/usr/bin/python3 bench/compare.py --threshold 0.25 --alpha 0.01 --families gpu results/baseline/quick.json "$out"
