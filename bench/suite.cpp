@@ -7,6 +7,7 @@
 #include <cstring>
 #include <fstream>
 #include <functional>
+#include <numbers>
 #include <iostream>
 #include <thread>
 
@@ -120,8 +121,10 @@ const Suite::Inputs& Suite::inputs(int dim, std::size_t n) {
   const auto special = special_points(dim);
   std::copy_n(special.begin(), std::min(n, special.size()), in->points.begin());
   Random random(options_.seed + 1);
-  in->rotation = dim == 3 ? uniform_rotation(random)
-                          : math::rotation_about_z(random.uniform(-3.14159, 3.14159));
+  const glm::dquat random_3d = uniform_rotation(random);
+  const double random_angle = random.uniform(-std::numbers::pi, std::numbers::pi);
+  in->rotation = dim == 3 ? options_.rotation.value_or(random_3d)
+                          : math::rotation_about_z(options_.angle.value_or(random_angle));
   if (options_.cpu) {
     in->packed_in = encode_points(Layout::packed, dim, in->points);
     in->planar_in = encode_points(Layout::soa, dim, in->points);

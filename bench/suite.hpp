@@ -29,6 +29,9 @@ struct SuiteOptions {
   bool cpu = true;                     // register the cpu_glm, cpu_simd and cpu_copy families
   RunOptions run;
   std::uint64_t seed = 1;
+  // The rotation of the 3D cases and the angle of the 2D ones; seeded random when absent.
+  std::optional<glm::dquat> rotation;
+  std::optional<double> angle;
   std::optional<std::filesystem::path> dump;  // write each case's arrays as .npy here
   // Test hooks for the regression gate (README "CI regression gate").
   std::string slow_kernel;      // this kernel gets run.extra_work more work

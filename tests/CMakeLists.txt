@@ -18,6 +18,11 @@ add_test(NAME cli_bad_input
                  $<TARGET_FILE:rotbench> ${CMAKE_SOURCE_DIR}/docs/bad-input.md)
 set_tests_properties(cli_bad_input PROPERTIES TIMEOUT 600 ENVIRONMENT "XDG_RUNTIME_DIR=/tmp")
 
+# kill -9 during a run leaves an existing results file intact.
+add_test(NAME cli_interrupt
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_interrupt.py $<TARGET_FILE:rotbench>)
+set_tests_properties(cli_interrupt PROPERTIES TIMEOUT 600 ENVIRONMENT "XDG_RUNTIME_DIR=/tmp")
+
 # The Python tools (bench/compare.py, bench/report.py).
 add_test(NAME python_tools
          COMMAND /usr/bin/python3 -m unittest discover -s ${CMAKE_CURRENT_SOURCE_DIR}/python -v

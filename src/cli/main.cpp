@@ -34,6 +34,8 @@ struct RunFlags {
   std::uint32_t points_per_invocation = 4;
   std::int64_t fence_timeout_ms = 60000;
   std::uint64_t seed = 1;
+  std::string rotation;
+  std::string angle;
   std::string slow_kernel;
   double slow_extra_work = 0;
   std::string inexact_kernel;
@@ -63,6 +65,19 @@ int list_kernels_command() {
                 k.error_bound_eps, std::string(k.formula).c_str());
   }
   return 0;
+}
+
+// A user's quaternion x,y,z,w: non-finite or zero-length input is rejected; a non-unit one is
+// normalised with a warning (the kernels assume |q| = 1; the oracle would not).
+glm::dquat parse_rotation(const std::string& text) {
+  const std::vector<double> v = parse_numbers(text, 4, "--rotation");
+  const glm::dquat q(v[3], v[0], v[1], v[2]);
+  const double norm = glm::length(q);
+  if (!(norm > 1e-150)) throw Error(ExitCode::usage, "--rotation '" + text + "': zero-length quaternion");
+  if (std::abs(norm - 1) > 1e-9) {
+    std::fprintf(stderr, "rotbench: warning: --rotation has norm %.17g; normalised\n", norm);
+  }
+  return q / norm;
 }
 
 // The JSON goes to FILE.tmp and is renamed over FILE only after a complete run: an interrupted
@@ -110,6 +125,8 @@ int run_command(const RunFlags& f, const std::vector<std::string>& passthrough, 
   options.run.variant = {f.workgroup_size, f.points_per_invocation};
   options.run.fence_timeout = std::chrono::milliseconds(f.fence_timeout_ms);
   options.seed = f.seed;
+  if (!f.rotation.empty()) options.rotation = parse_rotation(f.rotation);
+  if (!f.angle.empty()) options.angle = parse_numbers(f.angle, 1, "--angle")[0];
   if (!f.dump.empty()) options.dump = f.dump;
   options.slow_kernel = f.slow_kernel;
   options.slow_extra_work = f.slow_extra_work;
@@ -187,6 +204,8 @@ int main_impl(int argc, char** argv) {
   run->add_option("--fence-timeout-ms", f.fence_timeout_ms, "fail a case whose submit takes longer")
       ->check(CLI::Range(std::int64_t{0}, std::int64_t{3600000}));
   run->add_option("--seed", f.seed);
+  run->add_option("--rotation", f.rotation, "quaternion x,y,z,w of the 3D cases (w scalar; normalised if not unit)");
+  run->add_option("--angle", f.angle, "angle in radians of the 2D cases");
   run->add_option("--slow-kernel", f.slow_kernel, "test hook: give this kernel --slow-extra-work more work");
   run->add_option("--slow-extra-work", f.slow_extra_work, "fraction of the points dispatched again (1 = twice)")
       ->check(CLI::Range(0.0, 10.0));

@@ -89,6 +89,26 @@ std::vector<std::size_t> parse_point_list(std::string_view text) {
   return out;
 }
 
+std::vector<double> parse_numbers(std::string_view text, std::size_t count, std::string_view flag) {
+  std::vector<double> out;
+  for (const std::string& s : split(text)) {
+    double v = 0;
+    const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
+    if (ec != std::errc() || end != s.data() + s.size() || s.empty()) {
+      throw Error(ExitCode::usage, std::string(flag) + " '" + std::string(text) + "': '" + s + "' is not a number");
+    }
+    if (!std::isfinite(v)) {
+      throw Error(ExitCode::usage, std::string(flag) + " '" + std::string(text) + "': '" + s + "' is not finite");
+    }
+    out.push_back(v);
+  }
+  if (out.size() != count) {
+    throw Error(ExitCode::usage, std::string(flag) + " '" + std::string(text) + "': expected " +
+                                     std::to_string(count) + " comma-separated numbers");
+  }
+  return out;
+}
+
 std::vector<std::string> match_names(std::string_view text, const std::vector<std::string>& known,
                                      std::string_view what) {
   std::vector<std::string> out;

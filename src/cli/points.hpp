@@ -13,6 +13,9 @@ namespace rotbench {
 std::size_t parse_points(std::string_view text);
 std::vector<std::size_t> parse_point_list(std::string_view text);
 
+// Comma-separated finite numbers, exactly `count` of them; `flag` names the option in errors.
+std::vector<double> parse_numbers(std::string_view text, std::size_t count, std::string_view flag);
+
 // Comma-separated names; each may be a glob (fnmatch) over `known`. Throws Error(usage) naming
 // what matched nothing.
 std::vector<std::string> match_names(std::string_view text, const std::vector<std::string>& known,

@@ -18,6 +18,7 @@ sys.path.insert(0, os.path.join(REPO, "tests", "python"))
 import fixtures  # noqa: E402
 
 ROW = re.compile(r"^\|\s*(\d+)\s*\|\s*`(.+)`\s*\|\s*(\d+)\s*\|\s*(.+?)\s*\|\s*$")
+PROGRESS = re.compile(r"^\[\d+/\d+\] ")
 FORBIDDEN = ("Sanitizer", "Traceback", "terminate called", "Segmentation", "core dumped")
 
 
@@ -72,7 +73,7 @@ def main():
                 print(f"row {number}: FAIL: hung: {command}")
                 failures += 1
                 continue
-            lines = [l for l in r.stderr.splitlines() if l.strip()]
+            lines = [l for l in r.stderr.splitlines() if l.strip() and not PROGRESS.match(l)]
             problems = []
             if r.returncode != int(code):
                 problems.append(f"exit {r.returncode}, want {code}")
