@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <bit>
+#include <chrono>
 #include <cstring>
 #include <fstream>
 #include <functional>
@@ -221,6 +222,25 @@ void dump_case(const std::filesystem::path& dir, const std::string& name, const 
 
 }  // namespace
 
+// fraction_of_copy: this repetition's bytes/s over the latest repetition of the same family's copy
+// kernel (same layout, points, dim); fraction_of_cpu_copy: over the cpu_copy pass. Absent until
+// that ceiling has run (the first repetitions of an interleaved run). bench/compare.py pairs
+// repetitions itself; these counters put the same ratio in every JSON entry.
+void Suite::set_ceiling_fractions(benchmark::State& state, const std::string& family,
+                                  const Kernel& kernel, Layout layout, std::size_t n,
+                                  double seconds) {
+  if (seconds <= 0) return;
+  const double bytes = 2.0 * shape_of(layout, kernel.dim).floats_per_point * sizeof(float);
+  const double bps = static_cast<double>(state.iterations()) * static_cast<double>(n) * bytes / seconds;
+  const auto key = std::make_tuple(family, layout, n, kernel.dim);
+  if (kernel.is_copy()) ceilings_[key] = bps;
+  if (const auto c = ceilings_.find(key); c != ceilings_.end()) {
+    state.counters["fraction_of_copy"] = bps / c->second;
+  }
+  const auto cpu = ceilings_.find(std::make_tuple(kCpuCopy, layout, n, kernel.dim));
+  if (cpu != ceilings_.end()) state.counters["fraction_of_cpu_copy"] = bps / cpu->second;
+}
+
 void Suite::fail(benchmark::State& state, const std::string& name, const std::string& why) {
   failures_.push_back(name + ": " + why);
   state.SkipWithError(why.c_str());
@@ -253,12 +273,15 @@ void Suite::gpu_case(benchmark::State& state, const std::string& name, const Ker
       return fail(state, name, why);
     }
     double host_seconds = 0;
+    double timed_seconds = 0;
     for (auto _ : state) {
       const Timing t = run.run();
       state.SetIterationTime(t.device_seconds.value_or(t.host_seconds));
       host_seconds += t.host_seconds;
+      timed_seconds += t.device_seconds.value_or(t.host_seconds);
     }
     set_counters(state, kernel, layout, n, found->second);
+    set_ceiling_fractions(state, kGpu, kernel, layout, n, timed_seconds);
     state.counters["e2e_seconds"] =
         host_seconds / static_cast<double>(std::max<benchmark::IterationCount>(1, state.iterations()));
   } catch (const Error& e) {
@@ -326,11 +349,14 @@ void Suite::cpu_case(benchmark::State& state, const std::string& name, const std
   if (const std::string why = check_errors(found->second); !why.empty()) {
     return fail(state, name, why);
   }
+  const auto start = std::chrono::steady_clock::now();
   for (auto _ : state) {
     work();
     benchmark::ClobberMemory();
   }
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   set_counters(state, kernel, layout, n, found->second);
+  set_ceiling_fractions(state, family, kernel, layout, n, seconds);
 }
 
 void Suite::register_benchmarks() {

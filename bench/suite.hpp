@@ -60,6 +60,8 @@ class Suite {
   void cpu_case(benchmark::State& state, const std::string& name, const std::string& family,
                 const Kernel& kernel, Layout layout, std::size_t n);
   void release_all_but(std::size_t n);
+  void set_ceiling_fractions(benchmark::State& state, const std::string& family,
+                             const Kernel& kernel, Layout layout, std::size_t n, double seconds);
   void fail(benchmark::State& state, const std::string& name, const std::string& why);
 
   SuiteOptions options_;
@@ -68,6 +70,8 @@ class Suite {
   std::map<std::tuple<std::string_view, Layout, std::size_t>, std::unique_ptr<KernelRun>> runs_;
   std::map<std::tuple<std::string, std::string_view, Layout, std::size_t>, ErrorStats> errors_;
   std::vector<std::string> failures_;
+  // Bytes/s of the latest copy-kernel repetition per (family, layout, points, dim).
+  std::map<std::tuple<std::string, Layout, std::size_t, int>, double> ceilings_;
   std::size_t cases_ = 0;
 };
 

@@ -163,7 +163,7 @@ int run_command(const RunFlags& f, const std::vector<std::string>& passthrough, 
   int argc = static_cast<int>(argv.size());
   benchmark::Initialize(&argc, argv.data());
   if (argc > 1) throw Error(ExitCode::usage, std::string("unrecognized benchmark flag '") + argv[1] + "'");
-  TableReporter table(suite.cases() * static_cast<std::size_t>(f.repetitions));
+  TableReporter table(suite.cases());
   const std::size_t ran = benchmark::RunSpecifiedBenchmarks(&table);
   benchmark::Shutdown();
   if (!f.json.empty()) std::filesystem::rename(tmp, f.json);
