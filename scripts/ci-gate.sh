@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The CI regression gate: the quick suite on lavapipe against the baseline committed in
 # results/baseline/, judged by bench/compare.py (fraction of the copy ceiling measured in the
-# same run; a drop of more than 25% with Mann-Whitney U p < 0.01 on the device cases, and any
+# same run; a drop of more than 10% with Mann-Whitney U p < 0.01 on the device cases, and any
 # larger max error). Lower thresholds false-alarm on this shared 2-core machine (README). Extra
 # arguments go to `rotbench run`.
 set -euo pipefail
@@ -9,4 +9,4 @@ cd "$(dirname "$0")/.."
 export XDG_RUNTIME_DIR=${XDG_RUNTIME_DIR:-/tmp}
 out=${ROTBENCH_GATE_OUT:-build/release/quick.json}
 build/release/src/rotbench run --quick --json "$out" "$@" >/dev/null
-/usr/bin/python3 bench/compare.py --threshold 0.25 --alpha 0.01 --families gpu results/baseline/quick.json "$out"
+/usr/bin/python3 bench/compare.py --threshold 0.10 --alpha 0.01 --families gpu results/baseline/quick.json "$out"

@@ -23,6 +23,7 @@ struct RunFlags {
   std::string layouts;
   std::string points;
   int repetitions = 5;
+  bool repetitions_given = false;
   std::string json;
   std::string dump;
   std::string memory = "auto";
@@ -110,7 +111,7 @@ int run_command(const RunFlags& f, const std::vector<std::string>& passthrough, 
     }
   }
   if (f.quick) {
-    options.points = {1U << 18};
+    options.points = {1U << 20};
   } else if (f.sweep) {
     for (std::size_t n = 1U << 12; n <= (1U << 26); n *= 4) options.points.push_back(n);
   } else {
@@ -145,8 +146,9 @@ int run_command(const RunFlags& f, const std::vector<std::string>& passthrough, 
   suite.register_benchmarks();
   benchmark::AddCustomContext("rotbench_command", command);
 
+  const int repetitions = f.quick && !f.repetitions_given ? 10 : f.repetitions;
   std::vector<std::string> args{"rotbench",
-                                "--benchmark_repetitions=" + std::to_string(f.repetitions),
+                                "--benchmark_repetitions=" + std::to_string(repetitions),
                                 "--benchmark_display_aggregates_only=true"};
   if (f.quick) {
     args.emplace_back("--benchmark_enable_random_interleaving=true");
@@ -195,7 +197,7 @@ int main_impl(int argc, char** argv) {
       ->check(CLI::IsMember({"auto", "mapped", "staged"}));
   run->add_flag("--validation", f.validation, "enable the Khronos validation layer (also ROTBENCH_VALIDATION=1)");
   run->add_flag("--no-cpu", f.no_cpu, "skip the native CPU references");
-  auto* quick = run->add_flag("--quick", f.quick, "the CI suite: 2^18 points, interleaved repetitions");
+  auto* quick = run->add_flag("--quick", f.quick, "the CI suite: 2^20 points, 10 interleaved repetitions");
   auto* sweep = run->add_flag("--sweep", f.sweep, "points 2^12 to 2^26 in powers of 4");
   quick->excludes(sweep);
   points->excludes(quick)->excludes(sweep);
@@ -221,6 +223,7 @@ int main_impl(int argc, char** argv) {
     std::cerr << "rotbench: " << e.what() << "\n";
     return static_cast<int>(ExitCode::usage);
   }
+  f.repetitions_given = run->count("--repetitions") > 0;
   if (app.got_subcommand("devices")) return list_devices_command();
   if (app.got_subcommand("kernels")) return list_kernels_command();
   std::vector<std::string> extras = run->remaining();
