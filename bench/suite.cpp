@@ -114,7 +114,7 @@ Suite::Suite(SuiteOptions options) : options_(std::move(options)), context_(opti
 
 Suite::~Suite() = default;
 
-const Suite::Inputs& Suite::inputs(int dim, std::size_t n) {
+Suite::Inputs& Suite::inputs(int dim, std::size_t n) {
   auto& slot = inputs_[{dim, n}];
   if (slot) return *slot;
   auto in = std::make_unique<Inputs>();
@@ -297,7 +297,7 @@ void Suite::gpu_case(benchmark::State& state, const std::string& name, const Ker
 void Suite::cpu_case(benchmark::State& state, const std::string& name, const std::string& family,
                      const Kernel& kernel, Layout layout, std::size_t n) {
   release_all_but(n);
-  Inputs& in = const_cast<Inputs&>(inputs(kernel.dim, n));
+  Inputs& in = inputs(kernel.dim, n);
   const RotationParams params =
       case_params(kernel, in.rotation, kernel.name == options_.inexact_kernel);
   // cpu_copy moves the bytes of the case's own layout with memcpy on every core (STREAM copy);

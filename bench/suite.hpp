@@ -53,7 +53,7 @@ class Suite {
 
  private:
   struct Inputs;
-  const Inputs& inputs(int dim, std::size_t n);
+  Inputs& inputs(int dim, std::size_t n);
   KernelRun& kernel_run(const Kernel& kernel, Layout layout, std::size_t n);
   void gpu_case(benchmark::State& state, const std::string& name, const Kernel& kernel,
                 Layout layout, std::size_t n);
