@@ -32,8 +32,13 @@ namespace {
 // Device memory kept for cached cases; past it the cache is emptied before a new case.
 constexpr std::size_t kCacheBytes = std::size_t{6} << 30;
 
+// Bytes read + written per point: the input and the output array in the layout.
+std::size_t bytes_per_point(const Kernel& k, Layout layout) {
+  return 2 * shape_of(layout, k.dim).floats_per_point * sizeof(float);
+}
+
 std::size_t device_bytes(const Kernel& k, Layout layout, std::size_t n) {
-  return 2 * n * shape_of(layout, k.dim).floats_per_point * sizeof(float);
+  return n * bytes_per_point(k, layout);
 }
 
 std::string cpu_model() {
@@ -168,7 +173,7 @@ void set_counters(benchmark::State& state, const Kernel& kernel, Layout layout, 
                   const ErrorStats& e) {
   using benchmark::Counter;
   const auto points = static_cast<double>(n);
-  const double bytes = 2.0 * shape_of(layout, kernel.dim).floats_per_point * sizeof(float);
+  const auto bytes = static_cast<double>(bytes_per_point(kernel, layout));
   state.SetBytesProcessed(static_cast<std::int64_t>(static_cast<double>(state.iterations()) * points * bytes));
   state.counters["points_per_second"] = Counter(points, Counter::kIsIterationInvariantRate);
   state.counters["flops_per_second"] =
@@ -230,7 +235,7 @@ void Suite::set_ceiling_fractions(benchmark::State& state, const std::string& fa
                                   const Kernel& kernel, Layout layout, std::size_t n,
                                   double seconds) {
   if (seconds <= 0) return;
-  const double bytes = 2.0 * shape_of(layout, kernel.dim).floats_per_point * sizeof(float);
+  const auto bytes = static_cast<double>(bytes_per_point(kernel, layout));
   const double bps = static_cast<double>(state.iterations()) * static_cast<double>(n) * bytes / seconds;
   const auto key = std::make_tuple(family, layout, n, kernel.dim);
   if (kernel.is_copy()) ceilings_[key] = bps;
