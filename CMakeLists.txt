@@ -36,6 +36,16 @@ rotbench_shader(NAME copy2 SOURCE copy.comp DEFINES POINT_DIM=2)
 foreach(kernel mat3 quat_sandwich quat_fast axis_angle mat2 complex)
   rotbench_shader(NAME ${kernel} SOURCE ${kernel}.comp)
 endforeach()
+# The lecture catalogue (src/kernels/record_kernels.cpp); the chains also in double.
+foreach(kernel pp_mat3 pp_quat pp_axis_angle pp_euler pp_complex pp_mat2
+               quat_to_mat3 mat3_to_quat euler_to_mat3 euler_to_quat mat3_to_euler
+               axis_angle_to_quat quat_to_axis_angle so3_exp so3_log so2_exp so2_log
+               slerp nlerp quat_chain mat3_chain complex_chain mandelbrot julia)
+  rotbench_shader(NAME ${kernel} SOURCE ${kernel}.comp)
+endforeach()
+foreach(kernel quat_chain mat3_chain complex_chain)
+  rotbench_shader(NAME ${kernel}_f64 SOURCE ${kernel}.comp DEFINES REAL_DOUBLE)
+endforeach()
 add_custom_target(rotbench_shaders DEPENDS ${ROTBENCH_SPIRV_HEADERS})
 
 execute_process(COMMAND git rev-parse --short HEAD WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}

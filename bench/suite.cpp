@@ -13,6 +13,7 @@
 #include <thread>
 
 #include "accuracy/inputs.hpp"
+#include "accuracy/record_errors.hpp"
 #include "kernels/batch.hpp"
 #include "math/oracle.hpp"
 #include "report/npy.hpp"
@@ -143,6 +144,7 @@ Suite::Inputs& Suite::inputs(int dim, std::size_t n) {
 
 void Suite::release_all_but(std::size_t n) {
   std::erase_if(runs_, [n](const auto& r) { return std::get<2>(r.first) != n; });
+  std::erase_if(record_cases_, [n](const auto& c) { return c.first.second != n; });
   std::erase_if(inputs_, [n](const auto& i) { return i.first.second != n; });
 }
 
@@ -364,6 +366,126 @@ void Suite::cpu_case(benchmark::State& state, const std::string& name, const std
   set_ceiling_fractions(state, family, kernel, layout, n, seconds);
 }
 
+std::size_t record_elements(const RecordKernel& kernel, std::size_t n) {
+  if (kernel.group == "chain") return std::max<std::size_t>(1024, n / 1024);
+  if (kernel.group == "fractal") return std::max<std::size_t>(1024, n / 64);
+  return n;
+}
+
+// A record kernel's case: its inputs, its run and the checked result of the first run.
+struct Suite::RecordCase {
+  std::size_t elements;
+  Records records;
+  RecordRun run;
+  RecordErrors errors;
+  double work;  // FLOPs per run
+};
+
+Suite::RecordCase& Suite::record_setup(const RecordKernel& kernel, std::size_t n) {
+  auto& slot = record_cases_[{kernel.name, n}];
+  if (slot) return *slot;
+  const std::size_t elements = record_elements(kernel, n);
+  // Host records in double (inputs, truth, output) and the device streams.
+  const auto bytes_of = [](const RecordKernel& k, std::size_t e) {
+    return e * (k.bytes_per_element() + 8 * static_cast<std::size_t>(k.in0 + k.in1 + k.out + k.truth_size));
+  };
+  std::size_t cached = 0;
+  for (const auto& [key, c] : record_cases_) {
+    if (c) cached += bytes_of(c->run.kernel(), c->elements);
+  }
+  if (cached + bytes_of(kernel, elements) > kCacheBytes) {
+    std::erase_if(record_cases_, [](const auto& c) { return c.second != nullptr; });
+  }
+  const RecordParams& params = kernel.default_params;
+  auto c = std::make_unique<RecordCase>(RecordCase{
+      elements, kernel.inputs(elements, params, options_.seed),
+      RecordRun(context_, kernel, elements, options_.run), {}, 0});
+  c->run.set_inputs(c->records);
+  c->run.set_params(params);
+  // The first run compiles the shader on lavapipe; it is also the checked one.
+  c->run.poison_output();
+  c->run.run();
+  const std::vector<double> out = c->run.output();
+  c->errors = measure_records(kernel, params, c->records, out);
+  c->work = static_cast<double>(elements) * kernel.flops;
+  if (kernel.group == "chain") c->work *= params[0];
+  if (kernel.group == "fractal") {
+    double iterations = 0;
+    for (double v : out) iterations += v;
+    c->work = iterations * kernel.flops;
+  }
+  auto& fresh = record_cases_[{kernel.name, n}];
+  fresh = std::move(c);
+  return *fresh;
+}
+
+// A record kernel (the lecture catalogue): one checked run when its case is set up, then the
+// timed loop. A kernel the device cannot run is skipped with the reason, not failed.
+void Suite::record_case(benchmark::State& state, const std::string& name, const RecordKernel& kernel,
+                        std::size_t n) {
+  try {
+    release_all_but(n);
+    if (const auto why = missing_feature(context_.info(), kernel)) {
+      const std::string line = name + ": " + *why;
+      if (std::find(unsupported_.begin(), unsupported_.end(), line) == unsupported_.end()) {
+        unsupported_.push_back(line);
+      }
+      state.SkipWithError(("skipped: " + *why).c_str());
+      return;
+    }
+    RecordCase& c = record_setup(kernel, n);
+    const RecordErrors& e = c.errors;
+    if (e.unwritten > 0) {
+      return fail(state, name, std::to_string(e.unwritten) + " output records were not written");
+    }
+    double host_seconds = 0;
+    double timed_seconds = 0;
+    for (auto _ : state) {
+      const Timing t = c.run.run();
+      state.SetIterationTime(t.device_seconds.value_or(t.host_seconds));
+      host_seconds += t.host_seconds;
+      timed_seconds += t.device_seconds.value_or(t.host_seconds);
+    }
+    using benchmark::Counter;
+    const auto count = static_cast<double>(c.elements);
+    const auto bytes = static_cast<double>(kernel.bytes_per_element());
+    state.SetBytesProcessed(static_cast<std::int64_t>(static_cast<double>(state.iterations()) * count * bytes));
+    state.counters["points_per_second"] = Counter(count, Counter::kIsIterationInvariantRate);
+    state.counters["flops_per_second"] = Counter(c.work, Counter::kIsIterationInvariantRate);
+    if (kernel.group == "fractal") {
+      state.counters["iterations_per_second"] = Counter(c.work / kernel.flops, Counter::kIsIterationInvariantRate);
+    }
+    state.counters["points"] = count;
+    state.counters["bytes_per_point"] = bytes;
+    state.counters["flops_per_point"] = c.work / count;
+    state.counters["max_err_eps"] = e.max;
+    state.counters["rms_err_eps"] = e.rms;
+    state.counters["mean_err"] = e.mean;
+    state.counters["bounded_err"] = e.bounded(kernel);  // the figure error_bound_eps bounds
+    state.counters["error_bound_eps"] = kernel.error_bound;
+    if (kernel.drift != nullptr) {
+      state.counters["drift_scale"] = e.max_drift.scale;
+      state.counters["drift_orthogonality"] = e.max_drift.orthogonality;
+      state.counters["drift_det"] = e.max_drift.det;
+    }
+    // Bandwidth against the copy kernel's on packed points at the same count, when it ran.
+    const auto copy = ceilings_.find(std::make_tuple(kGpu, Layout::packed, n, 3));
+    if (timed_seconds > 0 && copy != ceilings_.end()) {
+      const double bps = static_cast<double>(state.iterations()) * count * bytes / timed_seconds;
+      state.counters["fraction_of_copy"] = bps / copy->second;
+    }
+    state.counters["e2e_seconds"] =
+        host_seconds / static_cast<double>(std::max<benchmark::IterationCount>(1, state.iterations()));
+    state.SetLabel(std::string(kernel.group) + "; error in " + std::string(kernel.error_unit));
+  } catch (const Error& e) {
+    if (e.code() == ExitCode::timeout) {
+      std::cerr << "rotbench: " << e.what() << "\n";
+      std::_Exit(static_cast<int>(ExitCode::timeout));
+    }
+    fail(state, name, e.what());
+  }
+}
+
 void Suite::register_benchmarks() {
   const vk::DeviceInfo& d = context_.info();
   benchmark::AddCustomContext("rotbench_device", d.name);
@@ -417,6 +539,15 @@ void Suite::register_benchmarks() {
           ++cases_;
         }
       }
+    }
+    for (const RecordKernel* k : options_.record_kernels) {
+      const std::string record_name = kGpu + "/" + std::string(k->name) + "/record/" + std::to_string(n);
+      benchmark::RegisterBenchmark(record_name.c_str(), [this, record_name, k, n](benchmark::State& s) {
+        record_case(s, record_name, *k, n);
+      })
+          ->UseManualTime()
+          ->Unit(benchmark::kMillisecond);
+      ++cases_;
     }
   }
 }

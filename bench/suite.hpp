@@ -17,6 +17,7 @@
 
 #include "accuracy/error_stats.hpp"
 #include "runner/kernel_run.hpp"
+#include "runner/record_run.hpp"
 #include "vk/context.hpp"
 
 namespace rotbench {
@@ -24,6 +25,7 @@ namespace rotbench {
 struct SuiteOptions {
   vk::ContextOptions context;
   std::vector<const Kernel*> kernels;  // in table order
+  std::vector<const RecordKernel*> record_kernels;  // the lecture catalogue, in table order
   std::vector<Layout> layouts;         // empty: every layout each kernel has
   std::vector<std::size_t> points;
   bool cpu = true;                     // register the cpu_glm, cpu_simd and cpu_copy families
@@ -50,9 +52,13 @@ class Suite {
   std::size_t cases() const { return cases_; }
   // Cases that failed (their benchmark was skipped with the error), with the reason.
   const std::vector<std::string>& failures() const { return failures_; }
+  // Cases the device cannot run (a feature it lacks), with the reason: skipped, not failed.
+  const std::vector<std::string>& unsupported() const { return unsupported_; }
 
  private:
   struct Inputs;
+  struct RecordCase;
+  RecordCase& record_setup(const RecordKernel& kernel, std::size_t n);
   Inputs& inputs(int dim, std::size_t n);
   KernelRun& kernel_run(const Kernel& kernel, Layout layout, std::size_t n);
   void gpu_case(benchmark::State& state, const std::string& name, const Kernel& kernel,
@@ -63,13 +69,17 @@ class Suite {
   void set_ceiling_fractions(benchmark::State& state, const std::string& family,
                              const Kernel& kernel, Layout layout, std::size_t n, double seconds);
   void fail(benchmark::State& state, const std::string& name, const std::string& why);
+  void record_case(benchmark::State& state, const std::string& name, const RecordKernel& kernel,
+                   std::size_t n);
 
   SuiteOptions options_;
   vk::Context context_;
   std::map<std::pair<int, std::size_t>, std::unique_ptr<Inputs>> inputs_;
   std::map<std::tuple<std::string_view, Layout, std::size_t>, std::unique_ptr<KernelRun>> runs_;
   std::map<std::tuple<std::string, std::string_view, Layout, std::size_t>, ErrorStats> errors_;
+  std::map<std::pair<std::string_view, std::size_t>, std::unique_ptr<RecordCase>> record_cases_;
   std::vector<std::string> failures_;
+  std::vector<std::string> unsupported_;
   // Bytes/s of the latest copy-kernel repetition per (family, layout, points, dim).
   std::map<std::tuple<std::string, Layout, std::size_t, int>, double> ceilings_;
   std::size_t cases_ = 0;
@@ -77,5 +87,10 @@ class Suite {
 
 // The rotation a case applies, after the test hooks.
 RotationParams case_params(const Kernel& kernel, const glm::dquat& rotation, bool inexact);
+
+// Elements of a record kernel's case of n points: the per-point, conversion, map and
+// interpolation kernels take one element per point; a chain element is K = 1000 steps and a
+// fractal pixel up to 256 iterations, so they take n / 1024 and n / 64 (at least 1024).
+std::size_t record_elements(const RecordKernel& kernel, std::size_t n);
 
 }  // namespace rotbench

@@ -1,5 +1,6 @@
 #include "table_reporter.hpp"
 
+#include <algorithm>
 #include <cstdio>
 #include <iostream>
 #include <sstream>
@@ -35,8 +36,14 @@ void TableReporter::ReportRuns(const std::vector<Run>& runs) {
     // function_name drops Google Benchmark's /manual_time and /real_time suffixes.
     const std::string name = run.run_name.function_name;
     if (run.error_occurred) {
-      errors_.push_back(name + ": " + run.error_message);
-      std::cerr << "rotbench: " << name << " failed: " << run.error_message << "\n";
+      // Reported once per case, not per repetition; a case the device cannot run is skipped.
+      const bool skipped = run.error_message.rfind("skipped: ", 0) == 0;
+      const std::string line = name + ": " + (skipped ? run.error_message.substr(9) : run.error_message);
+      auto& list = skipped ? skipped_ : errors_;
+      if (std::find(list.begin(), list.end(), line) != list.end()) continue;
+      list.push_back(line);
+      std::cerr << "rotbench: " << name << (skipped ? " skipped: " : " failed: ")
+                << (skipped ? run.error_message.substr(9) : run.error_message) << "\n";
       continue;
     }
     const bool single = run.run_type == Run::RT_Iteration && run.repetitions <= 1;
@@ -61,22 +68,33 @@ void TableReporter::Finalize() {
     const Name n = split(name);
     const Row& row = rows_[name];
     if (row.counters.empty()) continue;
-    const std::string ceiling_kernel = row.counters.at("dim") == 3 ? "copy" : "copy2";
-    const std::string ceiling = n.family + "/" + ceiling_kernel + "/" + n.layout + "/" + n.points;
     char pct[16] = "-";
-    if (auto c = rows_.find(ceiling); c != rows_.end() && !c->second.counters.empty()) {
-      std::snprintf(pct, sizeof pct, "%.0f%%",
-                    100.0 * row.counters.at("bytes_per_second") / c->second.counters.at("bytes_per_second"));
+    if (const auto dim = row.counters.find("dim"); dim != row.counters.end()) {
+      const std::string ceiling_kernel = dim->second == 3 ? "copy" : "copy2";
+      const std::string ceiling = n.family + "/" + ceiling_kernel + "/" + n.layout + "/" + n.points;
+      if (auto c = rows_.find(ceiling); c != rows_.end() && !c->second.counters.empty()) {
+        std::snprintf(pct, sizeof pct, "%.0f%%",
+                      100.0 * row.counters.at("bytes_per_second") / c->second.counters.at("bytes_per_second"));
+      }
+    } else if (const auto f = row.counters.find("fraction_of_copy"); f != row.counters.end()) {
+      // A record kernel: its bandwidth over the packed copy kernel's at the same point count.
+      std::snprintf(pct, sizeof pct, "%.0f%%", 100.0 * f->second);
     }
+    // A record kernel's elements (chains and fractals run fewer than the points asked for).
+    const std::string points = row.counters.count("dim") ? n.points
+                                                         : std::to_string(static_cast<long long>(row.counters.at("points")));
     const std::string label = n.family == "gpu" ? n.kernel : n.family + "/" + n.kernel;
-    std::printf("%-24s %-7s %10s %10.3f %10.3f %9.3f %8.2f %8s %10.2f %7.1f\n", label.c_str(),
-                n.layout.c_str(), n.points.c_str(), row.seconds * 1e3, row.e2e_seconds * 1e3,
+    const double err = row.counters.count("bounded_err") ? row.counters.at("bounded_err") : row.counters.at("max_err_eps");
+    std::printf("%-24s %-7s %10s %10.3f %10.3f %9.3f %8.2f %8s %10.3g %7.3g\n", label.c_str(),
+                n.layout.c_str(), points.c_str(), row.seconds * 1e3, row.e2e_seconds * 1e3,
                 row.counters.at("points_per_second") * 1e-9, row.counters.at("bytes_per_second") * 1e-9,
-                pct, row.counters.at("max_err_eps"), row.counters.at("error_bound_eps"));
+                pct, err, row.counters.at("error_bound_eps"));
   }
   std::printf("(median ms: device time from timestamp queries; e2e: host submit to fence; GB/s read + "
               "written; %% copy: of the copy kernel of the same family, layout and points in this run; "
-              "errors in eps*|v| against the float64 oracle)\n");
+              "errors against the float64 oracle, in eps*|v|, or for record kernels in the unit "
+              "`rotbench kernels` gives)\n");
+  for (const std::string& e : skipped_) std::printf("SKIPPED %s\n", e.c_str());
   for (const std::string& e : errors_) std::printf("FAILED %s\n", e.c_str());
   std::fflush(stdout);
 }

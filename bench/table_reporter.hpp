@@ -30,6 +30,7 @@ class TableReporter : public benchmark::BenchmarkReporter {
   std::vector<std::string> order_;
   std::map<std::string, Row> rows_;
   std::vector<std::string> errors_;
+  std::vector<std::string> skipped_;
 };
 
 }  // namespace rotbench

@@ -3,11 +3,16 @@
 add_library(rotbench_core STATIC
   accuracy/error_stats.cpp
   accuracy/inputs.cpp
+  accuracy/record_errors.cpp
+  accuracy/record_oracles.cpp
   kernels/kernel.cpp
   kernels/layout.cpp
+  kernels/record_kernels.cpp
   cli/points.cpp
   report/npy.cpp
   runner/kernel_run.cpp
+  runner/record_run.cpp
+  runner/submission.cpp
   vk/buffer.cpp
   vk/context.cpp
   vk/pipeline.cpp

@@ -2,12 +2,12 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 
 # Pure math: the lecture's identities and the CPU references against independent formulas.
-add_executable(rotbench_math_tests test_identities.cpp test_inputs.cpp test_points_parsing.cpp)
+add_executable(rotbench_math_tests test_identities.cpp test_inputs.cpp test_lecture.cpp test_points_parsing.cpp)
 target_link_libraries(rotbench_math_tests PRIVATE rotbench_core GTest::gtest_main)
 gtest_discover_tests(rotbench_math_tests DISCOVERY_TIMEOUT 60)
 
 # Every kernel on lavapipe (every CPU Vulkan device present), with the validation layer on.
-add_executable(rotbench_gpu_tests test_kernels_gpu.cpp)
+add_executable(rotbench_gpu_tests gpu_test_devices.cpp test_kernels_gpu.cpp test_records_gpu.cpp)
 target_link_libraries(rotbench_gpu_tests PRIVATE rotbench_core GTest::gtest_main)
 gtest_discover_tests(rotbench_gpu_tests DISCOVERY_TIMEOUT 120
                      PROPERTIES ENVIRONMENT "ROTBENCH_VALIDATION=1;XDG_RUNTIME_DIR=/tmp" TIMEOUT 900)

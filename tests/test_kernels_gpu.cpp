@@ -4,9 +4,7 @@
 // on (synchronization validation included): any validation message fails the test.
 #include <gtest/gtest.h>
 
-#include <map>
 #include <cstring>
-#include <memory>
 
 #include "accuracy/error_stats.hpp"
 #include "accuracy/inputs.hpp"
@@ -14,41 +12,13 @@
 #include "vk/context.hpp"
 #include "vk/error.hpp"
 
-// Under AddressSanitizer, LeakSanitizer reports allocations that the validation layer and
-// lavapipe make from modules the loader has unloaded by exit ("<unknown module>" frames, none of
-// rotbench's). Leak detection stays on for the CLI tests, which run rotbench's own code paths
-// without the layer.
-extern "C" const char* __asan_default_options() { return "detect_leaks=0"; }
+#include "gpu_test_devices.hpp"
 
 namespace rotbench {
 namespace {
 
-std::vector<std::uint32_t> test_devices() {
-  std::vector<std::uint32_t> out;
-  for (const vk::DeviceInfo& d : vk::list_devices()) {
-    if (d.type == "cpu") out.push_back(d.index);
-  }
-  return out;
-}
-
-// One context per device for the whole run, destroyed by the environment's TearDown: Vulkan
-// devices must not outlive main() (lavapipe's own exit handlers have run by then).
-std::map<std::uint32_t, std::unique_ptr<vk::Context>>& contexts() {
-  static std::map<std::uint32_t, std::unique_ptr<vk::Context>> c;
-  return c;
-}
-
-class ContextEnvironment : public ::testing::Environment {
- public:
-  void TearDown() override { contexts().clear(); }
-};
-const auto* const kEnvironment = ::testing::AddGlobalTestEnvironment(new ContextEnvironment);
-
-vk::Context& context_for(std::uint32_t device) {
-  auto& c = contexts()[device];
-  if (!c) c = std::make_unique<vk::Context>(vk::ContextOptions{std::to_string(device), true});
-  return *c;
-}
+using test::context_for;
+using test::default_context;
 
 struct Case {
   const Kernel* kernel;
@@ -105,7 +75,7 @@ class KernelOnDevice : public ::testing::TestWithParam<Case> {};
 // the test list does not depend on the machine that built it.
 TEST_P(KernelOnDevice, MatchesOracleWithinBound) {
   const Case& c = GetParam();
-  const auto devices = test_devices();
+  const auto devices = test::cpu_devices();
   ASSERT_FALSE(devices.empty()) << "no CPU Vulkan device: run scripts/setup.sh";
   for (std::uint32_t device : devices) {
     vk::Context& context = context_for(device);
@@ -125,13 +95,6 @@ std::string case_name(const ::testing::TestParamInfo<Case>& info) {
 }
 
 INSTANTIATE_TEST_SUITE_P(AllKernels, KernelOnDevice, ::testing::ValuesIn(all_cases()), case_name);
-
-// The default device (the newest lavapipe), kept under the key past any device index.
-vk::Context& default_context() {
-  auto& c = contexts()[~0U];
-  if (!c) c = std::make_unique<vk::Context>(vk::ContextOptions{"", true});
-  return *c;
-}
 
 TEST(KernelRun, DefaultDeviceIsTheNewestCpuDevice) {
   const auto devices = vk::list_devices();

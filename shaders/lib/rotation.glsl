@@ -22,6 +22,9 @@ vec3 quat_vector(vec4 q) { return vec3(q.x, q.y, q.z); }
 // q* = (w, -u): the inverse of a unit quaternion.
 vec4 quat_conjugate(vec4 q) { return vec4(-quat_vector(q), q.w); }
 
+// Of q and -q (the same rotation), the one with w >= 0: the rotation by an angle in [0, pi].
+vec4 quat_canonical(vec4 q) { return q.w < real(0) ? -q : q; }
+
 // Hamilton product in scalar + vector form (lecture, "Quaternions—Scalar + Vector Form"):
 //   (a, u)(b, v) = (ab - u.v, a v + b u + u x v).
 // 16 mul + 12 add.

@@ -10,6 +10,7 @@
 #include <CLI/CLI.hpp>
 
 #include "cli/points.hpp"
+#include "math/rotation_input.hpp"
 #include "suite.hpp"
 #include "table_reporter.hpp"
 #include "vk/error.hpp"
@@ -36,15 +37,18 @@ struct RunFlags {
   std::int64_t fence_timeout_ms = 60000;
   std::uint64_t seed = 1;
   std::string rotation;
+  std::string matrix;
   std::string angle;
   std::string slow_kernel;
   double slow_extra_work = 0;
   std::string inexact_kernel;
 };
 
+// Both tables: the point kernels, then the lecture catalogue.
 std::vector<std::string> kernel_names() {
   std::vector<std::string> names;
   for (const Kernel& k : kernels()) names.emplace_back(k.name);
+  for (const RecordKernel& k : record_kernels()) names.emplace_back(k.name);
   return names;
 }
 
@@ -60,10 +64,21 @@ int list_devices_command() {
 }
 
 int list_kernels_command() {
+  std::printf("Uniform rotations of point arrays (bound in eps |v|):\n");
   std::printf("%-14s %-3s %-6s %-9s %s\n", "kernel", "dim", "FLOPs", "bound", "formula");
   for (const Kernel& k : kernels()) {
     std::printf("%-14s %-3d %-6d %-9.2f %s\n", std::string(k.name).c_str(), k.dim, k.flops_per_point,
                 k.error_bound_eps, std::string(k.formula).c_str());
+  }
+  std::printf("\nThe lecture catalogue (per element; chains per step, fractals per iteration):\n");
+  std::printf("%-19s %-13s %-5s %-6s %-6s %-26s %s\n", "kernel", "group", "prec", "bytes", "FLOPs",
+              "bound", "formula");
+  for (const RecordKernel& k : record_kernels()) {
+    char bound[64];
+    std::snprintf(bound, sizeof bound, "%g %s", k.error_bound, std::string(k.error_unit).c_str());
+    std::printf("%-19s %-13s %-5s %-6zu %-6g %-26s %s\n", std::string(k.name).c_str(),
+                std::string(k.group).c_str(), k.precision == Precision::f64 ? "f64" : "f32",
+                k.bytes_per_element(), k.flops, bound, std::string(k.formula).c_str());
   }
   return 0;
 }
@@ -97,6 +112,10 @@ int run_command(const RunFlags& f, const std::vector<std::string>& passthrough, 
   options.context = {f.device, f.validation};
   // Each kernel brings its copy ceiling: every "% of copy" is measured in the same run.
   for (const std::string& name : match_names(f.kernels, kernel_names(), "kernel")) {
+    if (const RecordKernel* r = find_record_kernel(name)) {
+      options.record_kernels.push_back(r);
+      continue;
+    }
     for (const Kernel* k : {find_kernel(name), &ceiling_of(*find_kernel(name))}) {
       if (std::find(options.kernels.begin(), options.kernels.end(), k) == options.kernels.end()) {
         options.kernels.push_back(k);
@@ -127,6 +146,11 @@ int run_command(const RunFlags& f, const std::vector<std::string>& passthrough, 
   options.run.fence_timeout = std::chrono::milliseconds(f.fence_timeout_ms);
   options.seed = f.seed;
   if (!f.rotation.empty()) options.rotation = parse_rotation(f.rotation);
+  if (!f.matrix.empty()) {
+    const std::vector<double> v = parse_numbers(f.matrix, 9, "--matrix");
+    const glm::dmat3 rows(v[0], v[1], v[2], v[3], v[4], v[5], v[6], v[7], v[8]);
+    options.rotation = math::rotation_from_matrix(glm::transpose(rows), "--matrix");
+  }
   if (!f.angle.empty()) options.angle = parse_numbers(f.angle, 1, "--angle")[0];
   if (!f.dump.empty()) options.dump = f.dump;
   options.slow_kernel = f.slow_kernel;
@@ -170,6 +194,10 @@ int run_command(const RunFlags& f, const std::vector<std::string>& passthrough, 
   benchmark::Shutdown();
   if (!f.json.empty()) std::filesystem::rename(tmp, f.json);
   if (ran == 0) return static_cast<int>(ExitCode::usage);  // Google Benchmark said which filter
+  // Skipped cases were each reported on one line; a run that could run none of them failed.
+  if (!suite.unsupported().empty() && suite.unsupported().size() == suite.cases()) {
+    return static_cast<int>(ExitCode::unsupported);
+  }
   if (!suite.failures().empty()) {
     std::fprintf(stderr, "rotbench: %zu case(s) failed\n", suite.failures().size());
     return static_cast<int>(ExitCode::failure);
@@ -207,6 +235,8 @@ int main_impl(int argc, char** argv) {
       ->check(CLI::Range(std::int64_t{0}, std::int64_t{3600000}));
   run->add_option("--seed", f.seed);
   run->add_option("--rotation", f.rotation, "quaternion x,y,z,w of the 3D cases (w scalar; normalised if not unit)");
+  auto* matrix = run->add_option("--matrix", f.matrix, "rotation matrix of the 3D cases, 9 numbers row by row (must be a rotation)");
+  matrix->excludes(run->get_option("--rotation"));
   run->add_option("--angle", f.angle, "angle in radians of the 2D cases");
   run->add_option("--slow-kernel", f.slow_kernel, "test hook: give this kernel --slow-extra-work more work");
   run->add_option("--slow-extra-work", f.slow_extra_work, "fraction of the points dispatched again (1 = twice)")

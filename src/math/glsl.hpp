@@ -6,6 +6,8 @@
 // GLM's own mat3_cast in double (oracle.hpp).
 #pragma once
 
+#include <cmath>
+
 #include <glm/glm.hpp>
 
 namespace rotbench::math {
@@ -20,8 +22,21 @@ struct Glsl {
   using mat2 = glm::mat<2, 2, T>;
   using mat3 = glm::mat<3, 3, T>;
 
+  // GLSL's scalar built-ins. Members, so that they hide <cmath>'s double versions; the vector
+  // built-ins (dot, cross, length, normalize) still resolve to GLM's by argument-dependent lookup.
+  static T sin(T x) { return std::sin(x); }
+  static T cos(T x) { return std::cos(x); }
+  static T sqrt(T x) { return std::sqrt(x); }
+  static T abs(T x) { return std::abs(x); }
+  static T atan(T y, T x) { return std::atan2(y, x); }
+
   // NOLINTBEGIN: GLSL text, formatted and named as a shader.
 #include "rotation.glsl"
+#include "composition.glsl"
+#include "conversions.glsl"
+#include "maps.glsl"
+#include "interpolation.glsl"
+#include "fractal.glsl"
   // NOLINTEND
 };
 

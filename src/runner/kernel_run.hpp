@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "kernels/kernel.hpp"
+#include "runner/submission.hpp"
 #include "vk/pipeline.hpp"
 #include "vk/point_storage.hpp"
 
@@ -30,15 +31,6 @@ struct RunOptions {
   std::size_t max_points_per_dispatch = 0;
   std::size_t max_segment_bytes = 0;
 };
-
-struct Timing {
-  std::optional<double> device_seconds;  // timestamps around the dispatches, when available
-  double host_seconds = 0;               // submit to fence signalled, transfers included
-};
-
-// The bit pattern written over every output float before a run: a NaN no kernel produces from
-// finite input, so a float still holding it was not written.
-inline constexpr std::uint32_t kPoisonBits = 0x7fc0dead;
 
 class KernelRun {
  public:

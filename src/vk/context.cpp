@@ -93,7 +93,12 @@ DeviceInfo describe(const ::vk::raii::PhysicalDevice& pd, std::uint32_t index) {
      << " rtz_f32=" << p12.shaderRoundingModeRTZFloat32
      << " signed_zero_inf_nan_f32=" << p12.shaderSignedZeroInfNanPreserveFloat32;
   info.float_controls = fc.str();
-  info.shader_float64 = pd.getFeatures().shaderFloat64 == VK_TRUE;
+  // Test hook: ROTBENCH_HIDE_FEATURES=shaderFloat64 reports the feature missing (and leaves it
+  // disabled), so the path that skips a case the device cannot run is tested on lavapipe, which
+  // has every feature rotbench uses.
+  const char* hidden = std::getenv("ROTBENCH_HIDE_FEATURES");
+  const bool hide_float64 = hidden != nullptr && std::string_view(hidden).find("shaderFloat64") != std::string_view::npos;
+  info.shader_float64 = pd.getFeatures().shaderFloat64 == VK_TRUE && !hide_float64;
   if (const auto family = compute_queue_family(pd)) {
     info.timestamp_valid_bits = pd.getQueueFamilyProperties()[*family].timestampValidBits;
   }

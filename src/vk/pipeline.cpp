@@ -4,9 +4,8 @@ namespace rotbench::vk {
 
 namespace {
 
-::vk::raii::PipelineLayout make_layout(const Context& context) {
-  const ::vk::PushConstantRange range(::vk::ShaderStageFlagBits::eCompute, 0,
-                                      sizeof(PushConstants));
+::vk::raii::PipelineLayout make_layout(const Context& context, std::uint32_t push_bytes) {
+  const ::vk::PushConstantRange range(::vk::ShaderStageFlagBits::eCompute, 0, push_bytes);
   return {context.device(), ::vk::PipelineLayoutCreateInfo({}, {}, range)};
 }
 
@@ -31,8 +30,8 @@ namespace {
 }  // namespace
 
 ComputePipeline::ComputePipeline(const Context& context, std::span<const std::uint32_t> spirv,
-                                 const Specialization& specialization)
-    : layout_(make_layout(context)),
+                                 const Specialization& specialization, std::uint32_t push_bytes)
+    : layout_(make_layout(context, push_bytes)),
       pipeline_(make_pipeline(context, layout_, spirv, specialization)) {}
 
 }  // namespace rotbench::vk

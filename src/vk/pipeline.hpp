@@ -1,5 +1,5 @@
 // A compute pipeline for one kernel variant: the embedded SPIR-V, its specialization constants
-// and the push-constant layout every rotbench kernel shares (shaders/lib/points.glsl).
+// and the push-constant layout of its frame (shaders/lib/points.glsl or records.glsl).
 #pragma once
 
 #include <array>
@@ -22,6 +22,16 @@ struct PushConstants {
 };
 static_assert(sizeof(PushConstants) == 104);
 
+// Mirrors the push_constant block of shaders/lib/records.glsl (std430).
+struct RecordPushConstants {
+  std::array<float, 12> params;
+  std::array<::vk::DeviceAddress, 2> src;
+  ::vk::DeviceAddress dst;
+  std::uint32_t count;
+  std::uint32_t pad;
+};
+static_assert(sizeof(RecordPushConstants) == 80);
+
 // The specialization constants of points.glsl, by constant_id.
 struct Specialization {
   std::uint32_t workgroup_size = 256;       // id 0
@@ -31,8 +41,10 @@ struct Specialization {
 
 class ComputePipeline {
  public:
+  // push_bytes: the kernel frame's push-constant block (PushConstants or RecordPushConstants).
   ComputePipeline(const Context& context, std::span<const std::uint32_t> spirv,
-                  const Specialization& specialization);
+                  const Specialization& specialization,
+                  std::uint32_t push_bytes = sizeof(PushConstants));
   const ::vk::raii::Pipeline& pipeline() const { return pipeline_; }
   const ::vk::raii::PipelineLayout& layout() const { return layout_; }
 

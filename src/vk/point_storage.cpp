@@ -20,6 +20,16 @@ PointStorage::PointStorage(const Context& context, Layout layout, int dim, std::
   planar_ = shape.planar;
   planes_ = shape.planar ? static_cast<std::uint32_t>(dim) : 1U;
   plane_stride_ = shape.planar ? 1U : shape.floats_per_point;
+  allocate(context, mode, max_segment_bytes);
+}
+
+PointStorage::PointStorage(const Context& context, std::uint32_t words, std::size_t count,
+                           MemoryMode mode, std::size_t max_segment_bytes)
+    : count_(count), plane_stride_(words), planes_(1), planar_(false) {
+  allocate(context, mode, max_segment_bytes);
+}
+
+void PointStorage::allocate(const Context& context, MemoryMode mode, std::size_t max_segment_bytes) {
   staged_ = mode == MemoryMode::staged ||
             (mode == MemoryMode::automatic && !context.info().unified_memory);
   std::uint64_t limit = std::min<std::uint64_t>(context.info().max_allocation_bytes, 1ULL << 31);
@@ -27,16 +37,16 @@ PointStorage::PointStorage(const Context& context, Layout layout, int dim, std::
   // Segments hold a multiple of 1024 points (whole workgroups of the default variant).
   const std::size_t point_bytes = plane_stride_ * sizeof(float);
   segment_points_ = std::max<std::size_t>(1024, (limit / point_bytes) / 1024 * 1024);
-  segments_per_plane_ = (count + segment_points_ - 1) / segment_points_;
+  segments_per_plane_ = (count_ + segment_points_ - 1) / segment_points_;
   const auto device_memory = staged_ ? ::vk::MemoryPropertyFlags(::vk::MemoryPropertyFlagBits::eDeviceLocal)
                                      : ::vk::MemoryPropertyFlags(kHost);
   for (std::uint32_t p = 0; p < planes_; ++p) {
     for (std::size_t s = 0; s < segments_per_plane_; ++s) {
-      const std::size_t points = std::min(segment_points_, count - s * segment_points_);
+      const std::size_t points = std::min(segment_points_, count_ - s * segment_points_);
       const std::size_t floats = points * plane_stride_;
       const ::vk::DeviceSize bytes = floats * sizeof(float);
       Segment seg{Buffer(context, bytes, kStorage | kTransferSrc | kTransferDst, device_memory),
-                  std::nullopt, p * count * plane_stride_ + s * segment_points_ * plane_stride_,
+                  std::nullopt, p * count_ * plane_stride_ + s * segment_points_ * plane_stride_,
                   floats};
       if (staged_) seg.staging.emplace(context, bytes, kTransferSrc | kTransferDst, kHost);
       segments_.push_back(std::move(seg));

@@ -18,6 +18,10 @@ class PointStorage {
   // max_segment_bytes: 0 for the device's limit; smaller values split the array further.
   PointStorage(const Context& context, Layout layout, int dim, std::size_t count, MemoryMode mode,
                std::size_t max_segment_bytes = 0);
+  // An array of records of `words` 32-bit words each (a record kernel's stream: 2 words per
+  // double), interleaved in one plane.
+  PointStorage(const Context& context, std::uint32_t words, std::size_t count, MemoryMode mode,
+               std::size_t max_segment_bytes = 0);
 
   std::size_t count() const { return count_; }
   bool staged() const { return staged_; }
@@ -44,6 +48,7 @@ class PointStorage {
   };
   template <typename F>
   void for_each_host_slice(F&& f) const;
+  void allocate(const Context& context, MemoryMode mode, std::size_t max_segment_bytes);
 
   std::size_t count_;
   std::uint32_t plane_stride_;  // floats per point in one plane

@@ -1,0 +1,8 @@
+#version 460
+#extension GL_GOOGLE_include_directive : require
+#define IN0 3
+#define IN1 0
+#define OUT 4
+#include "records.glsl"
+
+void process(uint i) { out4(i, euler_to_quat(euler_axis(0u), euler_axis(1u), euler_axis(2u), in0_vec3(i, 0u))); }

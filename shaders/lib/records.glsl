@@ -1,0 +1,97 @@
+// rotbench record kernel frame: main() and the record accessors shared by the kernels of the
+// lecture catalogue (src/kernels/record_kernel.cpp), which map element i's input records to its
+// output record: a per-point rotation reads a point and its own rotation, a conversion reads one
+// representation and writes another, a chain reads one step and writes the composed rotation.
+//
+// A kernel defines IN0, IN1 and OUT (scalars per record of each stream; IN1 0 when there is no
+// second input), includes this file, and defines `void process(uint i)` with one call into
+// shaders/lib. Records are packed arrays of `real` reached by buffer device address, as in
+// points.glsl. With REAL_DOUBLE defined, real and the vector and matrix types are the double ones
+// and the records are doubles (the kernel then needs shaderFloat64).
+
+#extension GL_EXT_buffer_reference : require
+
+#ifdef REAL_DOUBLE
+#define REAL_ALIGN 8
+#define real double
+#define vec2 dvec2
+#define vec3 dvec3
+#define vec4 dvec4
+#define mat3 dmat3
+#else
+#define REAL_ALIGN 4
+#define real float
+#endif
+
+#include "rotation.glsl"
+#include "composition.glsl"
+// GLSL has no double sin, cos or atan: the fp64 kernels are the ones that need none.
+#ifndef REAL_DOUBLE
+#include "conversions.glsl"
+#include "maps.glsl"
+#include "interpolation.glsl"
+#include "fractal.glsl"
+#endif
+
+layout(local_size_x_id = 0) in;
+layout(constant_id = 1) const uint POINTS_PER_INVOCATION = 4;
+
+layout(buffer_reference, std430, buffer_reference_align = REAL_ALIGN) readonly buffer Records { real r[]; };
+layout(buffer_reference, std430, buffer_reference_align = REAL_ALIGN) writeonly buffer OutRecords { real r[]; };
+
+// Mirrors rotbench::vk::RecordPushConstants (src/vk/pipeline.hpp); 80 bytes.
+layout(push_constant, std430) uniform PushConstants {
+  // The kernel's parameters (Euler axis order, chain length, ...) as floats; declared as scalars
+  // so that REAL_DOUBLE's vec4 does not widen them.
+  float params[12];
+  Records src[2];  // element i's record of stream s starts at src[s].r[i * IN<s>]
+  OutRecords dst;
+  uint count;      // elements in this dispatch
+} pc;
+
+real in0(uint i, uint k) { return pc.src[0].r[i * uint(IN0) + k]; }
+vec2 in0_vec2(uint i, uint k) { return vec2(in0(i, k), in0(i, k + 1u)); }
+vec3 in0_vec3(uint i, uint k) { return vec3(in0(i, k), in0(i, k + 1u), in0(i, k + 2u)); }
+vec4 in0_vec4(uint i, uint k) { return vec4(in0_vec3(i, k), in0(i, k + 3u)); }
+mat3 in0_mat3(uint i) { return mat3(in0_vec3(i, 0u), in0_vec3(i, 3u), in0_vec3(i, 6u)); }
+
+#if IN1 > 0
+real in1(uint i, uint k) { return pc.src[1].r[i * uint(IN1) + k]; }
+vec2 in1_vec2(uint i, uint k) { return vec2(in1(i, k), in1(i, k + 1u)); }
+vec3 in1_vec3(uint i, uint k) { return vec3(in1(i, k), in1(i, k + 1u), in1(i, k + 2u)); }
+vec4 in1_vec4(uint i, uint k) { return vec4(in1_vec3(i, k), in1(i, k + 3u)); }
+mat3 in1_mat3(uint i) { return mat3(in1_vec3(i, 0u), in1_vec3(i, 3u), in1_vec3(i, 6u)); }
+#endif
+
+void out1(uint i, uint k, real v) { pc.dst.r[i * uint(OUT) + k] = v; }
+void out2(uint i, vec2 v) {
+  out1(i, 0u, v.x);
+  out1(i, 1u, v.y);
+}
+void out3(uint i, vec3 v) {
+  out2(i, vec2(v.x, v.y));
+  out1(i, 2u, v.z);
+}
+void out4(uint i, vec4 v) {
+  out3(i, vec3(v.x, v.y, v.z));
+  out1(i, 3u, v.w);
+}
+void out_mat3(uint i, mat3 m) {
+  for (uint c = 0u; c < 3u; ++c) {
+    for (uint r = 0u; r < 3u; ++r) out1(i, 3u * c + r, m[c][r]);
+  }
+}
+
+// The Euler axis order (a, b, c) of the conversion kernels: params 0, 1, 2.
+int euler_axis(uint n) { return int(pc.params[n]); }
+
+void process(uint i);
+
+// The same traversal as points.glsl: consecutive invocations take consecutive elements.
+void main() {
+  uint first = gl_WorkGroupID.x * gl_WorkGroupSize.x * POINTS_PER_INVOCATION + gl_LocalInvocationID.x;
+  for (uint j = 0u; j < POINTS_PER_INVOCATION; ++j) {
+    uint i = first + j * gl_WorkGroupSize.x;
+    if (i < pc.count) process(i);
+  }
+}

@@ -1,0 +1,30 @@
+// A record kernel's output against its float64 oracle, element by element, in the kernel's
+// error unit; and the composition drift of the chain kernels.
+#pragma once
+
+#include <span>
+
+#include "kernels/record_kernel.hpp"
+
+namespace rotbench {
+
+struct RecordErrors {
+  std::size_t elements = 0;
+  std::size_t unwritten = 0;  // output values still poisoned, or not finite
+  double max = 0;
+  double mean = 0;
+  double rms = 0;
+  Drift max_drift;            // chain kernels
+  // The figure the kernel's bound applies to: the mean or the maximum.
+  double bounded(const RecordKernel& k) const { return k.bound_on_mean ? mean : max; }
+};
+
+RecordErrors measure_records(const RecordKernel& kernel, const RecordParams& params,
+                             const Records& records, std::span<const double> output);
+
+// The outputs of two runs that must agree value for value (the device and the CPU reference
+// running one formula): the fraction of elements with any value more than `tolerance` apart.
+double mismatch_fraction(const RecordKernel& kernel, std::span<const double> a,
+                         std::span<const double> b, double tolerance);
+
+}  // namespace rotbench

@@ -1,0 +1,78 @@
+// The lecture catalogue: kernels that map each element's input records to one output record
+// (shaders/lib/records.glsl). A per-point rotation reads a point and that point's own rotation in
+// its natural storage; a conversion reads one representation and writes another; an exp/log map,
+// an interpolation, a composition chain and a fractal iteration likewise. As in kernel.hpp, each
+// row declares once the shader, the float CPU reference (the same shaders/lib function through
+// math/glsl.hpp), the float64 oracle (accuracy/record_oracles.hpp), the scalars moved, the FLOPs
+// and the error bound; the benchmark, the tests, `rotbench kernels` and docs/reference.md read it.
+// Adding a kernel is one shader, one CMake line and one row in record_kernels.cpp.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <span>
+#include <string_view>
+#include <vector>
+
+namespace rotbench {
+
+// The kernel's parameters as the shader's push constants hold them (records.glsl: params[12]).
+using RecordParams = std::array<float, 12>;
+
+enum class Precision : std::uint8_t { f32, f64 };
+
+// Host copies of n elements' records, in double. For an f32 kernel every input value is a float
+// (rounded once when generated), so the oracle sees exactly what the device reads. `truth` is
+// what the rounded inputs were made from (the exact rotation, angle or vector), `truth_size`
+// doubles per element, for the oracles that measure against it.
+struct Records {
+  std::size_t count = 0;
+  std::vector<double> in0, in1, truth;
+};
+
+// Composition drift of one output rotation (chain kernels): how far it left the group.
+struct Drift {
+  double scale = 0;  // ||q| - 1|, ||z| - 1|, or max over columns of ||c| - 1| for a matrix
+  double orthogonality = 0;  // ||R^T R - I||_F (0 for quaternions and complex numbers)
+  double det = 0;            // |det R - 1| (0 likewise)
+};
+
+struct RecordKernel {
+  std::string_view name;
+  std::string_view group;    // per_point, conversion, map, interpolation, chain, fractal
+  std::string_view formula;
+  std::string_view glsl;     // the shaders/lib function the kernel calls
+  std::span<const std::uint32_t> spirv;
+  Precision precision;
+  int in0, in1, out;         // scalars per element in each stream (in1 = 0: no second input)
+  int truth_size;
+  double flops;              // per element, as the formula is written (chains: per step;
+                             // fractals: per iteration; sin, cos, atan2 and sqrt count one each)
+  // Bound on the error against the float64 oracle, in error_unit, for the default parameters:
+  // on the largest element error, or on the mean when bound_on_mean (the fractals, where an
+  // escape count either matches or does not).
+  double error_bound;
+  std::string_view error_unit;
+  std::string_view error_bound_why;
+  bool bound_on_mean;
+  RecordParams default_params;
+  // n elements of seeded inputs, the hard cases first (accuracy/record_oracles.cpp).
+  Records (*inputs)(std::size_t n, const RecordParams& params, std::uint64_t seed);
+  // Element by element, the float (or double) CPU reference: in0, in1 -> out.
+  void (*reference)(const RecordParams& params, const double* in0, const double* in1, double* out);
+  // The error of one output record against the float64 oracle, in error_unit.
+  double (*error)(const RecordParams& params, const double* in0, const double* in1,
+                  const double* truth, const double* out);
+  Drift (*drift)(const double* out);  // chain kernels only; nullptr elsewhere
+
+  std::size_t scalar_bytes() const { return precision == Precision::f64 ? 8 : 4; }
+  // Bytes read and written per element.
+  std::size_t bytes_per_element() const {
+    return static_cast<std::size_t>(in0 + in1 + out) * scalar_bytes();
+  }
+};
+
+std::span<const RecordKernel> record_kernels();
+const RecordKernel* find_record_kernel(std::string_view name);
+
+}  // namespace rotbench

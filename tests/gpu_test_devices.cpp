@@ -1,0 +1,55 @@
+#include "gpu_test_devices.hpp"
+
+#include <gtest/gtest.h>
+
+#include <map>
+#include <memory>
+#include <string>
+
+// Under AddressSanitizer, LeakSanitizer reports allocations that the validation layer and
+// lavapipe make from modules the loader has unloaded by exit ("<unknown module>" frames, none of
+// rotbench's). Leak detection stays on for the CLI tests, which run rotbench's own code paths
+// without the layer.
+extern "C" const char* __asan_default_options() { return "detect_leaks=0"; }
+
+namespace rotbench::test {
+
+namespace {
+
+// One context per device for the whole run, destroyed by the environment's TearDown: Vulkan
+// devices must not outlive main() (lavapipe's own exit handlers have run by then).
+std::map<std::uint32_t, std::unique_ptr<vk::Context>>& contexts() {
+  static std::map<std::uint32_t, std::unique_ptr<vk::Context>> c;
+  return c;
+}
+
+class ContextEnvironment : public ::testing::Environment {
+ public:
+  void TearDown() override { contexts().clear(); }
+};
+const auto* const kEnvironment = ::testing::AddGlobalTestEnvironment(new ContextEnvironment);
+
+}  // namespace
+
+std::vector<std::uint32_t> cpu_devices() {
+  std::vector<std::uint32_t> out;
+  for (const vk::DeviceInfo& d : vk::list_devices()) {
+    if (d.type == "cpu") out.push_back(d.index);
+  }
+  return out;
+}
+
+vk::Context& context_for(std::uint32_t device) {
+  auto& c = contexts()[device];
+  if (!c) c = std::make_unique<vk::Context>(vk::ContextOptions{std::to_string(device), true});
+  return *c;
+}
+
+// Kept under a key past any device index.
+vk::Context& default_context() {
+  auto& c = contexts()[~0U];
+  if (!c) c = std::make_unique<vk::Context>(vk::ContextOptions{"", true});
+  return *c;
+}
+
+}  // namespace rotbench::test

@@ -1,0 +1,156 @@
+// Every record kernel (the lecture catalogue) on every CPU Vulkan device, with the validation
+// layer on: the output poisoned first and every value checked written, the error against the
+// float64 oracle within the kernel's declared bound, the float CPU reference within the same
+// bound, and the Euler kernels in all 24 conventions.
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+
+#include "accuracy/record_errors.hpp"
+#include "accuracy/record_oracles.hpp"
+#include "gpu_test_devices.hpp"
+#include "runner/record_run.hpp"
+#include "vk/error.hpp"
+
+namespace rotbench {
+namespace {
+
+std::vector<double> cpu_output(const RecordKernel& k, const RecordParams& p, const Records& r) {
+  std::vector<double> out(r.count * static_cast<std::size_t>(k.out));
+  for (std::size_t i = 0; i < r.count; ++i) {
+    k.reference(p, r.in0.data() + i * static_cast<std::size_t>(k.in0),
+                k.in1 > 0 ? r.in1.data() + i * static_cast<std::size_t>(k.in1) : nullptr,
+                out.data() + i * static_cast<std::size_t>(k.out));
+  }
+  return out;
+}
+
+// Elements per case: the chains run K = 1000 steps per element, the fractals up to 256
+// iterations per pixel.
+std::vector<std::size_t> sizes_for(const RecordKernel& k) {
+  if (k.group == "chain") return {1, 63, 4099};
+  if (k.group == "fractal") return {1, 20000};
+  return {1, 63, 100003};
+}
+
+std::vector<RecordParams> params_for(const RecordKernel& k) {
+  if (k.name.starts_with("euler_to") || k.name == "mat3_to_euler") {
+    std::vector<RecordParams> all;
+    for (const math::EulerOrder& o : math::kEulerOrders) all.push_back(oracle::euler_params(o));
+    return all;
+  }
+  return {k.default_params};
+}
+
+}  // namespace
+
+// gtest prints the parameter by name, not as an address.
+void PrintTo(const RecordKernel* k, std::ostream* os) { *os << k->name; }
+
+namespace {
+
+class RecordKernelOnDevice : public ::testing::TestWithParam<const RecordKernel*> {};
+
+TEST_P(RecordKernelOnDevice, MatchesOracleWithinBound) {
+  const RecordKernel& k = *GetParam();
+  const auto devices = test::cpu_devices();
+  ASSERT_FALSE(devices.empty()) << "no CPU Vulkan device: run scripts/setup.sh";
+  for (std::uint32_t device : devices) {
+    vk::Context& context = test::context_for(device);
+    SCOPED_TRACE(context.info().driver_info);
+    ASSERT_TRUE(context.validation());
+    if (const auto why = missing_feature(context.info(), k)) GTEST_SKIP() << *why;
+    for (std::size_t n : sizes_for(k)) {
+      SCOPED_TRACE("elements " + std::to_string(n));
+      RecordRun run(context, k, n);
+      for (const RecordParams& p : params_for(k)) {
+        SCOPED_TRACE("params " + std::to_string(p[0]) + " " + std::to_string(p[1]) + " " +
+                     std::to_string(p[2]));
+        const Records records = k.inputs(n, p, 7);
+        run.set_inputs(records);
+        run.set_params(p);
+        run.poison_output();
+        run.run();
+        const std::vector<double> out = run.output();
+        const RecordErrors gpu = measure_records(k, p, records, out);
+        EXPECT_EQ(gpu.unwritten, 0U);
+        // A mean over a handful of pixels says nothing: the fractal bound is checked on images.
+        const bool bounded = !k.bound_on_mean || n >= 1000;
+        if (bounded) {
+          EXPECT_LE(gpu.bounded(k), k.error_bound) << "max " << gpu.max << " mean " << gpu.mean;
+        }
+        const RecordErrors cpu = measure_records(k, p, records, cpu_output(k, p, records));
+        EXPECT_EQ(cpu.unwritten, 0U);
+        if (bounded) {
+          EXPECT_LE(cpu.bounded(k), k.error_bound) << "cpu max " << cpu.max << " mean " << cpu.mean;
+        }
+      }
+    }
+    EXPECT_EQ(context.validation_messages(), 0U);
+  }
+}
+
+std::string kernel_name(const ::testing::TestParamInfo<const RecordKernel*>& info) {
+  return std::string(info.param->name);
+}
+
+std::vector<const RecordKernel*> all_record_kernels() {
+  std::vector<const RecordKernel*> out;
+  for (const RecordKernel& k : record_kernels()) out.push_back(&k);
+  return out;
+}
+
+INSTANTIATE_TEST_SUITE_P(Catalogue, RecordKernelOnDevice, ::testing::ValuesIn(all_record_kernels()),
+                         kernel_name);
+
+}  // namespace
+}  // namespace rotbench
+
+namespace rotbench {
+namespace {
+
+TEST(RecordRun, StagedMemoryAndChunkedDispatchesGiveTheSameBits) {
+  const RecordKernel& k = *find_record_kernel("pp_mat3");
+  const Records records = k.inputs(100003, k.default_params, 11);
+  std::vector<std::vector<double>> results;
+  RunOptions chunked;
+  chunked.max_points_per_dispatch = 5000;
+  chunked.max_segment_bytes = 64 * 1024;
+  RunOptions staged;
+  staged.memory = vk::MemoryMode::staged;
+  for (const RunOptions& options : {RunOptions{}, staged, chunked}) {
+    RecordRun run(test::default_context(), k, records.count, options);
+    run.set_inputs(records);
+    run.set_params(k.default_params);
+    run.poison_output();
+    run.run();
+    results.push_back(run.output());
+  }
+  EXPECT_EQ(results[0], results[1]);
+  EXPECT_EQ(results[0], results[2]);
+  EXPECT_EQ(measure_records(k, k.default_params, records, results[0]).unwritten, 0U);
+  EXPECT_EQ(test::default_context().validation_messages(), 0U);
+}
+
+// A device without shaderFloat64 (lavapipe with the feature hidden) refuses the f64 kernels
+// with a message naming the feature, before building anything.
+TEST(RecordRun, MissingFeatureIsAnUnsupportedErrorNamingIt) {
+  ::setenv("ROTBENCH_HIDE_FEATURES", "shaderFloat64", 1);
+  vk::Context context(vk::ContextOptions{"", true});
+  ::unsetenv("ROTBENCH_HIDE_FEATURES");
+  EXPECT_FALSE(context.info().shader_float64);
+  const RecordKernel& k = *find_record_kernel("quat_chain_f64");
+  ASSERT_TRUE(missing_feature(context.info(), k).has_value());
+  try {
+    RecordRun run(context, k, 64);
+    ADD_FAILURE() << "an f64 kernel ran without shaderFloat64";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.code(), ExitCode::unsupported);
+    EXPECT_NE(std::string(e.what()).find("lacks shaderFloat64"), std::string::npos) << e.what();
+  }
+  EXPECT_FALSE(missing_feature(context.info(), *find_record_kernel("quat_chain")).has_value());
+  EXPECT_EQ(context.validation_messages(), 0U);
+}
+
+}  // namespace
+}  // namespace rotbench
