@@ -40,7 +40,7 @@ endforeach()
 foreach(kernel pp_mat3 pp_quat pp_axis_angle pp_euler pp_complex pp_mat2
                quat_to_mat3 mat3_to_quat euler_to_mat3 euler_to_quat mat3_to_euler
                axis_angle_to_quat quat_to_axis_angle so3_exp so3_log so2_exp so2_log
-               slerp nlerp quat_chain mat3_chain complex_chain mandelbrot julia)
+               slerp nlerp euler_lerp mat3_lerp quat_chain mat3_chain complex_chain mandelbrot julia)
   rotbench_shader(NAME ${kernel} SOURCE ${kernel}.comp)
 endforeach()
 foreach(kernel quat_chain mat3_chain complex_chain)

@@ -33,6 +33,13 @@ REQUIRED_COUNTERS = (
     "error_bound_eps",
 )
 
+#: The layout field of the lecture catalogue's benchmarks (`gpu/<kernel>/record/<points>`):
+#: per-element kernels with no copy ceiling of their own, kept apart in Run.records so that the
+#: gate and the point-kernel report never pair them with one.
+RECORD_LAYOUT = "record"
+RECORD_REQUIRED_COUNTERS = ("bytes_per_second", "points_per_second", "points", "max_err_eps",
+                            "error_bound_eps")
+
 #: Rates that divide other rates: zero, negative or non-finite values would make every
 #: derived ratio meaningless, so they are rejected up front.
 POSITIVE_COUNTERS = ("bytes_per_second", "points_per_second")
@@ -149,6 +156,7 @@ class Run:
     context: dict
     benchmarks: dict  # run_name -> Benchmark
     failed: dict  # Key -> (run_name, error_message), benchmarks that called SkipWithError
+    records: dict = field(default_factory=dict)  # run_name -> Benchmark, the lecture catalogue
 
     def find(self, family: str, kernel: str, layout: str, points: int,
              dim: Optional[int] = None, suffix: Optional[str] = None) -> Optional[Benchmark]:
@@ -263,10 +271,12 @@ def load_run(path: str) -> Run:
     if not isinstance(context, dict):
         raise BadInput(path, "'context' is not an object")
     benchmarks, failed = _parse_entries(path, entries)
-    if not benchmarks and not failed:
+    records = {name: b for name, b in benchmarks.items() if b.layout == RECORD_LAYOUT}
+    benchmarks = {name: b for name, b in benchmarks.items() if b.layout != RECORD_LAYOUT}
+    if not benchmarks and not failed and not records:
         raise BadInput(path, "no iteration entries, only aggregates (run without "
                              "--benchmark_report_aggregates_only)")
-    return Run(path=path, context=context, benchmarks=benchmarks, failed=failed)
+    return Run(path=path, context=context, benchmarks=benchmarks, failed=failed, records=records)
 
 
 def load_runs(paths: Sequence[str]) -> list:
@@ -322,10 +332,10 @@ def _add_repetition(path: str, bench: Benchmark, entry: dict) -> None:
                              "non-negative integer")
     if index in bench.reps:
         raise BadInput(path, f"{bench.run_name}: repetition_index {index} appears twice")
-    bench.reps[index] = _counters(path, bench.run_name, entry)
+    bench.reps[index] = _counters(path, bench.run_name, entry, bench.layout == RECORD_LAYOUT)
 
 
-def _counters(path: str, run_name: str, entry: dict) -> dict:
+def _counters(path: str, run_name: str, entry: dict, record: bool = False) -> dict:
     """The numeric top-level keys of an entry, checked against REQUIRED_COUNTERS."""
     counters = {}
     for name, value in entry.items():
@@ -334,7 +344,8 @@ def _counters(path: str, run_name: str, entry: dict) -> dict:
         if isinstance(value, bool) or not isinstance(value, (int, float)):
             raise BadInput(path, f"{run_name}: counter {name!r} is not a number")
         counters[name] = float(value)
-    missing = [name for name in REQUIRED_COUNTERS if name not in counters]
+    required = RECORD_REQUIRED_COUNTERS if record else REQUIRED_COUNTERS
+    missing = [name for name in required if name not in counters]
     if missing:
         raise BadInput(path, f"{run_name}: missing counter{'s' if len(missing) > 1 else ''} "
                              f"{', '.join(missing)}")
@@ -342,7 +353,7 @@ def _counters(path: str, run_name: str, entry: dict) -> dict:
         if not (math.isfinite(counters[name]) and counters[name] > 0):
             raise BadInput(path, f"{run_name}: {name} is {counters[name]!r}, expected a "
                                  "positive finite rate")
-    if counters["dim"] not in (2.0, 3.0):
+    if not record and counters["dim"] not in (2.0, 3.0):
         raise BadInput(path, f"{run_name}: dim is {counters['dim']!r}, expected 2 or 3")
     return counters
 

@@ -8,7 +8,7 @@ cd "$(dirname "$0")/.."
 packages=(cmake ninja-build g++ pkg-config git
   libvulkan-dev mesa-vulkan-drivers vulkan-validationlayers vulkan-tools
   glslang-tools spirv-tools libglm-dev libbenchmark-dev libgtest-dev libgmock-dev
-  libcli11-dev nlohmann-json3-dev python3-matplotlib python3-numpy python3-scipy)
+  libcli11-dev nlohmann-json3-dev libstb-dev python3-matplotlib python3-numpy python3-scipy)
 
 missing=()
 for p in "${packages[@]}"; do

@@ -8,6 +8,7 @@ add_library(rotbench_core STATIC
   kernels/kernel.cpp
   kernels/layout.cpp
   kernels/record_kernels.cpp
+  lecture/experiments.cpp
   cli/points.cpp
   report/npy.cpp
   runner/kernel_run.cpp
@@ -25,7 +26,7 @@ target_include_directories(rotbench_core PUBLIC
 target_compile_definitions(rotbench_core PUBLIC
   GLM_FORCE_XYZW_ONLY
   ROTBENCH_EXTRA_ICD="${ROTBENCH_EXTRA_ICD}")
-target_link_libraries(rotbench_core PUBLIC Vulkan::Vulkan glm::glm)
+target_link_libraries(rotbench_core PUBLIC Vulkan::Vulkan glm::glm nlohmann_json::nlohmann_json)
 
 add_executable(rotbench cli/main.cpp)
 target_link_libraries(rotbench PRIVATE rotbench_suite CLI11::CLI11)

@@ -28,3 +28,8 @@ add_test(NAME python_tools
          COMMAND /usr/bin/python3 -m unittest discover -s ${CMAKE_CURRENT_SOURCE_DIR}/python -v
          WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
 set_tests_properties(python_tools PROPERTIES TIMEOUT 300)
+
+# `rotbench lecture --quick` and its report: the lecture's claims in the measured numbers.
+add_test(NAME cli_lecture
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_lecture.py $<TARGET_FILE:rotbench>)
+set_tests_properties(cli_lecture PROPERTIES TIMEOUT 600 ENVIRONMENT "XDG_RUNTIME_DIR=/tmp")

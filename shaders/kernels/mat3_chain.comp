@@ -8,7 +8,7 @@
 // r <- r s, K = params[0] times from the identity, renormalised every M = params[1] steps
 // (never when M = 0).
 void process(uint i) {
-  mat3 s = in0_mat3(i);
+  mat3 s = in0_mat3(i, 0u);
   mat3 r = mat3(real(1));
   uint steps = uint(pc.params[0]);
   uint every = uint(pc.params[1]);

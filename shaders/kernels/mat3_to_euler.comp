@@ -6,4 +6,4 @@
 #include "records.glsl"
 
 // (t1, t2, t3, gimbal lock 0 or 1).
-void process(uint i) { out4(i, mat3_to_euler(in0_mat3(i), euler_axis(0u), euler_axis(1u), euler_axis(2u))); }
+void process(uint i) { out4(i, mat3_to_euler(in0_mat3(i, 0u), euler_axis(0u), euler_axis(1u), euler_axis(2u))); }

@@ -5,4 +5,4 @@
 #define OUT 4
 #include "records.glsl"
 
-void process(uint i) { out4(i, mat3_to_quat(in0_mat3(i))); }
+void process(uint i) { out4(i, mat3_to_quat(in0_mat3(i, 0u))); }

@@ -6,4 +6,4 @@
 #include "records.glsl"
 
 // v' = R_i v_i, R_i stored as 9 floats, column-major (36 bytes).
-void process(uint i) { out3(i, in1_mat3(i) * in0_vec3(i, 0u)); }
+void process(uint i) { out3(i, in1_mat3(i, 0u) * in0_vec3(i, 0u)); }

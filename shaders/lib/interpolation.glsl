@@ -24,3 +24,15 @@ vec4 quat_slerp(vec4 q0, vec4 q1, real t) {
 vec4 quat_nlerp(vec4 q0, vec4 q1, real t) {
   return normalize(q0 * (real(1) - t) + quat_nearest(q0, q1) * t);
 }
+
+// The two interpolations the lecture warns about, for comparison with SLERP. Both return the
+// rotation as a quaternion.
+// Euler-angle lerp (order XYZ, R = Rx Ry Rz): "strange-looking paths, non-uniform rotation
+// speed" (lecture, "Interpolating Rotations"). Needs conversions.glsl.
+vec4 euler_lerp(vec3 e0, vec3 e1, real t) { return euler_to_quat(0, 1, 2, e0 * (real(1) - t) + e1 * t); }
+
+// Matrix lerp, re-orthonormalised by Gram-Schmidt (composition.glsl) and converted by Shepperd:
+// the entrywise average of two rotations is not one.
+vec4 mat3_lerp(mat3 r0, mat3 r1, real t) {
+  return mat3_to_quat(mat3_renormalize(r0 * (real(1) - t) + r1 * t));
+}

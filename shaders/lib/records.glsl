@@ -53,14 +53,14 @@ real in0(uint i, uint k) { return pc.src[0].r[i * uint(IN0) + k]; }
 vec2 in0_vec2(uint i, uint k) { return vec2(in0(i, k), in0(i, k + 1u)); }
 vec3 in0_vec3(uint i, uint k) { return vec3(in0(i, k), in0(i, k + 1u), in0(i, k + 2u)); }
 vec4 in0_vec4(uint i, uint k) { return vec4(in0_vec3(i, k), in0(i, k + 3u)); }
-mat3 in0_mat3(uint i) { return mat3(in0_vec3(i, 0u), in0_vec3(i, 3u), in0_vec3(i, 6u)); }
+mat3 in0_mat3(uint i, uint k) { return mat3(in0_vec3(i, k), in0_vec3(i, k + 3u), in0_vec3(i, k + 6u)); }
 
 #if IN1 > 0
 real in1(uint i, uint k) { return pc.src[1].r[i * uint(IN1) + k]; }
 vec2 in1_vec2(uint i, uint k) { return vec2(in1(i, k), in1(i, k + 1u)); }
 vec3 in1_vec3(uint i, uint k) { return vec3(in1(i, k), in1(i, k + 1u), in1(i, k + 2u)); }
 vec4 in1_vec4(uint i, uint k) { return vec4(in1_vec3(i, k), in1(i, k + 3u)); }
-mat3 in1_mat3(uint i) { return mat3(in1_vec3(i, 0u), in1_vec3(i, 3u), in1_vec3(i, 6u)); }
+mat3 in1_mat3(uint i, uint k) { return mat3(in1_vec3(i, k), in1_vec3(i, k + 3u), in1_vec3(i, k + 6u)); }
 #endif
 
 void out1(uint i, uint k, real v) { pc.dst.r[i * uint(OUT) + k] = v; }

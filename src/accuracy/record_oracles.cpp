@@ -11,6 +11,7 @@
 
 #include "accuracy/error_stats.hpp"
 #include "accuracy/inputs.hpp"
+#include "math/glsl.hpp"
 #include "math/oracle.hpp"
 
 namespace rotbench::oracle {
@@ -397,31 +398,78 @@ double so2_log_error(const RecordParams&, const double* in0, const double*, cons
 // --- interpolation -----------------------------------------------------------------------------
 
 // q0 and q1 first as the edge cases (q1 = q0, q1 = -q0, q1 within 1e-7 of q0 and of -q0, a half
-// turn apart) at t = 0, 1 and 1/2, then random pairs at random t.
+// turn apart, or 150 degrees for the matrix lerp, whose average of two matrices a half turn
+// apart is singular) at t = 0, 1 and 1/2, then random pairs at random t.
+std::vector<InterpolationCase> interpolation_cases(std::size_t n, std::uint64_t seed, bool half_turn) {
+  Random random(seed);
+  const glm::dquat a = uniform_rotation(random);
+  const glm::dvec3 axis(0, 0.6, 0.8);
+  const glm::dquat nudge = glm::angleAxis(2e-7, axis);
+  const glm::dquat far = half_turn ? glm::dquat(0, 1, 0, 0) : glm::angleAxis(2.6, axis);
+  const std::array<glm::dquat, 5> partners{a, -a, a * nudge, -(a * nudge), a * far};
+  std::vector<InterpolationCase> out;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (i < 3 * partners.size()) {
+      out.push_back({a, partners[i / 3], std::array{0.0, 1.0, 0.5}[i % 3]});
+    } else {
+      const glm::dquat q0 = uniform_rotation(random);
+      // Without half turns, pairs are at most 150 degrees apart.
+      const glm::dquat q1 = half_turn ? uniform_rotation(random)
+                                      : q0 * glm::angleAxis(random.uniform(0, 2.6), random_axis(random));
+      out.push_back({q0, q1, random.uniform()});
+    }
+  }
+  return out;
+}
+
 Records interpolation_inputs(std::size_t n, const RecordParams&, std::uint64_t seed) {
   Records r;
   r.count = n;
-  Random random(seed);
-  const glm::dquat a = uniform_rotation(random);
-  const glm::dquat nudge = glm::angleAxis(2e-7, glm::dvec3(0, 0.6, 0.8));
-  const std::array<glm::dquat, 5> partners{a, -a, a * nudge, -(a * nudge),
-                                           a * glm::dquat(0, 1, 0, 0)};
-  for (std::size_t i = 0; i < n; ++i) {
-    glm::dquat q0 = a;
-    glm::dquat q1;
-    double t = 0;
-    if (i < 3 * partners.size()) {
-      q1 = partners[i / 3];
-      t = std::array{0.0, 1.0, 0.5}[i % 3];
-    } else {
-      q0 = uniform_rotation(random);
-      q1 = uniform_rotation(random);
-      t = random.uniform();
-    }
+  for (const auto& [q0, q1, t] : interpolation_cases(n, seed, true)) {
     push(r.in0, {q0.x, q0.y, q0.z, q0.w, q1.x, q1.y, q1.z, q1.w});
     push(r.in1, {t});
   }
   return r;
+}
+
+Records euler_lerp_inputs(std::size_t n, const RecordParams&, std::uint64_t seed) {
+  Records r;
+  r.count = n;
+  math::Glsl<double> lib;
+  for (const auto& [q0, q1, t] : interpolation_cases(n, seed, true)) {
+    const glm::dvec4 e0 = lib.quat_to_euler(glm::dvec4(q0.x, q0.y, q0.z, q0.w), 0, 1, 2);
+    const glm::dvec4 e1 = lib.quat_to_euler(glm::dvec4(q1.x, q1.y, q1.z, q1.w), 0, 1, 2);
+    push(r.in0, {e0.x, e0.y, e0.z, e1.x, e1.y, e1.z});
+    push(r.in1, {t});
+  }
+  return r;
+}
+
+Records mat3_lerp_inputs(std::size_t n, const RecordParams&, std::uint64_t seed) {
+  Records r;
+  r.count = n;
+  for (const auto& [q0, q1, t] : interpolation_cases(n, seed, false)) {
+    for (const glm::dquat& q : {q0, q1}) {
+      const glm::dmat3 m = glm::mat3_cast(q);
+      push(r.in0, {m[0][0], m[0][1], m[0][2], m[1][0], m[1][1], m[1][2], m[2][0], m[2][1], m[2][2]});
+    }
+    push(r.in1, {t});
+  }
+  return r;
+}
+
+double euler_lerp_error(const RecordParams&, const double* in0, const double* in1, const double*,
+                        const double* out) {
+  const double t = in1[0];
+  const glm::dvec3 e = vec3_at(in0) * (1 - t) + vec3_at(in0 + 3) * t;
+  return quat_distance_up_to_sign(quat_at(out), glm::quat_cast(euler_matrix({0, 1, 2}, e))) / kEps;
+}
+
+double mat3_lerp_error(const RecordParams&, const double* in0, const double* in1, const double*,
+                       const double* out) {
+  const double t = in1[0];
+  const glm::dmat3 m = mat3_at(in0) * (1 - t) + mat3_at(in0 + 9) * t;
+  return quat_distance_up_to_sign(quat_at(out), glm::quat_cast(glm::orthonormalize(m))) / kEps;
 }
 
 glm::dquat slerp(const glm::dquat& q0, const glm::dquat& q1, double t) {

@@ -60,8 +60,20 @@ double so2_exp_error(const RecordParams&, const double* in0, const double*, cons
 double so2_log_error(const RecordParams&, const double* in0, const double*, const double*,
                      const double* out);
 
-// Interpolation: in0 = (q0, q1), in1 = t.
+// Interpolation: in0 = (q0, q1), in1 = t; the Euler lerp takes their XYZ angles, the matrix
+// lerp their matrices.
+struct InterpolationCase {
+  glm::dquat q0, q1;
+  double t;
+};
+std::vector<InterpolationCase> interpolation_cases(std::size_t n, std::uint64_t seed, bool half_turn);
 Records interpolation_inputs(std::size_t n, const RecordParams&, std::uint64_t seed);
+Records euler_lerp_inputs(std::size_t n, const RecordParams&, std::uint64_t seed);
+Records mat3_lerp_inputs(std::size_t n, const RecordParams&, std::uint64_t seed);
+double euler_lerp_error(const RecordParams&, const double* in0, const double* in1, const double*,
+                        const double* out);
+double mat3_lerp_error(const RecordParams&, const double* in0, const double* in1, const double*,
+                       const double* out);
 glm::dquat slerp(const glm::dquat& q0, const glm::dquat& q1, double t);  // q0 (q0^-1 q1)^t
 double slerp_error(const RecordParams&, const double* in0, const double* in1, const double*,
                    const double* out);

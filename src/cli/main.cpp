@@ -8,8 +8,10 @@
 #include <iostream>
 
 #include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
 
 #include "cli/points.hpp"
+#include "lecture/experiments.hpp"
 #include "math/rotation_input.hpp"
 #include "suite.hpp"
 #include "table_reporter.hpp"
@@ -60,6 +62,26 @@ int list_devices_command() {
     std::printf("%-3u %-10s %-36s %-10s %-10s %s\n", d.index, d.type.c_str(), d.name.c_str(),
                 d.api_version.c_str(), d.driver_name.c_str(), d.driver_info.c_str());
   }
+  return 0;
+}
+
+// Both tables as JSON: what docs/reference.md is generated from (bench/reference.py).
+int list_kernels_json() {
+  nlohmann::json out = nlohmann::json::array();
+  for (const Kernel& k : kernels()) {
+    out.push_back({{"name", k.name}, {"table", "points"}, {"group", k.is_copy() ? "ceiling" : "uniform"},
+                   {"dim", k.dim}, {"formula", k.formula}, {"glsl", k.glsl}, {"flops", k.flops_per_point},
+                   {"error_bound", k.error_bound_eps}, {"error_unit", "eps |v|"}, {"error_bound_why", k.error_bound_why},
+                   {"precision", "f32"}});
+  }
+  for (const RecordKernel& k : record_kernels()) {
+    out.push_back({{"name", k.name}, {"table", "records"}, {"group", k.group}, {"formula", k.formula},
+                   {"glsl", k.glsl}, {"flops", k.flops}, {"error_bound", k.error_bound}, {"error_unit", k.error_unit},
+                   {"error_bound_why", k.error_bound_why}, {"bound_on_mean", k.bound_on_mean},
+                   {"precision", k.precision == Precision::f64 ? "f64" : "f32"},
+                   {"scalars_in", k.in0 + k.in1}, {"scalars_out", k.out}, {"bytes_per_element", k.bytes_per_element()}});
+  }
+  std::printf("%s\n", out.dump(2).c_str());
   return 0;
 }
 
@@ -209,7 +231,21 @@ int main_impl(int argc, char** argv) {
   CLI::App app{"rotbench: rotations on Vulkan compute, measured against native CPU references"};
   app.require_subcommand(1);
   app.add_subcommand("devices", "list Vulkan devices");
-  app.add_subcommand("kernels", "list the kernel table");
+  CLI::App* kernels_cmd = app.add_subcommand("kernels", "list the kernel tables");
+  bool kernels_json = false;
+  kernels_cmd->add_flag("--json", kernels_json, "as JSON (what docs/reference.md is generated from)");
+  CLI::App* lecture = app.add_subcommand(
+      "lecture", "measure composition drift, interpolation paths and gimbal lock, render the fractals");
+  std::string lecture_out = "results/lecture";
+  std::string lecture_device;
+  bool lecture_validation = false;
+  bool lecture_quick = false;
+  std::uint64_t lecture_seed = 1;
+  lecture->add_option("--out", lecture_out, "folder for lecture.json and the PNGs (default results/lecture)");
+  lecture->add_option("--device", lecture_device, "device index or name/driver substring");
+  lecture->add_flag("--validation", lecture_validation, "enable the Khronos validation layer");
+  lecture->add_flag("--quick", lecture_quick, "chains to 1000 steps, small images");
+  lecture->add_option("--seed", lecture_seed);
   CLI::App* run = app.add_subcommand("run", "benchmark kernels on a device (Google Benchmark --benchmark_* flags pass through)");
   run->allow_extras();
   RunFlags f;
@@ -243,8 +279,9 @@ int main_impl(int argc, char** argv) {
       ->check(CLI::Range(0.0, 10.0));
   run->add_option("--inexact-kernel", f.inexact_kernel, "test hook: drop 8 mantissa bits of this kernel's rotation");
   const std::string first = argc > 1 ? argv[1] : "";
-  if (!first.empty() && first[0] != '-' && first != "devices" && first != "kernels" && first != "run") {
-    throw Error(ExitCode::usage, std::string("unknown command '") + argv[1] + "' (devices, kernels, run)");
+  if (!first.empty() && first[0] != '-' && first != "devices" && first != "kernels" && first != "run" &&
+      first != "lecture") {
+    throw Error(ExitCode::usage, std::string("unknown command '") + argv[1] + "' (devices, kernels, run, lecture)");
   }
   try {
     app.parse(argc, argv);
@@ -255,7 +292,18 @@ int main_impl(int argc, char** argv) {
   }
   f.repetitions_given = run->count("--repetitions") > 0;
   if (app.got_subcommand("devices")) return list_devices_command();
-  if (app.got_subcommand("kernels")) return list_kernels_command();
+  if (app.got_subcommand("kernels")) return kernels_json ? list_kernels_json() : list_kernels_command();
+  if (app.got_subcommand("lecture")) {
+    const vk::Context context({lecture_device, lecture_validation});
+    std::printf("rotbench: device %u: %s (%s)\n", context.info().index, context.info().name.c_str(),
+                context.info().driver_info.c_str());
+    lecture::run_all(context, {lecture_out, lecture_quick, lecture_seed});
+    std::printf("rotbench: wrote %s/lecture.json, mandelbrot.png, julia.png\n", lecture_out.c_str());
+    if (context.validation() && context.validation_messages() > 0) {
+      throw Error(ExitCode::failure, std::to_string(context.validation_messages()) + " validation messages");
+    }
+    return 0;
+  }
   std::vector<std::string> extras = run->remaining();
   for (const std::string& e : extras) {
     if (e.rfind("--benchmark_", 0) != 0) throw Error(ExitCode::usage, "unknown argument '" + e + "'");

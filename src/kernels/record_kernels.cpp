@@ -9,11 +9,13 @@
 #include "rotbench/spirv/axis_angle_to_quat.h"
 #include "rotbench/spirv/complex_chain.h"
 #include "rotbench/spirv/complex_chain_f64.h"
+#include "rotbench/spirv/euler_lerp.h"
 #include "rotbench/spirv/euler_to_mat3.h"
 #include "rotbench/spirv/euler_to_quat.h"
 #include "rotbench/spirv/julia.h"
 #include "rotbench/spirv/mandelbrot.h"
 #include "rotbench/spirv/mat3_chain.h"
+#include "rotbench/spirv/mat3_lerp.h"
 #include "rotbench/spirv/mat3_chain_f64.h"
 #include "rotbench/spirv/mat3_to_euler.h"
 #include "rotbench/spirv/mat3_to_quat.h"
@@ -123,6 +125,12 @@ void slerp_ref(const RecordParams&, const double* in0, const double* in1, double
 void nlerp_ref(const RecordParams&, const double* in0, const double* in1, double* out) {
   F::put(out, Lib{}.quat_nlerp(F::v4(in0), F::v4(in0 + 4), F::s(in1)));
 }
+void euler_lerp_ref(const RecordParams&, const double* in0, const double* in1, double* out) {
+  F::put(out, Lib{}.euler_lerp(F::v3(in0), F::v3(in0 + 3), F::s(in1)));
+}
+void mat3_lerp_ref(const RecordParams&, const double* in0, const double* in1, double* out) {
+  F::put(out, Lib{}.mat3_lerp(F::m3(in0), F::m3(in0 + 9), F::s(in1)));
+}
 
 // The chain loop of shaders/kernels/*_chain.comp, in T.
 template <Storage S, typename T>
@@ -170,8 +178,8 @@ constexpr std::string_view kMismatch = "fraction of pixels";
 
 // The accuracy of the device's atan, which several bounds inherit.
 #define ATAN_ACCURACY                                                                       \
-  "GLSL's atan is the device's: Vulkan allows 4096 ulp; lavapipe measured <= 16 eps (Mesa " \
-  "22.3.6) and <= 28 eps (Mesa 25.0.7), where the C library stays <= 2 eps"
+  "GLSL's atan is the device's: Vulkan allows 4096 ulp; lavapipe measured up to 29 eps (Mesa " \
+  "22.3.6 and 25.0.7 alike, 2^20 inputs), where the C library stays <= 2 eps"
 
 using R = RecordKernel;
 constexpr auto f32 = Precision::f32;
@@ -265,6 +273,18 @@ const std::array kRecordKernels{
       32, 4.0, kEpsUnit,
       "the sum (3u) and normalisation (3u) of a vector of length >= 1/sqrt 2: ~6u = 3 eps", false,
       kNoParams, oracle::interpolation_inputs, nlerp_ref, oracle::nlerp_error, nullptr},
+    R{"euler_lerp", "interpolation", "q(lerp(e0, e1, t)), XYZ angles", "euler_lerp", spirv_euler_lerp, f32,
+      6, 1, 4, 0, 77, 8.0, kEpsUnit,
+      "against the same method in double: the lerp of angles (|e| <= pi: 3u relative to pi) "
+      "and euler_to_quat (6 eps): ~8 eps. Its distance from the SLERP path is the method's, "
+      "reported by `rotbench lecture`", false, kNoParams, oracle::euler_lerp_inputs, euler_lerp_ref,
+      oracle::euler_lerp_error, nullptr},
+    R{"mat3_lerp", "interpolation", "q(GramSchmidt((1-t) R0 + t R1))", "mat3_lerp", spirv_mat3_lerp, f32, 18,
+      1, 4, 0, 73, 16.0, kEpsUnit,
+      "against the same method in double: the lerp (2u), Gram-Schmidt of columns no shorter "
+      "than cos(75 deg) for pairs up to 150 degrees apart (~8u / 0.26) and Shepperd (3.5 eps): "
+      "measured with margin; a half turn apart the average is singular and no input is that far",
+      false, kNoParams, oracle::mat3_lerp_inputs, mat3_lerp_ref, oracle::mat3_lerp_error, nullptr},
     R{"quat_chain", "chain", "q <- q s, K times", "quat_multiply", spirv_quat_chain, f32, 4, 0, 4, 4, 28,
       8.0, kPerStep,
       "each Hamilton product adds <= 4u relative to |q|; the angle error grows at most linearly "

@@ -1,0 +1,100 @@
+"""`rotbench lecture --quick` and bench/lecture_report.py end to end, with the validation layer
+on: the lecture's claims hold in the measured numbers, and the report shows them.
+
+usage: test_lecture.py ROTBENCH_BINARY
+"""
+import json
+import os
+import subprocess
+import sys
+import tempfile
+import unittest
+
+REPO = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+BINARY = sys.argv.pop(1) if len(sys.argv) > 1 else "build/release/src/rotbench"
+PNG_MAGIC = b"\x89PNG\r\n\x1a\n"
+
+
+def run(*args):
+    r = subprocess.run(list(args), capture_output=True, text=True, timeout=600)
+    if r.returncode != 0:
+        raise AssertionError(f"{args} exited {r.returncode}: {r.stderr[-2000:]}")
+    return r
+
+
+class Lecture(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        cls.tmp = tempfile.TemporaryDirectory()
+        cls.out = cls.tmp.name
+        run(BINARY, "lecture", "--quick", "--validation", "--out", cls.out)
+        cls.suite = os.path.join(cls.out, "suite.json")
+        run(BINARY, "run", "--kernels", "copy,pp_*,mandelbrot", "--layouts", "packed", "--no-cpu",
+            "--points", "65536", "--repetitions", "2", "--json", cls.suite)
+        run("/usr/bin/python3", os.path.join(REPO, "bench", "lecture_report.py"), cls.out,
+            "--suite", cls.suite, "--command", "rotbench lecture --quick")
+        with open(os.path.join(cls.out, "lecture.json")) as f:
+            cls.j = json.load(f)
+        with open(os.path.join(cls.out, "LECTURE.md")) as f:
+            cls.md = f.read()
+
+    @classmethod
+    def tearDownClass(cls):
+        cls.tmp.cleanup()
+
+    def drift(self, kernel, steps, every):
+        return next(r for r in self.j["composition_drift"]["rows"]
+                    if (r["kernel"], r["steps"], r["renormalize_every"]) == (kernel, steps, every))
+
+    def test_float_drift_grows_with_k_and_renormalisation_holds_the_group(self):
+        for kernel in ("quat_chain", "complex_chain", "mat3_chain"):
+            never = self.drift(kernel, 1000, 0)
+            self.assertGreater(never["scale_drift_max"], 10 * self.drift(kernel, 1, 0)["scale_drift_max"])
+            self.assertLess(self.drift(kernel, 1000, 1)["scale_drift_max"], 1e-6)
+            self.assertLess(never["angle_error_max_rad"], 1000 * 8 * 2 ** -23)  # the declared bound
+        self.assertGreater(self.drift("mat3_chain", 1000, 0)["orthogonality_drift_max"], 1e-6)
+        self.assertLess(self.drift("mat3_chain", 1000, 1)["orthogonality_drift_max"], 1e-6)
+        # float64 chains drift about 2^29 times less.
+        self.assertLess(self.drift("quat_chain_f64", 1000, 0)["scale_drift_max"], 1e-12)
+
+    def test_slerp_is_the_reference_path_and_the_others_are_not(self):
+        m = {x["method"]: x for x in self.j["interpolation"]["methods"]}
+        self.assertLess(m["slerp"]["path_deviation_max_rad"], 1e-5)
+        self.assertLess(m["slerp"]["speed_unevenness_max"], 1e-3)
+        self.assertLess(m["nlerp"]["path_deviation_max_rad"], 0.2)  # the same arc, other speed
+        self.assertGreater(m["nlerp"]["speed_unevenness_max"], 0.05)
+        self.assertGreater(m["euler_lerp"]["path_deviation_max_rad"], 0.1)
+
+    def test_gimbal_lock_is_rank_two_and_extraction_flags_it(self):
+        g = self.j["gimbal_lock"]
+        at90 = next(r for r in g["jacobian"] if r["theta_y_degrees"] == 90)
+        self.assertLess(abs(at90["det"]), 1e-12)
+        self.assertLess(at90["angle_between_x_and_z_axes_degrees"], 1e-6)
+        exact = next(r for r in g["extraction"] if r["theta_y_offset_from_90_degrees_rad"] == 0)
+        self.assertTrue(exact["lock"])
+        self.assertEqual(exact["angles"][2], 0.0)
+        far = next(r for r in g["extraction"] if r["theta_y_offset_from_90_degrees_rad"] == 0.1)
+        self.assertFalse(far["lock"])
+        for r in g["extraction"]:
+            self.assertLess(r["matrix_error_eps"], 128)
+
+    def test_fractals_are_pngs_and_mostly_match_float64(self):
+        for f in self.j["fractals"]:
+            with open(os.path.join(self.out, f["png"]), "rb") as png:
+                self.assertEqual(png.read(8), PNG_MAGIC)
+            self.assertLess(f["pixels_differing_from_float64"], 0.05)
+            self.assertGreater(f["iterations_total"], f["width"] * f["height"])
+
+    def test_report_has_every_section_and_the_storage_verdict(self):
+        for heading in ("Per-point rotations", "Composition drift", "Interpolation", "Gimbal lock",
+                        "Complex iteration"):
+            self.assertIn("## " + heading, self.md)
+        self.assertIn("`pp_quat` runs at", self.md)
+        self.assertIn("rotbench lecture --quick", self.md)
+        for png in ("drift.png", "interpolation.png"):
+            with open(os.path.join(self.out, png), "rb") as f:
+                self.assertEqual(f.read(8), PNG_MAGIC)
+
+
+if __name__ == "__main__":
+    unittest.main(verbosity=2)
