@@ -20,6 +20,9 @@ find_package(nlohmann_json REQUIRED)
 find_package(Threads REQUIRED)
 
 add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
+# The float CPU references are the formulas as written: no a*b + c contracted into an FMA (GCC
+# contracts by default in C++), whatever vector ISA a function is compiled for.
+add_compile_options(-ffp-contract=off)
 if(ROTBENCH_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
   add_link_options(-fsanitize=address,undefined)

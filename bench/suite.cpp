@@ -30,6 +30,10 @@ namespace rotbench {
 
 namespace {
 
+// The catalogue's inputs are generated, kept and checked in double on the host: its cases stop
+// at 2^22 elements.
+constexpr std::size_t kMaxRecordElements = std::size_t{1} << 22;
+
 // Device memory kept for cached cases; past it the cache is emptied before a new case.
 constexpr std::size_t kCacheBytes = std::size_t{6} << 30;
 
@@ -369,7 +373,7 @@ void Suite::cpu_case(benchmark::State& state, const std::string& name, const std
 std::size_t record_elements(const RecordKernel& kernel, std::size_t n) {
   if (kernel.group == "chain") return std::max<std::size_t>(1024, n / 1024);
   if (kernel.group == "fractal") return std::max<std::size_t>(1024, n / 64);
-  return n;
+  return std::min(n, kMaxRecordElements);
 }
 
 // A record kernel's case: its inputs, its run and the checked result of the first run.

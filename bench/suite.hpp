@@ -90,7 +90,8 @@ RotationParams case_params(const Kernel& kernel, const glm::dquat& rotation, boo
 
 // Elements of a record kernel's case of n points: the per-point, conversion, map and
 // interpolation kernels take one element per point; a chain element is K = 1000 steps and a
-// fractal pixel up to 256 iterations, so they take n / 1024 and n / 64 (at least 1024).
+// fractal pixel up to 256 iterations, so they take n / 1024 and n / 64 (at least 1024); the
+// others stop at 2^22 elements (their inputs and oracles are computed in double on the host).
 std::size_t record_elements(const RecordKernel& kernel, std::size_t n);
 
 }  // namespace rotbench

@@ -30,11 +30,12 @@ std::vector<double> cpu_output(const RecordKernel& k, const RecordParams& p, con
 std::vector<std::size_t> sizes_for(const RecordKernel& k) {
   if (k.group == "chain") return {1, 63, 4099};
   if (k.group == "fractal") return {1, 20000};
-  return {1, 63, 100003};
+  return {1, 63, 4099, 100003};
 }
 
-std::vector<RecordParams> params_for(const RecordKernel& k) {
-  if (k.name.starts_with("euler_to") || k.name == "mat3_to_euler") {
+// The Euler kernels in all 24 conventions (at the smaller sizes; the largest runs the default).
+std::vector<RecordParams> params_for(const RecordKernel& k, std::size_t n) {
+  if ((k.name.starts_with("euler_to") || k.name == "mat3_to_euler") && n < 10000) {
     std::vector<RecordParams> all;
     for (const math::EulerOrder& o : math::kEulerOrders) all.push_back(oracle::euler_params(o));
     return all;
@@ -63,7 +64,7 @@ TEST_P(RecordKernelOnDevice, MatchesOracleWithinBound) {
     for (std::size_t n : sizes_for(k)) {
       SCOPED_TRACE("elements " + std::to_string(n));
       RecordRun run(context, k, n);
-      for (const RecordParams& p : params_for(k)) {
+      for (const RecordParams& p : params_for(k, n)) {
         SCOPED_TRACE("params " + std::to_string(p[0]) + " " + std::to_string(p[1]) + " " +
                      std::to_string(p[2]));
         const Records records = k.inputs(n, p, 7);

@@ -27,6 +27,7 @@ vec4 quat_nlerp(vec4 q0, vec4 q1, real t) {
 
 // The two interpolations the lecture warns about, for comparison with SLERP. Both return the
 // rotation as a quaternion.
+
 // Euler-angle lerp (order XYZ, R = Rx Ry Rz): "strange-looking paths, non-uniform rotation
 // speed" (lecture, "Interpolating Rotations"). Needs conversions.glsl.
 vec4 euler_lerp(vec3 e0, vec3 e1, real t) { return euler_to_quat(0, 1, 2, e0 * (real(1) - t) + e1 * t); }

@@ -17,8 +17,18 @@ struct StridedArrays {
   std::size_t stride;
 };
 
+// Compiled for AVX-512, AVX2 and the x86-64 baseline, chosen at load time by the CPU
+// (function multiversioning), so the reference uses the vector width of the machine it runs on
+// as llvmpipe does, and the binary still runs everywhere. No FMA target: a contracted a*b + c
+// would no longer be the shader formula's rounding.
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(__SANITIZE_ADDRESS__)
+#define ROTBENCH_SIMD_CLONES __attribute__((target_clones("avx512f", "avx2", "default")))
+#else
+#define ROTBENCH_SIMD_CLONES
+#endif
+
 template <auto Reference>
-void apply_batch(const RotationParams& params, const StridedArrays& a, std::size_t begin,
+ROTBENCH_SIMD_CLONES void apply_batch(const RotationParams& params, const StridedArrays& a, std::size_t begin,
                  std::size_t end, int dim) {
   const std::size_t s = a.stride;
   if (dim == 3) {

@@ -15,8 +15,14 @@ BINARY = sys.argv.pop(1) if len(sys.argv) > 1 else "build/release/src/rotbench"
 PNG_MAGIC = b"\x89PNG\r\n\x1a\n"
 
 
-def run(*args):
-    r = subprocess.run(list(args), capture_output=True, text=True, timeout=600)
+# Under the sanitizer build, LeakSanitizer reports what the validation layer allocates from
+# modules unloaded by exit ("<unknown module>" frames); the runs with the layer turn it off, and
+# one run without the layer keeps rotbench's own code leak-checked.
+LAYER_ENV = dict(os.environ, ASAN_OPTIONS="detect_leaks=0")
+
+
+def run(*args, env=None):
+    r = subprocess.run(list(args), capture_output=True, text=True, timeout=600, env=env)
     if r.returncode != 0:
         raise AssertionError(f"{args} exited {r.returncode}: {r.stderr[-2000:]}")
     return r
@@ -27,10 +33,11 @@ class Lecture(unittest.TestCase):
     def setUpClass(cls):
         cls.tmp = tempfile.TemporaryDirectory()
         cls.out = cls.tmp.name
-        run(BINARY, "lecture", "--quick", "--validation", "--out", cls.out)
+        run(BINARY, "lecture", "--quick", "--out", os.path.join(cls.out, "leak-checked"))
+        run(BINARY, "lecture", "--quick", "--validation", "--out", cls.out, env=LAYER_ENV)
         cls.suite = os.path.join(cls.out, "suite.json")
         run(BINARY, "run", "--kernels", "copy,pp_*,mandelbrot", "--layouts", "packed", "--no-cpu",
-            "--points", "65536", "--repetitions", "2", "--json", cls.suite)
+            "--points", "65536", "--repetitions", "2", "--validation", "--json", cls.suite, env=LAYER_ENV)
         run("/usr/bin/python3", os.path.join(REPO, "bench", "lecture_report.py"), cls.out,
             "--suite", cls.suite, "--command", "rotbench lecture --quick")
         with open(os.path.join(cls.out, "lecture.json")) as f:

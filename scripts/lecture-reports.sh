@@ -1,0 +1,24 @@
+#!/usr/bin/env bash
+# The committed lecture results and the GPU math reference: on both lavapipes of this machine,
+# `rotbench lecture` (drift, interpolation, gimbal lock, fractals) and the lecture catalogue's
+# benchmarks, rendered as results/lecture/<driver>/LECTURE.md; then docs/reference.md from the
+# kernel tables, these runs and the reference runs of scripts/reference-reports.sh.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+export XDG_RUNTIME_DIR=${XDG_RUNTIME_DIR:-/tmp}
+rotbench=build/release/src/rotbench
+catalogue="copy,pp_*,*_to_*,so*,*lerp,*chain*,mandelbrot,julia"
+command="bash scripts/lecture-reports.sh"
+suites=()
+for driver in "Mesa 22.3.6" "Mesa 25.0.7"; do
+  out="results/lecture/lavapipe-${driver// /-}"
+  mkdir -p "$out"
+  "$rotbench" lecture --device "$driver" --out "$out"
+  "$rotbench" run --device "$driver" --kernels "$catalogue" --layouts packed --no-cpu \
+    --points 1Mi,4Mi --repetitions 5 --json "$out/catalogue.json"
+  /usr/bin/python3 bench/lecture_report.py "$out" --suite "$out/catalogue.json" --command "$command"
+  suites+=("$out/catalogue.json")
+done
+"$rotbench" kernels --json > results/lecture/kernels.json
+/usr/bin/python3 bench/reference.py results/lecture/kernels.json results/runs/lavapipe-Mesa-*.json \
+  "${suites[@]}" --out docs/reference.md --command "$command"
