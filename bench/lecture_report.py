@@ -105,20 +105,36 @@ def catalogue_section(records: dict) -> str:
 
 def drift_section(lecture: dict) -> str:
     drift = lecture["composition_drift"]
-    rows = []
-    for r in drift["rows"]:
-        rows.append([f"`{r['kernel']}`", r["precision"], f"{r['steps']:,}",
-                     r["renormalize_every"] or "never", report.fmt(r["angle_error_max_rad"], ".2e"),
-                     report.fmt(r["angle_error_median_rad"], ".2e"), report.fmt(r["scale_drift_max"], ".2e"),
-                     report.fmt(r["orthogonality_drift_max"], ".2e") if r["kernel"].startswith("mat3") else "-",
-                     report.fmt(r["det_drift_max"], ".2e") if r["kernel"].startswith("mat3") else "-"])
+    rows = drift["rows"]
+    steps = sorted({r["steps"] for r in rows})
+    everies = sorted({r["renormalize_every"] for r in rows})
+    kernels = list(dict.fromkeys(r["kernel"] for r in rows))
+    by = {(r["kernel"], r["renormalize_every"], r["steps"]): r for r in rows}
+    angle_rows, group_rows = [], []
+    for kernel in kernels:
+        for every in everies:
+            label = [f"`{kernel}`", "never" if every == 0 else f"every {every}"]
+            cells = [report.fmt(by[(kernel, every, k)]["angle_error_max_rad"], ".2e") if (kernel, every, k) in by
+                     else "-" for k in steps]
+            angle_rows.append(label + cells)
+            last = max((k for k in steps if (kernel, every, k) in by), default=None)
+            if last is None:
+                continue
+            r = by[(kernel, every, last)]
+            matrix = kernel.startswith("mat3")
+            group_rows.append(label + [f"{last:,}", report.fmt(r["scale_drift_max"], ".2e"),
+                                       report.fmt(r["orthogonality_drift_max"], ".2e") if matrix else "-",
+                                       report.fmt(r["det_drift_max"], ".2e") if matrix else "-"])
     skipped = "".join(f"\n\nSkipped `{s['kernel']}`: {s['reason']}." for s in drift["skipped"])
     return (f"{drift['elements']} random steps per row, each composed K times from the identity on "
-            "the device; angle error against the exact K-fold rotation (the rotation by K times "
-            "the step's angle), in radians.\n\n" +
-            report.md_table(["kernel", "precision", "K", "renormalise every", "angle err max",
-                             "angle err median", "|q| - 1 or column norm - 1", "||R^T R - I||", "|det R - 1|"],
-                            rows) + skipped + "\n")
+            "the device, renormalised never, every step or every 100 steps (`quat_renormalize`, "
+            "`mat3_renormalize` (Gram-Schmidt), `complex_renormalize` (2 / (1 + |z|^2)) in "
+            "`shaders/lib/composition.glsl`). Max angle error against the exact K-fold rotation "
+            "(the rotation by K times the step's angle), in radians:\n\n" +
+            report.md_table(["kernel", "renormalised"] + [f"K = {k:,}" for k in steps], angle_rows) +
+            "\n\nHow far the result left the rotation group at the largest K (max over elements):\n\n" +
+            report.md_table(["kernel", "renormalised", "K", "|q| - 1 or column norm - 1", "||R^T R - I||",
+                             "|det R - 1|"], group_rows) + skipped + "\n")
 
 
 def plot_drift(lecture: dict) -> bytes:
