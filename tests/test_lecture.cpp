@@ -28,7 +28,8 @@ double max_diff(const glm::dmat3& a, const glm::dmat3& b) {
 }
 
 // Rows as written on paper; GLM is column-major.
-glm::dmat3 rows(double a, double b, double c, double d, double e, double f, double g, double h, double i) {
+glm::dmat3 rows(double a, double b, double c, double d, double e, double f, double g, double h,
+                double i) {
   return glm::transpose(glm::dmat3(a, b, c, d, e, f, g, h, i));
 }
 
@@ -54,7 +55,7 @@ TEST(Lecture, EulerXYZIsTheLecturesProduct) {
   const double x = 0.3, y = -1.1, z = 2.5;
   const double cx = std::cos(x), sx = std::sin(x), cy = std::cos(y), sy = std::sin(y);
   const double cz = std::cos(z), sz = std::sin(z);
-  const glm::dmat3 lecture = rows(cy * cz, -cy * sz, sy,                                //
+  const glm::dmat3 lecture = rows(cy * cz, -cy * sz, sy,                                     //
                                   cz * sx * sy + cx * sz, cx * cz - sx * sy * sz, -cy * sx,  //
                                   -cx * cz * sy + sx * sz, cz * sx + cx * sy * sz, cx * cy);
   EXPECT_LT(max_diff(euler(0, 1, 2, {x, y, z}), lecture), 1e-15);
@@ -63,7 +64,8 @@ TEST(Lecture, EulerXYZIsTheLecturesProduct) {
 // At theta_y = pi/2, R depends on theta_x + theta_z only (lecture, "Gimbal Lock, continued").
 TEST(Lecture, GimbalLockMatrixDependsOnTheSumOnly) {
   for (double s : {0.0, 0.4, -2.0}) {
-    const glm::dmat3 locked = rows(0, 0, 1, std::sin(s), std::cos(s), 0, -std::cos(s), std::sin(s), 0);
+    const glm::dmat3 locked =
+        rows(0, 0, 1, std::sin(s), std::cos(s), 0, -std::cos(s), std::sin(s), 0);
     for (double x : {-1.0, 0.25, 3.0}) {
       EXPECT_LT(max_diff(euler(0, 1, 2, {x, kPi / 2, s - x}), locked), 1e-15);
     }
@@ -79,7 +81,8 @@ glm::dmat3 angular_jacobian(glm::dvec3 t) {
     glm::dvec3 a = t, b = t;
     a[k] += h;
     b[k] -= h;
-    const glm::dmat3 w = (euler(0, 1, 2, a) - euler(0, 1, 2, b)) * (1 / (2 * h)) * glm::transpose(euler(0, 1, 2, t));
+    const glm::dmat3 w =
+        (euler(0, 1, 2, a) - euler(0, 1, 2, b)) * (1 / (2 * h)) * glm::transpose(euler(0, 1, 2, t));
     j[k] = glm::dvec3(w[1][2], w[2][0], w[0][1]);  // the skew matrix's axial vector
   }
   return j;
@@ -103,7 +106,8 @@ TEST(Euler, ExtractionRoundTripsInEveryConventionIncludingGimbalLock) {
     const auto ax = order.intrinsic_axes();
     const double lock = order.proper() ? 0.0 : kPi / 2;
     for (int i = 0; i < 200; ++i) {
-      glm::dvec3 t(random.uniform(-kPi, kPi), order.proper() ? random.uniform(0, kPi) : random.uniform(-kPi / 2, kPi / 2),
+      glm::dvec3 t(random.uniform(-kPi, kPi),
+                   order.proper() ? random.uniform(0, kPi) : random.uniform(-kPi / 2, kPi / 2),
                    random.uniform(-kPi, kPi));
       if (i % 4 == 0) t.y = (i % 8 == 0 ? 1 : -1) * lock;
       if (i % 4 == 1 && order.proper()) t.y = kPi;
@@ -123,7 +127,9 @@ TEST(Euler, ExtractionRoundTripsInEveryConventionIncludingGimbalLock) {
 // z: R = Rz(c) Ry(b) Rx(a).
 TEST(Euler, IntrinsicAndExtrinsicNamesMeanWhatTheySay) {
   const glm::dvec3 t(0.1, 0.2, 0.3);
-  const auto rot = [](double a, glm::dvec3 axis) { return glm::dmat3(glm::rotate(glm::dmat4(1), a, axis)); };
+  const auto rot = [](double a, glm::dvec3 axis) {
+    return glm::dmat3(glm::rotate(glm::dmat4(1), a, axis));
+  };
   const glm::dvec3 x(1, 0, 0), y(0, 1, 0), z(0, 0, 1);
   const auto intrinsic = *math::parse_euler_order("XYZ");
   const auto extrinsic = *math::parse_euler_order("xyz");
@@ -140,10 +146,10 @@ TEST(Euler, IntrinsicAndExtrinsicNamesMeanWhatTheySay) {
 TEST(Shepperd, EachComponentLargestInTurn) {
   const glm::dvec3 axis = glm::normalize(glm::dvec3(0.3, -0.2, 0.1));
   const std::array<glm::dquat, 4> cases{
-      glm::angleAxis(0.4, axis),                                   // w
-      glm::angleAxis(2.9, glm::normalize(glm::dvec3(1, 0.2, 0.1))),  // x
+      glm::angleAxis(0.4, axis),                                      // w
+      glm::angleAxis(2.9, glm::normalize(glm::dvec3(1, 0.2, 0.1))),   // x
       glm::angleAxis(3.0, glm::normalize(glm::dvec3(0.1, -1, 0.3))),  // y
-      glm::angleAxis(kPi, glm::normalize(glm::dvec3(0.2, 0.1, 1)))};   // z, a half turn
+      glm::angleAxis(kPi, glm::normalize(glm::dvec3(0.2, 0.1, 1)))};  // z, a half turn
   for (int largest = 0; largest < 4; ++largest) {
     const glm::dquat q = cases[static_cast<std::size_t>(largest)];
     const glm::dvec4 got = D{}.mat3_to_quat(glm::mat3_cast(q));

@@ -14,7 +14,7 @@ struct RecordErrors {
   double max = 0;
   double mean = 0;
   double rms = 0;
-  Drift max_drift;            // chain kernels
+  Drift max_drift;  // chain kernels
   // The figure the kernel's bound applies to: the mean or the maximum.
   double bounded(const RecordKernel& k) const { return k.bound_on_mean ? mean : max; }
 };

@@ -28,7 +28,9 @@ template <typename Real = float>
 void push(std::vector<double>& v, std::initializer_list<double> values) {
   for (double x : values) v.push_back(static_cast<double>(static_cast<Real>(x)));
 }
-void push_truth(std::vector<double>& v, const glm::dquat& q) { v.insert(v.end(), {q.x, q.y, q.z, q.w}); }
+void push_truth(std::vector<double>& v, const glm::dquat& q) {
+  v.insert(v.end(), {q.x, q.y, q.z, q.w});
+}
 
 glm::dquat quat_at(const double* p) { return {p[3], p[0], p[1], p[2]}; }  // (x, y, z, w) -> GLM
 glm::dvec3 vec3_at(const double* p) { return {p[0], p[1], p[2]}; }
@@ -63,11 +65,11 @@ glm::dquat rotation_of_vector(const glm::dvec3& w) {
 // quaternion component in turn), a half turn with w = -0.0, near-identity and near-half turns.
 std::vector<glm::dquat> special_rotations() {
   const glm::dvec3 diagonal = glm::normalize(glm::dvec3(1, -2, 3));
-  return {glm::dquat(1, 0, 0, 0),        glm::dquat(0, 1, 0, 0),
-          glm::dquat(0, 0, 1, 0),        glm::dquat(0, 0, 0, 1),
-          glm::dquat(-0.0, 0.6, 0, 0.8), glm::angleAxis(kPi, diagonal),
+  return {glm::dquat(1, 0, 0, 0),         glm::dquat(0, 1, 0, 0),
+          glm::dquat(0, 0, 1, 0),         glm::dquat(0, 0, 0, 1),
+          glm::dquat(-0.0, 0.6, 0, 0.8),  glm::angleAxis(kPi, diagonal),
           glm::angleAxis(1e-6, diagonal), glm::angleAxis(kPi - 1e-6, diagonal),
-          glm::dquat(-1, 0, 0, 0),       glm::angleAxis(2.0, diagonal) * -1.0};
+          glm::dquat(-1, 0, 0, 0),        glm::angleAxis(2.0, diagonal) * -1.0};
 }
 
 // A uniformly random unit axis: the vector part of a uniform rotation, normalised.
@@ -118,7 +120,8 @@ Records per_point_inputs(std::size_t n, const RecordParams&, std::uint64_t seed)
     glm::dquat q = qs[i];
     if constexpr (S == Storage::mat3) {
       const glm::dmat3 m = glm::mat3_cast(q);
-      push(r.in1, {m[0][0], m[0][1], m[0][2], m[1][0], m[1][1], m[1][2], m[2][0], m[2][1], m[2][2]});
+      push(r.in1,
+           {m[0][0], m[0][1], m[0][2], m[1][0], m[1][1], m[1][2], m[2][0], m[2][1], m[2][2]});
     } else if constexpr (S == Storage::quat) {
       push(r.in1, {q.x, q.y, q.z, q.w});
     } else if constexpr (S == Storage::axis_angle) {
@@ -129,7 +132,8 @@ Records per_point_inputs(std::size_t n, const RecordParams&, std::uint64_t seed)
       push(r.in1, {k.x, k.y, k.z, t});
     } else if constexpr (S == Storage::euler_xyz) {
       // The stored angles are exact: the truth is their rotation, by GLM's rotate().
-      const glm::dvec3 t(to_float(random.uniform(-kPi, kPi)), to_float(random.uniform(-kPi / 2, kPi / 2)),
+      const glm::dvec3 t(to_float(random.uniform(-kPi, kPi)),
+                         to_float(random.uniform(-kPi / 2, kPi / 2)),
                          to_float(random.uniform(-kPi, kPi)));
       push(r.in1, {t.x, t.y, t.z});
       q = glm::quat_cast(euler_matrix({0, 1, 2}, t));
@@ -149,9 +153,12 @@ Records per_point_inputs(std::size_t n, const RecordParams&, std::uint64_t seed)
 
 template Records per_point_inputs<Storage::mat3>(std::size_t, const RecordParams&, std::uint64_t);
 template Records per_point_inputs<Storage::quat>(std::size_t, const RecordParams&, std::uint64_t);
-template Records per_point_inputs<Storage::axis_angle>(std::size_t, const RecordParams&, std::uint64_t);
-template Records per_point_inputs<Storage::euler_xyz>(std::size_t, const RecordParams&, std::uint64_t);
-template Records per_point_inputs<Storage::complex>(std::size_t, const RecordParams&, std::uint64_t);
+template Records per_point_inputs<Storage::axis_angle>(std::size_t, const RecordParams&,
+                                                       std::uint64_t);
+template Records per_point_inputs<Storage::euler_xyz>(std::size_t, const RecordParams&,
+                                                      std::uint64_t);
+template Records per_point_inputs<Storage::complex>(std::size_t, const RecordParams&,
+                                                    std::uint64_t);
 template Records per_point_inputs<Storage::mat2>(std::size_t, const RecordParams&, std::uint64_t);
 
 namespace {
@@ -201,7 +208,8 @@ std::array<int, 3> axes_of(const RecordParams& p) {
 
 // Angles with the middle one at and near its gimbal-lock values (+-pi/2 for Tait-Bryan orders,
 // 0 and pi for proper Euler orders), then random.
-std::vector<glm::dvec3> euler_angles(std::size_t n, const std::array<int, 3>& axes, std::uint64_t seed) {
+std::vector<glm::dvec3> euler_angles(std::size_t n, const std::array<int, 3>& axes,
+                                     std::uint64_t seed) {
   const bool proper = axes[0] == axes[2];
   const double lock = proper ? 0 : kPi / 2;
   std::vector<glm::dvec3> out;
@@ -212,7 +220,8 @@ std::vector<glm::dvec3> euler_angles(std::size_t n, const std::array<int, 3>& ax
   out.resize(std::min(n, out.size()));
   Random random(seed);
   while (out.size() < n) {
-    out.emplace_back(random.uniform(-kPi, kPi), proper ? random.uniform(0, kPi) : random.uniform(-kPi / 2, kPi / 2),
+    out.emplace_back(random.uniform(-kPi, kPi),
+                     proper ? random.uniform(0, kPi) : random.uniform(-kPi / 2, kPi / 2),
                      random.uniform(-kPi, kPi));
   }
   for (glm::dvec3& t : out) t = glm::dvec3(glm::vec3(t));
@@ -265,7 +274,8 @@ Records axis_angle_inputs(std::size_t n, const RecordParams&, std::uint64_t seed
   Random random(seed);
   for (std::size_t i = 0; i < n; ++i) {
     const glm::dvec3 k = random_axis(random);
-    const double t = i < 4 ? std::array{0.0, kPi, -kPi, 2 * kPi}[i] : random.uniform(-2 * kPi, 2 * kPi);
+    const double t =
+        i < 4 ? std::array{0.0, kPi, -kPi, 2 * kPi}[i] : random.uniform(-2 * kPi, 2 * kPi);
     push(r.in0, {k.x, k.y, k.z, t});
     r.truth.insert(r.truth.end(), {k.x, k.y, k.z, t});
   }
@@ -276,17 +286,13 @@ Records axis_angle_inputs(std::size_t n, const RecordParams&, std::uint64_t seed
 // pi, above pi and up to 2 pi, then random directions with lengths uniform in [0, pi].
 Records rotation_vector_inputs(std::size_t n, const RecordParams&, std::uint64_t seed) {
   const double switch_at = 0x1p-7;
-  const std::array lengths{0.0,
-                           std::sqrt(static_cast<double>(std::numeric_limits<float>::min())),
-                           1e-10,
-                           switch_at * (1 - 0x1p-20),
-                           switch_at,
-                           switch_at * (1 + 0x1p-20),
-                           kPi - 1e-6,
-                           kPi,
-                           kPi + 1e-3,
-                           4.0,
-                           2 * kPi - 0.1};
+  const std::array lengths{
+      0.0,          std::sqrt(static_cast<double>(std::numeric_limits<float>::min())),
+      1e-10,        switch_at * (1 - 0x1p-20),
+      switch_at,    switch_at * (1 + 0x1p-20),
+      kPi - 1e-6,   kPi,
+      kPi + 1e-3,   4.0,
+      2 * kPi - 0.1};
   Records r;
   r.count = n;
   Random random(seed);
@@ -304,7 +310,8 @@ Records angle_inputs(std::size_t n, const RecordParams&, std::uint64_t seed) {
   r.count = n;
   Random random(seed);
   const std::array special{0.0, kPi, -kPi, kPi / 2, 1e-30, 100.0};
-  for (std::size_t i = 0; i < n; ++i) push(r.in0, {i < special.size() ? special[i] : random.uniform(-kPi, kPi)});
+  for (std::size_t i = 0; i < n; ++i)
+    push(r.in0, {i < special.size() ? special[i] : random.uniform(-kPi, kPi)});
   return r;
 }
 
@@ -340,7 +347,9 @@ double euler_to_mat3_error(const RecordParams& p, const double* in0, const doubl
 
 double euler_to_quat_error(const RecordParams& p, const double* in0, const double*, const double*,
                            const double* out) {
-  return quat_distance_up_to_sign(quat_at(out), glm::quat_cast(euler_matrix(axes_of(p), vec3_at(in0)))) / kEps;
+  return quat_distance_up_to_sign(quat_at(out),
+                                  glm::quat_cast(euler_matrix(axes_of(p), vec3_at(in0)))) /
+         kEps;
 }
 
 // The angles are judged by their matrix (at gimbal lock they are not unique); the lock flag must
@@ -350,8 +359,8 @@ double mat3_to_euler_error(const RecordParams& p, const double*, const double*, 
   const auto axes = axes_of(p);
   const bool proper = axes[0] == axes[2];
   const double slack = 1e-6;
-  const bool middle_ok = proper ? (out[1] >= -slack && out[1] <= kPi + slack)
-                                : std::abs(out[1]) <= kPi / 2 + slack;
+  const bool middle_ok =
+      proper ? (out[1] >= -slack && out[1] <= kPi + slack) : std::abs(out[1]) <= kPi / 2 + slack;
   if ((out[3] != 0 && out[3] != 1) || !middle_ok || std::abs(out[0]) > kPi + slack ||
       std::abs(out[2]) > kPi + slack) {
     return kInf;
@@ -400,7 +409,8 @@ double so2_log_error(const RecordParams&, const double* in0, const double*, cons
 // q0 and q1 first as the edge cases (q1 = q0, q1 = -q0, q1 within 1e-7 of q0 and of -q0, a half
 // turn apart, or 150 degrees for the matrix lerp, whose average of two matrices a half turn
 // apart is singular) at t = 0, 1 and 1/2, then random pairs at random t.
-std::vector<InterpolationCase> interpolation_cases(std::size_t n, std::uint64_t seed, bool half_turn) {
+std::vector<InterpolationCase> interpolation_cases(std::size_t n, std::uint64_t seed,
+                                                   bool half_turn) {
   Random random(seed);
   const glm::dquat a = uniform_rotation(random);
   const glm::dvec3 axis(0, 0.6, 0.8);
@@ -414,8 +424,9 @@ std::vector<InterpolationCase> interpolation_cases(std::size_t n, std::uint64_t 
     } else {
       const glm::dquat q0 = uniform_rotation(random);
       // Without half turns, pairs are at most 150 degrees apart.
-      const glm::dquat q1 = half_turn ? uniform_rotation(random)
-                                      : q0 * glm::angleAxis(random.uniform(0, 2.6), random_axis(random));
+      const glm::dquat q1 = half_turn
+                                ? uniform_rotation(random)
+                                : q0 * glm::angleAxis(random.uniform(0, 2.6), random_axis(random));
       out.push_back({q0, q1, random.uniform()});
     }
   }
@@ -451,7 +462,8 @@ Records mat3_lerp_inputs(std::size_t n, const RecordParams&, std::uint64_t seed)
   for (const auto& [q0, q1, t] : interpolation_cases(n, seed, false)) {
     for (const glm::dquat& q : {q0, q1}) {
       const glm::dmat3 m = glm::mat3_cast(q);
-      push(r.in0, {m[0][0], m[0][1], m[0][2], m[1][0], m[1][1], m[1][2], m[2][0], m[2][1], m[2][2]});
+      push(r.in0,
+           {m[0][0], m[0][1], m[0][2], m[1][0], m[1][1], m[1][2], m[2][0], m[2][1], m[2][2]});
     }
     push(r.in1, {t});
   }
@@ -528,24 +540,32 @@ Records chain_inputs(std::size_t n, const RecordParams&, std::uint64_t seed) {
         stored = glm::normalize(quat_at(&r.in0[4 * i]));
       } else {
         const glm::dmat3 m = glm::mat3_cast(q);
-        push<Real>(r.in0, {m[0][0], m[0][1], m[0][2], m[1][0], m[1][1], m[1][2], m[2][0], m[2][1], m[2][2]});
+        push<Real>(r.in0, {m[0][0], m[0][1], m[0][2], m[1][0], m[1][1], m[1][2], m[2][0], m[2][1],
+                           m[2][2]});
         stored = glm::quat_cast(glm::orthonormalize(mat3_at(&r.in0[9 * i])));
       }
       if (stored.w < 0) stored = -stored;
       const double s = glm::length(glm::dvec3(stored.x, stored.y, stored.z));
-      const glm::dvec3 k = s > 0 ? glm::dvec3(stored.x, stored.y, stored.z) / s : glm::dvec3(1, 0, 0);
+      const glm::dvec3 k =
+          s > 0 ? glm::dvec3(stored.x, stored.y, stored.z) / s : glm::dvec3(1, 0, 0);
       r.truth.insert(r.truth.end(), {k.x, k.y, k.z, 2 * std::atan2(s, stored.w)});
     }
   }
   return r;
 }
 
-template Records chain_inputs<Storage::quat, float>(std::size_t, const RecordParams&, std::uint64_t);
-template Records chain_inputs<Storage::quat, double>(std::size_t, const RecordParams&, std::uint64_t);
-template Records chain_inputs<Storage::mat3, float>(std::size_t, const RecordParams&, std::uint64_t);
-template Records chain_inputs<Storage::mat3, double>(std::size_t, const RecordParams&, std::uint64_t);
-template Records chain_inputs<Storage::complex, float>(std::size_t, const RecordParams&, std::uint64_t);
-template Records chain_inputs<Storage::complex, double>(std::size_t, const RecordParams&, std::uint64_t);
+template Records chain_inputs<Storage::quat, float>(std::size_t, const RecordParams&,
+                                                    std::uint64_t);
+template Records chain_inputs<Storage::quat, double>(std::size_t, const RecordParams&,
+                                                     std::uint64_t);
+template Records chain_inputs<Storage::mat3, float>(std::size_t, const RecordParams&,
+                                                    std::uint64_t);
+template Records chain_inputs<Storage::mat3, double>(std::size_t, const RecordParams&,
+                                                     std::uint64_t);
+template Records chain_inputs<Storage::complex, float>(std::size_t, const RecordParams&,
+                                                       std::uint64_t);
+template Records chain_inputs<Storage::complex, double>(std::size_t, const RecordParams&,
+                                                        std::uint64_t);
 
 // The angle between the composed rotation and the exact K-fold power, the rotation by K t about
 // k, evaluated in long double; reported per step, in eps (2^-23 rad).
@@ -569,9 +589,12 @@ double chain_error(const RecordParams& params, const double*, const double*, con
   return rotation_distance(got, exact) / (kEps * static_cast<double>(std::max(1.0L, steps)));
 }
 
-template double chain_error<Storage::quat>(const RecordParams&, const double*, const double*, const double*, const double*);
-template double chain_error<Storage::mat3>(const RecordParams&, const double*, const double*, const double*, const double*);
-template double chain_error<Storage::complex>(const RecordParams&, const double*, const double*, const double*, const double*);
+template double chain_error<Storage::quat>(const RecordParams&, const double*, const double*,
+                                           const double*, const double*);
+template double chain_error<Storage::mat3>(const RecordParams&, const double*, const double*,
+                                           const double*, const double*);
+template double chain_error<Storage::complex>(const RecordParams&, const double*, const double*,
+                                              const double*, const double*);
 
 template <Storage S>
 Drift chain_drift(const double* out) {
@@ -623,7 +646,8 @@ namespace {
 // An image of n pixels with the view's aspect ratio, padded with the view's corner point.
 Records view_inputs(std::size_t n, const glm::dvec4& view) {
   const double aspect = (view.z - view.x) / (view.w - view.y);
-  const auto width = static_cast<std::size_t>(std::max(1.0, std::floor(std::sqrt(static_cast<double>(n) * aspect))));
+  const auto width = static_cast<std::size_t>(
+      std::max(1.0, std::floor(std::sqrt(static_cast<double>(n) * aspect))));
   const std::size_t height = std::max<std::size_t>(1, n / width);
   Records r = pixel_inputs(width, height, view);
   r.count = n;
@@ -652,8 +676,8 @@ Records julia_inputs(std::size_t n, const RecordParams&, std::uint64_t) {
 // An escape count either matches the float64 iteration's or not: 1 for a mismatch, so the mean
 // is the fraction of pixels that differ (orbits near the set's boundary are chaotic, and any
 // rounding difference eventually changes their count).
-double mandelbrot_error(const RecordParams& params, const double* in0, const double*,
-                        const double*, const double* out) {
+double mandelbrot_error(const RecordParams& params, const double* in0, const double*, const double*,
+                        const double* out) {
   return out[0] == escape_count(0, {in0[0], in0[1]}, params[0]) ? 0 : 1;
 }
 

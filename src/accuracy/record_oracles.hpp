@@ -66,7 +66,8 @@ struct InterpolationCase {
   glm::dquat q0, q1;
   double t;
 };
-std::vector<InterpolationCase> interpolation_cases(std::size_t n, std::uint64_t seed, bool half_turn);
+std::vector<InterpolationCase> interpolation_cases(std::size_t n, std::uint64_t seed,
+                                                   bool half_turn);
 Records interpolation_inputs(std::size_t n, const RecordParams&, std::uint64_t seed);
 Records euler_lerp_inputs(std::size_t n, const RecordParams&, std::uint64_t seed);
 Records mat3_lerp_inputs(std::size_t n, const RecordParams&, std::uint64_t seed);
@@ -96,8 +97,8 @@ RecordParams fractal_params(int iterations, glm::dvec2 julia_c = {-0.8, 0.156});
 Records pixel_inputs(std::size_t width, std::size_t height, const glm::dvec4& view);
 Records mandelbrot_inputs(std::size_t n, const RecordParams&, std::uint64_t seed);
 Records julia_inputs(std::size_t n, const RecordParams&, std::uint64_t seed);
-double mandelbrot_error(const RecordParams& params, const double* in0, const double*,
-                        const double*, const double* out);
+double mandelbrot_error(const RecordParams& params, const double* in0, const double*, const double*,
+                        const double* out);
 double julia_error(const RecordParams& params, const double* in0, const double*, const double*,
                    const double* out);
 

@@ -21,7 +21,8 @@ struct StridedArrays {
 // (function multiversioning), so the reference uses the vector width of the machine it runs on
 // as llvmpipe does, and the binary still runs everywhere. No FMA target: a contracted a*b + c
 // would no longer be the shader formula's rounding.
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(__SANITIZE_ADDRESS__)
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && \
+    !defined(__SANITIZE_ADDRESS__)
 #define ROTBENCH_SIMD_CLONES __attribute__((target_clones("avx512f", "avx2", "default")))
 #else
 #define ROTBENCH_SIMD_CLONES

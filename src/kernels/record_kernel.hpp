@@ -32,22 +32,22 @@ struct Records {
 
 // Composition drift of one output rotation (chain kernels): how far it left the group.
 struct Drift {
-  double scale = 0;  // ||q| - 1|, ||z| - 1|, or max over columns of ||c| - 1| for a matrix
+  double scale = 0;          // ||q| - 1|, ||z| - 1|, or max over columns of ||c| - 1| for a matrix
   double orthogonality = 0;  // ||R^T R - I||_F (0 for quaternions and complex numbers)
   double det = 0;            // |det R - 1| (0 likewise)
 };
 
 struct RecordKernel {
   std::string_view name;
-  std::string_view group;    // per_point, conversion, map, interpolation, chain, fractal
+  std::string_view group;  // per_point, conversion, map, interpolation, chain, fractal
   std::string_view formula;
-  std::string_view glsl;     // the shaders/lib function the kernel calls
+  std::string_view glsl;  // the shaders/lib function the kernel calls
   std::span<const std::uint32_t> spirv;
   Precision precision;
-  int in0, in1, out;         // scalars per element in each stream (in1 = 0: no second input)
+  int in0, in1, out;  // scalars per element in each stream (in1 = 0: no second input)
   int truth_size;
-  double flops;              // per element, as the formula is written (chains: per step;
-                             // fractals: per iteration; sin, cos, atan2 and sqrt count one each)
+  double flops;  // per element, as the formula is written (chains: per step;
+                 // fractals: per iteration; sin, cos, atan2 and sqrt count one each)
   // Bound on the error against the float64 oracle, in error_unit, for the default parameters:
   // on the largest element error, or on the mean when bound_on_mean (the fractals, where an
   // escape count either matches or does not).

@@ -15,8 +15,8 @@
 #include "rotbench/spirv/julia.h"
 #include "rotbench/spirv/mandelbrot.h"
 #include "rotbench/spirv/mat3_chain.h"
-#include "rotbench/spirv/mat3_lerp.h"
 #include "rotbench/spirv/mat3_chain_f64.h"
+#include "rotbench/spirv/mat3_lerp.h"
 #include "rotbench/spirv/mat3_to_euler.h"
 #include "rotbench/spirv/mat3_to_quat.h"
 #include "rotbench/spirv/nlerp.h"
@@ -74,7 +74,8 @@ void pp_quat_ref(const RecordParams&, const double* in0, const double* in1, doub
 }
 void pp_axis_angle_ref(const RecordParams&, const double* in0, const double* in1, double* out) {
   const glm::vec4 aa = F::v4(in1);
-  F::put(out, Lib{}.rodrigues_rotate(glm::vec3(aa.x, aa.y, aa.z), std::cos(aa.w), std::sin(aa.w), F::v3(in0)));
+  F::put(out, Lib{}.rodrigues_rotate(glm::vec3(aa.x, aa.y, aa.z), std::cos(aa.w), std::sin(aa.w),
+                                     F::v3(in0)));
 }
 void pp_euler_ref(const RecordParams&, const double* in0, const double* in1, double* out) {
   F::put(out, Lib{}.euler_to_mat3(0, 1, 2, F::v3(in1)) * F::v3(in0));
@@ -147,14 +148,19 @@ void chain_ref(const RecordParams& p, const double* in0, const double*, double* 
     Io<T>::put(out, r);
   };
   if constexpr (S == Storage::quat) {
-    run(typename L::vec4(0, 0, 0, 1), Io<T>::v4(in0),
-        [&](auto a, auto b) { return lib.quat_multiply(a, b); }, [&](auto q) { return lib.quat_renormalize(q); });
+    run(
+        typename L::vec4(0, 0, 0, 1), Io<T>::v4(in0),
+        [&](auto a, auto b) { return lib.quat_multiply(a, b); },
+        [&](auto q) { return lib.quat_renormalize(q); });
   } else if constexpr (S == Storage::mat3) {
-    run(typename L::mat3(T(1)), Io<T>::m3(in0), [](auto a, auto b) { return a * b; },
+    run(
+        typename L::mat3(T(1)), Io<T>::m3(in0), [](auto a, auto b) { return a * b; },
         [&](auto m) { return lib.mat3_renormalize(m); });
   } else {
-    run(typename L::vec2(1, 0), Io<T>::v2(in0),
-        [&](auto a, auto b) { return lib.complex_multiply(a, b); }, [&](auto z) { return lib.complex_renormalize(z); });
+    run(
+        typename L::vec2(1, 0), Io<T>::v2(in0),
+        [&](auto a, auto b) { return lib.complex_multiply(a, b); },
+        [&](auto z) { return lib.complex_renormalize(z); });
   }
 }
 
@@ -177,7 +183,7 @@ constexpr std::string_view kPerStep = "eps rad per step";
 constexpr std::string_view kMismatch = "fraction of pixels";
 
 // The accuracy of the device's atan, which several bounds inherit.
-#define ATAN_ACCURACY                                                                       \
+#define ATAN_ACCURACY                                                                          \
   "GLSL's atan is the device's: Vulkan allows 4096 ulp; lavapipe measured up to 29 eps (Mesa " \
   "22.3.6 and 25.0.7 alike, 2^20 inputs), where the C library stays <= 2 eps"
 
@@ -189,6 +195,8 @@ constexpr auto f64 = Precision::f64;
 // kernel.cpp); sin/cos/atan2 of lavapipe and of the C library are not correctly rounded, and
 // GLSL leaves their accuracy to the device, so bounds with them are the measured maximum over
 // both lavapipes and the CPU with a margin, and say so.
+// One kernel per row group, fields in declaration order.
+// clang-format off
 const std::array kRecordKernels{
     // name, group, formula, glsl, spirv, precision, in0, in1, out, truth, flops, bound, unit, why,
     // bound_on_mean, params, inputs, reference, error, drift
@@ -322,6 +330,7 @@ const std::array kRecordKernels{
       spirv_julia, f32, 2, 0, 1, 0, 11, 0.05, kMismatch, "as mandelbrot", true, kFractal,
       oracle::julia_inputs, julia_ref, oracle::julia_error, nullptr},
 };
+// clang-format on
 
 }  // namespace
 

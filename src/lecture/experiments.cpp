@@ -73,8 +73,8 @@ nlohmann::json composition_drift(const vk::Context& context, const Options& opti
         Drift worst;
         for (std::size_t i = 0; i < elements; ++i) {
           const double* o = out.data() + i * static_cast<std::size_t>(k.out);
-          angle.push_back(k.error(params, records.in0.data() + i * static_cast<std::size_t>(k.in0), nullptr,
-                                  records.truth.data() + i * 4, o) *
+          angle.push_back(k.error(params, records.in0.data() + i * static_cast<std::size_t>(k.in0),
+                                  nullptr, records.truth.data() + i * 4, o) *
                           kEpsilon * K);
           const Drift d = k.drift(o);
           worst.scale = std::max(worst.scale, d.scale);
@@ -123,14 +123,17 @@ nlohmann::json interpolation_paths(const vk::Context& context, const Options& op
       for (std::size_t j = 0; j < grid; ++j) {
         const auto f = [](double x) { return static_cast<double>(static_cast<float>(x)); };
         if (name == "euler_lerp") {
-          for (const glm::dvec3& e : {angles(q0), angles(q1)}) r.in0.insert(r.in0.end(), {f(e.x), f(e.y), f(e.z)});
+          for (const glm::dvec3& e : {angles(q0), angles(q1)})
+            r.in0.insert(r.in0.end(), {f(e.x), f(e.y), f(e.z)});
         } else if (name == "mat3_lerp") {
           for (const glm::dquat& q : {q0, q1}) {
             const glm::dmat3 m = glm::mat3_cast(q);
-            for (int c = 0; c < 3; ++c) r.in0.insert(r.in0.end(), {f(m[c][0]), f(m[c][1]), f(m[c][2])});
+            for (int c = 0; c < 3; ++c)
+              r.in0.insert(r.in0.end(), {f(m[c][0]), f(m[c][1]), f(m[c][2])});
           }
         } else {
-          r.in0.insert(r.in0.end(), {f(q0.x), f(q0.y), f(q0.z), f(q0.w), f(q1.x), f(q1.y), f(q1.z), f(q1.w)});
+          r.in0.insert(r.in0.end(),
+                       {f(q0.x), f(q0.y), f(q0.z), f(q0.w), f(q1.x), f(q1.y), f(q1.z), f(q1.w)});
         }
         r.in1.push_back(static_cast<double>(j) / static_cast<double>(grid - 1));
       }
@@ -147,7 +150,9 @@ nlohmann::json interpolation_paths(const vk::Context& context, const Options& op
         const double t = static_cast<double>(j) / static_cast<double>(grid - 1);
         const glm::dquat got = quat_of(out.data() + 4 * (p * grid + j));
         worst = std::max(worst, oracle::rotation_distance(got, oracle::slerp(q0, q1, t)));
-        if (j > 0) step.push_back(oracle::rotation_distance(got, quat_of(out.data() + 4 * (p * grid + j - 1))));
+        if (j > 0)
+          step.push_back(
+              oracle::rotation_distance(got, quat_of(out.data() + 4 * (p * grid + j - 1))));
         if (p == 0) example.push_back(oracle::rotation_distance(q0, got) / total);
       }
       deviation.push_back(worst);
@@ -156,12 +161,13 @@ nlohmann::json interpolation_paths(const vk::Context& context, const Options& op
       const auto [lo, hi] = std::minmax_element(step.begin(), step.end());
       unevenness.push_back(mean > 0 ? (*hi - *lo) / mean : 0);
     }
-    methods.push_back({{"method", name},
-                       {"path_deviation_max_rad", *std::max_element(deviation.begin(), deviation.end())},
-                       {"path_deviation_median_rad", median(deviation)},
-                       {"speed_unevenness_max", *std::max_element(unevenness.begin(), unevenness.end())},
-                       {"speed_unevenness_median", median(unevenness)},
-                       {"example_fraction_of_angle", example}});
+    methods.push_back(
+        {{"method", name},
+         {"path_deviation_max_rad", *std::max_element(deviation.begin(), deviation.end())},
+         {"path_deviation_median_rad", median(deviation)},
+         {"speed_unevenness_max", *std::max_element(unevenness.begin(), unevenness.end())},
+         {"speed_unevenness_median", median(unevenness)},
+         {"example_fraction_of_angle", example}});
   }
   return {{"pairs", pairs}, {"grid", grid}, {"methods", methods}};
 }
@@ -194,7 +200,8 @@ nlohmann::json gimbal_lock(const vk::Context& context) {
   for (double d : offsets) {
     const glm::dmat3 m = oracle::euler_matrix({0, 1, 2}, {base.x, kPi / 2 - d, base.z});
     for (int c = 0; c < 3; ++c) {
-      for (int row = 0; row < 3; ++row) r.in0.push_back(static_cast<double>(static_cast<float>(m[c][row])));
+      for (int row = 0; row < 3; ++row)
+        r.in0.push_back(static_cast<double>(static_cast<float>(m[c][row])));
     }
     const glm::dquat q = glm::quat_cast(m);
     r.truth.insert(r.truth.end(), {q.x, q.y, q.z, q.w});
@@ -206,9 +213,11 @@ nlohmann::json gimbal_lock(const vk::Context& context) {
     extraction.push_back({{"theta_y_offset_from_90_degrees_rad", offsets[i]},
                           {"angles", {o[0], o[1], o[2]}},
                           {"lock", o[3] != 0},
-                          {"matrix_error_eps", k.error(params, r.in0.data() + 9 * i, nullptr, r.truth.data() + 4 * i, o)}});
+                          {"matrix_error_eps", k.error(params, r.in0.data() + 9 * i, nullptr,
+                                                       r.truth.data() + 4 * i, o)}});
   }
-  return {{"angles", {base.x, "theta_y", base.z}}, {"jacobian", jacobian}, {"extraction", extraction}};
+  return {
+      {"angles", {base.x, "theta_y", base.z}}, {"jacobian", jacobian}, {"extraction", extraction}};
 }
 
 nlohmann::json fractal_images(const vk::Context& context, const Options& options) {
@@ -241,8 +250,8 @@ nlohmann::json fractal_images(const vk::Context& context, const Options& options
       const auto sink = [](void* stream, void* data, int size) {
         static_cast<std::ostream*>(stream)->write(static_cast<const char*>(data), size);
       };
-      if (stbi_write_png_to_func(sink, &os, static_cast<int>(width), static_cast<int>(height), 3, rgb.data(),
-                                 static_cast<int>(width * 3)) == 0) {
+      if (stbi_write_png_to_func(sink, &os, static_cast<int>(width), static_cast<int>(height), 3,
+                                 rgb.data(), static_cast<int>(width * 3)) == 0) {
         throw Error(ExitCode::failure, "cannot encode " + png.string());
       }
     });
@@ -260,15 +269,18 @@ nlohmann::json fractal_images(const vk::Context& context, const Options& options
 void run_all(const vk::Context& context, const Options& options) {
   std::error_code ec;
   std::filesystem::create_directories(options.out, ec);
-  if (ec) throw Error(ExitCode::usage, "cannot create '" + options.out.string() + "': " + ec.message());
+  if (ec)
+    throw Error(ExitCode::usage, "cannot create '" + options.out.string() + "': " + ec.message());
   nlohmann::json j;
-  j["device"] = {{"name", context.info().name}, {"driver_info", context.info().driver_info},
+  j["device"] = {{"name", context.info().name},
+                 {"driver_info", context.info().driver_info},
                  {"api_version", context.info().api_version}};
   j["composition_drift"] = composition_drift(context, options);
   j["interpolation"] = interpolation_paths(context, options);
   j["gimbal_lock"] = gimbal_lock(context);
   j["fractals"] = fractal_images(context, options);
-  write_file_atomically(options.out / "lecture.json", [&](std::ostream& os) { os << j.dump(2) << "\n"; });
+  write_file_atomically(options.out / "lecture.json",
+                        [&](std::ostream& os) { os << j.dump(2) << "\n"; });
 }
 
 }  // namespace rotbench::lecture

@@ -25,7 +25,9 @@ struct EulerOrder {
     return intrinsic ? axes : std::array<int, 3>{axes[2], axes[1], axes[0]};
   }
   template <typename V>
-  V to_intrinsic(const V& t) const { return intrinsic ? t : V(t.z, t.y, t.x); }
+  V to_intrinsic(const V& t) const {
+    return intrinsic ? t : V(t.z, t.y, t.x);
+  }
 };
 
 inline constexpr std::array<EulerOrder, 24> kEulerOrders = [] {

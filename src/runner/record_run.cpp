@@ -36,7 +36,8 @@ std::span<const std::uint32_t> supported_spirv(const vk::Context& context, const
 
 }  // namespace
 
-std::optional<std::string> missing_feature(const vk::DeviceInfo& device, const RecordKernel& kernel) {
+std::optional<std::string> missing_feature(const vk::DeviceInfo& device,
+                                           const RecordKernel& kernel) {
   if (kernel.precision == Precision::f64 && !device.shader_float64) {
     return "device '" + device.name + "' lacks shaderFloat64, which " + std::string(kernel.name) +
            " needs";
@@ -60,7 +61,8 @@ RecordRun::RecordRun(const vk::Context& context, const RecordKernel& kernel, std
       fence_(context.device(), ::vk::FenceCreateInfo()) {
   if (count == 0) throw Error(ExitCode::usage, "a kernel run needs at least one element");
   if (kernel.in1 > 0) {
-    in1_.emplace(context, words(kernel, kernel.in1), count, options.memory, options.max_segment_bytes);
+    in1_.emplace(context, words(kernel, kernel.in1), count, options.memory,
+                 options.max_segment_bytes);
   }
 }
 
@@ -96,7 +98,8 @@ void RecordRun::record() {
   const std::size_t per_group =
       std::size_t{options_.variant.workgroup_size} * options_.variant.points_per_invocation;
   std::size_t max_points = std::size_t{context_.info().max_workgroups_x} * per_group;
-  if (options_.max_points_per_dispatch > 0) max_points = std::min(max_points, options_.max_points_per_dispatch);
+  if (options_.max_points_per_dispatch > 0)
+    max_points = std::min(max_points, options_.max_points_per_dispatch);
   std::vector<const vk::PointStorage*> streams = inputs;
   streams.push_back(&out_);
   for (std::size_t first = 0; first < count_;) {
@@ -105,11 +108,12 @@ void RecordRun::record() {
       const std::size_t seg = s->segment_points();
       n = std::min(n, (first / seg + 1) * seg - first);
     }
-    vk::RecordPushConstants push{params_, {}, out_.address(0, first), static_cast<std::uint32_t>(n), 0};
+    vk::RecordPushConstants push{
+        params_, {}, out_.address(0, first), static_cast<std::uint32_t>(n), 0};
     push.src[0] = in0_.address(0, first);
     push.src[1] = in1_ ? in1_->address(0, first) : push.src[0];
-    cmd.pushConstants<vk::RecordPushConstants>(*pipeline_.layout(), ::vk::ShaderStageFlagBits::eCompute,
-                                               0, push);
+    cmd.pushConstants<vk::RecordPushConstants>(*pipeline_.layout(),
+                                               ::vk::ShaderStageFlagBits::eCompute, 0, push);
     cmd.dispatch(static_cast<std::uint32_t>((n + per_group - 1) / per_group), 1, 1);
     first += n;
   }

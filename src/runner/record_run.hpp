@@ -48,6 +48,7 @@ class RecordRun {
 };
 
 // Why this device cannot run the kernel, or nothing when it can.
-std::optional<std::string> missing_feature(const vk::DeviceInfo& device, const RecordKernel& kernel);
+std::optional<std::string> missing_feature(const vk::DeviceInfo& device,
+                                           const RecordKernel& kernel);
 
 }  // namespace rotbench

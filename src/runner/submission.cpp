@@ -8,8 +8,8 @@ namespace rotbench {
 
 ::vk::raii::CommandBuffer allocate_commands(const vk::Context& context) {
   ::vk::raii::CommandBuffers buffers(
-      context.device(),
-      ::vk::CommandBufferAllocateInfo(*context.command_pool(), ::vk::CommandBufferLevel::ePrimary, 1));
+      context.device(), ::vk::CommandBufferAllocateInfo(*context.command_pool(),
+                                                        ::vk::CommandBufferLevel::ePrimary, 1));
   return std::move(buffers[0]);
 }
 
@@ -19,7 +19,8 @@ namespace rotbench {
 }
 
 void memory_barrier(const ::vk::raii::CommandBuffer& cmd, ::vk::PipelineStageFlags src_stage,
-                    ::vk::AccessFlags src, ::vk::PipelineStageFlags dst_stage, ::vk::AccessFlags dst) {
+                    ::vk::AccessFlags src, ::vk::PipelineStageFlags dst_stage,
+                    ::vk::AccessFlags dst) {
   cmd.pipelineBarrier(src_stage, dst_stage, {}, ::vk::MemoryBarrier(src, dst), {}, {});
 }
 
@@ -37,7 +38,8 @@ void poison(const vk::Context& context, const ::vk::raii::Fence& fence, vk::Poin
   submit_and_wait(context, fence, cmd, timeout, "poisoning the output", case_name);
 }
 
-void record_run_start(const ::vk::raii::CommandBuffer& cmd, std::span<const vk::PointStorage* const> inputs,
+void record_run_start(const ::vk::raii::CommandBuffer& cmd,
+                      std::span<const vk::PointStorage* const> inputs,
                       const ::vk::raii::QueryPool& queries) {
   bool staged = false;
   for (const vk::PointStorage* in : inputs) {
@@ -45,7 +47,8 @@ void record_run_start(const ::vk::raii::CommandBuffer& cmd, std::span<const vk::
     staged = staged || in->staged();
   }
   if (staged) {
-    memory_barrier(cmd, ::vk::PipelineStageFlagBits::eTransfer, ::vk::AccessFlagBits::eTransferWrite,
+    memory_barrier(cmd, ::vk::PipelineStageFlagBits::eTransfer,
+                   ::vk::AccessFlagBits::eTransferWrite,
                    ::vk::PipelineStageFlagBits::eComputeShader, ::vk::AccessFlagBits::eShaderRead);
   }
   if (*queries) {
@@ -82,8 +85,9 @@ void submit_and_wait(const vk::Context& context, const ::vk::raii::Fence& fence,
     const ::vk::Result r =
         context.device().waitForFences(*fence, VK_TRUE, static_cast<std::uint64_t>(ns));
     if (r == ::vk::Result::eTimeout) {
-      throw Error(ExitCode::timeout, "fence wait timed out after " + std::to_string(timeout.count()) +
-                                         " ms " + std::string(what) + " (" + case_name + ")");
+      throw Error(ExitCode::timeout, "fence wait timed out after " +
+                                         std::to_string(timeout.count()) + " ms " +
+                                         std::string(what) + " (" + case_name + ")");
     }
   } catch (const ::vk::DeviceLostError&) {
     throw Error(ExitCode::failure, "device lost " + std::string(what) + " (" + case_name + ")");

@@ -26,14 +26,16 @@ inline constexpr std::uint32_t kPoisonBits = 0x7fc0dead;
 // Two timestamps, or a null pool when the queue has none.
 ::vk::raii::QueryPool make_timestamp_queries(const vk::Context& context);
 void memory_barrier(const ::vk::raii::CommandBuffer& cmd, ::vk::PipelineStageFlags src_stage,
-                    ::vk::AccessFlags src, ::vk::PipelineStageFlags dst_stage, ::vk::AccessFlags dst);
+                    ::vk::AccessFlags src, ::vk::PipelineStageFlags dst_stage,
+                    ::vk::AccessFlags dst);
 
 // Writes kPoisonBits over every word of `output` (on the device too when it is staged).
 void poison(const vk::Context& context, const ::vk::raii::Fence& fence, vk::PointStorage& output,
             std::chrono::milliseconds timeout, const std::string& case_name);
 
 // The start of a run's command buffer: staged inputs uploaded, then the first timestamp.
-void record_run_start(const ::vk::raii::CommandBuffer& cmd, std::span<const vk::PointStorage* const> inputs,
+void record_run_start(const ::vk::raii::CommandBuffer& cmd,
+                      std::span<const vk::PointStorage* const> inputs,
                       const ::vk::raii::QueryPool& queries);
 // Its end: the second timestamp, then the output made visible to the host (downloaded if staged).
 void record_run_end(const ::vk::raii::CommandBuffer& cmd, const vk::PointStorage& output,
