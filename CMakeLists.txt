@@ -39,6 +39,8 @@ rotbench_shader(NAME copy2 SOURCE copy.comp DEFINES POINT_DIM=2)
 foreach(kernel mat3 quat_sandwich quat_fast axis_angle mat2 complex)
   rotbench_shader(NAME ${kernel} SOURCE ${kernel}.comp)
 endforeach()
+# GLSL `precise` (no FMA contraction) on the quaternion formula, to measure what contraction does.
+rotbench_shader(NAME quat_fast_precise SOURCE quat_fast.comp DEFINES ROTBENCH_PRECISE)
 # The lecture catalogue (src/kernels/record_kernels.cpp); the chains also in double.
 foreach(kernel pp_mat3 pp_quat pp_axis_angle pp_euler pp_complex pp_mat2
                quat_to_mat3 mat3_to_quat euler_to_mat3 euler_to_quat mat3_to_euler

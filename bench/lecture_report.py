@@ -2,7 +2,8 @@
 """Render `rotbench lecture` output and the lecture catalogue's benchmarks as LECTURE.md.
 
 Usage:
-    lecture_report.py LECTURE_DIR [--suite RUN.json ...] [--command "the commands"]
+    lecture_report.py LECTURE_DIR [--suite RUN.json ...] [--kernels KERNELS.json]
+                      [--command "the commands"]
 
 LECTURE_DIR holds lecture.json, mandelbrot.png and julia.png from `rotbench lecture --out
 LECTURE_DIR`. Each --suite file is `rotbench run --json` output; its `gpu/<kernel>/record/<n>`
@@ -36,6 +37,8 @@ def parse_args(argv):
     parser.add_argument("folder", metavar="LECTURE_DIR")
     parser.add_argument("--suite", action="append", default=[], metavar="RUN.json")
     parser.add_argument("--command", default=None, help="the command lines that produced the inputs")
+    parser.add_argument("--kernels", default=None, metavar="KERNELS.json",
+                        help="`rotbench kernels --json`, for the cost per composition of the chains")
     return parser.parse_args(argv)
 
 
@@ -103,7 +106,24 @@ def catalogue_section(records: dict) -> str:
             "fractals the fraction of pixels whose escape count differs from float64.\n")
 
 
-def drift_section(lecture: dict) -> str:
+def composition_cost(records: dict, flops: dict) -> str:
+    """Device time per composition of the chain kernels in the --suite files: K = the FLOPs per
+    element over the kernel table's FLOPs per step (`rotbench kernels --json`)."""
+    parts = []
+    for kernel, (bench, _) in sorted(records.items()):
+        if "_chain" not in kernel or kernel not in flops:
+            continue
+        steps = bench.median("flops_per_point") / flops[kernel]
+        rate = bench.median("points_per_second") * steps
+        parts.append(f"`{kernel}` {1e9 / rate:.2f} ns" if math.isfinite(rate) and rate > 0 else "")
+    parts = [p for p in parts if p]
+    if not parts:
+        return ""
+    return ("\n\nDevice time per composition (all elements in flight, from the catalogue's K = 1000 "
+            "runs): " + ", ".join(parts) + ".\n")
+
+
+def drift_section(lecture: dict, records: dict, flops: dict) -> str:
     drift = lecture["composition_drift"]
     rows = drift["rows"]
     steps = sorted({r["steps"] for r in rows})
@@ -134,7 +154,7 @@ def drift_section(lecture: dict) -> str:
             report.md_table(["kernel", "renormalised"] + [f"K = {k:,}" for k in steps], angle_rows) +
             "\n\nHow far the result left the rotation group at the largest K (max over elements):\n\n" +
             report.md_table(["kernel", "renormalised", "K", "|q| - 1 or column norm - 1", "||R^T R - I||",
-                             "|det R - 1|"], group_rows) + skipped + "\n")
+                             "|det R - 1|"], group_rows) + skipped + composition_cost(records, flops) + "\n")
 
 
 def plot_drift(lecture: dict) -> bytes:
@@ -221,7 +241,7 @@ def fractal_section(lecture: dict, records: dict) -> str:
     return "\n\n".join(parts) + "\n"
 
 
-def render(lecture: dict, runs: list, command: str | None) -> str:
+def render(lecture: dict, runs: list, command: str | None, flops: dict) -> str:
     records = records_of(runs)
     device = lecture["device"]
     head = [f"# The lecture, measured: {device['name']} ({device['driver_info']})",
@@ -232,7 +252,7 @@ def render(lecture: dict, runs: list, command: str | None) -> str:
     sections = [
         ("Per-point rotations: storage and bandwidth", storage_section(records)),
         ("The catalogue", catalogue_section(records) if records else "No --suite file given.\n"),
-        ("Composition drift", drift_section(lecture) + "\n![drift](drift.png)\n"),
+        ("Composition drift", drift_section(lecture, records, flops) + "\n![drift](drift.png)\n"),
         ("Interpolation", interpolation_section(lecture) + "\n![interpolation](interpolation.png)\n"),
         ("Gimbal lock", gimbal_section(lecture)),
         ("Complex iteration", fractal_section(lecture, records)),
@@ -244,7 +264,13 @@ def main(argv) -> int:
     args = parse_args(argv)
     lecture = load_lecture(args.folder)
     runs = rj.load_runs(args.suite)
-    text = render(lecture, runs, args.command)
+    flops = {}
+    if args.kernels:
+        table = rj.read_json(args.kernels)
+        if not isinstance(table, list):
+            raise rj.BadInput(args.kernels, "not `rotbench kernels --json` output")
+        flops = {k["name"]: float(k["flops"]) for k in table if isinstance(k, dict) and "flops" in k}
+    text = render(lecture, runs, args.command, flops)
     report.write_atomic(os.path.join(args.folder, "drift.png"), plot_drift(lecture))
     report.write_atomic(os.path.join(args.folder, "interpolation.png"), plot_interpolation(lecture))
     report.write_atomic(os.path.join(args.folder, "LECTURE.md"), text.encode())

@@ -10,15 +10,17 @@ rotbench=build/release/src/rotbench
 catalogue="copy,pp_*,*_to_*,so*,*lerp,*chain*,mandelbrot,julia"
 command="bash scripts/lecture-reports.sh"
 suites=()
+mkdir -p results/lecture
+"$rotbench" kernels --json > results/lecture/kernels.json
 for driver in "Mesa 22.3.6" "Mesa 25.0.7"; do
   out="results/lecture/lavapipe-${driver// /-}"
   mkdir -p "$out"
   "$rotbench" lecture --device "$driver" --out "$out"
   "$rotbench" run --device "$driver" --kernels "$catalogue" --layouts packed --no-cpu \
     --points 1Mi,4Mi --repetitions 5 --json "$out/catalogue.json"
-  /usr/bin/python3 bench/lecture_report.py "$out" --suite "$out/catalogue.json" --command "$command"
+  /usr/bin/python3 bench/lecture_report.py "$out" --suite "$out/catalogue.json" \
+    --kernels results/lecture/kernels.json --command "$command"
   suites+=("$out/catalogue.json")
 done
-"$rotbench" kernels --json > results/lecture/kernels.json
 /usr/bin/python3 bench/reference.py results/lecture/kernels.json results/runs/lavapipe-Mesa-*.json \
   "${suites[@]}" --out docs/reference.md --command "$command"

@@ -186,3 +186,44 @@ TEST(KernelRun, FenceTimeoutIsAnErrorNotAHang) {
 
 }  // namespace
 }  // namespace rotbench
+
+namespace rotbench {
+namespace {
+
+// GLSL `precise` forbids fusing a * b + c into an FMA, so the precise kernel computes the formula
+// as the CPU reference does (built with -ffp-contract=off): it is never further from it, value
+// for value, than the default build, which the driver may contract. The counts are printed for
+// the report.
+TEST(KernelRun, PreciseVariantIsAtLeastAsCloseToTheUncontractedFormula) {
+  const auto points = random_points(100003, 3, 21);
+  const glm::dquat q = rotation_cases(3, 22).back().rotation;
+  const Kernel& fast = *find_kernel("quat_fast");
+  const RotationParams params = fast.params(q);
+  std::vector<float> cpu(points.size() * 3);
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const glm::vec3 r = fast.reference(params, points[i]);
+    for (int c = 0; c < 3; ++c) cpu[i * 3 + static_cast<std::size_t>(c)] = r[c];
+  }
+  for (std::uint32_t device : test::cpu_devices()) {
+    vk::Context& context = context_for(device);
+    std::size_t differ[2] = {0, 0};
+    int v = 0;
+    for (const char* name : {"quat_fast", "quat_fast_precise"}) {
+      KernelRun run(context, *find_kernel(name), Layout::packed, points.size());
+      run.set_points(points);
+      run.set_rotation(params);
+      run.poison_output();
+      run.run();
+      const std::vector<float> out = run.output();
+      for (std::size_t i = 0; i < out.size(); ++i) differ[v] += out[i] != cpu[i];
+      ++v;
+    }
+    std::printf("%s: values differing from the CPU formula: default %zu, precise %zu of %zu\n",
+                context.info().driver_info.c_str(), differ[0], differ[1], cpu.size());
+    EXPECT_LE(differ[1], differ[0]) << context.info().driver_info;
+    EXPECT_EQ(context.validation_messages(), 0U);
+  }
+}
+
+}  // namespace
+}  // namespace rotbench

@@ -12,6 +12,9 @@
 #extension GL_EXT_buffer_reference : require
 
 #define real float
+#ifdef ROTBENCH_PRECISE
+#define PRECISE precise
+#endif
 #include "rotation.glsl"
 
 #if POINT_DIM == 3

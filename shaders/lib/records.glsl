@@ -23,6 +23,9 @@
 #define real float
 #endif
 
+#ifdef ROTBENCH_PRECISE
+#define PRECISE precise
+#endif
 #include "rotation.glsl"
 #include "composition.glsl"
 // GLSL has no double sin, cos or atan: the fp64 kernels are the ones that need none.

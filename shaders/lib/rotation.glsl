@@ -16,6 +16,13 @@
 // - A unit complex number is vec2(re, im) = (cos t, sin t); 2D points are vec2(x, y) = x + iy.
 // - Angles are in radians.
 
+// PRECISE marks the results whose rounding must be the formula's as written: GLSL `precise`
+// (SPIR-V NoContraction: no a * b + c fused into one FMA) in kernels built with ROTBENCH_PRECISE
+// (the *_precise variants); empty otherwise, and in C++, where -ffp-contract=off already holds.
+#ifndef PRECISE
+#define PRECISE
+#endif
+
 // The vector part u of q = (w, u).
 vec3 quat_vector(vec4 q) { return vec3(q.x, q.y, q.z); }
 
@@ -31,7 +38,8 @@ vec4 quat_canonical(vec4 q) { return q.w < real(0) ? -q : q; }
 vec4 quat_multiply(vec4 p, vec4 q) {
   vec3 u = quat_vector(p);
   vec3 v = quat_vector(q);
-  return vec4(p.w * v + q.w * u + cross(u, v), p.w * q.w - dot(u, v));
+  PRECISE vec4 r = vec4(p.w * v + q.w * u + cross(u, v), p.w * q.w - dot(u, v));
+  return r;
 }
 
 // The lecture's sandwich q x q*, with x = (0, v) a pure imaginary quaternion: two full Hamilton
@@ -45,8 +53,9 @@ vec3 quat_rotate_sandwich(vec4 q, vec3 v) {
 // 30 FLOPs: two cross products (9 each), 3 + 3 scalings, 6 adds.
 vec3 quat_rotate_fast(vec4 q, vec3 v) {
   vec3 u = quat_vector(q);
-  vec3 t = real(2) * cross(u, v);
-  return v + q.w * t + cross(u, t);
+  PRECISE vec3 t = real(2) * cross(u, v);
+  PRECISE vec3 r = v + q.w * t + cross(u, t);
+  return r;
 }
 
 // Rodrigues' rotation about the unit axis k by angle t, given c = cos t and s = sin t:
@@ -60,5 +69,6 @@ vec3 rodrigues_rotate(vec3 k, real c, real s, vec3 v) {
 //   (a + bi)(c + di) = (ac - bd) + (ad + bc)i.
 // 4 mul + 2 add; with a unit z = e^{it} it rotates w by t.
 vec2 complex_multiply(vec2 z, vec2 w) {
-  return vec2(z.x * w.x - z.y * w.y, z.x * w.y + z.y * w.x);
+  PRECISE vec2 r = vec2(z.x * w.x - z.y * w.y, z.x * w.y + z.y * w.x);
+  return r;
 }

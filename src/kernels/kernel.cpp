@@ -11,6 +11,7 @@
 #include "rotbench/spirv/mat2.h"
 #include "rotbench/spirv/mat3.h"
 #include "rotbench/spirv/quat_fast.h"
+#include "rotbench/spirv/quat_fast_precise.h"
 #include "rotbench/spirv/quat_sandwich.h"
 
 namespace rotbench {
@@ -111,6 +112,11 @@ constexpr std::array kKernels{
     Kernel{"quat_fast", 3, "t = 2 u x v; v' = v + w t + u x t", "quat_rotate_fast",
            spirv_quat_fast, 30, 8.0,
            "rounding q moves the map by <= 4u |v|; t errs by <= 4u |v|, w t and u x t add "
+           "<= 6u |v|, the two sums 2u |v|: 16u |v| = 8 eps |v|",
+           quaternion_params, fast_reference, apply_batch<fast_reference>},
+    Kernel{"quat_fast_precise", 3, "t = 2 u x v; v' = v + w t + u x t", "quat_rotate_fast",
+           spirv_quat_fast_precise, 30, 8.0,
+           "as quat_fast, every product rounded on its own (GLSL precise): rounding q moves the map by <= 4u |v|; t errs by <= 4u |v|, w t and u x t add "
            "<= 6u |v|, the two sums 2u |v|: 16u |v| = 8 eps |v|",
            quaternion_params, fast_reference, apply_batch<fast_reference>},
     Kernel{"axis_angle", 3, "v' = v cos t + (k x v) sin t + k (k.v)(1 - cos t)",

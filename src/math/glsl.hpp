@@ -37,6 +37,7 @@ struct Glsl {
 #include "maps.glsl"
 #include "interpolation.glsl"
 #include "fractal.glsl"
+#undef PRECISE
   // NOLINTEND
 };
 
