@@ -98,11 +98,6 @@ void KernelRun::record() {
   recorded_ = true;
 }
 
-void KernelRun::submit_and_wait(const ::vk::raii::CommandBuffer& cmd, std::string_view what) const {
-  rotbench::submit_and_wait(context_, fence_, cmd, options_.fence_timeout, what,
-                            case_name(kernel_, layout_, count_));
-}
-
 Timing KernelRun::run() {
   if (!recorded_) record();
   return timed_submit(context_, fence_, commands_, queries_, options_.fence_timeout,

@@ -50,7 +50,6 @@ class KernelRun {
 
  private:
   void record();
-  void submit_and_wait(const ::vk::raii::CommandBuffer& cmd, std::string_view what) const;
 
   const vk::Context& context_;
   const Kernel& kernel_;
