@@ -8,6 +8,9 @@ gtest_discover_tests(rotbench_math_tests DISCOVERY_TIMEOUT 60)
 
 # Every kernel on lavapipe (every CPU Vulkan device present), with the validation layer on.
 add_executable(rotbench_gpu_tests gpu_test_devices.cpp test_kernels_gpu.cpp test_records_gpu.cpp)
+if(ROTBENCH_SANITIZE)
+  target_compile_definitions(rotbench_gpu_tests PRIVATE ROTBENCH_SANITIZED)
+endif()
 target_link_libraries(rotbench_gpu_tests PRIVATE rotbench_core GTest::gtest_main)
 gtest_discover_tests(rotbench_gpu_tests DISCOVERY_TIMEOUT 120
                      PROPERTIES ENVIRONMENT "ROTBENCH_VALIDATION=1;XDG_RUNTIME_DIR=/tmp" TIMEOUT 900)

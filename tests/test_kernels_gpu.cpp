@@ -82,8 +82,9 @@ TEST_P(KernelOnDevice, MatchesOracleWithinBound) {
     SCOPED_TRACE(context.info().driver_info);
     ASSERT_TRUE(context.validation());
     const auto rotations = rotation_cases(c.kernel->dim, 17);
-    // Not multiples of the workgroup (256 x 4 points), and one a prime past a million.
-    for (std::size_t n : {1UL, 63UL, 64UL, 1000003UL}) {
+    // Not multiples of the workgroup (256 x 4 points), and one a prime past a million (past
+    // 100 000 under the sanitizers: test::kLargeCase).
+    for (std::size_t n : {1UL, 63UL, 64UL, test::kLargeCase}) {
       SCOPED_TRACE("points " + std::to_string(n));
       check_kernel(context, *c.kernel, c.layout, points_with_specials(n, c.kernel->dim), {}, rotations);
     }

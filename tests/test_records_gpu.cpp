@@ -30,7 +30,7 @@ std::vector<double> cpu_output(const RecordKernel& k, const RecordParams& p, con
 std::vector<std::size_t> sizes_for(const RecordKernel& k) {
   if (k.group == "chain") return {1, 63, 4099};
   if (k.group == "fractal") return {1, 20000};
-  return {1, 63, 4099, 100003};
+  return {1, 63, 4099, test::kLargeCase / 10};
 }
 
 // The Euler kernels in all 24 conventions (at the smaller sizes; the largest runs the default).
