@@ -231,7 +231,42 @@ void dump_case(const std::filesystem::path& dir, const std::string& name, const 
   write_npy(d / "params.npy", std::span<const float>(&params[0].x, 12), {3, 4});
 }
 
+// The timed loop of a device case, after a warm-up run when another case ran since this one's
+// checked run: each iteration's device time (timestamps, else the host clock). Sets
+// e2e_seconds and returns the seconds timed.
+template <typename Run>
+double time_device_runs(benchmark::State& state, Run& run, bool warm_up) {
+  if (warm_up) run.run();
+  double host_seconds = 0;
+  double timed_seconds = 0;
+  for (auto _ : state) {
+    const Timing t = run.run();
+    state.SetIterationTime(t.device_seconds.value_or(t.host_seconds));
+    host_seconds += t.host_seconds;
+    timed_seconds += t.device_seconds.value_or(t.host_seconds);
+  }
+  state.counters["e2e_seconds"] =
+      host_seconds / static_cast<double>(std::max<benchmark::IterationCount>(1, state.iterations()));
+  return timed_seconds;
+}
+
 }  // namespace
+
+// A device case's body; a case that fails is skipped with its error and the run goes on, one
+// whose fence wait timed out ends the process (work may still be in flight on the device: no
+// destructor may free its memory).
+template <typename Body>
+void Suite::guard_device_case(benchmark::State& state, const std::string& name, Body&& body) {
+  try {
+    body();
+  } catch (const Error& e) {
+    if (e.code() == ExitCode::timeout) {
+      std::cerr << "rotbench: " << e.what() << "\n";
+      std::_Exit(static_cast<int>(ExitCode::timeout));
+    }
+    fail(state, name, e.what());
+  }
+}
 
 // fraction_of_copy: this repetition's bytes/s over the latest repetition of the same family's copy
 // kernel (same layout, points, dim); fraction_of_cpu_copy: over the cpu_copy pass. Absent until
@@ -259,12 +294,13 @@ void Suite::fail(benchmark::State& state, const std::string& name, const std::st
 
 void Suite::gpu_case(benchmark::State& state, const std::string& name, const Kernel& kernel,
                      Layout layout, std::size_t n) {
-  try {
+  guard_device_case(state, name, [&] {
     release_all_but(n);
     KernelRun& run = kernel_run(kernel, layout, n);
     const auto key = std::make_tuple(kGpu, kernel.name, layout, n);
     auto found = errors_.find(key);
-    if (found == errors_.end()) {
+    const bool checked_before = found != errors_.end();
+    if (!checked_before) {
       // The first run compiles the shader on lavapipe; it is also the checked one.
       run.poison_output();
       run.run();
@@ -277,32 +313,14 @@ void Suite::gpu_case(benchmark::State& state, const std::string& name, const Ker
                   case_params(kernel, in.rotation, kernel.name == options_.inexact_kernel), out);
       }
       found = errors_.emplace(key, e).first;
-    } else {
-      run.run();  // warm-up after another case ran
     }
     if (const std::string why = check_errors(found->second); !why.empty()) {
       return fail(state, name, why);
     }
-    double host_seconds = 0;
-    double timed_seconds = 0;
-    for (auto _ : state) {
-      const Timing t = run.run();
-      state.SetIterationTime(t.device_seconds.value_or(t.host_seconds));
-      host_seconds += t.host_seconds;
-      timed_seconds += t.device_seconds.value_or(t.host_seconds);
-    }
+    const double timed_seconds = time_device_runs(state, run, checked_before);
     set_counters(state, kernel, layout, n, found->second);
     set_ceiling_fractions(state, kGpu, kernel, layout, n, timed_seconds);
-    state.counters["e2e_seconds"] =
-        host_seconds / static_cast<double>(std::max<benchmark::IterationCount>(1, state.iterations()));
-  } catch (const Error& e) {
-    if (e.code() == ExitCode::timeout) {
-      // Work may still be in flight on the device: no destructor may free its memory.
-      std::cerr << "rotbench: " << e.what() << "\n";
-      std::_Exit(static_cast<int>(ExitCode::timeout));
-    }
-    fail(state, name, e.what());
-  }
+  });
 }
 
 void Suite::cpu_case(benchmark::State& state, const std::string& name, const std::string& family,
@@ -427,7 +445,7 @@ Suite::RecordCase& Suite::record_setup(const RecordKernel& kernel, std::size_t n
 // timed loop. A kernel the device cannot run is skipped with the reason, not failed.
 void Suite::record_case(benchmark::State& state, const std::string& name, const RecordKernel& kernel,
                         std::size_t n) {
-  try {
+  guard_device_case(state, name, [&] {
     release_all_but(n);
     if (const auto why = missing_feature(context_.info(), kernel)) {
       const std::string line = name + ": " + *why;
@@ -437,19 +455,14 @@ void Suite::record_case(benchmark::State& state, const std::string& name, const 
       state.SkipWithError(("skipped: " + *why).c_str());
       return;
     }
+    const auto cached = record_cases_.find({kernel.name, n});
+    const bool checked_before = cached != record_cases_.end() && cached->second != nullptr;
     RecordCase& c = record_setup(kernel, n);
     const RecordErrors& e = c.errors;
     if (e.unwritten > 0) {
       return fail(state, name, std::to_string(e.unwritten) + " output records were not written");
     }
-    double host_seconds = 0;
-    double timed_seconds = 0;
-    for (auto _ : state) {
-      const Timing t = c.run.run();
-      state.SetIterationTime(t.device_seconds.value_or(t.host_seconds));
-      host_seconds += t.host_seconds;
-      timed_seconds += t.device_seconds.value_or(t.host_seconds);
-    }
+    const double timed_seconds = time_device_runs(state, c.run, checked_before);
     using benchmark::Counter;
     const auto count = static_cast<double>(c.elements);
     const auto bytes = static_cast<double>(kernel.bytes_per_element());
@@ -478,16 +491,8 @@ void Suite::record_case(benchmark::State& state, const std::string& name, const 
       const double bps = static_cast<double>(state.iterations()) * count * bytes / timed_seconds;
       state.counters["fraction_of_copy"] = bps / copy->second;
     }
-    state.counters["e2e_seconds"] =
-        host_seconds / static_cast<double>(std::max<benchmark::IterationCount>(1, state.iterations()));
     state.SetLabel(std::string(kernel.group) + "; error in " + std::string(kernel.error_unit));
-  } catch (const Error& e) {
-    if (e.code() == ExitCode::timeout) {
-      std::cerr << "rotbench: " << e.what() << "\n";
-      std::_Exit(static_cast<int>(ExitCode::timeout));
-    }
-    fail(state, name, e.what());
-  }
+  });
 }
 
 void Suite::register_benchmarks() {

@@ -69,6 +69,8 @@ class Suite {
   void set_ceiling_fractions(benchmark::State& state, const std::string& family,
                              const Kernel& kernel, Layout layout, std::size_t n, double seconds);
   void fail(benchmark::State& state, const std::string& name, const std::string& why);
+  template <typename Body>
+  void guard_device_case(benchmark::State& state, const std::string& name, Body&& body);
   void record_case(benchmark::State& state, const std::string& name, const RecordKernel& kernel,
                    std::size_t n);
 

@@ -37,13 +37,13 @@ void TableReporter::ReportRuns(const std::vector<Run>& runs) {
     const std::string name = run.run_name.function_name;
     if (run.error_occurred) {
       // Reported once per case, not per repetition; a case the device cannot run is skipped.
-      const bool skipped = run.error_message.rfind("skipped: ", 0) == 0;
-      const std::string line = name + ": " + (skipped ? run.error_message.substr(9) : run.error_message);
+      const std::string_view prefix = "skipped: ";
+      const bool skipped = run.error_message.starts_with(prefix);
+      const std::string why = skipped ? run.error_message.substr(prefix.size()) : run.error_message;
       auto& list = skipped ? skipped_ : errors_;
-      if (std::find(list.begin(), list.end(), line) != list.end()) continue;
-      list.push_back(line);
-      std::cerr << "rotbench: " << name << (skipped ? " skipped: " : " failed: ")
-                << (skipped ? run.error_message.substr(9) : run.error_message) << "\n";
+      if (std::find(list.begin(), list.end(), name + ": " + why) != list.end()) continue;
+      list.push_back(name + ": " + why);
+      std::cerr << "rotbench: " << name << (skipped ? " skipped: " : " failed: ") << why << "\n";
       continue;
     }
     const bool single = run.run_type == Run::RT_Iteration && run.repetitions <= 1;

@@ -27,33 +27,12 @@ RecordErrors measure_records(const RecordKernel& kernel, const RecordParams& par
     e.max = std::max(e.max, err);
     sum += err;
     sum_sq += err * err;
-    if (kernel.drift != nullptr) {
-      const Drift d = kernel.drift(o);
-      e.max_drift.scale = std::max(e.max_drift.scale, d.scale);
-      e.max_drift.orthogonality = std::max(e.max_drift.orthogonality, d.orthogonality);
-      e.max_drift.det = std::max(e.max_drift.det, d.det);
-    }
+    if (kernel.drift != nullptr) e.max_drift.include(kernel.drift(o));
   }
   const auto n = static_cast<double>(std::max<std::size_t>(1, records.count - e.unwritten));
   e.mean = sum / n;
   e.rms = std::sqrt(sum_sq / n);
   return e;
-}
-
-double mismatch_fraction(const RecordKernel& kernel, std::span<const double> a,
-                         std::span<const double> b, double tolerance) {
-  const auto out = static_cast<std::size_t>(kernel.out);
-  const std::size_t n = std::min(a.size(), b.size()) / out;
-  std::size_t differ = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    for (std::size_t k = 0; k < out; ++k) {
-      if (!(std::abs(a[i * out + k] - b[i * out + k]) <= tolerance)) {
-        ++differ;
-        break;
-      }
-    }
-  }
-  return n > 0 ? static_cast<double>(differ) / static_cast<double>(n) : 0;
 }
 
 }  // namespace rotbench

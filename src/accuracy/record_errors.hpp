@@ -22,9 +22,4 @@ struct RecordErrors {
 RecordErrors measure_records(const RecordKernel& kernel, const RecordParams& params,
                              const Records& records, std::span<const double> output);
 
-// The outputs of two runs that must agree value for value (the device and the CPU reference
-// running one formula): the fraction of elements with any value more than `tolerance` apart.
-double mismatch_fraction(const RecordKernel& kernel, std::span<const double> a,
-                         std::span<const double> b, double tolerance);
-
 }  // namespace rotbench

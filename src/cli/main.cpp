@@ -78,7 +78,7 @@ int list_kernels_json() {
     out.push_back({{"name", k.name}, {"table", "records"}, {"group", k.group}, {"formula", k.formula},
                    {"glsl", k.glsl}, {"flops", k.flops}, {"error_bound", k.error_bound}, {"error_unit", k.error_unit},
                    {"error_bound_why", k.error_bound_why}, {"bound_on_mean", k.bound_on_mean},
-                   {"precision", k.precision == Precision::f64 ? "f64" : "f32"},
+                   {"precision", to_string(k.precision)},
                    {"scalars_in", k.in0 + k.in1}, {"scalars_out", k.out}, {"bytes_per_element", k.bytes_per_element()}});
   }
   std::printf("%s\n", out.dump(2).c_str());
@@ -99,7 +99,7 @@ int list_kernels_command() {
     char bound[64];
     std::snprintf(bound, sizeof bound, "%g %s", k.error_bound, std::string(k.error_unit).c_str());
     std::printf("%-19s %-13s %-5s %-6zu %-6g %-26s %s\n", std::string(k.name).c_str(),
-                std::string(k.group).c_str(), k.precision == Precision::f64 ? "f64" : "f32",
+                std::string(k.group).c_str(), std::string(to_string(k.precision)).c_str(),
                 k.bytes_per_element(), k.flops, bound, std::string(k.formula).c_str());
   }
   return 0;

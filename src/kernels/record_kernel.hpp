@@ -8,6 +8,7 @@
 // Adding a kernel is one shader, one CMake line and one row in record_kernels.cpp.
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <cstdint>
 #include <span>
@@ -20,6 +21,8 @@ namespace rotbench {
 using RecordParams = std::array<float, 12>;
 
 enum class Precision : std::uint8_t { f32, f64 };
+
+constexpr std::string_view to_string(Precision p) { return p == Precision::f64 ? "f64" : "f32"; }
 
 // Host copies of n elements' records, in double. For an f32 kernel every input value is a float
 // (rounded once when generated), so the oracle sees exactly what the device reads. `truth` is
@@ -35,6 +38,13 @@ struct Drift {
   double scale = 0;          // ||q| - 1|, ||z| - 1|, or max over columns of ||c| - 1| for a matrix
   double orthogonality = 0;  // ||R^T R - I||_F (0 for quaternions and complex numbers)
   double det = 0;            // |det R - 1| (0 likewise)
+
+  // The worst of this and d, figure by figure.
+  void include(const Drift& d) {
+    scale = std::max(scale, d.scale);
+    orthogonality = std::max(orthogonality, d.orthogonality);
+    det = std::max(det, d.det);
+  }
 };
 
 struct RecordKernel {

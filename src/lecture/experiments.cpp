@@ -76,13 +76,10 @@ nlohmann::json composition_drift(const vk::Context& context, const Options& opti
           angle.push_back(k.error(params, records.in0.data() + i * static_cast<std::size_t>(k.in0),
                                   nullptr, records.truth.data() + i * 4, o) *
                           kEpsilon * K);
-          const Drift d = k.drift(o);
-          worst.scale = std::max(worst.scale, d.scale);
-          worst.orthogonality = std::max(worst.orthogonality, d.orthogonality);
-          worst.det = std::max(worst.det, d.det);
+          worst.include(k.drift(o));
         }
         rows.push_back({{"kernel", k.name},
-                        {"precision", k.precision == Precision::f64 ? "f64" : "f32"},
+                        {"precision", to_string(k.precision)},
                         {"steps", K},
                         {"renormalize_every", every},
                         {"angle_error_max_rad", *std::max_element(angle.begin(), angle.end())},

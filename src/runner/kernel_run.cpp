@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <array>
-#include <bit>
 #include <cmath>
 
 #include "runner/submission.hpp"
@@ -52,6 +51,11 @@ void KernelRun::poison_output() {
   poison(context_, fence_, output_, options_.fence_timeout, case_name(kernel_, layout_, count_));
 }
 
+std::size_t max_dispatch_points(const vk::Context& context, const RunOptions& options) {
+  const std::size_t device = std::size_t{context.info().max_workgroups_x} * points_per_workgroup(options.variant);
+  return options.max_points_per_dispatch > 0 ? std::min(device, options.max_points_per_dispatch) : device;
+}
+
 // Dispatches cover [first, first + n) and never cross an allocation or exceed
 // maxComputeWorkGroupCount[0] workgroups.
 void KernelRun::record() {
@@ -62,11 +66,8 @@ void KernelRun::record() {
   const std::array<const vk::PointStorage*, 1> inputs{&input_};
   record_run_start(cmd, inputs, queries_);
   cmd.bindPipeline(::vk::PipelineBindPoint::eCompute, *pipeline_.pipeline());
-  const std::size_t per_group =
-      std::size_t{options_.variant.workgroup_size} * options_.variant.points_per_invocation;
-  std::size_t max_points =
-      std::min(input_.segment_points(), std::size_t{context_.info().max_workgroups_x} * per_group);
-  if (options_.max_points_per_dispatch > 0) max_points = std::min(max_points, options_.max_points_per_dispatch);
+  const std::size_t per_group = points_per_workgroup(options_.variant);
+  const std::size_t max_points = std::min(input_.segment_points(), max_dispatch_points(context_, options_));
   dispatches_ = 0;
   auto dispatch_range = [&](std::size_t begin, std::size_t end) {
     for (std::size_t first = begin; first < end;) {

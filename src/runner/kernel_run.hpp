@@ -32,6 +32,14 @@ struct RunOptions {
   std::size_t max_segment_bytes = 0;
 };
 
+// Points one workgroup of the variant covers.
+inline std::size_t points_per_workgroup(const Variant& v) {
+  return std::size_t{v.workgroup_size} * v.points_per_invocation;
+}
+// The most points one dispatch may cover: maxComputeWorkGroupCount[0] workgroups, or the test
+// hook's limit when smaller.
+std::size_t max_dispatch_points(const vk::Context& context, const RunOptions& options);
+
 class KernelRun {
  public:
   KernelRun(const vk::Context& context, const Kernel& kernel, Layout layout, std::size_t count,

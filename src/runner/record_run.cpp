@@ -1,7 +1,6 @@
 #include "runner/record_run.hpp"
 
 #include <algorithm>
-#include <bit>
 #include <cstring>
 
 #include "vk/error.hpp"
@@ -95,11 +94,8 @@ void RecordRun::record() {
   if (in1_) inputs.push_back(&*in1_);
   record_run_start(cmd, inputs, queries_);
   cmd.bindPipeline(::vk::PipelineBindPoint::eCompute, *pipeline_.pipeline());
-  const std::size_t per_group =
-      std::size_t{options_.variant.workgroup_size} * options_.variant.points_per_invocation;
-  std::size_t max_points = std::size_t{context_.info().max_workgroups_x} * per_group;
-  if (options_.max_points_per_dispatch > 0)
-    max_points = std::min(max_points, options_.max_points_per_dispatch);
+  const std::size_t per_group = points_per_workgroup(options_.variant);
+  const std::size_t max_points = max_dispatch_points(context_, options_);
   std::vector<const vk::PointStorage*> streams = inputs;
   streams.push_back(&out_);
   for (std::size_t first = 0; first < count_;) {
