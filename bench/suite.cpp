@@ -8,8 +8,8 @@
 #include <cstring>
 #include <fstream>
 #include <functional>
-#include <numbers>
 #include <iostream>
+#include <numbers>
 #include <thread>
 
 #include "accuracy/inputs.hpp"
@@ -100,8 +100,8 @@ RotationParams case_params(const Kernel& kernel, const glm::dquat& rotation, boo
 struct Suite::Inputs {
   std::vector<glm::vec3> points;
   glm::dquat rotation;
-  std::vector<float> packed_in, packed_out;     // cpu_glm: float3 (2D: float2) interleaved
-  std::vector<float> planar_in, planar_out;     // cpu_simd: soa
+  std::vector<float> packed_in, packed_out;  // cpu_glm: float3 (2D: float2) interleaved
+  std::vector<float> planar_in, planar_out;  // cpu_simd: soa
 };
 
 Suite::Suite(SuiteOptions options) : options_(std::move(options)), context_(options_.context) {
@@ -113,11 +113,11 @@ Suite::Suite(SuiteOptions options) : options_(std::move(options)), context_(opti
     const double need = static_cast<double>(n) * (2 * 16 + 2 * 16 + 12 + 4 * 12);
     const double device_need = static_cast<double>(n) * 2 * 16;
     if (need > 0.9 * static_cast<double>(ram) || device_need > static_cast<double>(heap)) {
-      throw Error(ExitCode::usage,
-                  "--points " + std::to_string(n) + " needs about " + gib(need) +
-                      " of memory; this machine has " + gib(static_cast<double>(ram)) +
-                      " and device '" + context_.info().name + "' a heap of " +
-                      gib(static_cast<double>(heap)));
+      throw Error(ExitCode::usage, "--points " + std::to_string(n) + " needs about " + gib(need) +
+                                       " of memory; this machine has " +
+                                       gib(static_cast<double>(ram)) + " and device '" +
+                                       context_.info().name + "' a heap of " +
+                                       gib(static_cast<double>(heap)));
     }
   }
 }
@@ -180,7 +180,8 @@ void set_counters(benchmark::State& state, const Kernel& kernel, Layout layout, 
   using benchmark::Counter;
   const auto points = static_cast<double>(n);
   const auto bytes = static_cast<double>(bytes_per_point(kernel, layout));
-  state.SetBytesProcessed(static_cast<std::int64_t>(static_cast<double>(state.iterations()) * points * bytes));
+  state.SetBytesProcessed(
+      static_cast<std::int64_t>(static_cast<double>(state.iterations()) * points * bytes));
   state.counters["points_per_second"] = Counter(points, Counter::kIsIterationInvariantRate);
   state.counters["flops_per_second"] =
       Counter(points * kernel.flops_per_point, Counter::kIsIterationInvariantRate);
@@ -246,7 +247,8 @@ double time_device_runs(benchmark::State& state, Run& run, bool warm_up) {
     timed_seconds += t.device_seconds.value_or(t.host_seconds);
   }
   state.counters["e2e_seconds"] =
-      host_seconds / static_cast<double>(std::max<benchmark::IterationCount>(1, state.iterations()));
+      host_seconds /
+      static_cast<double>(std::max<benchmark::IterationCount>(1, state.iterations()));
   return timed_seconds;
 }
 
@@ -277,7 +279,8 @@ void Suite::set_ceiling_fractions(benchmark::State& state, const std::string& fa
                                   double seconds) {
   if (seconds <= 0) return;
   const auto bytes = static_cast<double>(bytes_per_point(kernel, layout));
-  const double bps = static_cast<double>(state.iterations()) * static_cast<double>(n) * bytes / seconds;
+  const double bps =
+      static_cast<double>(state.iterations()) * static_cast<double>(n) * bytes / seconds;
   const auto key = std::make_tuple(family, layout, n, kernel.dim);
   if (kernel.is_copy()) ceilings_[key] = bps;
   if (const auto c = ceilings_.find(key); c != ceilings_.end()) {
@@ -306,10 +309,11 @@ void Suite::gpu_case(benchmark::State& state, const std::string& name, const Ker
       run.run();
       const std::vector<float> out = run.output();
       const Inputs& in = inputs(kernel.dim, n);
-      const ErrorStats e = measure_output(layout, kernel.dim, in.points,
-                                         kernel.oracle_rotation(in.rotation), out);
+      const ErrorStats e =
+          measure_output(layout, kernel.dim, in.points, kernel.oracle_rotation(in.rotation), out);
       if (options_.dump) {
-        dump_case(*options_.dump, name, kernel, layout, in.points, kernel.oracle_rotation(in.rotation),
+        dump_case(*options_.dump, name, kernel, layout, in.points,
+                  kernel.oracle_rotation(in.rotation),
                   case_params(kernel, in.rotation, kernel.name == options_.inexact_kernel), out);
       }
       found = errors_.emplace(key, e).first;
@@ -352,14 +356,17 @@ void Suite::cpu_case(benchmark::State& state, const std::string& name, const std
     dst = out;
     StridedArrays arrays{};
     for (int c = 0; c < 3; ++c) {
-      const std::size_t at = static_cast<std::size_t>(std::min(c, kernel.dim - 1)) * (planar ? n : 1);
+      const std::size_t at =
+          static_cast<std::size_t>(std::min(c, kernel.dim - 1)) * (planar ? n : 1);
       arrays.in[c] = src.data() + at;
       arrays.out[c] = out.data() + at;
     }
     arrays.stride = planar ? 1 : static_cast<std::size_t>(kernel.dim);
     if (planar) {
       work = [&kernel, params, arrays, n] {
-        parallel_for(n, [&](std::size_t b, std::size_t e) { kernel.batch(params, arrays, b, e, kernel.dim); });
+        parallel_for(n, [&](std::size_t b, std::size_t e) {
+          kernel.batch(params, arrays, b, e, kernel.dim);
+        });
       };
     } else {
       work = [&kernel, params, arrays, n] { kernel.batch(params, arrays, 0, n, kernel.dim); };
@@ -383,7 +390,8 @@ void Suite::cpu_case(benchmark::State& state, const std::string& name, const std
     work();
     benchmark::ClobberMemory();
   }
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   set_counters(state, kernel, layout, n, found->second);
   set_ceiling_fractions(state, family, kernel, layout, n, seconds);
 }
@@ -409,7 +417,8 @@ Suite::RecordCase& Suite::record_setup(const RecordKernel& kernel, std::size_t n
   const std::size_t elements = record_elements(kernel, n);
   // Host records in double (inputs, truth, output) and the device streams.
   const auto bytes_of = [](const RecordKernel& k, std::size_t e) {
-    return e * (k.bytes_per_element() + 8 * static_cast<std::size_t>(k.in0 + k.in1 + k.out + k.truth_size));
+    return e * (k.bytes_per_element() +
+                8 * static_cast<std::size_t>(k.in0 + k.in1 + k.out + k.truth_size));
   };
   std::size_t cached = 0;
   for (const auto& [key, c] : record_cases_) {
@@ -419,9 +428,12 @@ Suite::RecordCase& Suite::record_setup(const RecordKernel& kernel, std::size_t n
     std::erase_if(record_cases_, [](const auto& c) { return c.second != nullptr; });
   }
   const RecordParams& params = kernel.default_params;
-  auto c = std::make_unique<RecordCase>(RecordCase{
-      elements, kernel.inputs(elements, params, options_.seed),
-      RecordRun(context_, kernel, elements, options_.run), {}, 0});
+  auto c =
+      std::make_unique<RecordCase>(RecordCase{elements,
+                                              kernel.inputs(elements, params, options_.seed),
+                                              RecordRun(context_, kernel, elements, options_.run),
+                                              {},
+                                              0});
   c->run.set_inputs(c->records);
   c->run.set_params(params);
   // The first run compiles the shader on lavapipe; it is also the checked one.
@@ -443,8 +455,8 @@ Suite::RecordCase& Suite::record_setup(const RecordKernel& kernel, std::size_t n
 
 // A record kernel (the lecture catalogue): one checked run when its case is set up, then the
 // timed loop. A kernel the device cannot run is skipped with the reason, not failed.
-void Suite::record_case(benchmark::State& state, const std::string& name, const RecordKernel& kernel,
-                        std::size_t n) {
+void Suite::record_case(benchmark::State& state, const std::string& name,
+                        const RecordKernel& kernel, std::size_t n) {
   guard_device_case(state, name, [&] {
     release_all_but(n);
     if (const auto why = missing_feature(context_.info(), kernel)) {
@@ -466,11 +478,13 @@ void Suite::record_case(benchmark::State& state, const std::string& name, const 
     using benchmark::Counter;
     const auto count = static_cast<double>(c.elements);
     const auto bytes = static_cast<double>(kernel.bytes_per_element());
-    state.SetBytesProcessed(static_cast<std::int64_t>(static_cast<double>(state.iterations()) * count * bytes));
+    state.SetBytesProcessed(
+        static_cast<std::int64_t>(static_cast<double>(state.iterations()) * count * bytes));
     state.counters["points_per_second"] = Counter(count, Counter::kIsIterationInvariantRate);
     state.counters["flops_per_second"] = Counter(c.work, Counter::kIsIterationInvariantRate);
     if (kernel.group == "fractal") {
-      state.counters["iterations_per_second"] = Counter(c.work / kernel.flops, Counter::kIsIterationInvariantRate);
+      state.counters["iterations_per_second"] =
+          Counter(c.work / kernel.flops, Counter::kIsIterationInvariantRate);
     }
     state.counters["points"] = count;
     state.counters["bytes_per_point"] = bytes;
@@ -513,19 +527,21 @@ void Suite::register_benchmarks() {
   benchmark::AddCustomContext("rotbench_timing", d.timestamps ? "timestamp queries" : "host clock");
 
   const auto name = [](const std::string& family, const Kernel& k, Layout l, std::size_t n) {
-    return family + "/" + std::string(k.name) + "/" + std::string(to_string(l)) + "/" + std::to_string(n);
+    return family + "/" + std::string(k.name) + "/" + std::string(to_string(l)) + "/" +
+           std::to_string(n);
   };
   for (std::size_t n : options_.points) {
     for (const Kernel* k : options_.kernels) {
       for (Layout layout : layouts_for(k->dim)) {
-        if (!options_.layouts.empty() &&
-            std::find(options_.layouts.begin(), options_.layouts.end(), layout) == options_.layouts.end()) {
+        if (!options_.layouts.empty() && std::find(options_.layouts.begin(), options_.layouts.end(),
+                                                   layout) == options_.layouts.end()) {
           continue;
         }
         const std::string gpu_name = name(kGpu, *k, layout, n);
-        benchmark::RegisterBenchmark(gpu_name.c_str(), [this, gpu_name, k, layout, n](benchmark::State& s) {
-          gpu_case(s, gpu_name, *k, layout, n);
-        })
+        benchmark::RegisterBenchmark(gpu_name.c_str(),
+                                     [this, gpu_name, k, layout, n](benchmark::State& s) {
+                                       gpu_case(s, gpu_name, *k, layout, n);
+                                     })
             ->UseManualTime()
             ->Unit(benchmark::kMillisecond);
         ++cases_;
@@ -534,15 +550,17 @@ void Suite::register_benchmarks() {
         // points, the vectorised loop on soa; the copy pass over the bytes of every layout.
         const Layout packed = k->dim == 3 ? Layout::packed : Layout::padded;
         const std::vector<std::pair<const std::string*, bool>> cpu_families{
-            {&kCpuGlm, layout == packed}, {&kCpuSimd, layout == Layout::soa},
+            {&kCpuGlm, layout == packed},
+            {&kCpuSimd, layout == Layout::soa},
             {&kCpuCopy, k->is_copy()}};
         for (const auto& [family, wanted] : cpu_families) {
           if (!wanted) continue;
           const std::string cpu_name = name(*family, *k, layout, n);
-          benchmark::RegisterBenchmark(cpu_name.c_str(),
-                                       [this, cpu_name, family = *family, k, layout, n](benchmark::State& s) {
-                                         cpu_case(s, cpu_name, family, *k, layout, n);
-                                       })
+          benchmark::RegisterBenchmark(
+              cpu_name.c_str(),
+              [this, cpu_name, family = *family, k, layout, n](benchmark::State& s) {
+                cpu_case(s, cpu_name, family, *k, layout, n);
+              })
               ->Unit(benchmark::kMillisecond)
               ->UseRealTime();
           ++cases_;
@@ -550,10 +568,11 @@ void Suite::register_benchmarks() {
       }
     }
     for (const RecordKernel* k : options_.record_kernels) {
-      const std::string record_name = kGpu + "/" + std::string(k->name) + "/record/" + std::to_string(n);
-      benchmark::RegisterBenchmark(record_name.c_str(), [this, record_name, k, n](benchmark::State& s) {
-        record_case(s, record_name, *k, n);
-      })
+      const std::string record_name =
+          kGpu + "/" + std::string(k->name) + "/record/" + std::to_string(n);
+      benchmark::RegisterBenchmark(
+          record_name.c_str(),
+          [this, record_name, k, n](benchmark::State& s) { record_case(s, record_name, *k, n); })
           ->UseManualTime()
           ->Unit(benchmark::kMillisecond);
       ++cases_;

@@ -18,7 +18,10 @@ TEST(Inputs, ShoemakeRotationsAreUnitAndUniform) {
   for (int i = 0; i < n; ++i) {
     const glm::dquat q = uniform_rotation(random);
     ASSERT_NEAR(glm::length(q), 1.0, 1e-15);
-    sum[0] += q.w * q.w; sum[1] += q.x * q.x; sum[2] += q.y * q.y; sum[3] += q.z * q.z;
+    sum[0] += q.w * q.w;
+    sum[1] += q.x * q.x;
+    sum[2] += q.y * q.y;
+    sum[3] += q.z * q.z;
   }
   for (double s : sum) EXPECT_NEAR(s / n, 0.25, 0.003);
 }
@@ -34,7 +37,10 @@ TEST(Inputs, SpecialPointsSpanSixtyDecades) {
   double lo = 1e300, hi = 0;
   for (const glm::vec3& p : points) {
     const double l = glm::length(glm::dvec3(p));  // in float, |1e-30 v|^2 underflows
-    if (l > 0) { lo = std::min(lo, l); hi = std::max(hi, l); }
+    if (l > 0) {
+      lo = std::min(lo, l);
+      hi = std::max(hi, l);
+    }
   }
   EXPECT_LE(lo, 1.0001e-30);
   EXPECT_GE(hi, 0.9999e30);

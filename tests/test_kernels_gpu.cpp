@@ -26,7 +26,9 @@ struct Case {
 };
 
 // gtest prints the case by name, not as bytes.
-void PrintTo(const Case& c, std::ostream* os) { *os << c.kernel->name << "/" << to_string(c.layout); }
+void PrintTo(const Case& c, std::ostream* os) {
+  *os << c.kernel->name << "/" << to_string(c.layout);
+}
 
 std::vector<Case> all_cases() {
   std::vector<Case> cases;
@@ -51,7 +53,8 @@ void check_kernel(vk::Context& context, const Kernel& kernel, Layout layout,
       ASSERT_TRUE(t.device_seconds.has_value());
       EXPECT_GT(*t.device_seconds, 0.0);
     }
-    const ErrorStats e = measure_output(layout, kernel.dim, points, kernel.oracle_rotation(c.rotation), run.output());
+    const ErrorStats e = measure_output(layout, kernel.dim, points,
+                                        kernel.oracle_rotation(c.rotation), run.output());
     EXPECT_EQ(e.unwritten, 0U) << c.name;
     EXPECT_EQ(e.points, points.size());
     EXPECT_LE(e.max_err_eps, kernel.error_bound_eps) << c.name;
@@ -86,7 +89,8 @@ TEST_P(KernelOnDevice, MatchesOracleWithinBound) {
     // 100 000 under the sanitizers: test::kLargeCase).
     for (std::size_t n : {1UL, 63UL, 64UL, test::kLargeCase}) {
       SCOPED_TRACE("points " + std::to_string(n));
-      check_kernel(context, *c.kernel, c.layout, points_with_specials(n, c.kernel->dim), {}, rotations);
+      check_kernel(context, *c.kernel, c.layout, points_with_specials(n, c.kernel->dim), {},
+                   rotations);
     }
   }
 }
@@ -99,7 +103,8 @@ INSTANTIATE_TEST_SUITE_P(AllKernels, KernelOnDevice, ::testing::ValuesIn(all_cas
 
 TEST(KernelRun, DefaultDeviceIsTheNewestCpuDevice) {
   const auto devices = vk::list_devices();
-  ASSERT_FALSE(devices.empty()) << "no Vulkan device: install mesa-vulkan-drivers (scripts/setup.sh)";
+  ASSERT_FALSE(devices.empty())
+      << "no Vulkan device: install mesa-vulkan-drivers (scripts/setup.sh)";
   std::uint32_t newest = 0;
   for (const auto& d : devices) {
     if (d.type == "cpu") newest = std::max(newest, d.api_version_raw);
@@ -123,7 +128,8 @@ TEST(KernelRun, ChunkedDispatchesAndSegmentsGiveTheSameResult) {
     probe.run();
     EXPECT_GT(probe.dispatches(), 20U);
     check_kernel(default_context(), *find_kernel("quat_fast"), layout, points, options, rotations);
-    check_kernel(default_context(), *find_kernel("complex"), layout == Layout::packed ? Layout::padded : layout,
+    check_kernel(default_context(), *find_kernel("complex"),
+                 layout == Layout::packed ? Layout::padded : layout,
                  points_with_specials(100003, 2), options, rotation_cases(2, 2));
   }
 }
@@ -144,15 +150,16 @@ TEST(KernelRun, StagedMemoryGivesTheSameBitsAsMapped) {
     run.run();
     results[i++] = run.output();
   }
-  EXPECT_EQ(std::memcmp(results[0].data(), results[1].data(), results[0].size() * sizeof(float)), 0);
+  EXPECT_EQ(std::memcmp(results[0].data(), results[1].data(), results[0].size() * sizeof(float)),
+            0);
   EXPECT_EQ(default_context().validation_messages(), 0U);
 }
 
 TEST(KernelRun, ExtraWorkLeavesResultsUnchanged) {
   RunOptions options;
   options.extra_work = 1.0;
-  check_kernel(default_context(), *find_kernel("mat3"), Layout::padded, points_with_specials(70001, 3), options,
-               rotation_cases(3, 3));
+  check_kernel(default_context(), *find_kernel("mat3"), Layout::padded,
+               points_with_specials(70001, 3), options, rotation_cases(3, 3));
 }
 
 // Past maxStorageBufferRange (128 MiB): 20M padded points are 320 MiB per array, 64M are 1 GiB.
@@ -173,7 +180,8 @@ TEST(KernelRun, FenceTimeoutIsAnErrorNotAHang) {
   RunOptions options;
   options.fence_timeout = std::chrono::milliseconds(0);
   const auto points = random_points(4U << 20, 3, 1);
-  KernelRun run(default_context(), *find_kernel("quat_sandwich"), Layout::padded, points.size(), options);
+  KernelRun run(default_context(), *find_kernel("quat_sandwich"), Layout::padded, points.size(),
+                options);
   run.set_points(points);
   try {
     run.run();

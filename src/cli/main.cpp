@@ -56,8 +56,10 @@ std::vector<std::string> kernel_names() {
 
 int list_devices_command() {
   const auto devices = vk::list_devices();
-  if (devices.empty()) throw Error(ExitCode::unsupported, "no Vulkan device found (is an ICD installed?)");
-  std::printf("%-3s %-10s %-36s %-10s %-10s %s\n", "#", "type", "name", "api", "driver", "driver info");
+  if (devices.empty())
+    throw Error(ExitCode::unsupported, "no Vulkan device found (is an ICD installed?)");
+  std::printf("%-3s %-10s %-36s %-10s %-10s %s\n", "#", "type", "name", "api", "driver",
+              "driver info");
   for (const vk::DeviceInfo& d : devices) {
     std::printf("%-3u %-10s %-36s %-10s %-10s %s\n", d.index, d.type.c_str(), d.name.c_str(),
                 d.api_version.c_str(), d.driver_name.c_str(), d.driver_info.c_str());
@@ -69,17 +71,33 @@ int list_devices_command() {
 int list_kernels_json() {
   nlohmann::json out = nlohmann::json::array();
   for (const Kernel& k : kernels()) {
-    out.push_back({{"name", k.name}, {"table", "points"}, {"group", k.is_copy() ? "ceiling" : "uniform"},
-                   {"dim", k.dim}, {"formula", k.formula}, {"glsl", k.glsl}, {"flops", k.flops_per_point},
-                   {"error_bound", k.error_bound_eps}, {"error_unit", "eps |v|"}, {"error_bound_why", k.error_bound_why},
+    out.push_back({{"name", k.name},
+                   {"table", "points"},
+                   {"group", k.is_copy() ? "ceiling" : "uniform"},
+                   {"dim", k.dim},
+                   {"formula", k.formula},
+                   {"glsl", k.glsl},
+                   {"flops", k.flops_per_point},
+                   {"error_bound", k.error_bound_eps},
+                   {"error_unit", "eps |v|"},
+                   {"error_bound_why", k.error_bound_why},
                    {"precision", "f32"}});
   }
   for (const RecordKernel& k : record_kernels()) {
-    out.push_back({{"name", k.name}, {"table", "records"}, {"group", k.group}, {"formula", k.formula},
-                   {"glsl", k.glsl}, {"flops", k.flops}, {"error_bound", k.error_bound}, {"error_unit", k.error_unit},
-                   {"error_bound_why", k.error_bound_why}, {"bound_on_mean", k.bound_on_mean},
+    out.push_back({{"name", k.name},
+                   {"table", "records"},
+                   {"group", k.group},
+                   {"formula", k.formula},
+                   {"glsl", k.glsl},
+                   {"flops", k.flops},
+                   {"error_bound", k.error_bound},
+                   {"error_unit", k.error_unit},
+                   {"error_bound_why", k.error_bound_why},
+                   {"bound_on_mean", k.bound_on_mean},
                    {"precision", to_string(k.precision)},
-                   {"scalars_in", k.in0 + k.in1}, {"scalars_out", k.out}, {"bytes_per_element", k.bytes_per_element()}});
+                   {"scalars_in", k.in0 + k.in1},
+                   {"scalars_out", k.out},
+                   {"bytes_per_element", k.bytes_per_element()}});
   }
   std::printf("%s\n", out.dump(2).c_str());
   return 0;
@@ -89,8 +107,8 @@ int list_kernels_command() {
   std::printf("Uniform rotations of point arrays (bound in eps |v|):\n");
   std::printf("%-14s %-3s %-6s %-9s %s\n", "kernel", "dim", "FLOPs", "bound", "formula");
   for (const Kernel& k : kernels()) {
-    std::printf("%-14s %-3d %-6d %-9.2f %s\n", std::string(k.name).c_str(), k.dim, k.flops_per_point,
-                k.error_bound_eps, std::string(k.formula).c_str());
+    std::printf("%-14s %-3d %-6d %-9.2f %s\n", std::string(k.name).c_str(), k.dim,
+                k.flops_per_point, k.error_bound_eps, std::string(k.formula).c_str());
   }
   std::printf("\nThe lecture catalogue (per element; chains per step, fractals per iteration):\n");
   std::printf("%-19s %-13s %-5s %-6s %-6s %-26s %s\n", "kernel", "group", "prec", "bytes", "FLOPs",
@@ -111,7 +129,8 @@ glm::dquat parse_rotation(const std::string& text) {
   const std::vector<double> v = parse_numbers(text, 4, "--rotation");
   const glm::dquat q(v[3], v[0], v[1], v[2]);
   const double norm = glm::length(q);
-  if (!(norm > 1e-150)) throw Error(ExitCode::usage, "--rotation '" + text + "': zero-length quaternion");
+  if (!(norm > 1e-150))
+    throw Error(ExitCode::usage, "--rotation '" + text + "': zero-length quaternion");
   if (std::abs(norm - 1) > 1e-9) {
     std::fprintf(stderr, "rotbench: warning: --rotation has norm %.17g; normalised\n", norm);
   }
@@ -129,7 +148,8 @@ void check_writable(const std::filesystem::path& path) {
   std::filesystem::remove(tmp);
 }
 
-int run_command(const RunFlags& f, const std::vector<std::string>& passthrough, const std::string& command) {
+int run_command(const RunFlags& f, const std::vector<std::string>& passthrough,
+                const std::string& command) {
   SuiteOptions options;
   options.context = {f.device, f.validation};
   // Each kernel brings its copy ceiling: every "% of copy" is measured in the same run.
@@ -187,8 +207,8 @@ int run_command(const RunFlags& f, const std::vector<std::string>& passthrough, 
 
   Suite suite(options);
   std::printf("rotbench: device %u: %s (%s, Vulkan %s)%s\n", suite.device().index,
-               suite.device().name.c_str(), suite.device().driver_info.c_str(),
-               suite.device().api_version.c_str(), f.validation ? ", validation on" : "");
+              suite.device().name.c_str(), suite.device().driver_info.c_str(),
+              suite.device().api_version.c_str(), f.validation ? ", validation on" : "");
   suite.register_benchmarks();
   benchmark::AddCustomContext("rotbench_command", command);
 
@@ -210,7 +230,8 @@ int run_command(const RunFlags& f, const std::vector<std::string>& passthrough, 
   for (std::string& a : args) argv.push_back(a.data());
   int argc = static_cast<int>(argv.size());
   benchmark::Initialize(&argc, argv.data());
-  if (argc > 1) throw Error(ExitCode::usage, std::string("unrecognized benchmark flag '") + argv[1] + "'");
+  if (argc > 1)
+    throw Error(ExitCode::usage, std::string("unrecognized benchmark flag '") + argv[1] + "'");
   TableReporter table(suite.cases());
   const std::size_t ran = benchmark::RunSpecifiedBenchmarks(&table);
   benchmark::Shutdown();
@@ -233,35 +254,47 @@ int main_impl(int argc, char** argv) {
   app.add_subcommand("devices", "list Vulkan devices");
   CLI::App* kernels_cmd = app.add_subcommand("kernels", "list the kernel tables");
   bool kernels_json = false;
-  kernels_cmd->add_flag("--json", kernels_json, "as JSON (what docs/reference.md is generated from)");
+  kernels_cmd->add_flag("--json", kernels_json,
+                        "as JSON (what docs/reference.md is generated from)");
   CLI::App* lecture = app.add_subcommand(
-      "lecture", "measure composition drift, interpolation paths and gimbal lock, render the fractals");
+      "lecture",
+      "measure composition drift, interpolation paths and gimbal lock, render the fractals");
   std::string lecture_out = "results/lecture";
   std::string lecture_device;
   bool lecture_validation = false;
   bool lecture_quick = false;
   std::uint64_t lecture_seed = 1;
-  lecture->add_option("--out", lecture_out, "folder for lecture.json and the PNGs (default results/lecture)");
+  lecture->add_option("--out", lecture_out,
+                      "folder for lecture.json and the PNGs (default results/lecture)");
   lecture->add_option("--device", lecture_device, "device index or name/driver substring");
   lecture->add_flag("--validation", lecture_validation, "enable the Khronos validation layer");
   lecture->add_flag("--quick", lecture_quick, "chains to 1000 steps, small images");
   lecture->add_option("--seed", lecture_seed);
-  CLI::App* run = app.add_subcommand("run", "benchmark kernels on a device (Google Benchmark --benchmark_* flags pass through)");
+  CLI::App* run = app.add_subcommand(
+      "run", "benchmark kernels on a device (Google Benchmark --benchmark_* flags pass through)");
   run->allow_extras();
   RunFlags f;
-  run->add_option("--device", f.device, "device index or name/driver substring (default: newest lavapipe)");
+  run->add_option("--device", f.device,
+                  "device index or name/driver substring (default: newest lavapipe)");
   run->add_option("--kernels", f.kernels, "kernel names or globs, comma-separated");
-  run->add_option("--layouts", f.layouts, "padded, packed, soa (default: every layout a kernel has)");
-  auto* points = run->add_option("--points", f.points, "point counts, comma-separated: 65536, 1M, 16Mi, 2^20 (default 16Mi)");
-  run->add_option("--repetitions", f.repetitions, "repetitions per case (median and spread reported)")
+  run->add_option("--layouts", f.layouts,
+                  "padded, packed, soa (default: every layout a kernel has)");
+  auto* points = run->add_option(
+      "--points", f.points, "point counts, comma-separated: 65536, 1M, 16Mi, 2^20 (default 16Mi)");
+  run->add_option("--repetitions", f.repetitions,
+                  "repetitions per case (median and spread reported)")
       ->check(CLI::Range(1, 1000));
   run->add_option("--json", f.json, "write Google Benchmark JSON here (atomically)");
-  run->add_option("--dump", f.dump, "write each device case's input, rotation, output and oracle as .npy here");
-  run->add_option("--memory", f.memory, "auto, mapped (host-visible) or staged (device-local + staging)")
+  run->add_option("--dump", f.dump,
+                  "write each device case's input, rotation, output and oracle as .npy here");
+  run->add_option("--memory", f.memory,
+                  "auto, mapped (host-visible) or staged (device-local + staging)")
       ->check(CLI::IsMember({"auto", "mapped", "staged"}));
-  run->add_flag("--validation", f.validation, "enable the Khronos validation layer (also ROTBENCH_VALIDATION=1)");
+  run->add_flag("--validation", f.validation,
+                "enable the Khronos validation layer (also ROTBENCH_VALIDATION=1)");
   run->add_flag("--no-cpu", f.no_cpu, "skip the native CPU references");
-  auto* quick = run->add_flag("--quick", f.quick, "the CI suite: 2^20 points, 10 interleaved repetitions");
+  auto* quick =
+      run->add_flag("--quick", f.quick, "the CI suite: 2^20 points, 10 interleaved repetitions");
   auto* sweep = run->add_flag("--sweep", f.sweep, "points 2^12 to 2^26 in powers of 4");
   quick->excludes(sweep);
   points->excludes(quick)->excludes(sweep);
@@ -270,18 +303,25 @@ int main_impl(int argc, char** argv) {
   run->add_option("--fence-timeout-ms", f.fence_timeout_ms, "fail a case whose submit takes longer")
       ->check(CLI::Range(std::int64_t{0}, std::int64_t{3600000}));
   run->add_option("--seed", f.seed);
-  run->add_option("--rotation", f.rotation, "quaternion x,y,z,w of the 3D cases (w scalar; normalised if not unit)");
-  auto* matrix = run->add_option("--matrix", f.matrix, "rotation matrix of the 3D cases, 9 numbers row by row (must be a rotation)");
+  run->add_option("--rotation", f.rotation,
+                  "quaternion x,y,z,w of the 3D cases (w scalar; normalised if not unit)");
+  auto* matrix =
+      run->add_option("--matrix", f.matrix,
+                      "rotation matrix of the 3D cases, 9 numbers row by row (must be a rotation)");
   matrix->excludes(run->get_option("--rotation"));
   run->add_option("--angle", f.angle, "angle in radians of the 2D cases");
-  run->add_option("--slow-kernel", f.slow_kernel, "test hook: give this kernel --slow-extra-work more work");
-  run->add_option("--slow-extra-work", f.slow_extra_work, "fraction of the points dispatched again (1 = twice)")
+  run->add_option("--slow-kernel", f.slow_kernel,
+                  "test hook: give this kernel --slow-extra-work more work");
+  run->add_option("--slow-extra-work", f.slow_extra_work,
+                  "fraction of the points dispatched again (1 = twice)")
       ->check(CLI::Range(0.0, 10.0));
-  run->add_option("--inexact-kernel", f.inexact_kernel, "test hook: drop 8 mantissa bits of this kernel's rotation");
+  run->add_option("--inexact-kernel", f.inexact_kernel,
+                  "test hook: drop 8 mantissa bits of this kernel's rotation");
   const std::string first = argc > 1 ? argv[1] : "";
-  if (!first.empty() && first[0] != '-' && first != "devices" && first != "kernels" && first != "run" &&
-      first != "lecture") {
-    throw Error(ExitCode::usage, std::string("unknown command '") + argv[1] + "' (devices, kernels, run, lecture)");
+  if (!first.empty() && first[0] != '-' && first != "devices" && first != "kernels" &&
+      first != "run" && first != "lecture") {
+    throw Error(ExitCode::usage,
+                std::string("unknown command '") + argv[1] + "' (devices, kernels, run, lecture)");
   }
   try {
     app.parse(argc, argv);
@@ -292,21 +332,25 @@ int main_impl(int argc, char** argv) {
   }
   f.repetitions_given = run->count("--repetitions") > 0;
   if (app.got_subcommand("devices")) return list_devices_command();
-  if (app.got_subcommand("kernels")) return kernels_json ? list_kernels_json() : list_kernels_command();
+  if (app.got_subcommand("kernels"))
+    return kernels_json ? list_kernels_json() : list_kernels_command();
   if (app.got_subcommand("lecture")) {
     const vk::Context context({lecture_device, lecture_validation});
     std::printf("rotbench: device %u: %s (%s)\n", context.info().index, context.info().name.c_str(),
                 context.info().driver_info.c_str());
     lecture::run_all(context, {lecture_out, lecture_quick, lecture_seed});
-    std::printf("rotbench: wrote %s/lecture.json, mandelbrot.png, julia.png\n", lecture_out.c_str());
+    std::printf("rotbench: wrote %s/lecture.json, mandelbrot.png, julia.png\n",
+                lecture_out.c_str());
     if (context.validation() && context.validation_messages() > 0) {
-      throw Error(ExitCode::failure, std::to_string(context.validation_messages()) + " validation messages");
+      throw Error(ExitCode::failure,
+                  std::to_string(context.validation_messages()) + " validation messages");
     }
     return 0;
   }
   std::vector<std::string> extras = run->remaining();
   for (const std::string& e : extras) {
-    if (e.rfind("--benchmark_", 0) != 0) throw Error(ExitCode::usage, "unknown argument '" + e + "'");
+    if (e.rfind("--benchmark_", 0) != 0)
+      throw Error(ExitCode::usage, "unknown argument '" + e + "'");
   }
   std::string command;
   for (int i = 0; i < argc; ++i) command += (i ? " " : "") + std::string(argv[i]);

@@ -109,23 +109,24 @@ constexpr std::array kKernels{
            "each Hamilton product errs by <= (gamma_4 + ...) ~ 4u |p||q| per component, two "
            "products and |q|^2 = 1 +- 2u from rounding q: ~20u |v| = 10 eps |v|",
            quaternion_params, sandwich_reference, apply_batch<sandwich_reference>},
-    Kernel{"quat_fast", 3, "t = 2 u x v; v' = v + w t + u x t", "quat_rotate_fast",
-           spirv_quat_fast, 30, 8.0,
+    Kernel{"quat_fast", 3, "t = 2 u x v; v' = v + w t + u x t", "quat_rotate_fast", spirv_quat_fast,
+           30, 8.0,
            "rounding q moves the map by <= 4u |v|; t errs by <= 4u |v|, w t and u x t add "
            "<= 6u |v|, the two sums 2u |v|: 16u |v| = 8 eps |v|",
            quaternion_params, fast_reference, apply_batch<fast_reference>},
     Kernel{"quat_fast_precise", 3, "t = 2 u x v; v' = v + w t + u x t", "quat_rotate_fast",
            spirv_quat_fast_precise, 30, 8.0,
-           "as quat_fast, every product rounded on its own (GLSL precise): rounding q moves the map by <= 4u |v|; t errs by <= 4u |v|, w t and u x t add "
+           "as quat_fast, every product rounded on its own (GLSL precise): rounding q moves the "
+           "map by <= 4u |v|; t errs by <= 4u |v|, w t and u x t add "
            "<= 6u |v|, the two sums 2u |v|: 16u |v| = 8 eps |v|",
            quaternion_params, fast_reference, apply_batch<fast_reference>},
-    Kernel{"axis_angle", 3, "v' = v cos t + (k x v) sin t + k (k.v)(1 - cos t)",
-           "rodrigues_rotate", spirv_axis_angle, 31, 8.0,
+    Kernel{"axis_angle", 3, "v' = v cos t + (k x v) sin t + k (k.v)(1 - cos t)", "rodrigues_rotate",
+           spirv_axis_angle, 31, 8.0,
            "rounding k, cos t, sin t moves the map by <= 5u |v|; the three terms err by <= 3u, "
            "4u, 4u of |v| and their sums 2u |v|: 16u |v| = 8 eps |v|",
            axis_angle_params, rodrigues_reference, apply_batch<rodrigues_reference>},
-    Kernel{"copy2", 2, "v' = v", "-", spirv_copy2, 0, 0.0,
-           "no arithmetic: the output is the input", no_params, copy_reference, apply_batch<copy_reference>},
+    Kernel{"copy2", 2, "v' = v", "-", spirv_copy2, 0, 0.0, "no arithmetic: the output is the input",
+           no_params, copy_reference, apply_batch<copy_reference>},
     Kernel{"mat2", 2, "v' = [c -s; s c] v", "mat2 * vec2", spirv_mat2, 6, 2.2,
            "per row (gamma_2 + u)(|c||x| + |s||y|); over 2 rows 3u || |M| ||_2 |v| <= "
            "3u sqrt(2) |v| = 2.12 eps |v|",

@@ -26,7 +26,7 @@ struct Kernel {
   std::string_view formula;  // as the lecture writes it
   std::string_view glsl;     // the rotation.glsl function the kernel calls
   std::span<const std::uint32_t> spirv;
-  int flops_per_point;       // as the formula is written: mul, add and sub each count one
+  int flops_per_point;  // as the formula is written: mul, add and sub each count one
   // Bound on max |out - oracle| / (eps |v|), eps = 2^-23, for every finite input with no
   // intermediate overflow or underflow; error_bound_why gives the derivation.
   double error_bound_eps;

@@ -52,8 +52,10 @@ void KernelRun::poison_output() {
 }
 
 std::size_t max_dispatch_points(const vk::Context& context, const RunOptions& options) {
-  const std::size_t device = std::size_t{context.info().max_workgroups_x} * points_per_workgroup(options.variant);
-  return options.max_points_per_dispatch > 0 ? std::min(device, options.max_points_per_dispatch) : device;
+  const std::size_t device =
+      std::size_t{context.info().max_workgroups_x} * points_per_workgroup(options.variant);
+  return options.max_points_per_dispatch > 0 ? std::min(device, options.max_points_per_dispatch)
+                                             : device;
 }
 
 // Dispatches cover [first, first + n) and never cross an allocation or exceed
@@ -67,11 +69,13 @@ void KernelRun::record() {
   record_run_start(cmd, inputs, queries_);
   cmd.bindPipeline(::vk::PipelineBindPoint::eCompute, *pipeline_.pipeline());
   const std::size_t per_group = points_per_workgroup(options_.variant);
-  const std::size_t max_points = std::min(input_.segment_points(), max_dispatch_points(context_, options_));
+  const std::size_t max_points =
+      std::min(input_.segment_points(), max_dispatch_points(context_, options_));
   dispatches_ = 0;
   auto dispatch_range = [&](std::size_t begin, std::size_t end) {
     for (std::size_t first = begin; first < end;) {
-      const std::size_t segment_end = (first / input_.segment_points() + 1) * input_.segment_points();
+      const std::size_t segment_end =
+          (first / input_.segment_points() + 1) * input_.segment_points();
       const std::size_t n = std::min({end - first, max_points, segment_end - first});
       vk::PushConstants push{params_, {}, {}, static_cast<std::uint32_t>(n), 0};
       for (int c = 0; c < 3; ++c) {

@@ -48,11 +48,16 @@ std::string version_string(std::uint32_t v) {
 
 std::string type_string(::vk::PhysicalDeviceType t) {
   switch (t) {
-    case ::vk::PhysicalDeviceType::eCpu: return "cpu";
-    case ::vk::PhysicalDeviceType::eDiscreteGpu: return "discrete";
-    case ::vk::PhysicalDeviceType::eIntegratedGpu: return "integrated";
-    case ::vk::PhysicalDeviceType::eVirtualGpu: return "virtual";
-    default: return "other";
+    case ::vk::PhysicalDeviceType::eCpu:
+      return "cpu";
+    case ::vk::PhysicalDeviceType::eDiscreteGpu:
+      return "discrete";
+    case ::vk::PhysicalDeviceType::eIntegratedGpu:
+      return "integrated";
+    case ::vk::PhysicalDeviceType::eVirtualGpu:
+      return "virtual";
+    default:
+      return "other";
   }
 }
 
@@ -71,9 +76,9 @@ std::optional<std::uint32_t> compute_queue_family(const ::vk::raii::PhysicalDevi
 }
 
 DeviceInfo describe(const ::vk::raii::PhysicalDevice& pd, std::uint32_t index) {
-  const auto props = pd.getProperties2<::vk::PhysicalDeviceProperties2,
-                                       ::vk::PhysicalDeviceVulkan11Properties,
-                                       ::vk::PhysicalDeviceVulkan12Properties>();
+  const auto props =
+      pd.getProperties2<::vk::PhysicalDeviceProperties2, ::vk::PhysicalDeviceVulkan11Properties,
+                        ::vk::PhysicalDeviceVulkan12Properties>();
   const auto& p = props.get<::vk::PhysicalDeviceProperties2>().properties;
   const auto& p11 = props.get<::vk::PhysicalDeviceVulkan11Properties>();
   const auto& p12 = props.get<::vk::PhysicalDeviceVulkan12Properties>();
@@ -97,7 +102,8 @@ DeviceInfo describe(const ::vk::raii::PhysicalDevice& pd, std::uint32_t index) {
   // disabled), so the path that skips a case the device cannot run is tested on lavapipe, which
   // has every feature rotbench uses.
   const char* hidden = std::getenv("ROTBENCH_HIDE_FEATURES");
-  const bool hide_float64 = hidden != nullptr && std::string_view(hidden).find("shaderFloat64") != std::string_view::npos;
+  const bool hide_float64 =
+      hidden != nullptr && std::string_view(hidden).find("shaderFloat64") != std::string_view::npos;
   info.shader_float64 = pd.getFeatures().shaderFloat64 == VK_TRUE && !hide_float64;
   if (const auto family = compute_queue_family(pd)) {
     info.timestamp_valid_bits = pd.getQueueFamilyProperties()[*family].timestampValidBits;
@@ -153,9 +159,9 @@ DeviceInfo describe(const ::vk::raii::PhysicalDevice& pd, std::uint32_t index) {
   }
 }
 
-VKAPI_ATTR VkBool32 VKAPI_CALL on_validation_message(
-    VkDebugUtilsMessageSeverityFlagBitsEXT, VkDebugUtilsMessageTypeFlagsEXT,
-    const VkDebugUtilsMessengerCallbackDataEXT* data, void* user) {
+VKAPI_ATTR VkBool32 VKAPI_CALL
+on_validation_message(VkDebugUtilsMessageSeverityFlagBitsEXT, VkDebugUtilsMessageTypeFlagsEXT,
+                      const VkDebugUtilsMessengerCallbackDataEXT* data, void* user) {
   static_cast<std::atomic<std::uint32_t>*>(user)->fetch_add(1);
   std::cerr << "rotbench: validation: " << (data->pMessage != nullptr ? data->pMessage : "")
             << "\n";
@@ -166,8 +172,9 @@ VKAPI_ATTR VkBool32 VKAPI_CALL on_validation_message(
 // device 0: rotbench measures lavapipe unless told otherwise.
 std::uint32_t choose_device(const std::vector<DeviceInfo>& devices, const std::string& wanted) {
   if (devices.empty()) {
-    throw Error(ExitCode::unsupported,
-                "no Vulkan device found (is an ICD installed? apt-get install mesa-vulkan-drivers)");
+    throw Error(
+        ExitCode::unsupported,
+        "no Vulkan device found (is an ICD installed? apt-get install mesa-vulkan-drivers)");
   }
   if (wanted.empty()) {
     std::optional<std::uint32_t> best;
@@ -193,8 +200,8 @@ std::uint32_t choose_device(const std::vector<DeviceInfo>& devices, const std::s
     have += (have.empty() ? "" : ", ") + std::to_string(d.index) + ": " + d.name + " / " +
             d.driver_info;
   }
-  throw Error(ExitCode::usage, "no Vulkan device matches --device '" + wanted + "' (have " +
-                                   have + "; see 'rotbench devices')");
+  throw Error(ExitCode::usage, "no Vulkan device matches --device '" + wanted + "' (have " + have +
+                                   "; see 'rotbench devices')");
 }
 
 }  // namespace
@@ -236,17 +243,18 @@ Context::Context(const ContextOptions& options)
                                            info_.api_version + "; rotbench needs 1.2");
   }
   const auto family = compute_queue_family(physical_device_);
-  if (!family) throw Error(ExitCode::unsupported, "device '" + info_.name + "' has no compute queue");
+  if (!family)
+    throw Error(ExitCode::unsupported, "device '" + info_.name + "' has no compute queue");
   queue_family_ = *family;
 
-  const auto supported = physical_device_.getFeatures2<::vk::PhysicalDeviceFeatures2,
-                                                       ::vk::PhysicalDeviceVulkan12Features>();
+  const auto supported =
+      physical_device_
+          .getFeatures2<::vk::PhysicalDeviceFeatures2, ::vk::PhysicalDeviceVulkan12Features>();
   if (!supported.get<::vk::PhysicalDeviceVulkan12Features>().bufferDeviceAddress) {
     throw Error(ExitCode::unsupported,
                 "device '" + info_.name + "' lacks bufferDeviceAddress, which rotbench needs");
   }
-  ::vk::StructureChain<::vk::PhysicalDeviceFeatures2, ::vk::PhysicalDeviceVulkan12Features>
-      enabled;
+  ::vk::StructureChain<::vk::PhysicalDeviceFeatures2, ::vk::PhysicalDeviceVulkan12Features> enabled;
   enabled.get<::vk::PhysicalDeviceFeatures2>().features.shaderFloat64 =
       info_.shader_float64 ? VK_TRUE : VK_FALSE;
   enabled.get<::vk::PhysicalDeviceVulkan12Features>().bufferDeviceAddress = VK_TRUE;

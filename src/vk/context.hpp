@@ -26,9 +26,9 @@ struct DeviceInfo {
   bool timestamps = false;
   float timestamp_period_ns = 0;
   std::uint32_t timestamp_valid_bits = 0;
-  std::uint64_t heap_bytes = 0;             // the largest device-local heap
-  std::uint64_t max_allocation_bytes = 0;   // maxMemoryAllocationSize
-  std::uint32_t max_workgroups_x = 0;       // maxComputeWorkGroupCount[0]
+  std::uint64_t heap_bytes = 0;            // the largest device-local heap
+  std::uint64_t max_allocation_bytes = 0;  // maxMemoryAllocationSize
+  std::uint32_t max_workgroups_x = 0;      // maxComputeWorkGroupCount[0]
   std::uint32_t max_workgroup_size_x = 0;
   bool unified_memory = false;  // a device-local, host-visible, host-coherent memory type exists
 };

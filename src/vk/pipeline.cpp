@@ -15,13 +15,15 @@ namespace {
   const ::vk::raii::ShaderModule module(
       context.device(), ::vk::ShaderModuleCreateInfo({}, spirv.size_bytes(), spirv.data()));
   const std::array entries{
-      ::vk::SpecializationMapEntry(0, offsetof(Specialization, workgroup_size), sizeof(std::uint32_t)),
+      ::vk::SpecializationMapEntry(0, offsetof(Specialization, workgroup_size),
+                                   sizeof(std::uint32_t)),
       ::vk::SpecializationMapEntry(1, offsetof(Specialization, points_per_invocation),
                                    sizeof(std::uint32_t)),
-      ::vk::SpecializationMapEntry(2, offsetof(Specialization, point_stride), sizeof(std::uint32_t)),
+      ::vk::SpecializationMapEntry(2, offsetof(Specialization, point_stride),
+                                   sizeof(std::uint32_t)),
   };
   const ::vk::SpecializationInfo info(static_cast<std::uint32_t>(entries.size()), entries.data(),
-                                     sizeof(Specialization), &specialization);
+                                      sizeof(Specialization), &specialization);
   const ::vk::PipelineShaderStageCreateInfo stage({}, ::vk::ShaderStageFlagBits::eCompute, *module,
                                                   "main", &info);
   return {context.device(), nullptr, ::vk::ComputePipelineCreateInfo({}, stage, *layout)};

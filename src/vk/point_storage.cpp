@@ -9,8 +9,8 @@ namespace {
 constexpr auto kStorage = ::vk::BufferUsageFlagBits::eStorageBuffer;
 constexpr auto kTransferSrc = ::vk::BufferUsageFlagBits::eTransferSrc;
 constexpr auto kTransferDst = ::vk::BufferUsageFlagBits::eTransferDst;
-constexpr auto kHost = ::vk::MemoryPropertyFlagBits::eHostVisible |
-                       ::vk::MemoryPropertyFlagBits::eHostCoherent;
+constexpr auto kHost =
+    ::vk::MemoryPropertyFlagBits::eHostVisible | ::vk::MemoryPropertyFlagBits::eHostCoherent;
 }  // namespace
 
 PointStorage::PointStorage(const Context& context, Layout layout, int dim, std::size_t count,
@@ -29,7 +29,8 @@ PointStorage::PointStorage(const Context& context, std::uint32_t words, std::siz
   allocate(context, mode, max_segment_bytes);
 }
 
-void PointStorage::allocate(const Context& context, MemoryMode mode, std::size_t max_segment_bytes) {
+void PointStorage::allocate(const Context& context, MemoryMode mode,
+                            std::size_t max_segment_bytes) {
   staged_ = mode == MemoryMode::staged ||
             (mode == MemoryMode::automatic && !context.info().unified_memory);
   std::uint64_t limit = std::min<std::uint64_t>(context.info().max_allocation_bytes, 1ULL << 31);
@@ -38,8 +39,9 @@ void PointStorage::allocate(const Context& context, MemoryMode mode, std::size_t
   const std::size_t point_bytes = plane_stride_ * sizeof(float);
   segment_points_ = std::max<std::size_t>(1024, (limit / point_bytes) / 1024 * 1024);
   segments_per_plane_ = (count_ + segment_points_ - 1) / segment_points_;
-  const auto device_memory = staged_ ? ::vk::MemoryPropertyFlags(::vk::MemoryPropertyFlagBits::eDeviceLocal)
-                                     : ::vk::MemoryPropertyFlags(kHost);
+  const auto device_memory =
+      staged_ ? ::vk::MemoryPropertyFlags(::vk::MemoryPropertyFlagBits::eDeviceLocal)
+              : ::vk::MemoryPropertyFlags(kHost);
   for (std::uint32_t p = 0; p < planes_; ++p) {
     for (std::size_t s = 0; s < segments_per_plane_; ++s) {
       const std::size_t points = std::min(segment_points_, count_ - s * segment_points_);
