@@ -29,18 +29,20 @@ if(ROTBENCH_SANITIZE)
 endif()
 
 # The second lavapipe (Mesa from bookworm-backports), unpacked by scripts/setup.sh. Its ICD file
-# is added to the loader's driver list at start-up when present (src/vk/loader.cpp).
+# is added to the loader's driver list at start-up when present (src/vk/context.cpp).
 set(ROTBENCH_EXTRA_ICD "${CMAKE_SOURCE_DIR}/.deps/mesa-25.0.7/icd.json" CACHE FILEPATH
     "Vulkan ICD manifest added beside the system drivers when it exists")
 
 include(cmake/Shaders.cmake)
-rotbench_shader(NAME copy SOURCE copy.comp DEFINES POINT_DIM=3)
-rotbench_shader(NAME copy2 SOURCE copy.comp DEFINES POINT_DIM=2)
+rotbench_point_shader(NAME copy SOURCE copy.comp DEFINES POINT_DIM=3)
+rotbench_point_shader(NAME copy2 SOURCE copy.comp DEFINES POINT_DIM=2)
 foreach(kernel mat3 quat_sandwich quat_fast axis_angle mat2 complex)
-  rotbench_shader(NAME ${kernel} SOURCE ${kernel}.comp)
+  rotbench_point_shader(NAME ${kernel} SOURCE ${kernel}.comp)
 endforeach()
-# GLSL `precise` (no FMA contraction) on the quaternion formula, to measure what contraction does.
-rotbench_shader(NAME quat_fast_precise SOURCE quat_fast.comp DEFINES ROTBENCH_PRECISE)
+# GLSL `precise` on the quaternion formula: exact arithmetic, which the driver's compiler may not
+# reassociate or fuse, to measure what its rewriting of the default build does.
+rotbench_point_shader(NAME quat_fast_precise SOURCE quat_fast.comp DEFINES ROTBENCH_PRECISE)
+rotbench_point_shader_umbrella()
 # The lecture catalogue (src/kernels/record_kernels.cpp); the chains also in double.
 foreach(kernel pp_mat3 pp_quat pp_axis_angle pp_euler pp_complex pp_mat2
                quat_to_mat3 mat3_to_quat euler_to_mat3 euler_to_quat mat3_to_euler

@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <array>
 #include <bit>
 #include <chrono>
 #include <cstring>
@@ -15,6 +16,7 @@
 #include "accuracy/inputs.hpp"
 #include "accuracy/record_errors.hpp"
 #include "kernels/batch.hpp"
+#include "kernels/gather_copy.hpp"
 #include "math/oracle.hpp"
 #include "report/npy.hpp"
 #include "vk/error.hpp"
@@ -54,6 +56,22 @@ std::string cpu_model() {
   return "unknown";
 }
 
+// The data cache sizes the C library reports (Google Benchmark's own list is empty on VMs
+// without /sys/devices/system/cpu/cpu0/cache). A VM may report its host's shared L3: the
+// report marks the cache edge measured by the CPU copy pass beside these.
+std::string cache_sizes() {
+  const std::array<std::pair<const char*, int>, 3> levels{{{"L1d", _SC_LEVEL1_DCACHE_SIZE},
+                                                           {"L2", _SC_LEVEL2_CACHE_SIZE},
+                                                           {"L3", _SC_LEVEL3_CACHE_SIZE}}};
+  std::string text;
+  for (const auto& [label, key] : levels) {
+    const long bytes = sysconf(key);
+    if (bytes <= 0) continue;
+    text += (text.empty() ? "" : " ") + std::string(label) + "=" + std::to_string(bytes);
+  }
+  return text.empty() ? "unknown" : text;
+}
+
 std::uint64_t physical_memory() {
   return static_cast<std::uint64_t>(sysconf(_SC_PHYS_PAGES)) *
          static_cast<std::uint64_t>(sysconf(_SC_PAGE_SIZE));
@@ -80,6 +98,7 @@ const std::string kGpu = "gpu";
 const std::string kCpuGlm = "cpu_glm";
 const std::string kCpuSimd = "cpu_simd";
 const std::string kCpuCopy = "cpu_copy";
+const std::string kCpuGather = "cpu_gather";
 
 }  // namespace
 
@@ -105,12 +124,15 @@ struct Suite::Inputs {
 };
 
 Suite::Suite(SuiteOptions options) : options_(std::move(options)), context_(options_.context) {
-  // Refuse, before allocating anything, a point count this machine cannot hold: device buffers
-  // for input and output, their host copies, and the CPU families' arrays.
+  // Refuse, before allocating anything, a point count this machine cannot hold. Bytes per point
+  // at the widest layout (padded vec4): device input and output, the host encoding of the input
+  // and the read-back output, the vec3 points, and the CPU families' four float3 arrays when
+  // they run. With --no-cpu, 2^28 points need 19 GiB.
   const std::uint64_t ram = physical_memory();
   const std::uint64_t heap = context_.info().heap_bytes;
+  const double host_per_point = 2 * 16 + 2 * 16 + 12 + (options_.cpu ? 4 * 12 : 0);
   for (std::size_t n : options_.points) {
-    const double need = static_cast<double>(n) * (2 * 16 + 2 * 16 + 12 + 4 * 12);
+    const double need = static_cast<double>(n) * host_per_point;
     const double device_need = static_cast<double>(n) * 2 * 16;
     if (need > 0.9 * static_cast<double>(ram) || device_need > static_cast<double>(heap)) {
       throw Error(ExitCode::usage, "--points " + std::to_string(n) + " needs about " + gib(need) +
@@ -333,19 +355,25 @@ void Suite::cpu_case(benchmark::State& state, const std::string& name, const std
   Inputs& in = inputs(kernel.dim, n);
   const RotationParams params =
       case_params(kernel, in.rotation, kernel.name == options_.inexact_kernel);
-  // cpu_copy moves the bytes of the case's own layout with memcpy on every core (STREAM copy);
+  // cpu_copy moves the bytes of the case's own layout with memcpy on every core (STREAM copy),
+  // cpu_gather the same bytes with llvmpipe's gathers and scatters (kernels/gather_copy.hpp);
   // cpu_glm runs the reference loop on packed points on one thread; cpu_simd on soa, every core.
   std::vector<float> copy_src, copy_dst;
   Layout measured = layout;
   std::function<void()> work;
   std::span<float> dst;
-  if (family == kCpuCopy) {
+  if (family == kCpuCopy || family == kCpuGather) {
     copy_src = encode_points(layout, kernel.dim, in.points);
     copy_dst.assign(copy_src.size(), 0.0F);
     dst = copy_dst;
-    work = [&] {
+    const bool gather = family == kCpuGather;
+    work = [&, gather] {
       parallel_for(copy_src.size(), [&](std::size_t b, std::size_t e) {
-        std::memcpy(copy_dst.data() + b, copy_src.data() + b, (e - b) * sizeof(float));
+        if (gather) {
+          gather_scatter_copy(copy_src.data() + b, copy_dst.data() + b, e - b);
+        } else {
+          std::memcpy(copy_dst.data() + b, copy_src.data() + b, (e - b) * sizeof(float));
+        }
       });
     };
   } else {
@@ -521,10 +549,17 @@ void Suite::register_benchmarks() {
   const char* lp = std::getenv("LP_NUM_THREADS");
   benchmark::AddCustomContext("rotbench_lp_num_threads", lp != nullptr ? lp : "default");
   benchmark::AddCustomContext("rotbench_cpu_model", cpu_model());
+  benchmark::AddCustomContext("rotbench_cpu_caches", cache_sizes());
   benchmark::AddCustomContext("rotbench_compiler", "g++ " __VERSION__);
   benchmark::AddCustomContext("rotbench_build_type", ROTBENCH_BUILD_TYPE);
   benchmark::AddCustomContext("rotbench_git_commit", ROTBENCH_GIT_COMMIT);
   benchmark::AddCustomContext("rotbench_timing", d.timestamps ? "timestamp queries" : "host clock");
+  const RunOptions& run = options_.run;
+  benchmark::AddCustomContext(
+      "rotbench_variant",
+      "workgroup_size=" + std::to_string(run.variant.workgroup_size) +
+          " points_per_invocation=" + std::to_string(run.variant.points_per_invocation) +
+          " addressing=" + std::string(to_string(run.addressing)));
 
   const auto name = [](const std::string& family, const Kernel& k, Layout l, std::size_t n) {
     return family + "/" + std::string(k.name) + "/" + std::string(to_string(l)) + "/" +
@@ -547,12 +582,14 @@ void Suite::register_benchmarks() {
         ++cases_;
         if (!options_.cpu) continue;
         // The CPU families run where their layout is natural: the reference loop on packed
-        // points, the vectorised loop on soa; the copy pass over the bytes of every layout.
+        // points, the vectorised loop on soa; the copy passes over the bytes of every layout
+        // (the gather/scatter one where the CPU has AVX-512).
         const Layout packed = k->dim == 3 ? Layout::packed : Layout::padded;
         const std::vector<std::pair<const std::string*, bool>> cpu_families{
             {&kCpuGlm, layout == packed},
             {&kCpuSimd, layout == Layout::soa},
-            {&kCpuCopy, k->is_copy()}};
+            {&kCpuCopy, k->is_copy()},
+            {&kCpuGather, k->is_copy() && gather_copy_supported()}};
         for (const auto& [family, wanted] : cpu_families) {
           if (!wanted) continue;
           const std::string cpu_name = name(*family, *k, layout, n);

@@ -5,6 +5,7 @@ add_library(rotbench_core STATIC
   accuracy/inputs.cpp
   accuracy/record_errors.cpp
   accuracy/record_oracles.cpp
+  kernels/gather_copy.cpp
   kernels/kernel.cpp
   kernels/layout.cpp
   kernels/record_kernels.cpp

@@ -1,8 +1,13 @@
-// Inputs are reproducible and what they claim to be; layouts round-trip.
+// Inputs are reproducible and what they claim to be; layouts round-trip; the CPU references and
+// copies do what they claim.
 #include <gtest/gtest.h>
+
+#include <bit>
+#include <cstring>
 
 #include "accuracy/error_stats.hpp"
 #include "accuracy/inputs.hpp"
+#include "kernels/gather_copy.hpp"
 #include "kernels/kernel.hpp"
 #include "kernels/layout.hpp"
 
@@ -78,8 +83,10 @@ TEST(KernelTable, NamesAreUniqueAndCeilingsExist) {
     EXPECT_EQ(find_kernel(k.name), &k);
     EXPECT_TRUE(ceiling_of(k).is_copy());
     EXPECT_EQ(ceiling_of(k).dim, k.dim);
-    EXPECT_FALSE(k.spirv.empty());
-    EXPECT_EQ(k.spirv[0], 0x07230203U) << "SPIR-V magic";
+    for (Addressing a : {Addressing::device_address, Addressing::descriptors}) {
+      EXPECT_FALSE(k.spirv[a].empty());
+      EXPECT_EQ(k.spirv[a][0], 0x07230203U) << "SPIR-V magic";
+    }
   }
   EXPECT_EQ(find_kernel("nope"), nullptr);
 }
@@ -103,6 +110,25 @@ TEST(KernelTable, CpuReferencesMeetTheirBounds) {
         EXPECT_EQ(e.max_err_eps, 0.0);
       }
     }
+  }
+}
+
+// The cpu_gather family's copy (llvmpipe's gathers and scatters, run natively) moves every
+// element bit for bit, whole 8-lane steps and the tail alike, and writes nothing past n.
+constexpr std::uint32_t kPoison = 0x7fc0dead;
+
+TEST(GatherScatterCopy, CopiesEveryElementBitForBit) {
+  if (!gather_copy_supported()) GTEST_SKIP() << "no AVX-512 on this CPU";
+  for (std::size_t n : {0UL, 1UL, 7UL, 8UL, 9UL, 4099UL}) {
+    std::vector<float> src(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      src[i] = std::bit_cast<float>(
+          static_cast<std::uint32_t>(0x3f800000U + (i * 2654435761U) % 0x800000U));
+    }
+    std::vector<float> dst(n + 1, std::bit_cast<float>(kPoison));
+    gather_scatter_copy(src.data(), dst.data(), n);
+    EXPECT_EQ(std::memcmp(src.data(), dst.data(), n * sizeof(float)), 0) << n;
+    EXPECT_EQ(std::bit_cast<std::uint32_t>(dst[n]), kPoison) << "wrote past the end, n = " << n;
   }
 }
 

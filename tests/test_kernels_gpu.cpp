@@ -23,19 +23,30 @@ using test::default_context;
 struct Case {
   const Kernel* kernel;
   Layout layout;
+  Addressing addressing;
 };
 
 // gtest prints the case by name, not as bytes.
 void PrintTo(const Case& c, std::ostream* os) {
-  *os << c.kernel->name << "/" << to_string(c.layout);
+  *os << c.kernel->name << "/" << to_string(c.layout) << "/" << to_string(c.addressing);
 }
+
+constexpr std::array kAddressings{Addressing::device_address, Addressing::descriptors};
 
 std::vector<Case> all_cases() {
   std::vector<Case> cases;
-  for (const Kernel& k : kernels()) {
-    for (Layout l : layouts_for(k.dim)) cases.push_back({&k, l});
+  for (Addressing a : kAddressings) {
+    for (const Kernel& k : kernels()) {
+      for (Layout l : layouts_for(k.dim)) cases.push_back({&k, l, a});
+    }
   }
   return cases;
+}
+
+RunOptions with(Addressing addressing) {
+  RunOptions options;
+  options.addressing = addressing;
+  return options;
 }
 
 // Runs the kernel on `points` for every rotation case and checks each output.
@@ -89,14 +100,16 @@ TEST_P(KernelOnDevice, MatchesOracleWithinBound) {
     // 100 000 under the sanitizers: test::kLargeCase).
     for (std::size_t n : {1UL, 63UL, 64UL, test::kLargeCase}) {
       SCOPED_TRACE("points " + std::to_string(n));
-      check_kernel(context, *c.kernel, c.layout, points_with_specials(n, c.kernel->dim), {},
-                   rotations);
+      check_kernel(context, *c.kernel, c.layout, points_with_specials(n, c.kernel->dim),
+                   with(c.addressing), rotations);
     }
   }
 }
 
 std::string case_name(const ::testing::TestParamInfo<Case>& info) {
-  return std::string(info.param.kernel->name) + "_" + std::string(to_string(info.param.layout));
+  const std::string suffix = info.param.addressing == Addressing::descriptors ? "_descriptors" : "";
+  return std::string(info.param.kernel->name) + "_" + std::string(to_string(info.param.layout)) +
+         suffix;
 }
 
 INSTANTIATE_TEST_SUITE_P(AllKernels, KernelOnDevice, ::testing::ValuesIn(all_cases()), case_name);
@@ -114,23 +127,29 @@ TEST(KernelRun, DefaultDeviceIsTheNewestCpuDevice) {
 }
 
 // Small allocations and dispatches force the paths that 256M points take on lavapipe: a point
-// array split over many allocations, and many dispatches per run.
+// array split over many allocations, and many dispatches per run (in the descriptor build, each
+// bound at its own offset).
 TEST(KernelRun, ChunkedDispatchesAndSegmentsGiveTheSameResult) {
   RunOptions options;
   options.max_points_per_dispatch = 5000;
   options.max_segment_bytes = 64 * 1024;
   const auto rotations = rotation_cases(3, 2);
-  for (Layout layout : layouts_for(3)) {
-    const auto points = points_with_specials(100003, 3);
-    KernelRun probe(default_context(), *find_kernel("quat_fast"), layout, points.size(), options);
-    probe.set_points(points);
-    probe.set_rotation(find_kernel("quat_fast")->params(rotations[1].rotation));
-    probe.run();
-    EXPECT_GT(probe.dispatches(), 20U);
-    check_kernel(default_context(), *find_kernel("quat_fast"), layout, points, options, rotations);
-    check_kernel(default_context(), *find_kernel("complex"),
-                 layout == Layout::packed ? Layout::padded : layout,
-                 points_with_specials(100003, 2), options, rotation_cases(2, 2));
+  for (Addressing addressing : kAddressings) {
+    options.addressing = addressing;
+    for (Layout layout : layouts_for(3)) {
+      SCOPED_TRACE(std::string(to_string(layout)) + " " + std::string(to_string(addressing)));
+      const auto points = points_with_specials(100003, 3);
+      KernelRun probe(default_context(), *find_kernel("quat_fast"), layout, points.size(), options);
+      probe.set_points(points);
+      probe.set_rotation(find_kernel("quat_fast")->params(rotations[1].rotation));
+      probe.run();
+      EXPECT_GT(probe.dispatches(), 20U);
+      check_kernel(default_context(), *find_kernel("quat_fast"), layout, points, options,
+                   rotations);
+      check_kernel(default_context(), *find_kernel("complex"),
+                   layout == Layout::packed ? Layout::padded : layout,
+                   points_with_specials(100003, 2), options, rotation_cases(2, 2));
+    }
   }
 }
 
@@ -163,11 +182,24 @@ TEST(KernelRun, ExtraWorkLeavesResultsUnchanged) {
 }
 
 // Past maxStorageBufferRange (128 MiB): 20M padded points are 320 MiB per array, 64M are 1 GiB.
+// The descriptor build splits them into dispatches that each bind at most that range.
 TEST(KernelRun, TwentyMillionPointsEveryKernel) {
   for (const Kernel& k : kernels()) {
     SCOPED_TRACE(std::string(k.name));
     check_kernel(default_context(), k, Layout::padded, points_with_specials(20000000, k.dim), {},
                  {rotation_cases(k.dim, 5).back()});
+  }
+  for (const char* name : {"copy", "quat_fast"}) {
+    SCOPED_TRACE(std::string(name) + " descriptors");
+    const Kernel& k = *find_kernel(name);
+    const auto points = points_with_specials(20000000, 3);
+    KernelRun probe(default_context(), k, Layout::padded, points.size(),
+                    with(Addressing::descriptors));
+    probe.set_points(points);
+    probe.run();
+    EXPECT_GE(probe.dispatches(), 3U);  // 320 MiB in ranges of at most 128 MiB
+    check_kernel(default_context(), k, Layout::padded, points, with(Addressing::descriptors),
+                 {rotation_cases(3, 5).back()});
   }
 }
 
@@ -199,11 +231,11 @@ TEST(KernelRun, FenceTimeoutIsAnErrorNotAHang) {
 namespace rotbench {
 namespace {
 
-// GLSL `precise` forbids fusing a * b + c into an FMA, so the precise kernel computes the formula
-// as the CPU reference does (built with -ffp-contract=off): it is never further from it, value
-// for value, than the default build, which the driver may contract. The counts are printed for
-// the report.
-TEST(KernelRun, PreciseVariantIsAtLeastAsCloseToTheUncontractedFormula) {
+// GLSL `precise` forbids the driver's compiler to reassociate or fuse the formula's operations,
+// so the precise kernel computes it as the CPU reference does (built with -ffp-contract=off): it
+// is never further from it, value for value, than the default build, which the driver may
+// rewrite (lavapipe reassociates the last sum). The counts are printed for the report.
+TEST(KernelRun, PreciseVariantIsAtLeastAsCloseToTheFormulaAsWritten) {
   const auto points = random_points(100003, 3, 21);
   const glm::dquat q = rotation_cases(3, 22).back().rotation;
   const Kernel& fast = *find_kernel("quat_fast");

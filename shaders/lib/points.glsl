@@ -2,13 +2,17 @@
 // kernel in shaders/kernels/. A kernel defines POINT_DIM (2 or 3), includes this file and
 // defines `point_t rotate_point(point_t v)` with one call into rotation.glsl.
 //
-// Buffers are reached through buffer device addresses (GL_EXT_buffer_reference), one base
-// address per coordinate, rather than through descriptors: the host splits a large run into
-// dispatches that each stay inside one allocation and within maxComputeWorkGroupCount, so no
-// binding range limit (maxStorageBufferRange is 128 MiB on lavapipe) or allocation limit
-// (maxMemoryAllocationSize, 2 GiB) applies, indices stay 32-bit, and one frame serves the
-// interleaved and the planar (soa) layouts alike.
-
+// Buffers are reached in one of two ways, one build each (CMakeLists.txt,
+// rotbench_point_shader), so their cost can be measured (bench/levers.py):
+// - by default through buffer device addresses (GL_EXT_buffer_reference), one base address per
+//   coordinate: the host splits a large run into dispatches that each stay inside one
+//   allocation and within maxComputeWorkGroupCount, so no binding range limit
+//   (maxStorageBufferRange is 128 MiB on lavapipe) or allocation limit
+//   (maxMemoryAllocationSize, 2 GiB) applies, indices stay 32-bit, and one frame serves the
+//   interleaved and the planar (soa) layouts alike;
+// - with ROTBENCH_DESCRIPTORS through storage-buffer descriptors, src[c] and dst[c] bound per
+//   dispatch at its first point (one plane per coordinate in soa, one buffer for the
+//   interleaved layouts); dispatches then also stay within maxStorageBufferRange.
 #extension GL_EXT_buffer_reference : require
 
 #define real float
@@ -34,8 +38,12 @@ layout(constant_id = 2) const uint POINT_STRIDE = 4;
 
 layout(buffer_reference, std430, buffer_reference_align = 4) readonly buffer Source { float f[]; };
 layout(buffer_reference, std430, buffer_reference_align = 4) writeonly buffer Destination { float f[]; };
+#ifdef ROTBENCH_DESCRIPTORS
+layout(set = 0, binding = 0, std430) readonly buffer SourceBinding { float f[]; } src_binding[3];
+layout(set = 0, binding = 1, std430) writeonly buffer DestinationBinding { float f[]; } dst_binding[3];
+#endif
 
-// Mirrors rotbench::vk::PushConstants (src/vk/dispatch.hpp); 104 bytes, within the 128 that
+// Mirrors rotbench::vk::PushConstants (src/vk/pipeline.hpp); 104 bytes, within the 128 that
 // every Vulkan device offers.
 layout(push_constant, std430) uniform PushConstants {
   vec4 params[3];     // the rotation, rounded once to float on the host (src/kernels/)
@@ -46,24 +54,36 @@ layout(push_constant, std430) uniform PushConstants {
 
 point_t rotate_point(point_t v);
 
+// Element k of coordinate c's array, c a literal (descriptor arrays take constant indices). The
+// device-address arrays start at coordinate c of the dispatch's first point; the bound ones at
+// its plane (soa: POINT_STRIDE 1) or at the point itself (interleaved: coordinate c at k + c).
+#ifdef ROTBENCH_DESCRIPTORS
+#define SRC(c, k) (POINT_STRIDE == 1u ? src_binding[c].f[k] : src_binding[0].f[(k) + (c)])
+#define STORE(c, k, x) \
+  { if (POINT_STRIDE == 1u) dst_binding[c].f[k] = (x); else dst_binding[0].f[(k) + (c)] = (x); }
+#else
+#define SRC(c, k) pc.src[c].f[k]
+#define STORE(c, k, x) pc.dst[c].f[k] = (x)
+#endif
+
 // In the padded 3D layout the w lane is copied through, so every byte of the output is written
 // and checked.
 point_t load_point(uint i) {
   uint a = i * POINT_STRIDE;
 #if POINT_DIM == 3
-  return vec3(pc.src[0].f[a], pc.src[1].f[a], pc.src[2].f[a]);
+  return vec3(SRC(0, a), SRC(1, a), SRC(2, a));
 #else
-  return vec2(pc.src[0].f[a], pc.src[1].f[a]);
+  return vec2(SRC(0, a), SRC(1, a));
 #endif
 }
 
 void store_point(uint i, point_t v) {
   uint a = i * POINT_STRIDE;
-  pc.dst[0].f[a] = v.x;
-  pc.dst[1].f[a] = v.y;
+  STORE(0, a, v.x);
+  STORE(1, a, v.y);
 #if POINT_DIM == 3
-  pc.dst[2].f[a] = v.z;
-  if (POINT_STRIDE == 4u) pc.dst[0].f[a + 3u] = pc.src[0].f[a + 3u];
+  STORE(2, a, v.z);
+  if (POINT_STRIDE == 4u) STORE(0, a + 3u, SRC(0, a + 3u));
 #endif
 }
 

@@ -17,8 +17,11 @@
 // - Angles are in radians.
 
 // PRECISE marks the results whose rounding must be the formula's as written: GLSL `precise`
-// (SPIR-V NoContraction: no a * b + c fused into one FMA) in kernels built with ROTBENCH_PRECISE
-// (the *_precise variants); empty otherwise, and in C++, where -ffp-contract=off already holds.
+// (SPIR-V NoContraction, which Mesa's NIR turns into exact operations: no a * b + c fused into
+// an FMA, no reassociation) in kernels built with ROTBENCH_PRECISE (the *_precise variants);
+// empty otherwise, and in C++, where -ffp-contract=off already holds. Without it lavapipe
+// evaluates quat_rotate_fast's v + w t + u x t as ((v + w t) + u_y t_z) - u_z t_y
+// (docs/performance.md).
 #ifndef PRECISE
 #define PRECISE
 #endif

@@ -30,6 +30,7 @@ struct RunFlags {
   std::string json;
   std::string dump;
   std::string memory = "auto";
+  std::string addressing = "device-address";
   bool validation = false;
   bool no_cpu = false;
   bool quick = false;
@@ -185,6 +186,7 @@ int run_command(const RunFlags& f, const std::vector<std::string>& passthrough,
     options.run.memory = vk::MemoryMode::staged;
   }
   options.run.variant = {f.workgroup_size, f.points_per_invocation};
+  options.run.addressing = *parse_addressing(f.addressing);
   options.run.fence_timeout = std::chrono::milliseconds(f.fence_timeout_ms);
   options.seed = f.seed;
   if (!f.rotation.empty()) options.rotation = parse_rotation(f.rotation);
@@ -290,6 +292,10 @@ int main_impl(int argc, char** argv) {
   run->add_option("--memory", f.memory,
                   "auto, mapped (host-visible) or staged (device-local + staging)")
       ->check(CLI::IsMember({"auto", "mapped", "staged"}));
+  run->add_option(
+         "--addressing", f.addressing,
+         "how the point kernels reach their buffers: device-address (default) or descriptors")
+      ->check(CLI::IsMember({"device-address", "descriptors"}));
   run->add_flag("--validation", f.validation,
                 "enable the Khronos validation layer (also ROTBENCH_VALIDATION=1)");
   run->add_flag("--no-cpu", f.no_cpu, "skip the native CPU references");

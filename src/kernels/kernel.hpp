@@ -5,6 +5,7 @@
 
 #include <array>
 #include <cstdint>
+#include <optional>
 #include <span>
 #include <string_view>
 
@@ -20,12 +21,25 @@ using RotationParams = std::array<glm::vec4, 3>;
 
 struct StridedArrays;  // kernels/batch.hpp
 
+// How a point kernel's shader reaches its buffers (shaders/lib/points.glsl): one build each.
+enum class Addressing : std::uint8_t { device_address, descriptors };
+
+// Both builds of a point kernel's shader (cmake/Shaders.cmake: rotbench_point_shader).
+struct PointShaders {
+  std::span<const std::uint32_t> device_address;
+  std::span<const std::uint32_t> descriptors;
+
+  std::span<const std::uint32_t> operator[](Addressing a) const {
+    return a == Addressing::descriptors ? descriptors : device_address;
+  }
+};
+
 struct Kernel {
   std::string_view name;
   int dim;                   // 3: points are vec3; 2: vec2 (the oracle sees (x, y, 0))
   std::string_view formula;  // as the lecture writes it
   std::string_view glsl;     // the rotation.glsl function the kernel calls
-  std::span<const std::uint32_t> spirv;
+  PointShaders spirv;
   int flops_per_point;  // as the formula is written: mul, add and sub each count one
   // Bound on max |out - oracle| / (eps |v|), eps = 2^-23, for every finite input with no
   // intermediate overflow or underflow; error_bound_why gives the derivation.
@@ -44,6 +58,9 @@ struct Kernel {
     return is_copy() ? glm::dquat(1, 0, 0, 0) : rotation;
   }
 };
+
+std::string_view to_string(Addressing addressing);  // device-address, descriptors
+std::optional<Addressing> parse_addressing(std::string_view name);
 
 std::span<const Kernel> kernels();
 // nullptr when no kernel has that name.

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <numeric>
 
 #include "runner/submission.hpp"
 #include "vk/error.hpp"
@@ -25,9 +26,13 @@ KernelRun::KernelRun(const vk::Context& context, const Kernel& kernel, Layout la
       layout_(layout),
       count_(count),
       options_(options),
-      pipeline_(context, kernel.spirv,
+      pipeline_(context, kernel.spirv[options.addressing],
                 {options.variant.workgroup_size, options.variant.points_per_invocation,
-                 shape_of(layout, kernel.dim).stride}),
+                 shape_of(layout, kernel.dim).stride},
+                sizeof(vk::PushConstants),
+                options.addressing == Addressing::descriptors
+                    ? std::span<const std::uint32_t>(vk::kPointBindings)
+                    : std::span<const std::uint32_t>()),
       input_(context, layout, kernel.dim, count, options.memory, options.max_segment_bytes),
       output_(context, layout, kernel.dim, count, options.memory, options.max_segment_bytes),
       commands_(allocate_commands(context)),
@@ -58,49 +63,102 @@ std::size_t max_dispatch_points(const vk::Context& context, const RunOptions& op
                                              : device;
 }
 
+std::size_t max_descriptor_points(const vk::Context& context, std::uint32_t point_bytes) {
+  const std::size_t alignment =
+      std::max<std::size_t>(1, context.info().min_storage_buffer_offset_alignment);
+  const std::size_t step = alignment / std::gcd(alignment, std::size_t{point_bytes});
+  const std::size_t points = context.info().max_storage_buffer_range / point_bytes;
+  return std::max(step, points / step * step);
+}
+
 // Dispatches cover [first, first + n) and never cross an allocation or exceed
-// maxComputeWorkGroupCount[0] workgroups.
+// maxComputeWorkGroupCount[0] workgroups (nor, in the descriptor build, maxStorageBufferRange).
 void KernelRun::record() {
+  const std::size_t per_group = points_per_workgroup(options_.variant);
+  const bool descriptors = options_.addressing == Addressing::descriptors;
+  std::size_t max_points =
+      std::min(input_.segment_points(), max_dispatch_points(context_, options_));
+  if (descriptors) {
+    const auto point_bytes = static_cast<std::uint32_t>(input_.plane_stride() * sizeof(float));
+    max_points = std::min(max_points, max_descriptor_points(context_, point_bytes));
+  }
+  std::vector<Dispatch> dispatches;
+  auto split = [&](std::size_t begin, std::size_t end) {
+    for (std::size_t first = begin; first < end;) {
+      const std::size_t segment_end =
+          (first / input_.segment_points() + 1) * input_.segment_points();
+      const std::size_t n = std::min({end - first, max_points, segment_end - first});
+      dispatches.push_back({first, n});
+      first += n;
+    }
+  };
+  split(0, count_);
+  const std::size_t real_work = dispatches.size();
+  if (options_.extra_work > 0) {
+    const double extra = options_.extra_work * static_cast<double>(count_);
+    split(0, std::min(count_, static_cast<std::size_t>(std::llround(extra))));
+  }
   const ::vk::raii::CommandBuffer& cmd = commands_;
-  cmd.reset();
+  cmd.reset();  // before its descriptor sets are replaced
+  if (descriptors) bind_ranges(dispatches);
   cmd.begin(::vk::CommandBufferBeginInfo());
   const auto compute = ::vk::PipelineStageFlagBits::eComputeShader;
   const std::array<const vk::PointStorage*, 1> inputs{&input_};
   record_run_start(cmd, inputs, queries_);
   cmd.bindPipeline(::vk::PipelineBindPoint::eCompute, *pipeline_.pipeline());
-  const std::size_t per_group = points_per_workgroup(options_.variant);
-  const std::size_t max_points =
-      std::min(input_.segment_points(), max_dispatch_points(context_, options_));
-  dispatches_ = 0;
-  auto dispatch_range = [&](std::size_t begin, std::size_t end) {
-    for (std::size_t first = begin; first < end;) {
-      const std::size_t segment_end =
-          (first / input_.segment_points() + 1) * input_.segment_points();
-      const std::size_t n = std::min({end - first, max_points, segment_end - first});
-      vk::PushConstants push{params_, {}, {}, static_cast<std::uint32_t>(n), 0};
+  for (std::size_t d = 0; d < dispatches.size(); ++d) {
+    const auto [first, n] = dispatches[d];
+    if (d == real_work) {
+      // The repeated dispatches write what the first ones wrote: order them after those.
+      memory_barrier(cmd, compute, ::vk::AccessFlagBits::eShaderWrite, compute,
+                     ::vk::AccessFlagBits::eShaderWrite);
+    }
+    vk::PushConstants push{params_, {}, {}, static_cast<std::uint32_t>(n), 0};
+    if (descriptors) {
+      cmd.bindDescriptorSets(::vk::PipelineBindPoint::eCompute, *pipeline_.layout(), 0,
+                             *descriptor_sets_[d], {});
+    } else {
       for (int c = 0; c < 3; ++c) {
         const int coordinate = std::min(c, kernel_.dim - 1);
         push.src[c] = input_.address(coordinate, first);
         push.dst[c] = output_.address(coordinate, first);
       }
-      cmd.pushConstants<vk::PushConstants>(*pipeline_.layout(), ::vk::ShaderStageFlagBits::eCompute,
-                                           0, push);
-      cmd.dispatch(static_cast<std::uint32_t>((n + per_group - 1) / per_group), 1, 1);
-      ++dispatches_;
-      first += n;
     }
-  };
-  dispatch_range(0, count_);
-  if (options_.extra_work > 0) {
-    // The repeated dispatches write what the first ones wrote: order them after those.
-    memory_barrier(cmd, compute, ::vk::AccessFlagBits::eShaderWrite, compute,
-                   ::vk::AccessFlagBits::eShaderWrite);
-    const double extra = options_.extra_work * static_cast<double>(count_);
-    dispatch_range(0, std::min(count_, static_cast<std::size_t>(std::llround(extra))));
+    cmd.pushConstants<vk::PushConstants>(*pipeline_.layout(), ::vk::ShaderStageFlagBits::eCompute,
+                                         0, push);
+    cmd.dispatch(static_cast<std::uint32_t>((n + per_group - 1) / per_group), 1, 1);
   }
+  dispatches_ = dispatches.size();
   record_run_end(cmd, output_, queries_);
   cmd.end();
   recorded_ = true;
+}
+
+void KernelRun::bind_ranges(std::span<const Dispatch> dispatches) {
+  descriptor_sets_.clear();  // before the pool they came from
+  const auto sets = static_cast<std::uint32_t>(dispatches.size());
+  const ::vk::DescriptorPoolSize size(::vk::DescriptorType::eStorageBuffer,
+                                      sets * (vk::kPointBindings[0] + vk::kPointBindings[1]));
+  descriptor_pool_ = ::vk::raii::DescriptorPool(
+      context_.device(), ::vk::DescriptorPoolCreateInfo(
+                             ::vk::DescriptorPoolCreateFlagBits::eFreeDescriptorSet, sets, size));
+  const std::vector<::vk::DescriptorSetLayout> layouts(sets, *pipeline_.set_layout());
+  descriptor_sets_ = context_.device().allocateDescriptorSets(
+      ::vk::DescriptorSetAllocateInfo(*descriptor_pool_, layouts));
+  for (std::size_t d = 0; d < dispatches.size(); ++d) {
+    std::array<::vk::DescriptorBufferInfo, 3> src, dst;
+    for (int c = 0; c < 3; ++c) {
+      const int coordinate = std::min(c, kernel_.dim - 1);
+      src[c] = input_.range(coordinate, dispatches[d].first, dispatches[d].count);
+      dst[c] = output_.range(coordinate, dispatches[d].first, dispatches[d].count);
+    }
+    const std::array writes{
+        ::vk::WriteDescriptorSet(*descriptor_sets_[d], 0, 0, ::vk::DescriptorType::eStorageBuffer,
+                                 {}, src),
+        ::vk::WriteDescriptorSet(*descriptor_sets_[d], 1, 0, ::vk::DescriptorType::eStorageBuffer,
+                                 {}, dst)};
+    context_.device().updateDescriptorSets(writes, {});
+  }
 }
 
 Timing KernelRun::run() {

@@ -21,6 +21,7 @@ struct Variant {
 
 struct RunOptions {
   Variant variant;
+  Addressing addressing = Addressing::device_address;
   vk::MemoryMode memory = vk::MemoryMode::automatic;
   std::chrono::milliseconds fence_timeout{60000};
   // Test hook for the regression gate: dispatch this fraction of the points again after the
@@ -39,6 +40,9 @@ inline std::size_t points_per_workgroup(const Variant& v) {
 // The most points one dispatch may cover: maxComputeWorkGroupCount[0] workgroups, or the test
 // hook's limit when smaller.
 std::size_t max_dispatch_points(const vk::Context& context, const RunOptions& options);
+// The most points one storage-buffer descriptor of this layout may span (maxStorageBufferRange),
+// rounded down so that every dispatch's first point meets minStorageBufferOffsetAlignment.
+std::size_t max_descriptor_points(const vk::Context& context, std::uint32_t point_bytes);
 
 class KernelRun {
  public:
@@ -57,7 +61,12 @@ class KernelRun {
   std::vector<float> output() const;  // in encode_points()'s encoding
 
  private:
+  struct Dispatch {
+    std::size_t first, count;
+  };
   void record();
+  // Descriptor build: one set per dispatch, binding its ranges of the input and output.
+  void bind_ranges(std::span<const Dispatch> dispatches);
 
   const vk::Context& context_;
   const Kernel& kernel_;
@@ -68,6 +77,8 @@ class KernelRun {
   vk::PointStorage input_;
   vk::PointStorage output_;
   RotationParams params_{};
+  ::vk::raii::DescriptorPool descriptor_pool_{nullptr};
+  std::vector<::vk::raii::DescriptorSet> descriptor_sets_;
   ::vk::raii::CommandBuffer commands_;
   ::vk::raii::QueryPool queries_;
   ::vk::raii::Fence fence_;

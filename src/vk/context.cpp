@@ -112,6 +112,8 @@ DeviceInfo describe(const ::vk::raii::PhysicalDevice& pd, std::uint32_t index) {
   info.timestamps = info.timestamp_valid_bits > 0 && p.limits.timestampComputeAndGraphics;
   info.max_workgroups_x = p.limits.maxComputeWorkGroupCount[0];
   info.max_workgroup_size_x = p.limits.maxComputeWorkGroupSize[0];
+  info.max_storage_buffer_range = p.limits.maxStorageBufferRange;
+  info.min_storage_buffer_offset_alignment = p.limits.minStorageBufferOffsetAlignment;
   info.max_allocation_bytes = p11.maxMemoryAllocationSize;
   const auto memory = pd.getMemoryProperties();
   for (std::uint32_t h = 0; h < memory.memoryHeapCount; ++h) {

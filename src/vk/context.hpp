@@ -30,6 +30,8 @@ struct DeviceInfo {
   std::uint64_t max_allocation_bytes = 0;  // maxMemoryAllocationSize
   std::uint32_t max_workgroups_x = 0;      // maxComputeWorkGroupCount[0]
   std::uint32_t max_workgroup_size_x = 0;
+  std::uint32_t max_storage_buffer_range = 0;  // bytes one storage-buffer descriptor spans
+  std::uint64_t min_storage_buffer_offset_alignment = 0;
   bool unified_memory = false;  // a device-local, host-visible, host-coherent memory type exists
 };
 

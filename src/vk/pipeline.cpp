@@ -1,12 +1,28 @@
 #include "vk/pipeline.hpp"
 
+#include <vector>
+
 namespace rotbench::vk {
 
 namespace {
 
-::vk::raii::PipelineLayout make_layout(const Context& context, std::uint32_t push_bytes) {
+::vk::raii::DescriptorSetLayout make_set_layout(const Context& context,
+                                                std::span<const std::uint32_t> storage_arrays) {
+  if (storage_arrays.empty()) return nullptr;
+  std::vector<::vk::DescriptorSetLayoutBinding> bindings;
+  for (std::uint32_t b = 0; b < storage_arrays.size(); ++b) {
+    bindings.emplace_back(b, ::vk::DescriptorType::eStorageBuffer, storage_arrays[b],
+                          ::vk::ShaderStageFlagBits::eCompute);
+  }
+  return {context.device(), ::vk::DescriptorSetLayoutCreateInfo({}, bindings)};
+}
+
+::vk::raii::PipelineLayout make_layout(const Context& context, std::uint32_t push_bytes,
+                                       const ::vk::raii::DescriptorSetLayout& set_layout) {
   const ::vk::PushConstantRange range(::vk::ShaderStageFlagBits::eCompute, 0, push_bytes);
-  return {context.device(), ::vk::PipelineLayoutCreateInfo({}, {}, range)};
+  std::vector<::vk::DescriptorSetLayout> sets;
+  if (*set_layout) sets.push_back(*set_layout);
+  return {context.device(), ::vk::PipelineLayoutCreateInfo({}, sets, range)};
 }
 
 ::vk::raii::Pipeline make_pipeline(const Context& context, const ::vk::raii::PipelineLayout& layout,
@@ -32,8 +48,10 @@ namespace {
 }  // namespace
 
 ComputePipeline::ComputePipeline(const Context& context, std::span<const std::uint32_t> spirv,
-                                 const Specialization& specialization, std::uint32_t push_bytes)
-    : layout_(make_layout(context, push_bytes)),
+                                 const Specialization& specialization, std::uint32_t push_bytes,
+                                 std::span<const std::uint32_t> storage_arrays)
+    : set_layout_(make_set_layout(context, storage_arrays)),
+      layout_(make_layout(context, push_bytes, set_layout_)),
       pipeline_(make_pipeline(context, layout_, spirv, specialization)) {}
 
 }  // namespace rotbench::vk

@@ -39,16 +39,26 @@ struct Specialization {
   std::uint32_t point_stride = 4;           // id 2
 };
 
+// The storage-buffer arrays of points.glsl's descriptor build: binding 0 src[3], binding 1
+// dst[3], in set 0.
+inline constexpr std::array<std::uint32_t, 2> kPointBindings{3, 3};
+
 class ComputePipeline {
  public:
   // push_bytes: the kernel frame's push-constant block (PushConstants or RecordPushConstants).
+  // storage_arrays: descriptor counts of set 0's storage-buffer bindings 0, 1, ...; empty for
+  // shaders that reach their buffers by device address only.
   ComputePipeline(const Context& context, std::span<const std::uint32_t> spirv,
                   const Specialization& specialization,
-                  std::uint32_t push_bytes = sizeof(PushConstants));
+                  std::uint32_t push_bytes = sizeof(PushConstants),
+                  std::span<const std::uint32_t> storage_arrays = {});
   const ::vk::raii::Pipeline& pipeline() const { return pipeline_; }
   const ::vk::raii::PipelineLayout& layout() const { return layout_; }
+  // Set 0's layout; null without storage_arrays.
+  const ::vk::raii::DescriptorSetLayout& set_layout() const { return set_layout_; }
 
  private:
+  ::vk::raii::DescriptorSetLayout set_layout_;
   ::vk::raii::PipelineLayout layout_;
   ::vk::raii::Pipeline pipeline_;
 };

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cstring>
 
+#include "vk/error.hpp"
+
 namespace rotbench::vk {
 
 namespace {
@@ -62,6 +64,17 @@ void PointStorage::allocate(const Context& context, MemoryMode mode,
   const std::size_t s = i / segment_points_;
   const Segment& seg = segments_[plane * segments_per_plane_ + s];
   return seg.device.address() + ((i - s * segment_points_) * plane_stride_ + lane) * sizeof(float);
+}
+
+::vk::DescriptorBufferInfo PointStorage::range(int c, std::size_t first, std::size_t n) const {
+  const std::size_t plane = planar_ ? static_cast<std::size_t>(c) : 0;
+  const std::size_t s = first / segment_points_;
+  if (n == 0 || (first + n - 1) / segment_points_ != s) {
+    throw Error(ExitCode::failure, "a descriptor range crosses a point-array segment");
+  }
+  const Segment& seg = segments_[plane * segments_per_plane_ + s];
+  const std::size_t point_bytes = plane_stride_ * sizeof(float);
+  return {*seg.device.buffer(), (first - s * segment_points_) * point_bytes, n * point_bytes};
 }
 
 template <typename F>

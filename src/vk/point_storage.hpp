@@ -29,6 +29,12 @@ class PointStorage {
   std::size_t segment_points() const { return segment_points_; }
   // Device address of coordinate c of point i.
   ::vk::DeviceAddress address(int c, std::size_t i) const;
+  // The storage-buffer range of points [first, first + n) of coordinate c's plane (soa), or of
+  // the interleaved array (other layouts: every c gives the same range). The points must lie in
+  // one segment.
+  ::vk::DescriptorBufferInfo range(int c, std::size_t first, std::size_t n) const;
+  // Floats between consecutive points in one plane.
+  std::uint32_t plane_stride() const { return plane_stride_; }
 
   // Host data is encode_points()'s encoding: planes one after another.
   void write(std::span<const float> encoded);
