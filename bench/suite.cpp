@@ -67,7 +67,8 @@ std::string cache_sizes() {
   for (const auto& [label, key] : levels) {
     const long bytes = sysconf(key);
     if (bytes <= 0) continue;
-    text += (text.empty() ? "" : " ") + std::string(label) + "=" + std::to_string(bytes);
+    if (!text.empty()) text += ' ';
+    text.append(label).append("=").append(std::to_string(bytes));
   }
   return text.empty() ? "unknown" : text;
 }
@@ -356,7 +357,7 @@ void Suite::cpu_case(benchmark::State& state, const std::string& name, const std
   const RotationParams params =
       case_params(kernel, in.rotation, kernel.name == options_.inexact_kernel);
   // cpu_copy moves the bytes of the case's own layout with memcpy on every core (STREAM copy),
-  // cpu_gather the same bytes with llvmpipe's gathers and scatters (kernels/gather_copy.hpp);
+  // cpu_gather the same bytes with gathers and scatters as llvmpipe's (kernels/gather_copy.hpp);
   // cpu_glm runs the reference loop on packed points on one thread; cpu_simd on soa, every core.
   std::vector<float> copy_src, copy_dst;
   Layout measured = layout;
@@ -555,10 +556,13 @@ void Suite::register_benchmarks() {
   benchmark::AddCustomContext("rotbench_git_commit", ROTBENCH_GIT_COMMIT);
   benchmark::AddCustomContext("rotbench_timing", d.timestamps ? "timestamp queries" : "host clock");
   const RunOptions& run = options_.run;
+  const auto setting = [](std::uint32_t value) {
+    return value == 0 ? std::string("layout-default") : std::to_string(value);
+  };
   benchmark::AddCustomContext(
       "rotbench_variant",
-      "workgroup_size=" + std::to_string(run.variant.workgroup_size) +
-          " points_per_invocation=" + std::to_string(run.variant.points_per_invocation) +
+      "workgroup_size=" + setting(run.variant.workgroup_size) +
+          " points_per_invocation=" + setting(run.variant.points_per_invocation) +
           " addressing=" + std::string(to_string(run.addressing)));
 
   const auto name = [](const std::string& family, const Kernel& k, Layout l, std::size_t n) {

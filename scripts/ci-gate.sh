@@ -11,4 +11,6 @@ out=${ROTBENCH_GATE_OUT:-build/release/quick.json}
 # The point kernels, as in the baseline: the lecture catalogue is checked by ctest, not gated.
 kernels="copy,mat3,quat_sandwich,quat_fast,axis_angle,copy2,mat2,complex"
 build/release/src/rotbench run --quick --kernels "$kernels" --json "$out" "$@" >/dev/null
+# scripts/make-baseline.sh runs the same suite for the baseline itself.
+[ -n "${ROTBENCH_GATE_RUN_ONLY:-}" ] && exit 0
 /usr/bin/python3 bench/compare.py --threshold 0.10 --alpha 0.01 --families gpu results/baseline/quick.json "$out"

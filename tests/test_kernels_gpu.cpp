@@ -131,7 +131,8 @@ TEST(KernelRun, DefaultDeviceIsTheNewestCpuDevice) {
 // bound at its own offset).
 TEST(KernelRun, ChunkedDispatchesAndSegmentsGiveTheSameResult) {
   RunOptions options;
-  options.max_points_per_dispatch = 5000;
+  // Odd, so the descriptor build must round dispatches to minStorageBufferOffsetAlignment.
+  options.max_points_per_dispatch = 5001;
   options.max_segment_bytes = 64 * 1024;
   const auto rotations = rotation_cases(3, 2);
   for (Addressing addressing : kAddressings) {

@@ -35,8 +35,8 @@ struct RunFlags {
   bool no_cpu = false;
   bool quick = false;
   bool sweep = false;
-  std::uint32_t workgroup_size = 256;
-  std::uint32_t points_per_invocation = 4;
+  std::uint32_t workgroup_size = 0;  // 0: the layout's default (runner/kernel_run.hpp)
+  std::uint32_t points_per_invocation = 0;
   std::int64_t fence_timeout_ms = 60000;
   std::uint64_t seed = 1;
   std::string rotation;
@@ -304,8 +304,12 @@ int main_impl(int argc, char** argv) {
   auto* sweep = run->add_flag("--sweep", f.sweep, "points 2^12 to 2^26 in powers of 4");
   quick->excludes(sweep);
   points->excludes(quick)->excludes(sweep);
-  run->add_option("--workgroup-size", f.workgroup_size)->check(CLI::Range(1, 1024));
-  run->add_option("--points-per-invocation", f.points_per_invocation)->check(CLI::Range(1, 64));
+  run->add_option("--workgroup-size", f.workgroup_size,
+                  "invocations per workgroup (default: 512 in soa, 256 in the other layouts)")
+      ->check(CLI::Range(1, 1024));
+  run->add_option("--points-per-invocation", f.points_per_invocation,
+                  "points each invocation rotates (default: 16 in soa, 4 in the other layouts)")
+      ->check(CLI::Range(1, 64));
   run->add_option("--fence-timeout-ms", f.fence_timeout_ms, "fail a case whose submit takes longer")
       ->check(CLI::Range(std::int64_t{0}, std::int64_t{3600000}));
   run->add_option("--seed", f.seed);

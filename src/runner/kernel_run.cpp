@@ -25,9 +25,9 @@ KernelRun::KernelRun(const vk::Context& context, const Kernel& kernel, Layout la
       kernel_(kernel),
       layout_(layout),
       count_(count),
-      options_(options),
+      options_(resolve_variant(options, shape_of(layout, kernel.dim).planar)),
       pipeline_(context, kernel.spirv[options.addressing],
-                {options.variant.workgroup_size, options.variant.points_per_invocation,
+                {options_.variant.workgroup_size, options_.variant.points_per_invocation,
                  shape_of(layout, kernel.dim).stride},
                 sizeof(vk::PushConstants),
                 options.addressing == Addressing::descriptors
@@ -56,6 +56,16 @@ void KernelRun::poison_output() {
   poison(context_, fence_, output_, options_.fence_timeout, case_name(kernel_, layout_, count_));
 }
 
+Variant default_variant(bool planar) { return planar ? Variant{512, 16} : Variant{256, 4}; }
+
+RunOptions resolve_variant(RunOptions options, bool planar) {
+  const Variant d = default_variant(planar);
+  Variant& v = options.variant;
+  if (v.workgroup_size == 0) v.workgroup_size = d.workgroup_size;
+  if (v.points_per_invocation == 0) v.points_per_invocation = d.points_per_invocation;
+  return options;
+}
+
 std::size_t max_dispatch_points(const vk::Context& context, const RunOptions& options) {
   const std::size_t device =
       std::size_t{context.info().max_workgroups_x} * points_per_workgroup(options.variant);
@@ -63,11 +73,13 @@ std::size_t max_dispatch_points(const vk::Context& context, const RunOptions& op
                                              : device;
 }
 
-std::size_t max_descriptor_points(const vk::Context& context, std::uint32_t point_bytes) {
+std::size_t max_descriptor_points(const vk::Context& context, std::size_t point_bytes,
+                                  std::size_t limit) {
   const std::size_t alignment =
       std::max<std::size_t>(1, context.info().min_storage_buffer_offset_alignment);
-  const std::size_t step = alignment / std::gcd(alignment, std::size_t{point_bytes});
-  const std::size_t points = context.info().max_storage_buffer_range / point_bytes;
+  const std::size_t step = alignment / std::gcd(alignment, point_bytes);
+  const std::size_t points =
+      std::min<std::size_t>(limit, context.info().max_storage_buffer_range / point_bytes);
   return std::max(step, points / step * step);
 }
 
@@ -79,8 +91,7 @@ void KernelRun::record() {
   std::size_t max_points =
       std::min(input_.segment_points(), max_dispatch_points(context_, options_));
   if (descriptors) {
-    const auto point_bytes = static_cast<std::uint32_t>(input_.plane_stride() * sizeof(float));
-    max_points = std::min(max_points, max_descriptor_points(context_, point_bytes));
+    max_points = max_descriptor_points(context_, input_.plane_stride() * sizeof(float), max_points);
   }
   std::vector<Dispatch> dispatches;
   auto split = [&](std::size_t begin, std::size_t end) {

@@ -15,9 +15,16 @@
 namespace rotbench {
 
 struct Variant {
-  std::uint32_t workgroup_size = 256;
-  std::uint32_t points_per_invocation = 4;
+  // 0 takes the default of the layout (default_variant).
+  std::uint32_t workgroup_size = 0;
+  std::uint32_t points_per_invocation = 0;
 };
+
+// The defaults are the fastest settings on lavapipe (results/levers/LEVERS.md, three rounds of
+// each, ranges apart): planar arrays (soa) run 512 invocations x 16 points per workgroup, 1.4x
+// the copy rate of 256 x 4; interleaved points and records 256 x 4, where 16 points per
+// invocation is slower.
+Variant default_variant(bool planar);
 
 struct RunOptions {
   Variant variant;
@@ -33,6 +40,9 @@ struct RunOptions {
   std::size_t max_segment_bytes = 0;
 };
 
+// options with each variant field left at 0 taken from default_variant(planar).
+RunOptions resolve_variant(RunOptions options, bool planar);
+
 // Points one workgroup of the variant covers.
 inline std::size_t points_per_workgroup(const Variant& v) {
   return std::size_t{v.workgroup_size} * v.points_per_invocation;
@@ -40,9 +50,11 @@ inline std::size_t points_per_workgroup(const Variant& v) {
 // The most points one dispatch may cover: maxComputeWorkGroupCount[0] workgroups, or the test
 // hook's limit when smaller.
 std::size_t max_dispatch_points(const vk::Context& context, const RunOptions& options);
-// The most points one storage-buffer descriptor of this layout may span (maxStorageBufferRange),
-// rounded down so that every dispatch's first point meets minStorageBufferOffsetAlignment.
-std::size_t max_descriptor_points(const vk::Context& context, std::uint32_t point_bytes);
+// The most points, up to `limit`, one storage-buffer descriptor of points of this size may span
+// (maxStorageBufferRange), rounded down so that dispatches of that many points, one after
+// another from a buffer's start, all begin at a multiple of minStorageBufferOffsetAlignment.
+std::size_t max_descriptor_points(const vk::Context& context, std::size_t point_bytes,
+                                  std::size_t limit);
 
 class KernelRun {
  public:

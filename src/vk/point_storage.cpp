@@ -37,7 +37,7 @@ void PointStorage::allocate(const Context& context, MemoryMode mode,
             (mode == MemoryMode::automatic && !context.info().unified_memory);
   std::uint64_t limit = std::min<std::uint64_t>(context.info().max_allocation_bytes, 1ULL << 31);
   if (max_segment_bytes > 0) limit = std::min<std::uint64_t>(limit, max_segment_bytes);
-  // Segments hold a multiple of 1024 points (whole workgroups of the default variant).
+  // Segments hold a multiple of 1024 points (whole workgroups of the 256 x 4 default).
   const std::size_t point_bytes = plane_stride_ * sizeof(float);
   segment_points_ = std::max<std::size_t>(1024, (limit / point_bytes) / 1024 * 1024);
   segments_per_plane_ = (count_ + segment_points_ - 1) / segment_points_;

@@ -1,0 +1,53 @@
+"""bench/merge_runs.py: a baseline merged from several processes keeps every repetition, keeps
+each kernel paired with its copy ceiling, and refuses runs that do not belong together."""
+from __future__ import annotations
+
+import os
+import sys
+import tempfile
+import unittest
+
+import numpy as np
+
+import fixtures as fx
+
+sys.path.insert(0, fx.BENCH)
+import rotbench_json as rj  # noqa: E402
+
+SPECS = fx.suite(kernels=("mat3", "complex"), families=("gpu",), layouts=("soa",))
+
+
+class MergeRuns(unittest.TestCase):
+    def setUp(self):
+        self.tmp = tempfile.TemporaryDirectory()
+        self.addCleanup(self.tmp.cleanup)
+
+    def path(self, name):
+        return os.path.join(self.tmp.name, name)
+
+    def test_repetitions_of_every_process_are_kept_and_paired(self):
+        (doc_a, a), (doc_b, b) = fx.build(SPECS, reps=4, seed=1), fx.build(SPECS, reps=4, seed=2, scale=0.7)
+        paths = [fx.write(self.path("a.json"), doc_a), fx.write(self.path("b.json"), doc_b)]
+        result = fx.run_script("merge_runs.py", *paths, "--out", self.path("merged.json"))
+        self.assertEqual(result.returncode, 0, result.stderr)
+        merged = rj.load_run(self.path("merged.json"))
+        spec = fx.Spec("gpu", "mat3", "soa", 1 << 20)
+        ceiling = fx.Spec("gpu", "copy", "soa", 1 << 20)
+        bench = merged.benchmarks[spec.run_name]
+        self.assertEqual(len(bench.reps), 8)
+        expected = np.concatenate([a[spec.run_name] / a[ceiling.run_name],
+                                   b[spec.run_name] / b[ceiling.run_name]])
+        got = rj.fraction_of_ceiling(bench, merged.benchmarks[ceiling.run_name])
+        np.testing.assert_allclose(got, expected, rtol=1e-12)
+
+    def test_runs_of_other_benchmarks_are_refused(self):
+        doc_a, _ = fx.build(SPECS, seed=1)
+        doc_b, _ = fx.build(fx.suite(kernels=("mat3",), families=("gpu",), layouts=("soa",)), seed=2)
+        paths = [fx.write(self.path("a.json"), doc_a), fx.write(self.path("b.json"), doc_b)]
+        result = fx.run_script("merge_runs.py", *paths, "--out", self.path("merged.json"))
+        fx.assert_bad_input(self, result, paths[1])
+        self.assertFalse(os.path.exists(self.path("merged.json")))
+
+
+if __name__ == "__main__":
+    unittest.main()
