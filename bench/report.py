@@ -32,9 +32,10 @@ import rotbench_json as rj  # noqa: E402
 PROG = "report.py"
 DASH = "\u2014"
 COMPARISON_DIR = "comparison"
-FAMILY_ORDER = ("gpu", "cpu_simd", "cpu_glm", "cpu_copy")
+FAMILY_ORDER = ("gpu", "cpu_simd", "cpu_glm", "cpu_copy", "cpu_gather")
 CPU_REFERENCES = ("cpu_simd", "cpu_glm")  # the families a device kernel is measured against
 LAYOUT_ORDER = ("padded", "packed", "soa")
+COPY_FAMILY_ORDER = ("gpu", "cpu_gather", "cpu_copy")  # the device, then the two CPU copies
 
 
 # --------------------------------------------------------------------------- grouping
@@ -280,6 +281,95 @@ def sweep_section(group: Group, layout: str) -> str:
     return f"### {layout}\n\n" + md_table(["kernel", "dim"] + [f"{p:,}" for p in all_points], rows)
 
 
+# --------------------------------------------------------------------------- best variants
+
+def largest_points(group: Group, family: str, kernel: str,
+                   also: tuple = ()) -> Optional[int]:
+    """The largest point count of a family's kernel, preferring one where a family in `also`
+    ran the same kernel too (a CPU counterpart to compare with)."""
+    mine = {b.points for b, _ in group.entries() if b.family == family and b.kernel == kernel}
+    shared = mine & {b.points for b, _ in group.entries()
+                     if b.family in also and b.kernel == kernel}
+    return max(shared or mine, default=None)
+
+
+def best_variant(group: Group, families, kernel: str, dim: int, points: int):
+    """(bench, run) with the highest median points/s among these families and every layout at
+    this point count: the variant a user of the device (or of the CPU) would pick."""
+    pairs = [(b, r) for b, r in group.entries() if b.family in families and b.kernel == kernel
+             and b.dim == dim and b.points == points]
+    return max(pairs, key=lambda pair: pair[0].median("points_per_second"), default=None)
+
+
+def best_variants(group: Group) -> list:
+    """Per primary-family kernel: (kernel, dim, points, best device pair, best CPU pair)."""
+    kernels = sorted({(b.kernel, b.dim, b.is_ceiling) for b, _ in group.entries()
+                      if b.family == group.primary},
+                     key=lambda k: (-k[1], not k[2], k[0]))
+    rows = []
+    for kernel, dim, is_ceiling in kernels:
+        cpu_families = ["cpu_copy"] if is_ceiling else [f for f in CPU_REFERENCES
+                                                        if f != group.primary]
+        points = largest_points(group, group.primary, kernel, also=tuple(cpu_families))
+        device = best_variant(group, [group.primary], kernel, dim, points)
+        cpu = best_variant(group, cpu_families, kernel, dim, points)
+        rows.append((kernel, dim, points, device, cpu))
+    return rows
+
+
+def best_variant_section(group: Group) -> str:
+    """Goal-style ratios for each kernel's best variant: against the device copy of its layout,
+    the CPU copy pass over the same bytes, and the best CPU reference (any family, any layout)."""
+    if group.primary != "gpu":
+        return ""
+    rows = []
+    for kernel, dim, points, (bench, run), cpu in best_variants(group):
+        n = numbers(group, bench, run)
+        cpu_bench = cpu[0] if cpu else None
+        gather = group.find("cpu_gather", rj.CEILING_KERNEL[dim], bench.layout, points, dim,
+                            prefer=run)
+        pct_gather = ratio_of_medians(bench, gather, "bytes_per_second") * 100.0
+        rows.append([kernel, dim, f"{points:,}", bench.layout, fmt(n.gpts, ".3g"),
+                     fmt(n.gbps, ".3g"), fmt(n.pct_copy, ".0f"), fmt(pct_gather, ".0f"),
+                     fmt(n.pct_cpu_copy, ".0f"),
+                     f"{cpu_bench.family} {cpu_bench.layout}" if cpu_bench else DASH,
+                     fmt(_gpts(cpu_bench), ".3g"),
+                     fmt(ratio_of_medians(bench, cpu_bench, "points_per_second"), ".2f",
+                         "\u00d7")])
+    table = md_table(["kernel", "dim", "points", "best layout", "Gpoints/s", "GB/s",
+                      "% of device copy (same layout)", "% of gather/scatter copy (same bytes)",
+                      "% of CPU copy pass (same bytes)",
+                      "best CPU reference", "its Gpoints/s", "device \u00d7 CPU"], rows)
+    return "\n\n".join([
+        "The fastest layout of each kernel on the device at its largest point count with a CPU "
+        "counterpart, against: the device's copy kernel in that layout (its ceiling); the "
+        "gather/scatter copy over the same bytes (cpu_gather, where the CPU has AVX-512: a "
+        "plain loop of one 8-lane gather and one scatter per 8 elements, the instruction class "
+        "llvmpipe emits for every load and store; a reference rate, not a bound, since code "
+        "that overlaps more gathers can beat it); the CPU copy pass (memcpy) over the same "
+        "bytes, the CPU's ceiling. Then the fastest native CPU reference of the same kernel in "
+        "any layout (for the copy kernels: the CPU copy pass). Plot: `best-variants.png`.",
+        table, access_rate_text(group)])
+
+
+def access_rate_text(group: Group) -> str:
+    """Copy throughput as 32-bit elements moved per second: on llvmpipe every element is one
+    lane of a gather or scatter (docs/performance.md), so this rate, not bytes, is its limit."""
+    copies = sorted((b for b, _ in group.entries()
+                     if b.family in COPY_FAMILY_ORDER and b.is_ceiling
+                     and b.points == largest_points(group, b.family, b.kernel,
+                                                    also=("cpu_copy",))),
+                    key=lambda b: (COPY_FAMILY_ORDER.index(b.family), -b.dim, b.layout))
+    if not copies:
+        return ""
+    rates = "; ".join(f"{b.family} {b.kernel} {b.layout} {b.median('bytes_per_second') / 4e9:.2f}"
+                      for b in copies)
+    return ("32-bit elements read + written per second by the copy kernels (G/s, largest point "
+            f"count): {rates}. A device whose copies move about the same number of elements "
+            "per second in layouts of different widths is limited by its per-element memory "
+            "instructions, not by bytes (llvmpipe's code: rotbench's docs/performance.md).")
+
+
 def context_rows(group: Group) -> list:
     """Context facts; differing values across a group's files are all shown."""
     items = [("Device", "rotbench_device"), ("Device type", "rotbench_device_type"),
@@ -287,9 +377,12 @@ def context_rows(group: Group) -> list:
              ("Vulkan API version", "rotbench_api_version"),
              ("Subgroup size", "rotbench_subgroup_size"),
              ("Float controls", "rotbench_float_controls"),
-             ("CPU model", "rotbench_cpu_model"), ("LP_NUM_THREADS", "rotbench_lp_num_threads"),
+             ("CPU model", "rotbench_cpu_model"),
+             ("CPU caches (bytes, as reported)", "rotbench_cpu_caches"),
+             ("LP_NUM_THREADS", "rotbench_lp_num_threads"),
              ("Compiler", "rotbench_compiler"), ("Build type", "rotbench_build_type"),
-             ("Git commit", "rotbench_git_commit"), ("Timing", "rotbench_timing"),
+             ("Git commit", "rotbench_git_commit"), ("Point-kernel variant", "rotbench_variant"),
+             ("Timing", "rotbench_timing"),
              ("Date", "date"), ("Host", "host_name"),
              ("CPUs", "num_cpus")]
     return [[label, "; ".join(unique(run.context_str(key) for run in group.runs)) or DASH]
@@ -341,6 +434,8 @@ def render_report(group: Group, plots: list, command: Optional[str],
             workload_section(group, layout) for layout in group.layouts()),
         f"## Point-count sweep ({group.primary}, Gpoints/s)\n\n" + "\n\n".join(
             sweep_section(group, layout) for layout in group.layouts()),
+        "## Best variant per kernel against the ceilings\n\n" + (
+            best_variant_section(group) or f"{DASH} (no device runs)"),
         "## Plots\n\n" + ("\n\n".join(f"![{title}]({name})" for name, _, title in plots)
                           or f"{DASH} (nothing to plot)"),
     ]
@@ -398,6 +493,18 @@ def series(pairs: list) -> tuple:
             [b.median("points_per_second") / 1e9 for b, _ in ordered])
 
 
+def throughput_axes(ax, title: str, xlabel: str) -> None:
+    """Log-log Gpoints/s against points, gridded, legend outside."""
+    ax.set_xscale("log", base=2)
+    ax.set_yscale("log")
+    plain_log_ticks(ax)
+    ax.set_title(title)
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel("throughput (Gpoints/s, median)")
+    ax.grid(True, which="both", alpha=0.3)
+    legend_outside(ax)
+
+
 def plot_throughput(group: Group, layout: str) -> Optional[bytes]:
     """Gpoints/s vs points per kernel (log-log), with device and CPU copy ceilings."""
     pairs = group.at(group.primary, layout)
@@ -418,14 +525,7 @@ def plot_throughput(group: Group, layout: str) -> Optional[bytes]:
         if cpu_copy and group.primary != "cpu_copy":
             ax.plot(*series(cpu_copy), color="grey", linestyle="-.", linewidth=2,
                     label="CPU copy pass")
-        ax.set_xscale("log", base=2)
-        ax.set_yscale("log")
-        plain_log_ticks(ax)
-        ax.set_title(f"{layout}, {dim}D points")
-        ax.set_xlabel("points per dispatch")
-        ax.set_ylabel("throughput (Gpoints/s, median)")
-        ax.grid(True, which="both", alpha=0.3)
-        legend_outside(ax)
+        throughput_axes(ax, f"{layout}, {dim}D points", "points per dispatch")
     fig.suptitle(f"Throughput vs points \u2014 {short_name(group.device)}, "
                  f"{short_name(group.driver)}")
     fig.tight_layout()
@@ -536,11 +636,59 @@ def plot_accuracy(group: Group) -> Optional[bytes]:
     return png_bytes(fig)
 
 
+def cache_edge(group: Group, dim: int) -> Optional[tuple]:
+    """(last point count in cache, first out of it) where the CPU copy pass of this dimension
+    loses the most throughput between consecutive point counts, if it loses over a quarter."""
+    pairs = [p for p in group.entries() if p[0].family == "cpu_copy" and p[0].dim == dim]
+    best = max(pairs, key=lambda p: p[0].median("points_per_second"), default=None)
+    if best is None:
+        return None
+    xs, ys = series([p for p in pairs if p[0].layout == best[0].layout])
+    drops = [(ys[i + 1] / ys[i], xs[i], xs[i + 1]) for i in range(len(xs) - 1)]
+    worst = min(drops, default=None)
+    return (worst[1], worst[2]) if worst and worst[0] < 0.75 else None
+
+
+def plot_best_variants(group: Group) -> Optional[bytes]:
+    """Gpoints/s vs points of each kernel's best device layout (solid) and best CPU reference
+    (dashed, same colour), with both copy ceilings and the measured CPU cache edge."""
+    rows = best_variants(group) if group.primary == "gpu" else []
+    dims = sorted({dim for _, dim, _, _, _ in rows}, reverse=True)
+    if not dims:
+        return None
+    plt = pyplot()
+    fig, axes = plt.subplots(1, len(dims), figsize=(6.4 * len(dims), 4.8), squeeze=False)
+    for ax, dim in zip(axes[0], dims):
+        for i, (kernel, _, _, (device, _), cpu) in enumerate(r for r in rows if r[1] == dim):
+            colour = "black" if device.is_ceiling else f"C{i % 10}"
+            ax.plot(*series([p for p in group.at(group.primary, device.layout)
+                             if p[0].kernel == kernel]),
+                    color=colour, marker="o", linewidth=2.5 if device.is_ceiling else 1.5,
+                    label=f"{kernel} {device.layout}" + (" (device ceiling)"
+                                                         if device.is_ceiling else ""))
+            if cpu:
+                ax.plot(*series([p for p in group.at(cpu[0].family, cpu[0].layout)
+                                 if p[0].kernel == cpu[0].kernel and p[0].dim == dim]),
+                        color="grey" if device.is_ceiling else colour, linestyle="--",
+                        linewidth=2.5 if device.is_ceiling else 1.5,
+                        label=f"{cpu[0].family} {cpu[0].kernel} {cpu[0].layout}")
+        edge = cache_edge(group, dim)
+        if edge:
+            ax.axvspan(*edge, color="tab:red", alpha=0.08,
+                       label="CPU copy leaves the cache (measured)")
+        throughput_axes(ax, f"{dim}D points: best device layout vs best CPU reference", "points")
+    fig.suptitle(f"Best variants \u2014 {short_name(group.device)}, {short_name(group.driver)}")
+    fig.tight_layout()
+    return png_bytes(fig)
+
+
 def report_plots(group: Group) -> list:
     """(file name, PNG bytes, title) of every plot that has data."""
     candidates = [(f"throughput-{slugify(layout)}.png", plot_throughput(group, layout),
                    f"Throughput vs points, {layout}") for layout in group.layouts()]
-    candidates += [("device-vs-cpu.png", plot_device_vs_cpu(group),
+    candidates += [("best-variants.png", plot_best_variants(group),
+                    "Best variants vs points, with both ceilings"),
+                   ("device-vs-cpu.png", plot_device_vs_cpu(group),
                     "Device vs CPU references at the largest common point count"),
                    ("accuracy.png", plot_accuracy(group), "Max and RMS error vs bound")]
     return [(name, data, title) for name, data, title in candidates if data]

@@ -56,6 +56,7 @@ CONTEXT_KEYS = (
     "rotbench_device", "rotbench_device_type", "rotbench_driver_name",
     "rotbench_driver_info", "rotbench_api_version", "rotbench_subgroup_size",
     "rotbench_float_controls", "rotbench_lp_num_threads", "rotbench_cpu_model",
+    "rotbench_cpu_caches", "rotbench_variant",
     "rotbench_compiler", "rotbench_build_type", "rotbench_git_commit", "rotbench_command",
 )
 

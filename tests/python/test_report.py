@@ -170,6 +170,25 @@ class SingleDriver(ReportCase):
             self.assertAlmostEqual(number(row["bound"]), spec.bound,
                                    delta=abs(spec.bound) * 0.01 + 1e-12)
 
+    def median_pps(self, spec) -> float:
+        return float(np.median(self.samples[spec.run_name] / fx.BYTES_PER_POINT[(spec.layout, spec.dim)]))
+
+    def test_best_variant_is_the_fastest_layout_against_the_fastest_cpu_reference(self):
+        rows = {row["kernel"]: row for row in
+                md_tables(self.text, "## Best variant per kernel against the ceilings")[0]}
+        specs = run_specs()
+        for kernel in KERNELS:
+            gpu = [s for s in specs if (s.family, s.kernel, s.points) == ("gpu", kernel, LARGEST)]
+            best = max(gpu, key=self.median_pps)
+            cpu = [s for s in specs if s.family in ("cpu_simd", "cpu_glm") and s.kernel == kernel
+                   and s.points == LARGEST]
+            best_cpu = max(cpu, key=self.median_pps)
+            row = rows[kernel]
+            self.assertEqual(row["best layout"], best.layout, kernel)
+            self.assertEqual(row["best CPU reference"], f"{best_cpu.family} {best_cpu.layout}")
+            self.assertAlmostEqual(number(row["device \u00d7 CPU"]),
+                                   self.median_pps(best) / self.median_pps(best_cpu), delta=0.006)
+
     def test_no_comparison_with_a_single_driver(self):
         self.assertFalse(os.path.exists(os.path.join(self.cls_out, "comparison")))
         self.assertNotIn("comparison/REPORT.md", self.text)

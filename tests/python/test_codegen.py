@@ -1,0 +1,50 @@
+"""bench/codegen.py's reading of a GALLIVM_DEBUG=asm dump: which function it counts and how
+it classifies instructions, on a hand-written dump in the disassembler's format."""
+from __future__ import annotations
+
+import sys
+import unittest
+
+import fixtures as fx
+
+sys.path.insert(0, fx.BENCH)
+import codegen  # noqa: E402
+
+# Two compute functions (the copy ceiling, then the kernel), with a sampler function between
+# them whose instructions must not be counted.
+DUMP = """\
+cs_co_variant:
+     0:\tvpgatherqd\t(%r10,%zmm3), %ymm4 {%k2}
+     9:\tvpscatterqd\t%ymm4, (%r11,%zmm3) {%k2}
+sample:
+     0:\tvmulps\t%ymm1, %ymm2, %ymm3
+cs_co_variant:
+     0:\tvpgatherqd\t(%r10,%zmm3), %ymm4 {%k2}
+     9:\tvmulps\t%ymm5, %ymm7, %ymm8
+    12:\tvfmadd231ps\t%ymm1, %ymm2, %ymm3
+    17:\tvmovd\t(%rax,%rcx,4), %xmm4
+    1c:\tvmovd\t%xmm4, 8(%rsp)
+    22:\tvmovups\t(%rax), %ymm0
+    26:\tvmovups\t%ymm1, %ymm0
+    2a:\tvpscatterqd\t%ymm4, (%r11,%zmm3) {%k2}
+    33:\tdivl\t%r15d
+"""
+
+
+class Functions(unittest.TestCase):
+    def test_reads_every_compute_function_and_nothing_else(self):
+        bodies = codegen.functions(DUMP)
+        self.assertEqual(len(bodies), 2)
+        self.assertEqual([m for m, _ in bodies[0]], ["vpgatherqd", "vpscatterqd"])
+        self.assertEqual(len(bodies[1]), 9)
+
+    def test_classes(self):
+        classes = [codegen.classify(m, ops) for m, ops in codegen.functions(DUMP)[1]]
+        self.assertEqual(classes, ["gather", "FP arithmetic", "FP arithmetic",
+                                   "scalar load/store", "other",  # a stack spill is not data
+                                   "vector load/store", "other",  # register move
+                                   "scatter", "other"])
+
+
+if __name__ == "__main__":
+    unittest.main()
