@@ -3,7 +3,6 @@
 #include <gtest/gtest.h>
 
 #include <bit>
-#include <cstring>
 
 #include "accuracy/error_stats.hpp"
 #include "accuracy/inputs.hpp"
@@ -127,7 +126,10 @@ TEST(GatherScatterCopy, CopiesEveryElementBitForBit) {
     }
     std::vector<float> dst(n + 1, std::bit_cast<float>(kPoison));
     gather_scatter_copy(src.data(), dst.data(), n);
-    EXPECT_EQ(std::memcmp(src.data(), dst.data(), n * sizeof(float)), 0) << n;
+    for (std::size_t i = 0; i < n; ++i) {
+      ASSERT_EQ(std::bit_cast<std::uint32_t>(dst[i]), std::bit_cast<std::uint32_t>(src[i]))
+          << i << " of " << n;
+    }
     EXPECT_EQ(std::bit_cast<std::uint32_t>(dst[n]), kPoison) << "wrote past the end, n = " << n;
   }
 }

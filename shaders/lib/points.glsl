@@ -3,7 +3,7 @@
 // defines `point_t rotate_point(point_t v)` with one call into rotation.glsl.
 //
 // Buffers are reached in one of two ways, one build each (CMakeLists.txt,
-// rotbench_point_shader), so their cost can be measured (bench/levers.py):
+// rotbench_point_shader), so their cost can be measured (scripts/levers.sh):
 // - by default through buffer device addresses (GL_EXT_buffer_reference), one base address per
 //   coordinate: the host splits a large run into dispatches that each stay inside one
 //   allocation and within maxComputeWorkGroupCount, so no binding range limit
@@ -13,6 +13,7 @@
 // - with ROTBENCH_DESCRIPTORS through storage-buffer descriptors, src[c] and dst[c] bound per
 //   dispatch at its first point (one plane per coordinate in soa, one buffer for the
 //   interleaved layouts); dispatches then also stay within maxStorageBufferRange.
+
 #extension GL_EXT_buffer_reference : require
 
 #define real float

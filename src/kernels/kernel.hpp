@@ -1,6 +1,7 @@
 // The kernel table: the one declaration of every rotbench kernel. The benchmark, the tests, the
 // accuracy checks and the report all read it; adding a kernel is one shader in shaders/kernels/,
-// one rotbench_shader() line in CMakeLists.txt and one row in kernel.cpp.
+// one rotbench_point_shader() line in CMakeLists.txt (both addressing builds) and one row in
+// kernel.cpp.
 #pragma once
 
 #include <array>
