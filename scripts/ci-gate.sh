@@ -8,9 +8,8 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 export XDG_RUNTIME_DIR=${XDG_RUNTIME_DIR:-/tmp}
 out=${ROTBENCH_GATE_OUT:-build/release/quick.json}
-# The point kernels, as in the baseline: the lecture catalogue is checked by ctest, not gated.
-kernels="copy,mat3,quat_sandwich,quat_fast,axis_angle,copy2,mat2,complex"
-build/release/src/rotbench run --quick --kernels "$kernels" --json "$out" "$@" >/dev/null
+source scripts/point-kernels.sh
+build/release/src/rotbench run --quick --kernels "$point_kernels" --json "$out" "$@" >/dev/null
 # scripts/make-baseline.sh runs the same suite for the baseline itself.
 [ -n "${ROTBENCH_GATE_RUN_ONLY:-}" ] && exit 0
 /usr/bin/python3 bench/compare.py --threshold 0.10 --alpha 0.01 --families gpu results/baseline/quick.json "$out"

@@ -7,11 +7,10 @@ cd "$(dirname "$0")/.."
 export XDG_RUNTIME_DIR=${XDG_RUNTIME_DIR:-/tmp}
 mkdir -p results/runs
 runs=()
-# The point kernels; the lecture catalogue has its own reports (scripts/lecture-reports.sh).
-kernels="copy,mat3,quat_sandwich,quat_fast,axis_angle,copy2,mat2,complex"
+source scripts/point-kernels.sh
 for driver in "Mesa 22.3.6" "Mesa 25.0.7"; do
   json="results/runs/lavapipe-${driver// /-}.json"
-  build/release/src/rotbench run --device "$driver" --kernels "$kernels" --points 64Ki,1Mi,16Mi --repetitions 5 \
+  build/release/src/rotbench run --device "$driver" --kernels "$point_kernels" --points 64Ki,1Mi,16Mi --repetitions 5 \
     --json "$json" "$@"
   runs+=("$json")
 done

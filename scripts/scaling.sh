@@ -11,8 +11,8 @@ export XDG_RUNTIME_DIR=${XDG_RUNTIME_DIR:-/tmp}
 out=results/scaling
 mkdir -p "$out"
 bin=build/release/src/rotbench
-kernels="copy,mat3,quat_sandwich,quat_fast,axis_angle,copy2,mat2,complex"
-$bin run --device "Mesa 25.0.7" --kernels "$kernels" --layouts soa \
+source scripts/point-kernels.sh
+$bin run --device "Mesa 25.0.7" --kernels "$point_kernels" --layouts soa \
   --points 2^10,2^12,2^14,2^16,2^18,2^20,2^22,2^24,2^26 --repetitions 5 --json "$out/sweep.json" "$@"
 $bin run --device "Mesa 25.0.7" --kernels copy,mat3,quat_fast --layouts soa --points 2^28 \
   --repetitions 3 --no-cpu --json "$out/256M.json" "$@"

@@ -130,9 +130,8 @@ void KernelRun::record() {
                              *descriptor_sets_[d], {});
     } else {
       for (int c = 0; c < 3; ++c) {
-        const int coordinate = std::min(c, kernel_.dim - 1);
-        push.src[c] = input_.address(coordinate, first);
-        push.dst[c] = output_.address(coordinate, first);
+        push.src[c] = input_.address(coordinate(c), first);
+        push.dst[c] = output_.address(coordinate(c), first);
       }
     }
     cmd.pushConstants<vk::PushConstants>(*pipeline_.layout(), ::vk::ShaderStageFlagBits::eCompute,
@@ -159,9 +158,8 @@ void KernelRun::bind_ranges(std::span<const Dispatch> dispatches) {
   for (std::size_t d = 0; d < dispatches.size(); ++d) {
     std::array<::vk::DescriptorBufferInfo, 3> src, dst;
     for (int c = 0; c < 3; ++c) {
-      const int coordinate = std::min(c, kernel_.dim - 1);
-      src[c] = input_.range(coordinate, dispatches[d].first, dispatches[d].count);
-      dst[c] = output_.range(coordinate, dispatches[d].first, dispatches[d].count);
+      src[c] = input_.range(coordinate(c), dispatches[d].first, dispatches[d].count);
+      dst[c] = output_.range(coordinate(c), dispatches[d].first, dispatches[d].count);
     }
     const std::array writes{
         ::vk::WriteDescriptorSet(*descriptor_sets_[d], 0, 0, ::vk::DescriptorType::eStorageBuffer,

@@ -2,6 +2,7 @@
 // benchmark times and the tests check. The command buffer is recorded once and resubmitted.
 #pragma once
 
+#include <algorithm>
 #include <chrono>
 #include <optional>
 #include <span>
@@ -77,6 +78,8 @@ class KernelRun {
     std::size_t first, count;
   };
   void record();
+  // The coordinate the shader's array c reads: 2D kernels fill their unused third with y.
+  int coordinate(int c) const { return std::min(c, kernel_.dim - 1); }
   // Descriptor build: one set per dispatch, binding its ranges of the input and output.
   void bind_ranges(std::span<const Dispatch> dispatches);
 

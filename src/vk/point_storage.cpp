@@ -58,23 +58,26 @@ void PointStorage::allocate(const Context& context, MemoryMode mode,
   }
 }
 
-::vk::DeviceAddress PointStorage::address(int c, std::size_t i) const {
+std::pair<const PointStorage::Segment&, std::size_t> PointStorage::locate(int c,
+                                                                          std::size_t i) const {
   const std::size_t plane = planar_ ? static_cast<std::size_t>(c) : 0;
-  const std::size_t lane = planar_ ? 0 : static_cast<std::size_t>(c);
   const std::size_t s = i / segment_points_;
-  const Segment& seg = segments_[plane * segments_per_plane_ + s];
-  return seg.device.address() + ((i - s * segment_points_) * plane_stride_ + lane) * sizeof(float);
+  return {segments_[plane * segments_per_plane_ + s], i - s * segment_points_};
+}
+
+::vk::DeviceAddress PointStorage::address(int c, std::size_t i) const {
+  const auto [seg, local] = locate(c, i);
+  const std::size_t lane = planar_ ? 0 : static_cast<std::size_t>(c);
+  return seg.device.address() + (local * plane_stride_ + lane) * sizeof(float);
 }
 
 ::vk::DescriptorBufferInfo PointStorage::range(int c, std::size_t first, std::size_t n) const {
-  const std::size_t plane = planar_ ? static_cast<std::size_t>(c) : 0;
-  const std::size_t s = first / segment_points_;
-  if (n == 0 || (first + n - 1) / segment_points_ != s) {
+  if (n == 0 || (first + n - 1) / segment_points_ != first / segment_points_) {
     throw Error(ExitCode::failure, "a descriptor range crosses a point-array segment");
   }
-  const Segment& seg = segments_[plane * segments_per_plane_ + s];
+  const auto [seg, local] = locate(c, first);
   const std::size_t point_bytes = plane_stride_ * sizeof(float);
-  return {*seg.device.buffer(), (first - s * segment_points_) * point_bytes, n * point_bytes};
+  return {*seg.device.buffer(), local * point_bytes, n * point_bytes};
 }
 
 template <typename F>

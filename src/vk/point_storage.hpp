@@ -4,6 +4,7 @@
 #pragma once
 
 #include <span>
+#include <utility>
 #include <vector>
 
 #include "kernels/layout.hpp"
@@ -52,6 +53,8 @@ class PointStorage {
     std::size_t first_float;  // in the host encoding
     std::size_t floats;
   };
+  // The segment holding point i of coordinate c's plane, and i's index within it.
+  std::pair<const Segment&, std::size_t> locate(int c, std::size_t i) const;
   template <typename F>
   void for_each_host_slice(F&& f) const;
   void allocate(const Context& context, MemoryMode mode, std::size_t max_segment_bytes);
