@@ -4,14 +4,15 @@
 Usage:
     codegen.py --rotbench build/release/src/rotbench --device "Mesa 25.0.7" \
         --kernels copy,mat3,quat_fast --layouts padded,soa \
-        [--addressing device-address,descriptors] --out results/levers/CODEGEN.md
+        [--addressing device-address,descriptors,subgroup-uniform] --out results/levers/CODEGEN.md
 
 For each addressing, kernel and layout it runs `rotbench run` on a few points with GALLIVM_DEBUG=asm (and
 the shader cache off, so every shader is compiled and printed), takes the disassembly of the
 kernel's compute function (`cs_co_variant`; a run compiles its copy ceiling first and the
-kernel last), and counts its instructions by class. The function runs one 8-lane step of
-POINTS_PER_INVOCATION points per lane, so counts are divided by that to give instructions
-per 8 points. Writes the Markdown atomically; bad input: one stderr line, exit status 2.
+kernel last), and counts its instructions by class. Every kernel is compiled at one point per
+lane, so the function is one 8-lane step and its static counts are per 8 points; its backward
+jumps (loops, whose bodies run more than once) are counted too. Writes the Markdown
+atomically; bad input: one stderr line, exit status 2.
 """
 from __future__ import annotations
 
@@ -26,7 +27,11 @@ import report  # noqa: E402
 import rotbench_json as rj  # noqa: E402
 
 PROG = "codegen.py"
-POINTS_PER_INVOCATION = 4  # rotbench run's default (--points-per-invocation)
+# The variant every kernel is compiled in, pinned so that every count is of the same step: one
+# point per lane, so that no loop over points per invocation is left for the count to miss
+# (gallivm unrolls some and not others) and the function's static count is per 8 points.
+WORKGROUP_SIZE = 256
+POINTS_PER_INVOCATION = 1
 FUNCTION = "cs_co_variant"
 
 # Instruction classes, tested in order on (mnemonic, operands) in AT&T syntax.
@@ -45,6 +50,11 @@ CLASSES = (
 
 def classify(mnemonic: str, operands: str) -> str:
     return next((name for name, test in CLASSES if test(mnemonic, operands)), "other")
+
+
+def is_backward_jump(mnemonic: str, operands: str) -> bool:
+    """A jump to a lower address: the disassembler prints the target as a signed offset."""
+    return mnemonic.startswith("j") and operands.strip().startswith("-")
 
 
 def functions(dump: str) -> list:
@@ -66,8 +76,8 @@ def kernel_counts(rotbench: str, device: str, addressing: str, kernel: str, layo
     env = dict(os.environ, GALLIVM_DEBUG="asm", MESA_SHADER_CACHE_DISABLE="true")
     env.setdefault("XDG_RUNTIME_DIR", "/tmp")
     cmd = [rotbench, "run", "--device", device, "--addressing", addressing, "--kernels", kernel,
-           "--layouts", layout,
-           "--points", "4096", "--repetitions", "1", "--no-cpu"]
+           "--layouts", layout, "--workgroup-size", str(WORKGROUP_SIZE),
+           "--points-per-invocation", str(POINTS_PER_INVOCATION), "--points", "4096", "--repetitions", "1", "--no-cpu"]
     proc = subprocess.run(cmd, env=env, capture_output=True, text=True, timeout=300, check=False)
     if proc.returncode != 0:
         last = (proc.stderr.strip().splitlines() or ["no output"])[-1]
@@ -83,26 +93,29 @@ def kernel_counts(rotbench: str, device: str, addressing: str, kernel: str, layo
     for mnemonic, operands in bodies[-1]:
         counts[classify(mnemonic, operands)] += 1
     counts["total"] = len(bodies[-1])
+    counts["backward jumps"] = sum(is_backward_jump(m, ops) for m, ops in bodies[-1])
     return counts
 
 
 def render(rows: list, device: str, command: str) -> str:
-    columns = [name for name, _ in CLASSES] + ["other", "total"]
+    columns = [name for name, _ in CLASSES] + ["other", "total", "backward jumps"]
     lines = ["| addressing | kernel | layout | " + " | ".join(columns) + " |",
              "|" + " --- |" * (len(columns) + 3)]
     for addressing, kernel, layout, counts in rows:
-        cells = [f"{counts[c] / POINTS_PER_INVOCATION:g}" for c in columns]
+        cells = [str(counts[c]) for c in columns]
         lines.append(f"| {addressing} | {kernel} | {layout} | " + " | ".join(cells) + " |")
     return "\n".join([
         f"# What llvmpipe generates: {device}",
         "",
         "x86 instructions in each kernel's compute function per 8 points, counted from the "
         "`GALLIVM_DEBUG=asm` disassembly by `bench/codegen.py`. The function (`cs_co_variant`) "
-        "runs one 8-lane step of the workgroup, "
-        f"{POINTS_PER_INVOCATION} points per lane, so its static counts are divided by "
-        f"{POINTS_PER_INVOCATION}; the few instructions of its set-up and of untaken branches "
-        "are counted too. Scalar loads and stores exclude the stack. See docs/performance.md "
-        "for what the counts explain.",
+        f"runs one 8-lane step of a {WORKGROUP_SIZE}-invocation workgroup at "
+        f"{POINTS_PER_INVOCATION} point per lane (the kernels are compiled so for this count), "
+        "so its static counts are per 8 points; the few instructions of its set-up and of "
+        "untaken branches are counted too. Scalar loads and stores exclude the stack. The "
+        "counts are static: a backward jump marks a loop whose body runs more than once "
+        "(in the descriptor build, loops over the lanes), so those rows count fewer "
+        "instructions than run. See docs/performance.md for what the counts explain.",
         "",
         "Reproduce with:",
         "",
@@ -121,7 +134,7 @@ def main(argv) -> int:
     parser.add_argument("--device", required=True)
     parser.add_argument("--kernels", required=True)
     parser.add_argument("--layouts", required=True)
-    parser.add_argument("--addressing", default="device-address,descriptors")
+    parser.add_argument("--addressing", default="device-address,descriptors,subgroup-uniform")
     parser.add_argument("--out", required=True)
     parser.add_argument("--command", default=None)
     args = parser.parse_args(argv)

@@ -2,12 +2,16 @@
 """Summarise scripts/levers.sh: one row per lever setting, the device's throughput of each
 kernel and layout and its fraction of the copy kernel measured in the same process.
 
-Usage: levers.py RUN.json [RUN.json ...] --out LEVERS.md [--command "..."]
+Usage: levers.py RUN.json [RUN.json ...] --out LEVERS.md [--command "..."] [--e2e]
+                 [--title "..."]
 
 A file's name is its setting, with an optional `-rN` suffix for the Nth round: scripts/levers.sh
 runs every setting once per round, round after round, so that the machine's drift between
 processes falls on every setting alike. A cell gives the median over the rounds of each
-process's median, the range over the rounds, and the median % of copy.
+process's median, the range over the rounds, and the median % of copy; there is a column per
+kernel and layout, and per point count when the runs have several. With --e2e the rate is
+points over the host's submit-to-fence time (e2e_seconds), which is what small-N batching
+(`--runs-per-submit`) changes, instead of over the device time.
 """
 from __future__ import annotations
 
@@ -29,6 +33,9 @@ def parse_args(argv):
     parser.add_argument("runs", nargs="+", metavar="RUN.json")
     parser.add_argument("--out", required=True)
     parser.add_argument("--command", default=None)
+    parser.add_argument("--e2e", action="store_true",
+                        help="rates from the submit-to-fence time, not the device time")
+    parser.add_argument("--title", default="Levers on lavapipe")
     return parser.parse_args(argv)
 
 
@@ -36,53 +43,72 @@ def setting_of(run: rj.Run) -> str:
     return re.sub(r"-r\d+$", "", os.path.splitext(os.path.basename(run.path))[0])
 
 
-def device_bench(run: rj.Run, kernel: str, layout: str):
-    return next((b for b in run.benchmarks.values()
-                 if (b.family, b.kernel, b.layout) == ("gpu", kernel, layout)), None)
+def device_bench(run: rj.Run, kernel: str, layout: str, points: int):
+    return run.find("gpu", kernel, layout, points)
+
+
+def rate(bench: rj.Benchmark, e2e: bool) -> float:
+    """Gpoint/s: the median over repetitions, of the device time or of submit to fence."""
+    if e2e:
+        return bench.points / bench.median("e2e_seconds") * 1e-9
+    return bench.median("points_per_second") * 1e-9
+
+
+def pct_of_copy(bench: rj.Benchmark, run: rj.Run, e2e: bool) -> float:
+    if not e2e:
+        return report.pct_of_copy(bench, run)
+    ceiling = run.ceiling_of(bench)
+    return rate(bench, True) / rate(ceiling, True) * 100.0 if ceiling else float("nan")
 
 
 def main(argv) -> int:
     args = parse_args(argv)
     runs = rj.load_runs(args.runs)
-    columns = sorted({(b.kernel, b.layout) for run in runs for b in run.benchmarks.values()
-                      if b.family == "gpu"})
+    columns = sorted({(b.kernel, b.layout, b.points) for run in runs
+                      for b in run.benchmarks.values() if b.family == "gpu"})
+    points = sorted({p for _, _, p in columns})
     settings = {}
     for run in runs:
         settings.setdefault(setting_of(run), []).append(run)
-    header = ["setting", "rounds", "driver"] + [f"{k} {l} Gpoint/s [range] (% copy)"
-                                                for k, l in columns]
+    time = "submit to fence" if args.e2e else "device time"
+
+    def label(kernel, layout, n):
+        return f"{kernel} {layout}" + (f" {n:,}" if len(points) > 1 else "")
+
+    header = ["setting", "rounds", "driver"] + [f"{label(*c)} Gpoint/s [range] (% copy)"
+                                                for c in columns]
     rows, best = [], {}
     for setting, members in sorted(settings.items(), key=lambda item: report.natural_key(item[0])):
         drivers = report.unique(run.context_str("rotbench_driver_info") for run in members)
         row = [setting, len(members), "; ".join(drivers)]
-        for kernel, layout in columns:
-            pairs = [(device_bench(run, kernel, layout), run) for run in members]
+        for column in columns:
+            pairs = [(device_bench(run, *column), run) for run in members]
             pairs = [(b, run) for b, run in pairs if b is not None]
             if not pairs:
                 row.append(report.DASH)
                 continue
-            rates = [b.median("points_per_second") * 1e-9 for b, _ in pairs]
-            rate = float(np.median(rates))
-            cell = f"{rate:.3f} [{min(rates):.3f}-{max(rates):.3f}]"
-            if kernel not in rj.CEILING_KERNELS:
-                cell += f" ({np.median([report.pct_of_copy(b, run) for b, run in pairs]):.0f}%)"
+            rates = [rate(b, args.e2e) for b, _ in pairs]
+            median = float(np.median(rates))
+            cell = f"{median:.3f} [{min(rates):.3f}-{max(rates):.3f}]"
+            if column[0] not in rj.CEILING_KERNELS:
+                pct = np.median([pct_of_copy(b, run, args.e2e) for b, run in pairs])
+                cell += f" ({pct:.0f}%)"
             row.append(cell)
-            if rate > best.get((kernel, layout), ("", 0))[1]:
-                best[(kernel, layout)] = (setting, rate)
+            if median > best.get(column, ("", 0))[1]:
+                best[column] = (setting, median)
         rows.append(row)
-    points = sorted({b.points for run in runs for b in run.benchmarks.values()})
-    lines = ["# Levers on lavapipe", "",
+    lines = [f"# {args.title}", "",
              f"Each setting ran as separate `rotbench run` processes, one per round "
              f"({', '.join(f'{p:,}' for p in points)} points); a cell is the median over the "
-             "rounds of each process's median Gpoint/s, its range over the rounds, and the median "
-             "% of the copy kernel of the same layout in the same process. Generated by "
-             "`bench/levers.py`.", ""]
+             f"rounds of each process's median Gpoint/s ({time}), its range over the rounds, "
+             "and the median % of the copy kernel of the same layout in the same process. "
+             "Generated by `bench/levers.py`.", ""]
     if args.command:
         lines += ["Reproduce with:", "", report.code_block(args.command), ""]
-    lines += [report.md_table(header, rows), "", "Highest median per kernel and layout (compare "
+    lines += [report.md_table(header, rows), "", "Highest median per column (compare "
               "the ranges: settings whose ranges overlap are not distinguished by this machine):",
               ""]
-    lines += [f"- {k} {l}: {s} ({r:.3f} Gpoint/s)" for (k, l), (s, r) in sorted(best.items())]
+    lines += [f"- {label(*c)}: {s} ({r:.3f} Gpoint/s)" for c, (s, r) in sorted(best.items())]
     report.write_atomic(args.out, ("\n".join(lines) + "\n").encode())
     print(f"{PROG}: wrote {args.out}")
     return 0

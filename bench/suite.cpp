@@ -143,6 +143,10 @@ Suite::Suite(SuiteOptions options) : options_(std::move(options)), context_(opti
                                        gib(static_cast<double>(heap)));
     }
   }
+  for (bool planar : {false, true}) {
+    const RunOptions run = resolve_variant(options_.run, planar);
+    check_addressing(context_.info(), run.addressing, run.variant);
+  }
 }
 
 Suite::~Suite() = default;
@@ -563,7 +567,8 @@ void Suite::register_benchmarks() {
       "rotbench_variant",
       "workgroup_size=" + setting(run.variant.workgroup_size) +
           " points_per_invocation=" + setting(run.variant.points_per_invocation) +
-          " addressing=" + std::string(to_string(run.addressing)));
+          " addressing=" + std::string(to_string(run.addressing)) +
+          " runs_per_submit=" + std::to_string(run.runs_per_submit));
 
   const auto name = [](const std::string& family, const Kernel& k, Layout l, std::size_t n) {
     return family + "/" + std::string(k.name) + "/" + std::string(to_string(l)) + "/" +

@@ -82,7 +82,7 @@ TEST(KernelTable, NamesAreUniqueAndCeilingsExist) {
     EXPECT_EQ(find_kernel(k.name), &k);
     EXPECT_TRUE(ceiling_of(k).is_copy());
     EXPECT_EQ(ceiling_of(k).dim, k.dim);
-    for (Addressing a : {Addressing::device_address, Addressing::descriptors}) {
+    for (Addressing a : kAddressings) {
       EXPECT_FALSE(k.spirv[a].empty());
       EXPECT_EQ(k.spirv[a][0], 0x07230203U) << "SPIR-V magic";
     }

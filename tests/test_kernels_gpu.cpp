@@ -4,6 +4,7 @@
 // on (synchronization validation included): any validation message fails the test.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstring>
 
 #include "accuracy/error_stats.hpp"
@@ -30,8 +31,6 @@ struct Case {
 void PrintTo(const Case& c, std::ostream* os) {
   *os << c.kernel->name << "/" << to_string(c.layout) << "/" << to_string(c.addressing);
 }
-
-constexpr std::array kAddressings{Addressing::device_address, Addressing::descriptors};
 
 std::vector<Case> all_cases() {
   std::vector<Case> cases;
@@ -107,9 +106,15 @@ TEST_P(KernelOnDevice, MatchesOracleWithinBound) {
 }
 
 std::string case_name(const ::testing::TestParamInfo<Case>& info) {
-  const std::string suffix = info.param.addressing == Addressing::descriptors ? "_descriptors" : "";
-  return std::string(info.param.kernel->name) + "_" + std::string(to_string(info.param.layout)) +
-         suffix;
+  std::string name = std::string(info.param.kernel->name) + "_";
+  name += to_string(info.param.layout);
+  if (info.param.addressing != Addressing::device_address) {
+    std::string addressing(to_string(info.param.addressing));
+    std::replace(addressing.begin(), addressing.end(), '-', '_');
+    name += "_";
+    name += addressing;
+  }
+  return name;
 }
 
 INSTANTIATE_TEST_SUITE_P(AllKernels, KernelOnDevice, ::testing::ValuesIn(all_cases()), case_name);
@@ -173,6 +178,21 @@ TEST(KernelRun, StagedMemoryGivesTheSameBitsAsMapped) {
   EXPECT_EQ(std::memcmp(results[0].data(), results[1].data(), results[0].size() * sizeof(float)),
             0);
   EXPECT_EQ(default_context().validation_messages(), 0U);
+}
+
+// Small-N batching: the run recorded three times in one submission, the repeats ordered by
+// barriers, still writes every point (poisoned before) within its bound, validation silent.
+TEST(KernelRun, RunsPerSubmitRepeatsTheDispatches) {
+  RunOptions options;
+  options.runs_per_submit = 3;
+  options.max_points_per_dispatch = 5001;
+  const auto points = points_with_specials(20011, 3);
+  KernelRun probe(default_context(), *find_kernel("mat3"), Layout::soa, points.size(), options);
+  probe.set_points(points);
+  probe.run();
+  EXPECT_EQ(probe.dispatches(), 3U * 5U);  // 20011 points in dispatches of at most 5001
+  check_kernel(default_context(), *find_kernel("mat3"), Layout::soa, points, options,
+               rotation_cases(3, 3));
 }
 
 TEST(KernelRun, ExtraWorkLeavesResultsUnchanged) {

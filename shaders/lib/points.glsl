@@ -12,9 +12,20 @@
 //   interleaved and the planar (soa) layouts alike;
 // - with ROTBENCH_DESCRIPTORS through storage-buffer descriptors, src[c] and dst[c] bound per
 //   dispatch at its first point (one plane per coordinate in soa, one buffer for the
-//   interleaved layouts); dispatches then also stay within maxStorageBufferRange.
+//   interleaved layouts); dispatches then also stay within maxStorageBufferRange;
+// - with ROTBENCH_SUBGROUP_UNIFORM through device addresses that are the same in every lane of a
+//   subgroup: each subgroup reads its SUBGROUP_SIZE points one after another, every lane reading
+//   each, lane k keeps the k-th, and the results come back to every lane through
+//   subgroupShuffle to be written the same way. A driver that loads a lane-uniform address
+//   once (gallivm does for addresses it can prove uniform) turns the per-lane gathers and
+//   scatters into scalar accesses to consecutive addresses, which a backend can merge into
+//   vector loads and stores; one that does not pays SUBGROUP_SIZE times the gathers.
 
 #extension GL_EXT_buffer_reference : require
+#ifdef ROTBENCH_SUBGROUP_UNIFORM
+#extension GL_KHR_shader_subgroup_basic : require
+#extension GL_KHR_shader_subgroup_shuffle : require
+#endif
 
 #define real float
 #ifdef ROTBENCH_PRECISE
@@ -24,18 +35,22 @@
 
 #if POINT_DIM == 3
 #define point_t vec3
+#define point_mask_t bvec3
 #elif POINT_DIM == 2
 #define point_t vec2
+#define point_mask_t bvec2
 #else
 #error "POINT_DIM must be 2 or 3"
 #endif
 
 // Specialization constants (src/vk/pipeline.hpp: SpecializationIds):
 // workgroup size, points per invocation, floats between consecutive points
-// (3D: 4 padded vec4, 3 packed; 2D: 2; soa: 1).
+// (3D: 4 padded vec4, 3 packed; 2D: 2; soa: 1), and the device's subgroup size (read by the
+// subgroup-uniform build, whose pipeline requires full subgroups of that size).
 layout(local_size_x_id = 0) in;
 layout(constant_id = 1) const uint POINTS_PER_INVOCATION = 4;
 layout(constant_id = 2) const uint POINT_STRIDE = 4;
+layout(constant_id = 3) const uint SUBGROUP_SIZE = 8;
 
 layout(buffer_reference, std430, buffer_reference_align = 4) readonly buffer Source { float f[]; };
 layout(buffer_reference, std430, buffer_reference_align = 4) writeonly buffer Destination { float f[]; };
@@ -88,6 +103,7 @@ void store_point(uint i, point_t v) {
 #endif
 }
 
+#ifndef ROTBENCH_SUBGROUP_UNIFORM
 // Invocation l of workgroup g handles points g*W*P + j*W + l, j < P: consecutive invocations touch
 // consecutive points on every iteration, which is what both GPU memory coalescing and llvmpipe's
 // SIMD lanes (one invocation per lane) want.
@@ -98,3 +114,23 @@ void main() {
     if (i < pc.count) store_point(i, rotate_point(load_point(i)));
   }
 }
+#else
+// Subgroup s of workgroup g handles points g*W*P + j*W + s*S + k, k < S (S = SUBGROUP_SIZE), on
+// iteration j: the same points as above, each addressed by all S lanes at once. The host requires
+// full subgroups and W a multiple of S, so the W / S subgroups cover each W points once.
+void main() {
+  uint first = gl_WorkGroupID.x * gl_WorkGroupSize.x * POINTS_PER_INVOCATION + gl_SubgroupID * SUBGROUP_SIZE;
+  for (uint j = 0u; j < POINTS_PER_INVOCATION; ++j) {
+    uint base = first + j * gl_WorkGroupSize.x;
+    point_t v = point_t(0);
+    for (uint k = 0u; k < SUBGROUP_SIZE; ++k) {
+      if (base + k < pc.count) v = mix(v, load_point(base + k), point_mask_t(gl_SubgroupInvocationID == k));
+    }
+    point_t r = rotate_point(v);
+    for (uint k = 0u; k < SUBGROUP_SIZE; ++k) {
+      point_t rk = subgroupShuffle(r, k);
+      if (base + k < pc.count) store_point(base + k, rk);
+    }
+  }
+}
+#endif

@@ -1,6 +1,7 @@
 // rotbench: `devices` lists the Vulkan devices, `kernels` the kernel table, `run` benchmarks
 // kernels on a device beside native CPU references (Google Benchmark underneath: every
 // --benchmark_* flag passes through).
+#include <algorithm>
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
@@ -37,6 +38,7 @@ struct RunFlags {
   bool sweep = false;
   std::uint32_t workgroup_size = 0;  // 0: the layout's default (runner/kernel_run.hpp)
   std::uint32_t points_per_invocation = 0;
+  std::uint32_t runs_per_submit = 1;
   std::int64_t fence_timeout_ms = 60000;
   std::uint64_t seed = 1;
   std::string rotation;
@@ -187,6 +189,7 @@ int run_command(const RunFlags& f, const std::vector<std::string>& passthrough,
   }
   options.run.variant = {f.workgroup_size, f.points_per_invocation};
   options.run.addressing = *parse_addressing(f.addressing);
+  options.run.runs_per_submit = f.runs_per_submit;
   options.run.fence_timeout = std::chrono::milliseconds(f.fence_timeout_ms);
   options.seed = f.seed;
   if (!f.rotation.empty()) options.rotation = parse_rotation(f.rotation);
@@ -218,9 +221,15 @@ int run_command(const RunFlags& f, const std::vector<std::string>& passthrough,
   std::vector<std::string> args{"rotbench",
                                 "--benchmark_repetitions=" + std::to_string(repetitions),
                                 "--benchmark_display_aggregates_only=true"};
-  if (f.quick) {
-    args.emplace_back("--benchmark_enable_random_interleaving=true");
-    args.emplace_back("--benchmark_min_time=0.05");
+  if (f.quick) args.emplace_back("--benchmark_enable_random_interleaving=true");
+  // Google Benchmark times each iteration as one run, so with K runs per submission a case's
+  // wall time is K times the time it counts: shorten its minimum (0.5 s, 0.05 s quick) to match.
+  const bool min_time_given =
+      std::any_of(passthrough.begin(), passthrough.end(),
+                  [](const std::string& a) { return a.starts_with("--benchmark_min_time"); });
+  if (!min_time_given && (f.quick || f.runs_per_submit > 1)) {
+    const double min_time = (f.quick ? 0.05 : 0.5) / f.runs_per_submit;
+    args.push_back("--benchmark_min_time=" + std::to_string(min_time));
   }
   const std::string tmp = f.json + ".tmp";
   if (!f.json.empty()) {
@@ -294,8 +303,9 @@ int main_impl(int argc, char** argv) {
       ->check(CLI::IsMember({"auto", "mapped", "staged"}));
   run->add_option(
          "--addressing", f.addressing,
-         "how the point kernels reach their buffers: device-address (default) or descriptors")
-      ->check(CLI::IsMember({"device-address", "descriptors"}));
+         "how the point kernels reach their buffers: device-address (default), descriptors or "
+         "subgroup-uniform (device addresses the same in every lane of a subgroup)")
+      ->check(CLI::IsMember({"device-address", "descriptors", "subgroup-uniform"}));
   run->add_flag("--validation", f.validation,
                 "enable the Khronos validation layer (also ROTBENCH_VALIDATION=1)");
   run->add_flag("--no-cpu", f.no_cpu, "skip the native CPU references");
@@ -310,6 +320,10 @@ int main_impl(int argc, char** argv) {
   run->add_option("--points-per-invocation", f.points_per_invocation,
                   "points each invocation rotates (default: 16 in soa, 4 in the other layouts)")
       ->check(CLI::Range(1, 64));
+  run->add_option("--runs-per-submit", f.runs_per_submit,
+                  "record each device run this many times in one submission and report the time "
+                  "per run (small-N batching; default 1)")
+      ->check(CLI::Range(1, 4096));
   run->add_option("--fence-timeout-ms", f.fence_timeout_ms, "fail a case whose submit takes longer")
       ->check(CLI::Range(std::int64_t{0}, std::int64_t{3600000}));
   run->add_option("--seed", f.seed);

@@ -1,6 +1,6 @@
 // The kernel table: the one declaration of every rotbench kernel. The benchmark, the tests, the
 // accuracy checks and the report all read it; adding a kernel is one shader in shaders/kernels/,
-// one rotbench_point_shader() line in CMakeLists.txt (both addressing builds) and one row in
+// one rotbench_point_shader() line in CMakeLists.txt (every addressing build) and one row in
 // kernel.cpp.
 #pragma once
 
@@ -23,15 +23,27 @@ using RotationParams = std::array<glm::vec4, 3>;
 struct StridedArrays;  // kernels/batch.hpp
 
 // How a point kernel's shader reaches its buffers (shaders/lib/points.glsl): one build each.
-enum class Addressing : std::uint8_t { device_address, descriptors };
+// subgroup_uniform: device addresses, each one the same in every lane of a subgroup.
+enum class Addressing : std::uint8_t { device_address, descriptors, subgroup_uniform };
+inline constexpr std::array kAddressings{Addressing::device_address, Addressing::descriptors,
+                                         Addressing::subgroup_uniform};
 
-// Both builds of a point kernel's shader (cmake/Shaders.cmake: rotbench_point_shader).
+// Every build of a point kernel's shader (cmake/Shaders.cmake: rotbench_point_shader).
 struct PointShaders {
   std::span<const std::uint32_t> device_address;
   std::span<const std::uint32_t> descriptors;
+  std::span<const std::uint32_t> subgroup_uniform;
 
   std::span<const std::uint32_t> operator[](Addressing a) const {
-    return a == Addressing::descriptors ? descriptors : device_address;
+    switch (a) {
+      case Addressing::descriptors:
+        return descriptors;
+      case Addressing::subgroup_uniform:
+        return subgroup_uniform;
+      case Addressing::device_address:
+        break;
+    }
+    return device_address;
   }
 };
 
@@ -60,7 +72,7 @@ struct Kernel {
   }
 };
 
-std::string_view to_string(Addressing addressing);  // device-address, descriptors
+std::string_view to_string(Addressing addressing);  // device-address, descriptors, subgroup-uniform
 std::optional<Addressing> parse_addressing(std::string_view name);
 
 std::span<const Kernel> kernels();

@@ -17,7 +17,43 @@ std::string case_name(const Kernel& kernel, Layout layout, std::size_t count) {
          std::to_string(count);
 }
 
+// The kernel's pipeline in the run's addressing (options resolved), after the checks its build
+// needs.
+vk::ComputePipeline point_pipeline(const vk::Context& context, const Kernel& kernel, Layout layout,
+                                   const RunOptions& options) {
+  const vk::DeviceInfo& info = context.info();
+  check_addressing(info, options.addressing, options.variant);
+  const vk::Specialization specialization{options.variant.workgroup_size,
+                                          options.variant.points_per_invocation,
+                                          shape_of(layout, kernel.dim).stride, info.subgroup_size};
+  return {context,
+          kernel.spirv[options.addressing],
+          specialization,
+          sizeof(vk::PushConstants),
+          options.addressing == Addressing::descriptors
+              ? std::span<const std::uint32_t>(vk::kPointBindings)
+              : std::span<const std::uint32_t>(),
+          options.addressing == Addressing::subgroup_uniform};
+}
+
 }  // namespace
+
+void check_addressing(const vk::DeviceInfo& info, Addressing addressing, const Variant& variant) {
+  if (addressing != Addressing::subgroup_uniform) return;
+  if (!info.subgroup_shuffle || !info.full_subgroups) {
+    throw Error(ExitCode::unsupported, "device '" + info.name +
+                                           "' lacks subgroup shuffles in compute shaders or "
+                                           "computeFullSubgroups, which --addressing "
+                                           "subgroup-uniform needs");
+  }
+  if (variant.workgroup_size % info.subgroup_size != 0) {
+    throw Error(ExitCode::usage,
+                "--addressing subgroup-uniform needs a workgroup size that is a "
+                "multiple of the subgroup size (" +
+                    std::to_string(info.subgroup_size) + "), not " +
+                    std::to_string(variant.workgroup_size));
+  }
+}
 
 KernelRun::KernelRun(const vk::Context& context, const Kernel& kernel, Layout layout,
                      std::size_t count, const RunOptions& options)
@@ -26,19 +62,15 @@ KernelRun::KernelRun(const vk::Context& context, const Kernel& kernel, Layout la
       layout_(layout),
       count_(count),
       options_(resolve_variant(options, shape_of(layout, kernel.dim).planar)),
-      pipeline_(context, kernel.spirv[options.addressing],
-                {options_.variant.workgroup_size, options_.variant.points_per_invocation,
-                 shape_of(layout, kernel.dim).stride},
-                sizeof(vk::PushConstants),
-                options.addressing == Addressing::descriptors
-                    ? std::span<const std::uint32_t>(vk::kPointBindings)
-                    : std::span<const std::uint32_t>()),
+      pipeline_(point_pipeline(context, kernel, layout, options_)),
       input_(context, layout, kernel.dim, count, options.memory, options.max_segment_bytes),
       output_(context, layout, kernel.dim, count, options.memory, options.max_segment_bytes),
       commands_(allocate_commands(context)),
       queries_(make_timestamp_queries(context)),
       fence_(context.device(), ::vk::FenceCreateInfo()) {
   if (count == 0) throw Error(ExitCode::usage, "a kernel run needs at least one point");
+  if (options.runs_per_submit == 0)
+    throw Error(ExitCode::usage, "runs per submission must be >= 1");
 }
 
 void KernelRun::set_points(std::span<const glm::vec3> points) {
@@ -104,7 +136,10 @@ void KernelRun::record() {
     }
   };
   split(0, count_);
-  const std::size_t real_work = dispatches.size();
+  const std::size_t one_run = dispatches.size();
+  for (std::uint32_t r = 1; r < options_.runs_per_submit; ++r) {
+    for (std::size_t d = 0; d < one_run; ++d) dispatches.push_back(dispatches[d]);
+  }
   if (options_.extra_work > 0) {
     const double extra = options_.extra_work * static_cast<double>(count_);
     split(0, std::min(count_, static_cast<std::size_t>(std::llround(extra))));
@@ -119,8 +154,8 @@ void KernelRun::record() {
   cmd.bindPipeline(::vk::PipelineBindPoint::eCompute, *pipeline_.pipeline());
   for (std::size_t d = 0; d < dispatches.size(); ++d) {
     const auto [first, n] = dispatches[d];
-    if (d == real_work) {
-      // The repeated dispatches write what the first ones wrote: order them after those.
+    if (d > 0 && d % one_run == 0) {
+      // Each repeat (and the extra work) writes what the run before it wrote: order it after.
       memory_barrier(cmd, compute, ::vk::AccessFlagBits::eShaderWrite, compute,
                      ::vk::AccessFlagBits::eShaderWrite);
     }
@@ -172,8 +207,12 @@ void KernelRun::bind_ranges(std::span<const Dispatch> dispatches) {
 
 Timing KernelRun::run() {
   if (!recorded_) record();
-  return timed_submit(context_, fence_, commands_, queries_, options_.fence_timeout,
-                      case_name(kernel_, layout_, count_));
+  Timing t = timed_submit(context_, fence_, commands_, queries_, options_.fence_timeout,
+                          case_name(kernel_, layout_, count_));
+  const double repeats = options_.runs_per_submit;
+  if (t.device_seconds) *t.device_seconds /= repeats;
+  t.host_seconds /= repeats;
+  return t;
 }
 
 std::vector<float> KernelRun::output() const {

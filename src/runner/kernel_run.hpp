@@ -32,6 +32,10 @@ struct RunOptions {
   Addressing addressing = Addressing::device_address;
   vk::MemoryMode memory = vk::MemoryMode::automatic;
   std::chrono::milliseconds fence_timeout{60000};
+  // Small-N batching: the run's dispatches recorded this many times into its one command buffer,
+  // each repeat ordered after the last by a barrier, so one submission and one fence wait serve
+  // them all; run() reports the time per repeat.
+  std::uint32_t runs_per_submit = 1;
   // Test hook for the regression gate: dispatch this fraction of the points again after the
   // real work (1.0 does the work twice, 0.1 adds 10%). Results are unchanged.
   double extra_work = 0.0;
@@ -43,6 +47,11 @@ struct RunOptions {
 
 // options with each variant field left at 0 taken from default_variant(planar).
 RunOptions resolve_variant(RunOptions options, bool planar);
+
+// Throws the usage or unsupported error that a run in this addressing and (resolved) variant
+// would meet on the device: subgroup-uniform needs subgroup shuffles, full subgroups, and a
+// workgroup size that is a multiple of the subgroup size.
+void check_addressing(const vk::DeviceInfo& info, Addressing addressing, const Variant& variant);
 
 // Points one workgroup of the variant covers.
 inline std::size_t points_per_workgroup(const Variant& v) {

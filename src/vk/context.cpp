@@ -91,6 +91,15 @@ DeviceInfo describe(const ::vk::raii::PhysicalDevice& pd, std::uint32_t index) {
   info.api_version_raw = p.apiVersion;
   info.api_version = version_string(p.apiVersion);
   info.subgroup_size = p11.subgroupSize;
+  info.subgroup_shuffle =
+      (p11.subgroupSupportedStages & ::vk::ShaderStageFlagBits::eCompute) &&
+      (p11.subgroupSupportedOperations & ::vk::SubgroupFeatureFlagBits::eShuffle);
+  if (p.apiVersion >= VK_API_VERSION_1_3) {
+    info.full_subgroups =
+        pd.getFeatures2<::vk::PhysicalDeviceFeatures2, ::vk::PhysicalDeviceVulkan13Features>()
+            .get<::vk::PhysicalDeviceVulkan13Features>()
+            .computeFullSubgroups == VK_TRUE;
+  }
   std::ostringstream fc;
   fc << "denorm_preserve_f32=" << p12.shaderDenormPreserveFloat32
      << " denorm_flush_f32=" << p12.shaderDenormFlushToZeroFloat32
@@ -131,7 +140,9 @@ DeviceInfo describe(const ::vk::raii::PhysicalDevice& pd, std::uint32_t index) {
 }
 
 ::vk::raii::Instance make_instance(const ::vk::raii::Context& context, bool validation) {
-  const ::vk::ApplicationInfo app("rotbench", 1, "rotbench", 1, VK_API_VERSION_1_2);
+  // 1.3, so that a 1.3 device's Vulkan13Features (computeFullSubgroups) may be queried and
+  // enabled; a 1.2 device still opens, at its own version.
+  const ::vk::ApplicationInfo app("rotbench", 1, "rotbench", 1, VK_API_VERSION_1_3);
   std::vector<const char*> layers;
   std::vector<const char*> extensions;
   if (validation) {
@@ -256,10 +267,15 @@ Context::Context(const ContextOptions& options)
     throw Error(ExitCode::unsupported,
                 "device '" + info_.name + "' lacks bufferDeviceAddress, which rotbench needs");
   }
-  ::vk::StructureChain<::vk::PhysicalDeviceFeatures2, ::vk::PhysicalDeviceVulkan12Features> enabled;
+  ::vk::StructureChain<::vk::PhysicalDeviceFeatures2, ::vk::PhysicalDeviceVulkan12Features,
+                       ::vk::PhysicalDeviceVulkan13Features>
+      enabled;
   enabled.get<::vk::PhysicalDeviceFeatures2>().features.shaderFloat64 =
       info_.shader_float64 ? VK_TRUE : VK_FALSE;
   enabled.get<::vk::PhysicalDeviceVulkan12Features>().bufferDeviceAddress = VK_TRUE;
+  // For --addressing subgroup-uniform, whose pipelines require full subgroups.
+  enabled.get<::vk::PhysicalDeviceVulkan13Features>().computeFullSubgroups = VK_TRUE;
+  if (!info_.full_subgroups) enabled.unlink<::vk::PhysicalDeviceVulkan13Features>();
   const float priority = 1.0F;
   const ::vk::DeviceQueueCreateInfo queue_info({}, queue_family_, 1, &priority);
   ::vk::DeviceCreateInfo device_info({}, queue_info);

@@ -21,7 +21,9 @@ struct DeviceInfo {
   std::string api_version;  // e.g. 1.4.305
   std::uint32_t api_version_raw = 0;
   std::uint32_t subgroup_size = 0;
-  std::string float_controls;  // denormal and rounding-mode support for fp32
+  bool subgroup_shuffle = false;  // subgroupShuffle in compute shaders
+  bool full_subgroups = false;    // computeFullSubgroups (Vulkan 1.3): enabled when present
+  std::string float_controls;     // denormal and rounding-mode support for fp32
   bool shader_float64 = false;
   bool timestamps = false;
   float timestamp_period_ns = 0;

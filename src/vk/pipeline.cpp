@@ -27,7 +27,7 @@ namespace {
 
 ::vk::raii::Pipeline make_pipeline(const Context& context, const ::vk::raii::PipelineLayout& layout,
                                    std::span<const std::uint32_t> spirv,
-                                   const Specialization& specialization) {
+                                   const Specialization& specialization, bool full_subgroups) {
   const ::vk::raii::ShaderModule module(
       context.device(), ::vk::ShaderModuleCreateInfo({}, spirv.size_bytes(), spirv.data()));
   const std::array entries{
@@ -37,11 +37,16 @@ namespace {
                                    sizeof(std::uint32_t)),
       ::vk::SpecializationMapEntry(2, offsetof(Specialization, point_stride),
                                    sizeof(std::uint32_t)),
+      ::vk::SpecializationMapEntry(3, offsetof(Specialization, subgroup_size),
+                                   sizeof(std::uint32_t)),
   };
   const ::vk::SpecializationInfo info(static_cast<std::uint32_t>(entries.size()), entries.data(),
                                       sizeof(Specialization), &specialization);
-  const ::vk::PipelineShaderStageCreateInfo stage({}, ::vk::ShaderStageFlagBits::eCompute, *module,
-                                                  "main", &info);
+  const ::vk::PipelineShaderStageCreateFlags flags =
+      full_subgroups ? ::vk::PipelineShaderStageCreateFlagBits::eRequireFullSubgroups
+                     : ::vk::PipelineShaderStageCreateFlags{};
+  const ::vk::PipelineShaderStageCreateInfo stage(flags, ::vk::ShaderStageFlagBits::eCompute,
+                                                  *module, "main", &info);
   return {context.device(), nullptr, ::vk::ComputePipelineCreateInfo({}, stage, *layout)};
 }
 
@@ -49,9 +54,9 @@ namespace {
 
 ComputePipeline::ComputePipeline(const Context& context, std::span<const std::uint32_t> spirv,
                                  const Specialization& specialization, std::uint32_t push_bytes,
-                                 std::span<const std::uint32_t> storage_arrays)
+                                 std::span<const std::uint32_t> storage_arrays, bool full_subgroups)
     : set_layout_(make_set_layout(context, storage_arrays)),
       layout_(make_layout(context, push_bytes, set_layout_)),
-      pipeline_(make_pipeline(context, layout_, spirv, specialization)) {}
+      pipeline_(make_pipeline(context, layout_, spirv, specialization, full_subgroups)) {}
 
 }  // namespace rotbench::vk

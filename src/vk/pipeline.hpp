@@ -37,6 +37,7 @@ struct Specialization {
   std::uint32_t workgroup_size = 256;       // id 0
   std::uint32_t points_per_invocation = 4;  // id 1
   std::uint32_t point_stride = 4;           // id 2
+  std::uint32_t subgroup_size = 8;          // id 3: read by the subgroup-uniform build only
 };
 
 // The storage-buffer arrays of points.glsl's descriptor build: binding 0 src[3], binding 1
@@ -47,11 +48,13 @@ class ComputePipeline {
  public:
   // push_bytes: the kernel frame's push-constant block (PushConstants or RecordPushConstants).
   // storage_arrays: descriptor counts of set 0's storage-buffer bindings 0, 1, ...; empty for
-  // shaders that reach their buffers by device address only.
+  // shaders that reach their buffers by device address only. full_subgroups: every subgroup
+  // has all subgroup_size invocations (VK_PIPELINE_SHADER_STAGE_CREATE_REQUIRE_FULL_SUBGROUPS_BIT;
+  // the device must have computeFullSubgroups and the workgroup size be a multiple of it).
   ComputePipeline(const Context& context, std::span<const std::uint32_t> spirv,
                   const Specialization& specialization,
                   std::uint32_t push_bytes = sizeof(PushConstants),
-                  std::span<const std::uint32_t> storage_arrays = {});
+                  std::span<const std::uint32_t> storage_arrays = {}, bool full_subgroups = false);
   const ::vk::raii::Pipeline& pipeline() const { return pipeline_; }
   const ::vk::raii::PipelineLayout& layout() const { return layout_; }
   // Set 0's layout; null without storage_arrays.

@@ -28,6 +28,8 @@ cs_co_variant:
     26:\tvmovups\t%ymm1, %ymm0
     2a:\tvpscatterqd\t%ymm4, (%r11,%zmm3) {%k2}
     33:\tdivl\t%r15d
+    36:\tjae\t-54
+    38:\tjmp\t30
 """
 
 
@@ -36,14 +38,18 @@ class Functions(unittest.TestCase):
         bodies = codegen.functions(DUMP)
         self.assertEqual(len(bodies), 2)
         self.assertEqual([m for m, _ in bodies[0]], ["vpgatherqd", "vpscatterqd"])
-        self.assertEqual(len(bodies[1]), 9)
+        self.assertEqual(len(bodies[1]), 11)
 
     def test_classes(self):
         classes = [codegen.classify(m, ops) for m, ops in codegen.functions(DUMP)[1]]
         self.assertEqual(classes, ["gather", "FP arithmetic", "FP arithmetic",
                                    "scalar load/store", "other",  # a stack spill is not data
                                    "vector load/store", "other",  # register move
-                                   "scatter", "other"])
+                                   "scatter", "other", "other", "other"])
+
+    def test_backward_jumps_are_the_loops(self):
+        jumps = [codegen.is_backward_jump(m, ops) for m, ops in codegen.functions(DUMP)[1]]
+        self.assertEqual(jumps, [False] * 9 + [True, False])
 
 
 if __name__ == "__main__":
