@@ -17,9 +17,10 @@
 //   subgroup: each subgroup reads its SUBGROUP_SIZE points one after another, every lane reading
 //   each, lane k keeps the k-th, and the results come back to every lane through
 //   subgroupShuffle to be written the same way. A driver that loads a lane-uniform address
-//   once (gallivm does for addresses it can prove uniform) turns the per-lane gathers and
-//   scatters into scalar accesses to consecutive addresses, which a backend can merge into
-//   vector loads and stores; one that does not pays SUBGROUP_SIZE times the gathers.
+//   once turns the per-lane gathers and scatters into scalar accesses to consecutive
+//   addresses, which a backend can merge into vector loads and stores; one that does not pays
+//   SUBGROUP_SIZE times the gathers, as gallivm does (it loads once only addresses built from
+//   constants and push constants: docs/performance.md).
 
 #extension GL_EXT_buffer_reference : require
 #ifdef ROTBENCH_SUBGROUP_UNIFORM
