@@ -143,7 +143,9 @@ Suite::Suite(SuiteOptions options) : options_(std::move(options)), context_(opti
                                        gib(static_cast<double>(heap)));
     }
   }
+  // The point kernels' addressing, refused before any case runs (record kernels ignore it).
   for (bool planar : {false, true}) {
+    if (options_.kernels.empty()) break;
     const RunOptions run = resolve_variant(options_.run, planar);
     check_addressing(context_.info(), run.addressing, run.variant);
   }

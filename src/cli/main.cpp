@@ -321,8 +321,8 @@ int main_impl(int argc, char** argv) {
                   "points each invocation rotates (default: 16 in soa, 4 in the other layouts)")
       ->check(CLI::Range(1, 64));
   run->add_option("--runs-per-submit", f.runs_per_submit,
-                  "record each device run this many times in one submission and report the time "
-                  "per run (small-N batching; default 1)")
+                  "record each point-kernel run this many times in one submission and report "
+                  "the time per run (small-N batching; default 1)")
       ->check(CLI::Range(1, 4096));
   run->add_option("--fence-timeout-ms", f.fence_timeout_ms, "fail a case whose submit takes longer")
       ->check(CLI::Range(std::int64_t{0}, std::int64_t{3600000}));
