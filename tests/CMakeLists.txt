@@ -26,6 +26,11 @@ add_test(NAME cli_interrupt
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_interrupt.py $<TARGET_FILE:rotbench>)
 set_tests_properties(cli_interrupt PROPERTIES TIMEOUT 600 ENVIRONMENT "XDG_RUNTIME_DIR=/tmp")
 
+# `rotbench run --dump`: the dumped input, rotation, output and oracle agree with each other.
+add_test(NAME cli_dump
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_dump.py $<TARGET_FILE:rotbench>)
+set_tests_properties(cli_dump PROPERTIES TIMEOUT 600 ENVIRONMENT "XDG_RUNTIME_DIR=/tmp")
+
 # The Python tools (bench/compare.py, bench/report.py).
 add_test(NAME python_tools
          COMMAND /usr/bin/python3 -m unittest discover -s ${CMAKE_CURRENT_SOURCE_DIR}/python -v
