@@ -43,10 +43,6 @@ def setting_of(run: rj.Run) -> str:
     return re.sub(r"-r\d+$", "", os.path.splitext(os.path.basename(run.path))[0])
 
 
-def device_bench(run: rj.Run, kernel: str, layout: str, points: int):
-    return run.find("gpu", kernel, layout, points)
-
-
 def rate(bench: rj.Benchmark, e2e: bool) -> float:
     """Gpoint/s: the median over repetitions, of the device time or of submit to fence."""
     if e2e:
@@ -82,7 +78,7 @@ def main(argv) -> int:
         drivers = report.unique(run.context_str("rotbench_driver_info") for run in members)
         row = [setting, len(members), "; ".join(drivers)]
         for column in columns:
-            pairs = [(device_bench(run, *column), run) for run in members]
+            pairs = [(run.find("gpu", *column), run) for run in members]
             pairs = [(b, run) for b, run in pairs if b is not None]
             if not pairs:
                 row.append(report.DASH)

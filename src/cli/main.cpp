@@ -301,11 +301,13 @@ int main_impl(int argc, char** argv) {
   run->add_option("--memory", f.memory,
                   "auto, mapped (host-visible) or staged (device-local + staging)")
       ->check(CLI::IsMember({"auto", "mapped", "staged"}));
+  std::vector<std::string> addressings;  // the names parse_addressing accepts
+  for (Addressing a : kAddressings) addressings.emplace_back(to_string(a));
   run->add_option(
          "--addressing", f.addressing,
          "how the point kernels reach their buffers: device-address (default), descriptors or "
          "subgroup-uniform (device addresses the same in every lane of a subgroup)")
-      ->check(CLI::IsMember({"device-address", "descriptors", "subgroup-uniform"}));
+      ->check(CLI::IsMember(addressings));
   run->add_flag("--validation", f.validation,
                 "enable the Khronos validation layer (also ROTBENCH_VALIDATION=1)");
   run->add_flag("--no-cpu", f.no_cpu, "skip the native CPU references");
