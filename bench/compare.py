@@ -3,7 +3,7 @@
 
 Usage:
     compare.py BASELINE.json NEW.json [--threshold 0.05] [--alpha 0.05]
-               [--families gpu,cpu_simd,...]
+               [--families gpu,cpu_simd,...] [--same-device]
 
 Raw throughput of one process varies up to 2x between processes on the CI machines, so
 the gate judges each benchmark's *fraction of ceiling*: its bytes/s divided by the
@@ -12,6 +12,11 @@ measured in the same process. A benchmark is SLOWER when the median fraction dro
 more than --threshold (relative) and a one-sided Mann-Whitney U test says the drop is
 significant (p < --alpha). Accuracy counters are deterministic, so any increase of
 max_err_eps, or max_err_eps above error_bound_eps, is an ACCURACY regression.
+
+A fraction of ceiling transfers between runs only on one machine: where another CPU's gathers
+are faster than its arithmetic, the copy speeds up more than a rotation and every fraction
+drops. --same-device refuses files from different devices or drivers; scripts/ci-gate.sh
+compares two builds measured on the same machine.
 
 Exit status: 0 no regression, 1 at least one regression, 2 bad input (one stderr line).
 """
@@ -69,6 +74,9 @@ def parse_args(argv):
                         help="significance level of the one-sided Mann-Whitney U test")
     parser.add_argument("--families", type=rj.parse_families, default=None,
                         help="comma-separated families to compare (default: all)")
+    parser.add_argument("--same-device", action="store_true",
+                        help="refuse files whose device or driver differ (two builds "
+                             "measured on one machine)")
     args = parser.parse_args(argv)
     if not args.threshold >= 0:
         parser.error("--threshold must be >= 0")
@@ -188,10 +196,19 @@ def _sort_key(run_name: str):
     return (parts[0], parts[2] if len(parts) > 2 else "", points, run_name)
 
 
+def device_of(run: rj.Run) -> str:
+    return (f"{run.context_str('rotbench_device') or '?'} / "
+            f"{run.context_str('rotbench_driver_info') or '?'}")
+
+
 def check_inputs(base_run: rj.Run, new_run: rj.Run, args) -> None:
-    """Refuse inputs the gate cannot judge: missing ceilings, nothing in common."""
+    """Refuse inputs the gate cannot judge: missing ceilings, nothing in common, and with
+    --same-device two devices."""
     for run in (base_run, new_run):
         run.require_ceilings(run.select(args.families).values())
+    if args.same_device and device_of(base_run) != device_of(new_run):
+        raise rj.BadInput(new_run.path, f"ran on {device_of(new_run)}, {base_run.path} on "
+                                        f"{device_of(base_run)} (--same-device)")
     base_sel, new_sel = base_run.select(args.families), new_run.select(args.families)
     scope = f" in families {','.join(args.families)}" if args.families else ""
     if not set(base_sel) & set(new_sel):
@@ -244,11 +261,8 @@ def legend(args) -> str:
 def notes(base_run: rj.Run, new_run: rj.Run, rows: list, alpha: float) -> list:
     """Warnings that do not change the verdict but change how to read it."""
     out = []
-    base_dev, new_dev = (r.context_str("rotbench_device") for r in (base_run, new_run))
-    base_drv, new_drv = (r.context_str("rotbench_driver_info") for r in (base_run, new_run))
-    if (base_dev, base_drv) != (new_dev, new_drv):
-        out.append(f"note: baseline ran on {base_dev or '?'} / {base_drv or '?'}, new on "
-                   f"{new_dev or '?'} / {new_drv or '?'}")
+    if device_of(base_run) != device_of(new_run):
+        out.append(f"note: baseline ran on {device_of(base_run)}, new on {device_of(new_run)}")
     sizes = {(r.n_base, r.n_new) for r in rows if r.n_base and not r.ceiling}
     weak = sorted(s for s in sizes if min_attainable_p(*s) >= alpha)
     if weak:

@@ -96,6 +96,39 @@ class SameDistribution(CompareCase):
             self.assertLess(row["change"], -40.0)
 
 
+class Machines(CompareCase):
+    """A fraction of ceiling is the same on one machine only; --same-device says so."""
+
+    def other_driver(self, doc):
+        other = copy.deepcopy(doc)
+        other["context"]["rotbench_driver_info"] = "Mesa 22.3.6 (LLVM 15.0.6)"
+        return other
+
+    def test_faster_copy_on_another_machine_reads_as_every_kernel_slower(self):
+        # The CI machine of 2026-12-15: its copy ran 1.6x faster, the rotations hardly
+        # faster, so every stored fraction "dropped"; why the gate measures both builds here.
+        specs = fx.suite()
+        base, _ = fx.build(specs, reps=10, noise=0.01, seed=1)
+        new, _ = fx.build(specs, reps=10, noise=0.01, seed=2, slow={"gpu/copy": 1.6})
+        self.assert_gate(self.compare(base, new), 1,
+                         slower={run_name("gpu", "mat3"), run_name("gpu", "quat_fast")})
+
+    def test_another_driver_is_a_note(self):
+        doc, _ = fx.build(fx.suite(), seed=1)
+        result = self.compare(doc, self.other_driver(doc))
+        self.assertEqual(result.returncode, 0, result.stdout + result.stderr)
+        self.assertIn("note: baseline ran on llvmpipe (LLVM 15.0.6, 256 bits) / Mesa 25.0.7 "
+                      "(LLVM 15.0.6), new on llvmpipe (LLVM 15.0.6, 256 bits) / Mesa 22.3.6",
+                      result.stdout)
+
+    def test_same_device_refuses_another_driver(self):
+        doc, _ = fx.build(fx.suite(), seed=1)
+        result = self.compare(doc, self.other_driver(doc), "--same-device")
+        fx.assert_bad_input(self, result, self.path("new.json"))
+        self.assertIn("Mesa 22.3.6", result.stderr)
+        self.assert_gate(self.compare(doc, doc, "--same-device"), 0)
+
+
 class Slowdowns(CompareCase):
     def test_kernel_twice_as_slow_is_slower(self):
         specs = fx.suite(families=ALL_FAMILIES)
