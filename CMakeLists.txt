@@ -55,8 +55,13 @@ foreach(kernel quat_chain mat3_chain complex_chain)
 endforeach()
 add_custom_target(rotbench_shaders DEPENDS ${ROTBENCH_SPIRV_HEADERS})
 
-execute_process(COMMAND git rev-parse --short HEAD WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
-                OUTPUT_VARIABLE ROTBENCH_GIT_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+# The commit in every JSON context is the one built, not the one configured (cmake/GitCommit.cmake).
+set(ROTBENCH_GIT_COMMIT "" CACHE STRING "commit to report when the sources have no git history")
+set(ROTBENCH_GIT_COMMIT_HEADER ${CMAKE_BINARY_DIR}/generated/rotbench_git_commit.hpp)
+add_custom_target(rotbench_git_commit
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_SOURCE_DIR} -DOUT=${ROTBENCH_GIT_COMMIT_HEADER}
+          -DCOMMIT=${ROTBENCH_GIT_COMMIT} -P ${CMAKE_SOURCE_DIR}/cmake/GitCommit.cmake
+  BYPRODUCTS ${ROTBENCH_GIT_COMMIT_HEADER})
 
 add_subdirectory(src)
 add_subdirectory(bench)

@@ -19,11 +19,9 @@
 #include "kernels/gather_copy.hpp"
 #include "math/oracle.hpp"
 #include "report/npy.hpp"
+#include "rotbench_git_commit.hpp"
 #include "vk/error.hpp"
 
-#ifndef ROTBENCH_GIT_COMMIT
-#define ROTBENCH_GIT_COMMIT "unknown"
-#endif
 #ifndef ROTBENCH_BUILD_TYPE
 #define ROTBENCH_BUILD_TYPE "unknown"
 #endif

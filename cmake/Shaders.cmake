@@ -24,9 +24,11 @@ function(rotbench_shader)
   add_custom_command(
     OUTPUT ${hdr}
     BYPRODUCTS ${spv}
-    COMMAND ${glslang} --depfile ${hdr}.d -o ${spv} ${src}
+    COMMAND ${glslang} -o ${spv} ${src}
     COMMAND ${SPIRV_VAL} --target-env vulkan1.2 ${spv}
-    COMMAND ${glslang} --vn spirv_${ARG_NAME} -o ${hdr} ${src}
+    # The depfile comes from the command that writes the output, so that it names ${hdr}:
+    # naming the .spv left every header dirty and every build rebuilt all.
+    COMMAND ${glslang} --vn spirv_${ARG_NAME} --depfile ${hdr}.d -o ${hdr} ${src}
     DEPENDS ${src}
     DEPFILE ${hdr}.d
     COMMENT "GLSL -> SPIR-V ${ARG_NAME}"

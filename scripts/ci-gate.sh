@@ -40,9 +40,11 @@ else
     echo "ci-gate: building the baseline's commit ${base_commit:0:12} in $base_src" >&2
     rm -rf "$base_src" && mkdir -p "$base_src"
     git archive "$base_commit" | tar -x -C "$base_src"
-    cmake -S "$base_src" -B "$base_src/build" -G Ninja -DCMAKE_BUILD_TYPE=Release \
+    # The archive has no history: keep git from finding this clone's around it.
+    GIT_CEILING_DIRECTORIES=$PWD/$dir cmake -S "$base_src" -B "$base_src/build" -G Ninja \
+      -DCMAKE_BUILD_TYPE=Release -DROTBENCH_GIT_COMMIT="${base_commit:0:12}" \
       -DROTBENCH_EXTRA_ICD="$PWD/.deps/mesa-25.0.7/icd.json" >/dev/null
-    cmake --build "$base_src/build" --target rotbench >/dev/null
+    GIT_CEILING_DIRECTORIES=$PWD/$dir cmake --build "$base_src/build" --target rotbench >/dev/null
   fi
 fi
 

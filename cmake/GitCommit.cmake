@@ -1,0 +1,28 @@
+# Script mode (cmake -P), run on every build by the rotbench_git_commit target: writes OUT, a
+# header defining ROTBENCH_GIT_COMMIT as the commit the build's sources are (short hash, with
+# "-dirty" when tracked files under SOURCE_DIR differ from it), or COMMIT when given (a build
+# from `git archive`, which has no history: scripts/ci-gate.sh), or "unknown". The file is
+# rewritten only when the text changes, so an unchanged commit recompiles nothing.
+if(COMMIT)
+  set(commit "${COMMIT}")
+else()
+  execute_process(COMMAND git rev-parse --short=12 HEAD WORKING_DIRECTORY "${SOURCE_DIR}"
+                  OUTPUT_VARIABLE commit OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET
+                  RESULT_VARIABLE failed)
+  if(failed OR commit STREQUAL "")
+    set(commit "unknown")
+  else()
+    execute_process(COMMAND git status --porcelain --untracked-files=no
+                    WORKING_DIRECTORY "${SOURCE_DIR}" OUTPUT_VARIABLE changes ERROR_QUIET)
+    if(NOT changes STREQUAL "")
+      string(APPEND commit "-dirty")
+    endif()
+  endif()
+endif()
+set(text "#pragma once\n#define ROTBENCH_GIT_COMMIT \"${commit}\"\n")
+if(EXISTS "${OUT}")
+  file(READ "${OUT}" old)
+endif()
+if(NOT old STREQUAL text)
+  file(WRITE "${OUT}" "${text}")
+endif()
