@@ -14,6 +14,10 @@ cd "$(dirname "$0")/.."
 export XDG_RUNTIME_DIR=${XDG_RUNTIME_DIR:-/tmp}
 source scripts/point-kernels.sh
 rounds=${GATE_ROUNDS:-3}
+if ! [[ $rounds =~ ^[0-9]+$ ]] || [ "$rounds" -lt 2 ]; then
+  echo "ci-gate: GATE_ROUNDS must be an integer >= 2 (each side is merged from its processes), not '$rounds'" >&2
+  exit 2
+fi
 dir=${GATE_DIR:-build/gate}
 new_bin=build/release/src/rotbench
 
