@@ -7,13 +7,13 @@
 # regression gate"). bench/compare.py then judges the two merged sides: a drop of more than
 # 10% with Mann-Whitney U p < 0.01, or any larger max error. Extra arguments go to the new
 # side's `rotbench run` only (the test hooks of scripts/measure-gate.sh).
-#   GATE_ROUNDS  processes per side (default 3)
+#   GATE_ROUNDS  processes per side (default 4: README, "CI regression gate")
 #   GATE_DIR     where the sides' runs and the baseline build go (default build/gate)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 export XDG_RUNTIME_DIR=${XDG_RUNTIME_DIR:-/tmp}
 source scripts/point-kernels.sh
-rounds=${GATE_ROUNDS:-3}
+rounds=${GATE_ROUNDS:-4}
 if ! [[ $rounds =~ ^[0-9]+$ ]] || [ "$rounds" -lt 2 ]; then
   echo "ci-gate: GATE_ROUNDS must be an integer >= 2 (each side is merged from its processes), not '$rounds'" >&2
   exit 2
