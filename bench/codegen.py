@@ -4,9 +4,11 @@
 Usage:
     codegen.py --rotbench build/release/src/rotbench --device "Mesa 25.0.7" \
         --kernels copy,mat3,quat_fast --layouts padded,soa \
-        [--addressing device-address,descriptors,subgroup-uniform] --out results/levers/CODEGEN.md
+        [--addressing device-address,descriptors,subgroup-uniform] [--storage float32,float16] \
+        --out results/levers/CODEGEN.md
 
-For each addressing, kernel and layout it runs `rotbench run` on a few points with GALLIVM_DEBUG=asm (and
+For each build (each addressing over float32, and device addresses over float16 when --storage
+names it), kernel and layout it runs `rotbench run` on a few points with GALLIVM_DEBUG=asm (and
 the shader cache off, so every shader is compiled and printed), takes the disassembly of the
 kernel's compute function (`cs_co_variant`; a run compiles its copy ceiling first and the
 kernel last), and counts its instructions by class. Every kernel is compiled at one point per
@@ -35,8 +37,12 @@ POINTS_PER_INVOCATION = 1
 FUNCTION = "cs_co_variant"
 
 # Instruction classes, tested in order on (mnemonic, operands) in AT&T syntax.
-SCALAR_MEMORY = re.compile(r"^(?:v?movd|v?movss|vpinsrd|vpextrd|vextractps|vinsertps|movl)$")
+# vpinsrw/vpextrw with a memory operand are one 16-bit lane each: x86 has no 16-bit gather or
+# scatter, so a float16 array is read and written a lane at a time.
+SCALAR_MEMORY = re.compile(
+    r"^(?:v?movd|v?movss|vpinsrd|vpextrd|vpinsrw|vpextrw|vextractps|vinsertps|movl|movw|movzwl)$")
 CLASSES = (
+    ("float16 conversion", lambda m, ops: m in ("vcvtph2ps", "vcvtps2ph")),
     ("gather", lambda m, ops: "gather" in m),
     ("scatter", lambda m, ops: "scatter" in m),
     ("scalar load/store", lambda m, ops: SCALAR_MEMORY.match(m) is not None and "(" in ops
@@ -72,10 +78,25 @@ def functions(dump: str) -> list:
     return bodies
 
 
-def kernel_counts(rotbench: str, device: str, addressing: str, kernel: str, layout: str) -> dict:
+def builds(addressings: str, storages: str) -> list:
+    """(addressing, storage) pairs: every addressing over float32, float16 over device addresses
+    (the only build it has)."""
+    out = []
+    for storage in storages.split(","):
+        if storage not in ("float32", "float16"):
+            raise rj.BadInput("--storage", f"'{storage}' is not float32 or float16")
+        for addressing in addressings.split(","):
+            if storage == "float32" or addressing == "device-address":
+                out.append((addressing, storage))
+    return out
+
+
+def kernel_counts(rotbench: str, device: str, build: tuple, kernel: str, layout: str) -> dict:
     env = dict(os.environ, GALLIVM_DEBUG="asm", MESA_SHADER_CACHE_DISABLE="true")
     env.setdefault("XDG_RUNTIME_DIR", "/tmp")
-    cmd = [rotbench, "run", "--device", device, "--addressing", addressing, "--kernels", kernel,
+    addressing, storage = build
+    cmd = [rotbench, "run", "--device", device, "--addressing", addressing, "--storage", storage,
+           "--kernels", kernel,
            "--layouts", layout, "--workgroup-size", str(WORKGROUP_SIZE),
            "--points-per-invocation", str(POINTS_PER_INVOCATION), "--points", "4096", "--repetitions", "1", "--no-cpu"]
     proc = subprocess.run(cmd, env=env, capture_output=True, text=True, timeout=300, check=False)
@@ -99,11 +120,12 @@ def kernel_counts(rotbench: str, device: str, addressing: str, kernel: str, layo
 
 def render(rows: list, device: str, command: str) -> str:
     columns = [name for name, _ in CLASSES] + ["other", "total", "backward jumps"]
-    lines = ["| addressing | kernel | layout | " + " | ".join(columns) + " |",
-             "|" + " --- |" * (len(columns) + 3)]
-    for addressing, kernel, layout, counts in rows:
+    lines = ["| addressing | storage | kernel | layout | " + " | ".join(columns) + " |",
+             "|" + " --- |" * (len(columns) + 4)]
+    for (addressing, storage), kernel, layout, counts in rows:
         cells = [str(counts[c]) for c in columns]
-        lines.append(f"| {addressing} | {kernel} | {layout} | " + " | ".join(cells) + " |")
+        lines.append(f"| {addressing} | {storage} | {kernel} | {layout} | " + " | ".join(cells)
+                     + " |")
     return "\n".join([
         f"# What llvmpipe generates: {device}",
         "",
@@ -112,7 +134,9 @@ def render(rows: list, device: str, command: str) -> str:
         f"runs one 8-lane step of a {WORKGROUP_SIZE}-invocation workgroup at "
         f"{POINTS_PER_INVOCATION} point per lane (the kernels are compiled so for this count), "
         "so its static counts are per 8 points; the few instructions of its set-up and of "
-        "untaken branches are counted too. Scalar loads and stores exclude the stack. The "
+        "untaken branches are counted too. Scalar loads and stores exclude the stack; over "
+        "float16 storage they are the 16-bit lane inserts and extracts (`vpinsrw`, `vpextrw`) "
+        "that x86, with no 16-bit gather or scatter, reads and writes it with. The "
         "counts are static: a backward jump marks a loop whose body runs more than once "
         "(in the descriptor build, loops over the lanes), so those rows count fewer "
         "instructions than run. See docs/performance.md for what the counts explain.",
@@ -135,6 +159,7 @@ def main(argv) -> int:
     parser.add_argument("--kernels", required=True)
     parser.add_argument("--layouts", required=True)
     parser.add_argument("--addressing", default="device-address,descriptors,subgroup-uniform")
+    parser.add_argument("--storage", default="float32")
     parser.add_argument("--out", required=True)
     parser.add_argument("--command", default=None)
     args = parser.parse_args(argv)
@@ -144,15 +169,15 @@ def main(argv) -> int:
                            timeout=60, check=True).stdout
     dims = {k["name"]: k["dim"] for k in json.loads(table) if k.get("table") == "points"}
     rows = []
-    for addressing in args.addressing.split(","):
+    for build in builds(args.addressing, args.storage):
         for kernel in args.kernels.split(","):
             if kernel not in dims:
                 raise rj.BadInput(args.rotbench, f"'{kernel}' is not a point kernel")
             for layout in args.layouts.split(","):
                 if layout == "packed" and dims[kernel] == 2:
                     continue  # 2D points have no packed layout distinct from padded
-                rows.append((addressing, kernel, layout, kernel_counts(
-                    args.rotbench, args.device, addressing, kernel, layout)))
+                rows.append((build, kernel, layout, kernel_counts(
+                    args.rotbench, args.device, build, kernel, layout)))
     command = args.command or " ".join([PROG] + argv)
     report.write_atomic(args.out, render(rows, args.device, command).encode())
     print(args.out)

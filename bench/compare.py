@@ -201,11 +201,24 @@ def device_of(run: rj.Run) -> str:
             f"{run.context_str('rotbench_driver_info') or '?'}")
 
 
+def storage_of(run: rj.Run) -> str:
+    """The point kernels' storage format (`storage=` of rotbench_variant; runs from before it
+    was recorded stored float32)."""
+    for field in (run.context_str("rotbench_variant") or "").split():
+        if field.startswith("storage="):
+            return field[len("storage="):]
+    return "float32"
+
+
 def check_inputs(base_run: rj.Run, new_run: rj.Run, args) -> None:
-    """Refuse inputs the gate cannot judge: missing ceilings, nothing in common, and with
-    --same-device two devices."""
+    """Refuse inputs the gate cannot judge: missing ceilings, nothing in common, two storage
+    formats (the same case names over other bytes), and with --same-device two devices."""
     for run in (base_run, new_run):
         run.require_ceilings(run.select(args.families).values())
+    if storage_of(base_run) != storage_of(new_run):
+        raise rj.BadInput(new_run.path, f"stores points as {storage_of(new_run)}, "
+                                        f"{base_run.path} as {storage_of(base_run)}: compare "
+                                        "runs of one --storage")
     if args.same_device and device_of(base_run) != device_of(new_run):
         raise rj.BadInput(new_run.path, f"ran on {device_of(new_run)}, {base_run.path} on "
                                         f"{device_of(base_run)} (--same-device)")

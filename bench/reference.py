@@ -96,6 +96,13 @@ def kernel_entry(k: dict, defs: dict, runs: list) -> str:
     bound_of = "mean" if k.get("bound_on_mean") else "max"
     lines += [f"**Error bound:** {bound_of} error <= {k['error_bound']:g} {k['error_unit']} against the "
               f"float64 oracle: {k['error_bound_why']}.", ""]
+    if "error_bound_float16" in k:
+        lines += [f"**Over float16 storage** (`--storage float16`): max error <= "
+                  f"{k['error_bound_float16']:g} {k['error_unit']} for 2^-6 <= |v| <= 2^15"
+                  + (" (float16 values are copied exactly)." if k["group"] == "ceiling" else
+                     ": the float bound plus the one narrowing of each output coordinate to "
+                     "either float16 neighbour (`Kernel::error_bound_for`, "
+                     "`src/kernels/kernel.hpp`)."), ""]
     rows = measured(runs, k["name"])
     if rows:
         lines += [report.md_table(["device", "layout", "points", "Gpoint/s", "GB/s",

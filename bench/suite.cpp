@@ -37,13 +37,14 @@ constexpr std::size_t kMaxRecordElements = std::size_t{1} << 22;
 // Device memory kept for cached cases; past it the cache is emptied before a new case.
 constexpr std::size_t kCacheBytes = std::size_t{6} << 30;
 
-// Bytes read + written per point: the input and the output array in the layout.
-std::size_t bytes_per_point(const Kernel& k, Layout layout) {
-  return 2 * shape_of(layout, k.dim).floats_per_point * sizeof(float);
+// Bytes read + written per point: the input and the output array in the layout and format (the
+// CPU families work on float arrays).
+std::size_t bytes_per_point(const Kernel& k, Layout layout, StorageFormat format) {
+  return 2 * shape_of(layout, k.dim).floats_per_point * element_bytes(format);
 }
 
-std::size_t device_bytes(const Kernel& k, Layout layout, std::size_t n) {
-  return n * bytes_per_point(k, layout);
+std::size_t device_bytes(const Kernel& k, Layout layout, StorageFormat format, std::size_t n) {
+  return n * bytes_per_point(k, layout, format);
 }
 
 std::string cpu_model() {
@@ -141,11 +142,11 @@ Suite::Suite(SuiteOptions options) : options_(std::move(options)), context_(opti
                                        gib(static_cast<double>(heap)));
     }
   }
-  // The point kernels' addressing, refused before any case runs (record kernels ignore it).
+  // The point kernels' build, refused before any case runs (record kernels ignore it).
   for (bool planar : {false, true}) {
     if (options_.kernels.empty()) break;
     const RunOptions run = resolve_variant(options_.run, planar);
-    check_addressing(context_.info(), run.addressing, run.variant);
+    check_build(context_.info(), run);
   }
 }
 
@@ -158,6 +159,7 @@ Suite::Inputs& Suite::inputs(int dim, std::size_t n) {
   in->points = random_points(n, dim, options_.seed);
   const auto special = special_points(dim);
   std::copy_n(special.begin(), std::min(n, special.size()), in->points.begin());
+  if (options_.run.storage == StorageFormat::float16) in->points = to_float16_points(in->points);
   Random random(options_.seed + 1);
   const glm::dquat random_3d = uniform_rotation(random);
   const double random_angle = random.uniform(-std::numbers::pi, std::numbers::pi);
@@ -184,9 +186,10 @@ KernelRun& Suite::kernel_run(const Kernel& kernel, Layout layout, std::size_t n)
   if (slot) return *slot;
   std::size_t cached = 0;
   for (const auto& [key, run] : runs_) {
-    if (run) cached += device_bytes(run->kernel(), run->layout(), run->count());
+    if (run)
+      cached += device_bytes(run->kernel(), run->layout(), options_.run.storage, run->count());
   }
-  if (cached + device_bytes(kernel, layout, n) > kCacheBytes) {
+  if (cached + device_bytes(kernel, layout, options_.run.storage, n) > kCacheBytes) {
     std::erase_if(runs_, [](const auto& r) { return r.second != nullptr; });
   }
   RunOptions run_options = options_.run;
@@ -202,11 +205,11 @@ KernelRun& Suite::kernel_run(const Kernel& kernel, Layout layout, std::size_t n)
 
 namespace {
 
-void set_counters(benchmark::State& state, const Kernel& kernel, Layout layout, std::size_t n,
-                  const ErrorStats& e) {
+void set_counters(benchmark::State& state, const Kernel& kernel, Layout layout,
+                  StorageFormat format, std::size_t n, const ErrorStats& e) {
   using benchmark::Counter;
   const auto points = static_cast<double>(n);
-  const auto bytes = static_cast<double>(bytes_per_point(kernel, layout));
+  const auto bytes = static_cast<double>(bytes_per_point(kernel, layout, format));
   state.SetBytesProcessed(
       static_cast<std::int64_t>(static_cast<double>(state.iterations()) * points * bytes));
   state.counters["points_per_second"] = Counter(points, Counter::kIsIterationInvariantRate);
@@ -220,7 +223,7 @@ void set_counters(benchmark::State& state, const Kernel& kernel, Layout layout, 
   state.counters["rms_err_eps"] = e.rms_err_eps;
   state.counters["max_abs_err"] = e.max_abs_err;
   state.counters["max_norm_err_eps"] = e.max_norm_err_eps;
-  state.counters["error_bound_eps"] = kernel.error_bound_eps;
+  state.counters["error_bound_eps"] = kernel.error_bound_for(format);
 }
 
 std::string check_errors(const ErrorStats& e) {
@@ -302,10 +305,10 @@ void Suite::guard_device_case(benchmark::State& state, const std::string& name, 
 // that ceiling has run (the first repetitions of an interleaved run). bench/compare.py pairs
 // repetitions itself; these counters put the same ratio in every JSON entry.
 void Suite::set_ceiling_fractions(benchmark::State& state, const std::string& family,
-                                  const Kernel& kernel, Layout layout, std::size_t n,
-                                  double seconds) {
+                                  const Kernel& kernel, Layout layout, StorageFormat format,
+                                  std::size_t n, double seconds) {
   if (seconds <= 0) return;
-  const auto bytes = static_cast<double>(bytes_per_point(kernel, layout));
+  const auto bytes = static_cast<double>(bytes_per_point(kernel, layout, format));
   const double bps =
       static_cast<double>(state.iterations()) * static_cast<double>(n) * bytes / seconds;
   const auto key = std::make_tuple(family, layout, n, kernel.dim);
@@ -349,8 +352,8 @@ void Suite::gpu_case(benchmark::State& state, const std::string& name, const Ker
       return fail(state, name, why);
     }
     const double timed_seconds = time_device_runs(state, run, checked_before);
-    set_counters(state, kernel, layout, n, found->second);
-    set_ceiling_fractions(state, kGpu, kernel, layout, n, timed_seconds);
+    set_counters(state, kernel, layout, options_.run.storage, n, found->second);
+    set_ceiling_fractions(state, kGpu, kernel, layout, options_.run.storage, n, timed_seconds);
   });
 }
 
@@ -425,8 +428,8 @@ void Suite::cpu_case(benchmark::State& state, const std::string& name, const std
   }
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  set_counters(state, kernel, layout, n, found->second);
-  set_ceiling_fractions(state, family, kernel, layout, n, seconds);
+  set_counters(state, kernel, layout, StorageFormat::float32, n, found->second);
+  set_ceiling_fractions(state, family, kernel, layout, StorageFormat::float32, n, seconds);
 }
 
 std::size_t record_elements(const RecordKernel& kernel, std::size_t n) {
@@ -568,6 +571,7 @@ void Suite::register_benchmarks() {
       "workgroup_size=" + setting(run.variant.workgroup_size) +
           " points_per_invocation=" + setting(run.variant.points_per_invocation) +
           " addressing=" + std::string(to_string(run.addressing)) +
+          " storage=" + std::string(to_string(run.storage)) +
           " runs_per_submit=" + std::to_string(run.runs_per_submit));
 
   const auto name = [](const std::string& family, const Kernel& k, Layout l, std::size_t n) {

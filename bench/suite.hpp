@@ -67,7 +67,8 @@ class Suite {
                 const Kernel& kernel, Layout layout, std::size_t n);
   void release_all_but(std::size_t n);
   void set_ceiling_fractions(benchmark::State& state, const std::string& family,
-                             const Kernel& kernel, Layout layout, std::size_t n, double seconds);
+                             const Kernel& kernel, Layout layout, StorageFormat format,
+                             std::size_t n, double seconds);
   void fail(benchmark::State& state, const std::string& name, const std::string& why);
   template <typename Body>
   void guard_device_case(benchmark::State& state, const std::string& name, Body&& body);

@@ -2,7 +2,8 @@
 # Issue 5's levers as benchmark variants, each a separate `rotbench run` of the copy kernel and
 # two rotations beside it (so every % copy is a ratio measured in one process): workgroup size
 # x points per invocation, buffer device addresses vs descriptors vs subgroup-uniform
-# addresses, llvmpipe's vector width, LP_NUM_THREADS, and the two Mesa versions; then, at
+# addresses, float16 storage, llvmpipe's vector width, LP_NUM_THREADS, and the two Mesa
+# versions; then, at
 # 1Ki-256Ki points, small-N batching (--runs-per-submit), rated by submit-to-fence time. Every
 # setting runs once per round, for ROUNDS rounds (default 3), so drift between processes on
 # this shared machine falls on all settings alike. Writes results/levers/*.json and
@@ -46,8 +47,10 @@ for round in $(seq 1 "$rounds"); do
   run "mesa25-subgroup-uniform" --device "Mesa 25.0.7" "${wg256[@]}" --addressing subgroup-uniform "$@"
   LP_NATIVE_VECTOR_WIDTH=512 run "mesa25-vector512" --device "Mesa 25.0.7" "${wg256[@]}" "$@"
   LP_NUM_THREADS=1 run "mesa25-lp1" --device "Mesa 25.0.7" "${wg256[@]}" "$@"
+  run "mesa25-float16" --device "Mesa 25.0.7" "${wg256[@]}" --storage float16 "$@"
   run "mesa22-wg256-ppi4" --device "Mesa 22.3.6" "${wg256[@]}" "$@"
   run "mesa22-descriptors" --device "Mesa 22.3.6" "${wg256[@]}" --addressing descriptors "$@"
+  run "mesa22-float16" --device "Mesa 22.3.6" "${wg256[@]}" --storage float16 "$@"
   for k in 1 4 16 64; do run_small "$k" "$@"; done
 done
 # Replace the committed runs only when every run of this sweep completed.
@@ -59,4 +62,5 @@ mv "$tmp/small-n" "$out/small-n"
   --out "$out/SMALL-N.md" --command "bash scripts/levers.sh $*"
 /usr/bin/python3 bench/codegen.py --rotbench build/release/src/rotbench --device "Mesa 25.0.7" \
   --kernels copy,mat3,quat_fast,quat_fast_precise,quat_sandwich,axis_angle,copy2,mat2,complex \
-  --layouts padded,packed,soa --out "$out/CODEGEN.md" --command "bash scripts/levers.sh $*"
+  --layouts padded,packed,soa --storage float32,float16 --out "$out/CODEGEN.md" \
+  --command "bash scripts/levers.sh $*"

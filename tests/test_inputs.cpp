@@ -4,6 +4,8 @@
 
 #include <bit>
 
+#include <glm/gtc/packing.hpp>
+
 #include "accuracy/error_stats.hpp"
 #include "accuracy/inputs.hpp"
 #include "kernels/gather_copy.hpp"
@@ -83,9 +85,13 @@ TEST(KernelTable, NamesAreUniqueAndCeilingsExist) {
     EXPECT_TRUE(ceiling_of(k).is_copy());
     EXPECT_EQ(ceiling_of(k).dim, k.dim);
     for (Addressing a : kAddressings) {
-      EXPECT_FALSE(k.spirv[a].empty());
-      EXPECT_EQ(k.spirv[a][0], 0x07230203U) << "SPIR-V magic";
+      EXPECT_FALSE(k.spirv.build(a, StorageFormat::float32).empty());
+      EXPECT_EQ(k.spirv.build(a, StorageFormat::float32)[0], 0x07230203U) << "SPIR-V magic";
     }
+    ASSERT_FALSE(k.spirv.float16.empty());
+    EXPECT_EQ(k.spirv.float16[0], 0x07230203U) << "SPIR-V magic";
+    EXPECT_EQ(k.spirv.build(Addressing::device_address, StorageFormat::float16).data(),
+              k.spirv.float16.data());
   }
   EXPECT_EQ(find_kernel("nope"), nullptr);
 }
@@ -107,6 +113,78 @@ TEST(KernelTable, CpuReferencesMeetTheirBounds) {
       EXPECT_LE(e.max_err_eps, k.error_bound_eps) << k.name << " " << c.name;
       if (k.is_copy()) {
         EXPECT_EQ(e.max_err_eps, 0.0);
+      }
+    }
+  }
+}
+
+// Float16 inputs: every coordinate a float16 value, every nonzero length where the float16
+// bound holds, and each direction kept to float16 precision.
+TEST(Float16Points, AreFloat16ValuesInTheBoundedRange) {
+  for (int dim : {2, 3}) {
+    auto points = random_points(20000, dim, 5);
+    const auto special = special_points(dim);
+    points.insert(points.end(), special.begin(), special.end());
+    const auto half = to_float16_points(points);
+    ASSERT_EQ(half.size(), points.size());
+    for (std::size_t i = 0; i < points.size(); ++i) {
+      const glm::dvec3 h(half[i]);
+      const glm::dvec3 p(points[i]);
+      for (int c = 0; c < 3; ++c) {
+        EXPECT_EQ(glm::unpackHalf1x16(glm::packHalf1x16(half[i][c])), half[i][c]);
+      }
+      if (glm::length(p) == 0) {
+        EXPECT_EQ(glm::length(h), 0.0);
+        continue;
+      }
+      EXPECT_GE(glm::length(h), kFloat16MinLength) << i;
+      EXPECT_LE(glm::length(h), kFloat16MaxLength) << i;
+      // Each coordinate moves by at most half a float16 ulp (2^-11 |h|, or 2^-25 subnormal).
+      EXPECT_LE(glm::length(glm::normalize(h) - glm::normalize(p)), 4 * 0x1p-11) << i;
+    }
+  }
+  EXPECT_EQ(glm::length(glm::dvec3(to_float16_points(special_points(3))[0])), 0.0);
+}
+
+// The float16 bound's derivation (Kernel::error_bound_for), checked on the host: each kernel's
+// float CPU reference on float16 inputs, its output narrowed to float16 by either neighbour
+// (rounded to nearest, and truncated toward zero: the two a Vulkan driver may pick).
+TEST(KernelTable, Float16StorageMeetsItsBound) {
+  const auto truncate = [](float x) {
+    const float r = glm::unpackHalf1x16(glm::packHalf1x16(x));
+    if (std::abs(r) <= std::abs(x)) return r;
+    // One float16 ulp toward zero: the neighbour on the other side of x.
+    const std::uint16_t bits = glm::packHalf1x16(r);
+    return glm::unpackHalf1x16(static_cast<std::uint16_t>(bits - 1));
+  };
+  for (const Kernel& k : kernels()) {
+    auto points = random_points(20000, k.dim, 6);
+    const auto special = special_points(k.dim);
+    points.insert(points.end(), special.begin(), special.end());
+    points = to_float16_points(points);
+    for (const RotationCase& c : rotation_cases(k.dim, 7)) {
+      const RotationParams params = k.params(c.rotation);
+      for (bool toward_zero : {false, true}) {
+        std::vector<glm::vec3> out;
+        for (const glm::vec3& v : points) {
+          glm::vec3 r = k.reference(params, v);
+          for (int i = 0; i < 3; ++i) {
+            r[i] = toward_zero ? truncate(r[i]) : glm::unpackHalf1x16(glm::packHalf1x16(r[i]));
+          }
+          out.push_back(r);
+        }
+        const ErrorStats e =
+            measure_output(Layout::packed, k.dim, points, k.oracle_rotation(c.rotation),
+                           encode_points(Layout::packed, k.dim, out));
+        EXPECT_LE(e.max_err_eps, k.error_bound_for(StorageFormat::float16))
+            << k.name << " " << c.name << (toward_zero ? " toward zero" : " nearest");
+        if (k.is_copy()) {
+          EXPECT_EQ(e.max_err_eps, 0.0);
+        } else if (c.name.starts_with("uniform random") || c.name.starts_with("random angle")) {
+          // The narrowing is most of the bound, not a bound that cannot be reached. (Identity,
+          // half and near-identity turns take float16 values to float16 values, or nearly.)
+          EXPECT_GT(e.max_err_eps, toward_zero ? 4096.0 : 2048.0) << k.name << " " << c.name;
+        }
       }
     }
   }

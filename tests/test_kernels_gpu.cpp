@@ -25,13 +25,16 @@ struct Case {
   const Kernel* kernel;
   Layout layout;
   Addressing addressing;
+  StorageFormat storage = StorageFormat::float32;
 };
 
 // gtest prints the case by name, not as bytes.
 void PrintTo(const Case& c, std::ostream* os) {
-  *os << c.kernel->name << "/" << to_string(c.layout) << "/" << to_string(c.addressing);
+  *os << c.kernel->name << "/" << to_string(c.layout) << "/" << to_string(c.addressing) << "/"
+      << to_string(c.storage);
 }
 
+// Every build: each addressing over float, and float16 storage (built with device addresses).
 std::vector<Case> all_cases() {
   std::vector<Case> cases;
   for (Addressing a : kAddressings) {
@@ -39,12 +42,18 @@ std::vector<Case> all_cases() {
       for (Layout l : layouts_for(k.dim)) cases.push_back({&k, l, a});
     }
   }
+  for (const Kernel& k : kernels()) {
+    for (Layout l : layouts_for(k.dim)) {
+      cases.push_back({&k, l, Addressing::device_address, StorageFormat::float16});
+    }
+  }
   return cases;
 }
 
-RunOptions with(Addressing addressing) {
+RunOptions with(Addressing addressing, StorageFormat storage = StorageFormat::float32) {
   RunOptions options;
   options.addressing = addressing;
+  options.storage = storage;
   return options;
 }
 
@@ -67,7 +76,7 @@ void check_kernel(vk::Context& context, const Kernel& kernel, Layout layout,
                                         kernel.oracle_rotation(c.rotation), run.output());
     EXPECT_EQ(e.unwritten, 0U) << c.name;
     EXPECT_EQ(e.points, points.size());
-    EXPECT_LE(e.max_err_eps, kernel.error_bound_eps) << c.name;
+    EXPECT_LE(e.max_err_eps, kernel.error_bound_for(options.storage)) << c.name;
     if (kernel.is_copy()) {
       EXPECT_EQ(e.max_abs_err, 0.0) << c.name;
     }
@@ -75,11 +84,12 @@ void check_kernel(vk::Context& context, const Kernel& kernel, Layout layout,
   EXPECT_EQ(context.validation_messages(), 0U);
 }
 
-std::vector<glm::vec3> points_with_specials(std::size_t n, int dim) {
+std::vector<glm::vec3> points_with_specials(std::size_t n, int dim,
+                                            StorageFormat storage = StorageFormat::float32) {
   auto points = random_points(n, dim, n);
   const auto special = special_points(dim);
   std::copy_n(special.begin(), std::min(n, special.size()), points.begin());
-  return points;
+  return storage == StorageFormat::float16 ? to_float16_points(points) : points;
 }
 
 class KernelOnDevice : public ::testing::TestWithParam<Case> {};
@@ -99,8 +109,8 @@ TEST_P(KernelOnDevice, MatchesOracleWithinBound) {
     // 100 000 under the sanitizers: test::kLargeCase).
     for (std::size_t n : {1UL, 63UL, 64UL, test::kLargeCase}) {
       SCOPED_TRACE("points " + std::to_string(n));
-      check_kernel(context, *c.kernel, c.layout, points_with_specials(n, c.kernel->dim),
-                   with(c.addressing), rotations);
+      check_kernel(context, *c.kernel, c.layout, points_with_specials(n, c.kernel->dim, c.storage),
+                   with(c.addressing, c.storage), rotations);
     }
   }
 }
@@ -113,6 +123,10 @@ std::string case_name(const ::testing::TestParamInfo<Case>& info) {
     std::replace(addressing.begin(), addressing.end(), '-', '_');
     name += "_";
     name += addressing;
+  }
+  if (info.param.storage != StorageFormat::float32) {
+    name += "_";
+    name += to_string(info.param.storage);
   }
   return name;
 }
@@ -140,11 +154,17 @@ TEST(KernelRun, ChunkedDispatchesAndSegmentsGiveTheSameResult) {
   options.max_points_per_dispatch = 5001;
   options.max_segment_bytes = 64 * 1024;
   const auto rotations = rotation_cases(3, 2);
-  for (Addressing addressing : kAddressings) {
+  std::vector<std::pair<Addressing, StorageFormat>> builds;
+  for (Addressing addressing : kAddressings)
+    builds.emplace_back(addressing, StorageFormat::float32);
+  builds.emplace_back(Addressing::device_address, StorageFormat::float16);
+  for (const auto& [addressing, storage] : builds) {
     options.addressing = addressing;
+    options.storage = storage;
     for (Layout layout : layouts_for(3)) {
-      SCOPED_TRACE(std::string(to_string(layout)) + " " + std::string(to_string(addressing)));
-      const auto points = points_with_specials(100003, 3);
+      SCOPED_TRACE(std::string(to_string(layout)) + " " + std::string(to_string(addressing)) + " " +
+                   std::string(to_string(storage)));
+      const auto points = points_with_specials(100003, 3, storage);
       KernelRun probe(default_context(), *find_kernel("quat_fast"), layout, points.size(), options);
       probe.set_points(points);
       probe.set_rotation(find_kernel("quat_fast")->params(rotations[1].rotation));
@@ -154,30 +174,64 @@ TEST(KernelRun, ChunkedDispatchesAndSegmentsGiveTheSameResult) {
                    rotations);
       check_kernel(default_context(), *find_kernel("complex"),
                    layout == Layout::packed ? Layout::padded : layout,
-                   points_with_specials(100003, 2), options, rotation_cases(2, 2));
+                   points_with_specials(100003, 2, storage), options, rotation_cases(2, 2));
     }
   }
 }
 
 TEST(KernelRun, StagedMemoryGivesTheSameBitsAsMapped) {
   const Kernel& k = *find_kernel("quat_sandwich");
-  const auto points = points_with_specials(300007, 3);
   const auto q = rotation_cases(3, 8)[7].rotation;
-  std::vector<float> results[2];
-  int i = 0;
-  for (vk::MemoryMode mode : {vk::MemoryMode::mapped, vk::MemoryMode::staged}) {
-    RunOptions options;
-    options.memory = mode;
-    KernelRun run(default_context(), k, Layout::soa, points.size(), options);
-    run.set_points(points);
-    run.set_rotation(k.params(q));
-    run.poison_output();
-    run.run();
-    results[i++] = run.output();
+  for (StorageFormat storage : kStorageFormats) {
+    SCOPED_TRACE(std::string(to_string(storage)));
+    const auto points = points_with_specials(300007, 3, storage);
+    std::vector<float> results[2];
+    int i = 0;
+    for (vk::MemoryMode mode : {vk::MemoryMode::mapped, vk::MemoryMode::staged}) {
+      RunOptions options = with(Addressing::device_address, storage);
+      options.memory = mode;
+      KernelRun run(default_context(), k, Layout::soa, points.size(), options);
+      run.set_points(points);
+      run.set_rotation(k.params(q));
+      run.poison_output();
+      run.run();
+      results[i++] = run.output();
+    }
+    EXPECT_EQ(std::memcmp(results[0].data(), results[1].data(), results[0].size() * sizeof(float)),
+              0);
   }
-  EXPECT_EQ(std::memcmp(results[0].data(), results[1].data(), results[0].size() * sizeof(float)),
-            0);
   EXPECT_EQ(default_context().validation_messages(), 0U);
+}
+
+// The poison check itself: an output poisoned and never written is counted unwritten, every
+// coordinate of it, in both storage formats (float16 holds the poison NaN narrowed, still a NaN).
+TEST(KernelRun, PoisonedOutputThatNoKernelWroteIsCountedUnwritten) {
+  for (StorageFormat storage : kStorageFormats) {
+    SCOPED_TRACE(std::string(to_string(storage)));
+    const auto points = points_with_specials(1000, 3, storage);
+    KernelRun run(default_context(), *find_kernel("mat3"), Layout::padded, points.size(),
+                  with(Addressing::device_address, storage));
+    run.set_points(points);
+    run.poison_output();
+    const ErrorStats e =
+        measure_output(Layout::padded, 3, points, glm::dquat(1, 0, 0, 0), run.output());
+    EXPECT_EQ(e.unwritten, points.size() * 4);
+  }
+}
+
+// A float16 array takes only float16 values: anything else would reach the device rounded while
+// the oracle saw the float, and be counted as the kernel's error.
+TEST(KernelRun, Float16StorageRefusesPointsThatAreNotFloat16Values) {
+  const std::vector<glm::vec3> points{{0.5F, 0.25F, 1.0F}, {0.1F, 0.0F, 0.0F}};
+  KernelRun run(default_context(), *find_kernel("mat3"), Layout::packed, points.size(),
+                with(Addressing::device_address, StorageFormat::float16));
+  try {
+    run.set_points(points);
+    ADD_FAILURE() << "0.1 is not a float16 value";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("not a float16 value"), std::string::npos) << e.what();
+  }
+  run.set_points(to_float16_points(points));
 }
 
 // Small-N batching: the run recorded three times in one submission, the repeats ordered by

@@ -21,8 +21,23 @@
 //   addresses, which a backend can merge into vector loads and stores; one that does not pays
 //   SUBGROUP_SIZE times the gathers, as gallivm does (it loads once only addresses built from
 //   constants and push constants: docs/performance.md).
+// ROTBENCH_FLOAT16, with device addresses, stores every coordinate as float16_t
+// (GL_EXT_shader_16bit_storage, storageBuffer16BitAccess): half the bytes per point of every
+// layout. Each coordinate is widened to float on load, the rotation runs in float, and its result
+// is narrowed once at the store (src/kernels/kernel.hpp: error_bound_for).
 
 #extension GL_EXT_buffer_reference : require
+#ifdef ROTBENCH_FLOAT16
+#if defined(ROTBENCH_DESCRIPTORS) || defined(ROTBENCH_SUBGROUP_UNIFORM)
+#error "float16 storage is built with device addresses only"
+#endif
+#extension GL_EXT_shader_16bit_storage : require
+#define element_t float16_t
+#define ELEMENT_ALIGN 2
+#else
+#define element_t float
+#define ELEMENT_ALIGN 4
+#endif
 #ifdef ROTBENCH_SUBGROUP_UNIFORM
 #extension GL_KHR_shader_subgroup_basic : require
 #extension GL_KHR_shader_subgroup_shuffle : require
@@ -53,8 +68,8 @@ layout(constant_id = 1) const uint POINTS_PER_INVOCATION = 4;
 layout(constant_id = 2) const uint POINT_STRIDE = 4;
 layout(constant_id = 3) const uint SUBGROUP_SIZE = 8;
 
-layout(buffer_reference, std430, buffer_reference_align = 4) readonly buffer Source { float f[]; };
-layout(buffer_reference, std430, buffer_reference_align = 4) writeonly buffer Destination { float f[]; };
+layout(buffer_reference, std430, buffer_reference_align = ELEMENT_ALIGN) readonly buffer Source { element_t f[]; };
+layout(buffer_reference, std430, buffer_reference_align = ELEMENT_ALIGN) writeonly buffer Destination { element_t f[]; };
 #ifdef ROTBENCH_DESCRIPTORS
 layout(set = 0, binding = 0, std430) readonly buffer SourceBinding { float f[]; } src_binding[3];
 layout(set = 0, binding = 1, std430) writeonly buffer DestinationBinding { float f[]; } dst_binding[3];
@@ -79,8 +94,8 @@ point_t rotate_point(point_t v);
 #define STORE(c, k, x) \
   { if (POINT_STRIDE == 1u) dst_binding[c].f[k] = (x); else dst_binding[0].f[(k) + (c)] = (x); }
 #else
-#define SRC(c, k) pc.src[c].f[k]
-#define STORE(c, k, x) pc.dst[c].f[k] = (x)
+#define SRC(c, k) float(pc.src[c].f[k])
+#define STORE(c, k, x) pc.dst[c].f[k] = element_t(x)
 #endif
 
 // In the padded 3D layout the w lane is copied through, so every byte of the output is written

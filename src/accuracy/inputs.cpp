@@ -3,6 +3,8 @@
 #include <cmath>
 #include <numbers>
 
+#include <glm/gtc/packing.hpp>
+
 namespace rotbench {
 
 double Random::uniform() { return static_cast<double>(engine_() >> 11) * 0x1p-53; }
@@ -80,6 +82,21 @@ std::vector<glm::vec3> special_points(int dim) {
     points.emplace_back(direction * std::pow(10.0, e));
   }
   return points;
+}
+
+std::vector<glm::vec3> to_float16_points(std::span<const glm::vec3> points) {
+  std::vector<glm::vec3> out(points.begin(), points.end());
+  for (glm::vec3& p : out) {
+    const double length = glm::length(glm::dvec3(p));
+    if (length == 0) continue;
+    int e = 0;
+    while (std::ldexp(length, e) < 0x1p-5) ++e;
+    while (std::ldexp(length, e) > 0x1p8) --e;
+    for (int c = 0; c < 3; ++c) {
+      p[c] = glm::unpackHalf1x16(glm::packHalf1x16(std::ldexp(p[c], e)));
+    }
+  }
+  return out;
 }
 
 }  // namespace rotbench

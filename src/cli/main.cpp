@@ -32,6 +32,7 @@ struct RunFlags {
   std::string dump;
   std::string memory = "auto";
   std::string addressing = "device-address";
+  std::string storage = "float32";
   bool validation = false;
   bool no_cpu = false;
   bool quick = false;
@@ -82,6 +83,7 @@ int list_kernels_json() {
                    {"glsl", k.glsl},
                    {"flops", k.flops_per_point},
                    {"error_bound", k.error_bound_eps},
+                   {"error_bound_float16", k.error_bound_for(StorageFormat::float16)},
                    {"error_unit", "eps |v|"},
                    {"error_bound_why", k.error_bound_why},
                    {"precision", "f32"}});
@@ -189,6 +191,7 @@ int run_command(const RunFlags& f, const std::vector<std::string>& passthrough,
   }
   options.run.variant = {f.workgroup_size, f.points_per_invocation};
   options.run.addressing = *parse_addressing(f.addressing);
+  options.run.storage = *parse_storage_format(f.storage);
   options.run.runs_per_submit = f.runs_per_submit;
   options.run.fence_timeout = std::chrono::milliseconds(f.fence_timeout_ms);
   options.seed = f.seed;
@@ -308,6 +311,12 @@ int main_impl(int argc, char** argv) {
          "how the point kernels reach their buffers: device-address (default), descriptors or "
          "subgroup-uniform (device addresses the same in every lane of a subgroup)")
       ->check(CLI::IsMember(addressings));
+  std::vector<std::string> formats;  // the names parse_storage_format accepts
+  for (StorageFormat s : kStorageFormats) formats.emplace_back(to_string(s));
+  run->add_option("--storage", f.storage,
+                  "how the point kernels store coordinates: float32 (default) or float16 (16-bit "
+                  "storage, half the bytes; computed in float; device addresses only)")
+      ->check(CLI::IsMember(formats));
   run->add_flag("--validation", f.validation,
                 "enable the Khronos validation layer (also ROTBENCH_VALIDATION=1)");
   run->add_flag("--no-cpu", f.no_cpu, "skip the native CPU references");

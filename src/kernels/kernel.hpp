@@ -1,6 +1,6 @@
 // The kernel table: the one declaration of every rotbench kernel. The benchmark, the tests, the
 // accuracy checks and the report all read it; adding a kernel is one shader in shaders/kernels/,
-// one rotbench_point_shader() line in CMakeLists.txt (every addressing build) and one row in
+// one rotbench_point_shader() line in CMakeLists.txt (every build) and one row in
 // kernel.cpp.
 #pragma once
 
@@ -12,6 +12,8 @@
 
 #include <glm/glm.hpp>
 #include <glm/gtc/quaternion.hpp>
+
+#include "kernels/layout.hpp"
 
 namespace rotbench {
 
@@ -33,8 +35,12 @@ struct PointShaders {
   std::span<const std::uint32_t> device_address;
   std::span<const std::uint32_t> descriptors;
   std::span<const std::uint32_t> subgroup_uniform;
+  std::span<const std::uint32_t> float16;  // device addresses, float16 storage
 
-  std::span<const std::uint32_t> operator[](Addressing a) const {
+  // The build a run in this addressing and storage format uses. float16 storage is built with
+  // device addresses only: check_storage() refuses it with the others before this is asked.
+  std::span<const std::uint32_t> build(Addressing a, StorageFormat format) const {
+    if (format == StorageFormat::float16) return float16;
     switch (a) {
       case Addressing::descriptors:
         return descriptors;
@@ -58,6 +64,13 @@ struct Kernel {
   // intermediate overflow or underflow; error_bound_why gives the derivation.
   double error_bound_eps;
   std::string_view error_bound_why;
+  // The bound over a point array in this storage format. float16: the float error b on float16
+  // inputs (exact in float) plus the one narrowing of each output coordinate, which Vulkan lets
+  // round to either neighbour (fundamentals-fp-conversion): under one float16 ulp, 2^-10 |o_c|
+  // when o_c is normal and 2^-24 below, so |e| < 2^-10 |o| + sqrt(3) 2^-24 with
+  // |o| <= (1 + b eps) |v|. Over eps |v|, for |v| >= 2^-6 (accuracy/inputs.hpp: the float16
+  // inputs): b + 2^13 (1 + b eps) + sqrt(3) 2^5. The copy kernels move float16 values exactly.
+  double error_bound_for(StorageFormat format) const;
   RotationParams (*params)(const glm::dquat& rotation);
   // The float CPU reference: the kernel's own formula (rotation.glsl through math/glsl.hpp).
   glm::vec3 (*reference)(const RotationParams& params, const glm::vec3& v);

@@ -25,6 +25,17 @@ std::optional<Layout> parse_layout(std::string_view name) {
   return std::nullopt;
 }
 
+std::string_view to_string(StorageFormat format) {
+  return format == StorageFormat::float16 ? "float16" : "float32";
+}
+
+std::optional<StorageFormat> parse_storage_format(std::string_view name) {
+  for (StorageFormat f : kStorageFormats) {
+    if (to_string(f) == name) return f;
+  }
+  return std::nullopt;
+}
+
 std::span<const Layout> layouts_for(int dim) {
   if (dim == 3) return kLayouts3;
   return kLayouts2;

@@ -1,6 +1,8 @@
 // Data layouts of a point array in device memory, and their host-side encoding.
 #pragma once
 
+#include <array>
+#include <cstddef>
 #include <cstdint>
 #include <optional>
 #include <span>
@@ -27,6 +29,19 @@ struct LayoutShape {
   std::uint32_t floats_per_point; // stored floats per point, padding included
 };
 LayoutShape shape_of(Layout layout, int dim);
+
+// The type of each stored coordinate. float16 (16-bit storage, storageBuffer16BitAccess) halves
+// the bytes of every layout; kernels widen to float, compute in float and narrow once at the
+// store. The host encoding stays float: a float16 array is written from floats that must be
+// float16 values (to_float16_points) and read back widened, which is exact.
+enum class StorageFormat : std::uint8_t { float32, float16 };
+inline constexpr std::array kStorageFormats{StorageFormat::float32, StorageFormat::float16};
+
+std::string_view to_string(StorageFormat format);
+std::optional<StorageFormat> parse_storage_format(std::string_view name);
+inline std::size_t element_bytes(StorageFormat format) {
+  return format == StorageFormat::float16 ? 2 : 4;
+}
 
 // Host copies of point arrays in a layout. Points are held as vec3 (z = 0 in 2D); the padded
 // 3D layout stores w = 1 so the pass-through lane is distinguishable from the poison pattern.

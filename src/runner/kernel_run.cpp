@@ -22,12 +22,12 @@ std::string case_name(const Kernel& kernel, Layout layout, std::size_t count) {
 vk::ComputePipeline point_pipeline(const vk::Context& context, const Kernel& kernel, Layout layout,
                                    const RunOptions& options) {
   const vk::DeviceInfo& info = context.info();
-  check_addressing(info, options.addressing, options.variant);
+  check_build(info, options);
   const vk::Specialization specialization{options.variant.workgroup_size,
                                           options.variant.points_per_invocation,
                                           shape_of(layout, kernel.dim).stride, info.subgroup_size};
   return {context,
-          kernel.spirv[options.addressing],
+          kernel.spirv.build(options.addressing, options.storage),
           specialization,
           sizeof(vk::PushConstants),
           options.addressing == Addressing::descriptors
@@ -38,8 +38,22 @@ vk::ComputePipeline point_pipeline(const vk::Context& context, const Kernel& ker
 
 }  // namespace
 
-void check_addressing(const vk::DeviceInfo& info, Addressing addressing, const Variant& variant) {
-  if (addressing != Addressing::subgroup_uniform) return;
+void check_build(const vk::DeviceInfo& info, const RunOptions& options) {
+  if (options.storage == StorageFormat::float16) {
+    if (!info.storage_float16) {
+      throw Error(ExitCode::unsupported, "device '" + info.name +
+                                             "' lacks storageBuffer16BitAccess, which --storage "
+                                             "float16 needs");
+    }
+    if (options.addressing != Addressing::device_address) {
+      throw Error(ExitCode::usage,
+                  "--storage float16 is built with --addressing device-address "
+                  "only, not " +
+                      std::string(to_string(options.addressing)));
+    }
+  }
+  if (options.addressing != Addressing::subgroup_uniform) return;
+  const Variant& variant = options.variant;
   if (!info.subgroup_shuffle || !info.full_subgroups) {
     throw Error(ExitCode::unsupported, "device '" + info.name +
                                            "' lacks subgroup shuffles in compute shaders or "
@@ -63,8 +77,10 @@ KernelRun::KernelRun(const vk::Context& context, const Kernel& kernel, Layout la
       count_(count),
       options_(resolve_variant(options, shape_of(layout, kernel.dim).planar)),
       pipeline_(point_pipeline(context, kernel, layout, options_)),
-      input_(context, layout, kernel.dim, count, options.memory, options.max_segment_bytes),
-      output_(context, layout, kernel.dim, count, options.memory, options.max_segment_bytes),
+      input_(context, layout, kernel.dim, count, options.memory, options.storage,
+             options.max_segment_bytes),
+      output_(context, layout, kernel.dim, count, options.memory, options.storage,
+              options.max_segment_bytes),
       commands_(allocate_commands(context)),
       queries_(make_timestamp_queries(context)),
       fence_(context.device(), ::vk::FenceCreateInfo()) {
@@ -123,7 +139,8 @@ void KernelRun::record() {
   std::size_t max_points =
       std::min(input_.segment_points(), max_dispatch_points(context_, options_));
   if (descriptors) {
-    max_points = max_descriptor_points(context_, input_.plane_stride() * sizeof(float), max_points);
+    max_points =
+        max_descriptor_points(context_, input_.plane_stride() * input_.element_bytes(), max_points);
   }
   std::vector<Dispatch> dispatches;
   auto split = [&](std::size_t begin, std::size_t end) {

@@ -30,6 +30,7 @@ Variant default_variant(bool planar);
 struct RunOptions {
   Variant variant;
   Addressing addressing = Addressing::device_address;
+  StorageFormat storage = StorageFormat::float32;
   vk::MemoryMode memory = vk::MemoryMode::automatic;
   std::chrono::milliseconds fence_timeout{60000};
   // Small-N batching: the run's dispatches recorded this many times into its one command buffer,
@@ -48,10 +49,11 @@ struct RunOptions {
 // options with each variant field left at 0 taken from default_variant(planar).
 RunOptions resolve_variant(RunOptions options, bool planar);
 
-// Throws the usage or unsupported error that a run in this addressing and (resolved) variant
-// would meet on the device: subgroup-uniform needs subgroup shuffles, full subgroups, and a
-// workgroup size that is a multiple of the subgroup size.
-void check_addressing(const vk::DeviceInfo& info, Addressing addressing, const Variant& variant);
+// Throws the usage or unsupported error that a run with these (resolved) options would meet on
+// the device: subgroup-uniform needs subgroup shuffles, full subgroups, and a workgroup size
+// that is a multiple of the subgroup size; float16 storage needs storageBuffer16BitAccess and
+// is built with device addresses only.
+void check_build(const vk::DeviceInfo& info, const RunOptions& options);
 
 // Points one workgroup of the variant covers.
 inline std::size_t points_per_workgroup(const Variant& v) {

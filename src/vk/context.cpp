@@ -110,10 +110,17 @@ DeviceInfo describe(const ::vk::raii::PhysicalDevice& pd, std::uint32_t index) {
   // Test hook: ROTBENCH_HIDE_FEATURES=shaderFloat64 reports the feature missing (and leaves it
   // disabled), so the path that skips a case the device cannot run is tested on lavapipe, which
   // has every feature rotbench uses.
-  const char* hidden = std::getenv("ROTBENCH_HIDE_FEATURES");
-  const bool hide_float64 =
-      hidden != nullptr && std::string_view(hidden).find("shaderFloat64") != std::string_view::npos;
-  info.shader_float64 = pd.getFeatures().shaderFloat64 == VK_TRUE && !hide_float64;
+  const char* hidden_features = std::getenv("ROTBENCH_HIDE_FEATURES");
+  const auto hidden = [&](std::string_view feature) {
+    return hidden_features != nullptr &&
+           std::string_view(hidden_features).find(feature) != std::string_view::npos;
+  };
+  info.shader_float64 = pd.getFeatures().shaderFloat64 == VK_TRUE && !hidden("shaderFloat64");
+  info.storage_float16 =
+      pd.getFeatures2<::vk::PhysicalDeviceFeatures2, ::vk::PhysicalDeviceVulkan11Features>()
+              .get<::vk::PhysicalDeviceVulkan11Features>()
+              .storageBuffer16BitAccess == VK_TRUE &&
+      !hidden("storageBuffer16BitAccess");
   if (const auto family = compute_queue_family(pd)) {
     info.timestamp_valid_bits = pd.getQueueFamilyProperties()[*family].timestampValidBits;
   }
@@ -267,11 +274,14 @@ Context::Context(const ContextOptions& options)
     throw Error(ExitCode::unsupported,
                 "device '" + info_.name + "' lacks bufferDeviceAddress, which rotbench needs");
   }
-  ::vk::StructureChain<::vk::PhysicalDeviceFeatures2, ::vk::PhysicalDeviceVulkan12Features,
-                       ::vk::PhysicalDeviceVulkan13Features>
+  ::vk::StructureChain<::vk::PhysicalDeviceFeatures2, ::vk::PhysicalDeviceVulkan11Features,
+                       ::vk::PhysicalDeviceVulkan12Features, ::vk::PhysicalDeviceVulkan13Features>
       enabled;
   enabled.get<::vk::PhysicalDeviceFeatures2>().features.shaderFloat64 =
       info_.shader_float64 ? VK_TRUE : VK_FALSE;
+  // For --storage float16.
+  enabled.get<::vk::PhysicalDeviceVulkan11Features>().storageBuffer16BitAccess =
+      info_.storage_float16 ? VK_TRUE : VK_FALSE;
   enabled.get<::vk::PhysicalDeviceVulkan12Features>().bufferDeviceAddress = VK_TRUE;
   // For --addressing subgroup-uniform, whose pipelines require full subgroups.
   enabled.get<::vk::PhysicalDeviceVulkan13Features>().computeFullSubgroups = VK_TRUE;

@@ -25,6 +25,7 @@ struct DeviceInfo {
   bool full_subgroups = false;    // computeFullSubgroups (Vulkan 1.3): enabled when present
   std::string float_controls;     // denormal and rounding-mode support for fp32
   bool shader_float64 = false;
+  bool storage_float16 = false;  // storageBuffer16BitAccess: float16 point arrays
   bool timestamps = false;
   float timestamp_period_ns = 0;
   std::uint32_t timestamp_valid_bits = 0;

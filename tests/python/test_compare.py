@@ -129,6 +129,26 @@ class Machines(CompareCase):
         self.assert_gate(self.compare(doc, doc, "--same-device"), 0)
 
 
+class StorageFormats(CompareCase):
+    """A float16 run moves half the bytes under the same case names: never judged against a
+    float32 one."""
+
+    def with_storage(self, doc, storage):
+        other = copy.deepcopy(doc)
+        other["context"]["rotbench_variant"] = f"workgroup_size=layout-default storage={storage}"
+        return other
+
+    def test_float16_against_float32_is_bad_input(self):
+        doc, _ = fx.build(fx.suite(), seed=1)
+        result = self.compare(doc, self.with_storage(doc, "float16"))
+        fx.assert_bad_input(self, result, self.path("new.json"))
+        self.assertIn("stores points as float16", result.stderr)
+
+    def test_a_run_without_storage_field_is_float32(self):
+        doc, _ = fx.build(fx.suite(), seed=1)
+        self.assert_gate(self.compare(doc, self.with_storage(doc, "float32")), 0)
+
+
 class Slowdowns(CompareCase):
     def test_kernel_twice_as_slow_is_slower(self):
         specs = fx.suite(families=ALL_FAMILIES)
