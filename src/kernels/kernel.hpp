@@ -38,7 +38,7 @@ struct PointShaders {
   std::span<const std::uint32_t> float16;  // device addresses, float16 storage
 
   // The build a run in this addressing and storage format uses. float16 storage is built with
-  // device addresses only: check_storage() refuses it with the others before this is asked.
+  // device addresses only: check_build() refuses it with the others before this is asked.
   std::span<const std::uint32_t> build(Addressing a, StorageFormat format) const {
     if (format == StorageFormat::float16) return float16;
     switch (a) {
