@@ -40,7 +40,7 @@ constexpr std::size_t kCacheBytes = std::size_t{6} << 30;
 // Bytes read + written per point: the input and the output array in the layout and format (the
 // CPU families work on float arrays).
 std::size_t bytes_per_point(const Kernel& k, Layout layout, StorageFormat format) {
-  return 2 * shape_of(layout, k.dim).floats_per_point * element_bytes(format);
+  return std::size_t{2} * shape_of(layout, k.dim).floats_per_point * element_bytes(format);
 }
 
 std::size_t device_bytes(const Kernel& k, Layout layout, StorageFormat format, std::size_t n) {
@@ -422,7 +422,7 @@ void Suite::cpu_case(benchmark::State& state, const std::string& name, const std
     return fail(state, name, why);
   }
   const auto start = std::chrono::steady_clock::now();
-  for (auto _ : state) {
+  for (auto _ : state) {  // NOLINT(clang-analyzer-deadcode.DeadStores): Google Benchmark's loop
     work();
     benchmark::ClobberMemory();
   }

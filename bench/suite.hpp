@@ -24,11 +24,11 @@ namespace rotbench {
 
 struct SuiteOptions {
   vk::ContextOptions context;
-  std::vector<const Kernel*> kernels;  // in table order
+  std::vector<const Kernel*> kernels;               // in table order
   std::vector<const RecordKernel*> record_kernels;  // the lecture catalogue, in table order
-  std::vector<Layout> layouts;         // empty: every layout each kernel has
+  std::vector<Layout> layouts;                      // empty: every layout each kernel has
   std::vector<std::size_t> points;
-  bool cpu = true;                     // register the cpu_glm, cpu_simd and cpu_copy families
+  bool cpu = true;  // register the cpu_glm, cpu_simd and cpu_copy families
   RunOptions run;
   std::uint64_t seed = 1;
   // The rotation of the 3D cases and the angle of the 2D ones; seeded random when absent.
@@ -36,9 +36,9 @@ struct SuiteOptions {
   std::optional<double> angle;
   std::optional<std::filesystem::path> dump;  // write each case's arrays as .npy here
   // Test hooks for the regression gate (README "CI regression gate").
-  std::string slow_kernel;      // this kernel gets run.extra_work more work
+  std::string slow_kernel;  // this kernel gets run.extra_work more work
   double slow_extra_work = 0;
-  std::string inexact_kernel;   // this kernel's rotation loses its low 8 mantissa bits
+  std::string inexact_kernel;  // this kernel's rotation loses its low 8 mantissa bits
 };
 
 class Suite {

@@ -41,21 +41,24 @@ void TableReporter::ReportRuns(const std::vector<Run>& runs) {
       const bool skipped = run.error_message.starts_with(prefix);
       const std::string why = skipped ? run.error_message.substr(prefix.size()) : run.error_message;
       auto& list = skipped ? skipped_ : errors_;
-      if (std::find(list.begin(), list.end(), name + ": " + why) != list.end()) continue;
-      list.push_back(name + ": " + why);
+      std::string line = name;
+      line.append(": ").append(why);
+      if (std::find(list.begin(), list.end(), line) != list.end()) continue;
+      list.push_back(std::move(line));
       std::cerr << "rotbench: " << name << (skipped ? " skipped: " : " failed: ") << why << "\n";
       continue;
     }
     const bool single = run.run_type == Run::RT_Iteration && run.repetitions <= 1;
     const bool median = run.run_type == Run::RT_Aggregate && run.aggregate_name == "median";
     const bool cv = run.run_type == Run::RT_Aggregate && run.aggregate_name == "cv";
-    if (!rows_.count(name)) order_.push_back(name);
+    if (!rows_.contains(name)) order_.push_back(name);
     Row& row = rows_[name];
     if (cv) row.cv = run.GetAdjustedRealTime();
     if (!single && !median) continue;
     row.seconds = seconds_of(run);
     for (const auto& [key, counter] : run.counters) row.counters[key] = counter.value;
-    row.e2e_seconds = row.counters.count("e2e_seconds") ? row.counters["e2e_seconds"] : row.seconds;
+    row.e2e_seconds =
+        row.counters.contains("e2e_seconds") ? row.counters["e2e_seconds"] : row.seconds;
     ++done_;
     std::fprintf(stderr, "[%zu/%zu] %s: %.3f ms\n", done_, cases_, name.c_str(), row.seconds * 1e3);
   }
@@ -74,26 +77,32 @@ void TableReporter::Finalize() {
       const std::string ceiling = n.family + "/" + ceiling_kernel + "/" + n.layout + "/" + n.points;
       if (auto c = rows_.find(ceiling); c != rows_.end() && !c->second.counters.empty()) {
         std::snprintf(pct, sizeof pct, "%.0f%%",
-                      100.0 * row.counters.at("bytes_per_second") / c->second.counters.at("bytes_per_second"));
+                      100.0 * row.counters.at("bytes_per_second") /
+                          c->second.counters.at("bytes_per_second"));
       }
     } else if (const auto f = row.counters.find("fraction_of_copy"); f != row.counters.end()) {
       // A record kernel: its bandwidth over the packed copy kernel's at the same point count.
       std::snprintf(pct, sizeof pct, "%.0f%%", 100.0 * f->second);
     }
     // A record kernel's elements (chains and fractals run fewer than the points asked for).
-    const std::string points = row.counters.count("dim") ? n.points
-                                                         : std::to_string(static_cast<long long>(row.counters.at("points")));
+    const std::string points =
+        row.counters.contains("dim")
+            ? n.points
+            : std::to_string(static_cast<long long>(row.counters.at("points")));
     const std::string label = n.family == "gpu" ? n.kernel : n.family + "/" + n.kernel;
-    const double err = row.counters.count("bounded_err") ? row.counters.at("bounded_err") : row.counters.at("max_err_eps");
+    const double err = row.counters.contains("bounded_err") ? row.counters.at("bounded_err")
+                                                            : row.counters.at("max_err_eps");
     std::printf("%-24s %-7s %10s %10.3f %10.3f %9.3f %8.2f %8s %10.3g %7.3g\n", label.c_str(),
                 n.layout.c_str(), points.c_str(), row.seconds * 1e3, row.e2e_seconds * 1e3,
-                row.counters.at("points_per_second") * 1e-9, row.counters.at("bytes_per_second") * 1e-9,
-                pct, err, row.counters.at("error_bound_eps"));
+                row.counters.at("points_per_second") * 1e-9,
+                row.counters.at("bytes_per_second") * 1e-9, pct, err,
+                row.counters.at("error_bound_eps"));
   }
-  std::printf("(median ms: device time from timestamp queries; e2e: host submit to fence; GB/s read + "
-              "written; %% copy: of the copy kernel of the same family, layout and points in this run; "
-              "errors against the float64 oracle, in eps*|v|, or for record kernels in the unit "
-              "`rotbench kernels` gives)\n");
+  std::printf(
+      "(median ms: device time from timestamp queries; e2e: host submit to fence; GB/s read + "
+      "written; %% copy: of the copy kernel of the same family, layout and points in this run; "
+      "errors against the float64 oracle, in eps*|v|, or for record kernels in the unit "
+      "`rotbench kernels` gives)\n");
   for (const std::string& e : skipped_) std::printf("SKIPPED %s\n", e.c_str());
   for (const std::string& e : errors_) std::printf("FAILED %s\n", e.c_str());
   std::fflush(stdout);

@@ -22,7 +22,7 @@ class TableReporter : public benchmark::BenchmarkReporter {
   struct Row {
     double seconds = 0;  // median device time per iteration
     double e2e_seconds = 0;
-    double cv = 0;       // coefficient of variation of the time over repetitions
+    double cv = 0;  // coefficient of variation of the time over repetitions
     std::map<std::string, double> counters;
   };
   std::size_t cases_;

@@ -2,6 +2,7 @@
 # Installs what rotbench needs on Debian 12, idempotently: Debian packages (skipped when
 # present), and Mesa 25.0.7's lavapipe from bookworm-backports unpacked into .deps/ beside the
 # system's Mesa 22.3.6, with its own ICD manifest (src/vk/context.cpp adds it to the loader).
+# --lint also installs clang-format and clang-tidy (scripts/lint.sh).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -9,6 +10,11 @@ packages=(cmake ninja-build g++ pkg-config git
   libvulkan-dev mesa-vulkan-drivers vulkan-validationlayers vulkan-tools
   glslang-tools spirv-tools libglm-dev libbenchmark-dev libgtest-dev libgmock-dev
   libcli11-dev nlohmann-json3-dev libstb-dev python3-matplotlib python3-numpy python3-scipy)
+case "${1:-}" in
+  "") ;;
+  --lint) packages+=(clang-format clang-tidy) ;;
+  *) echo "setup: unknown argument '$1' (the one option is --lint)" >&2; exit 2 ;;
+esac
 
 missing=()
 for p in "${packages[@]}"; do

@@ -43,15 +43,27 @@ dvec4 as_vec4(const glm::dquat& q) { return {q.x, q.y, q.z, q.w}; }
 dmat3 lecture_axis_angle_matrix(const dvec3& u, double t) {
   const double c = std::cos(t), s = std::sin(t), k = 1 - c;
   dmat3 m;
-  m[0][0] = c + u.x * u.x * k;       m[1][0] = u.x * u.y * k - u.z * s; m[2][0] = u.x * u.z * k + u.y * s;
-  m[0][1] = u.y * u.x * k + u.z * s; m[1][1] = c + u.y * u.y * k;       m[2][1] = u.y * u.z * k - u.x * s;
-  m[0][2] = u.z * u.x * k - u.y * s; m[1][2] = u.z * u.y * k + u.x * s; m[2][2] = c + u.z * u.z * k;
+  m[0][0] = c + u.x * u.x * k;
+  m[1][0] = u.x * u.y * k - u.z * s;
+  m[2][0] = u.x * u.z * k + u.y * s;
+  m[0][1] = u.y * u.x * k + u.z * s;
+  m[1][1] = c + u.y * u.y * k;
+  m[2][1] = u.y * u.z * k - u.x * s;
+  m[0][2] = u.z * u.x * k - u.y * s;
+  m[1][2] = u.z * u.y * k + u.x * s;
+  m[2][2] = c + u.z * u.z * k;
   return m;
 }
 
-dmat3 lecture_rx(double t) { return glm::transpose(dmat3(1, 0, 0, 0, std::cos(t), -std::sin(t), 0, std::sin(t), std::cos(t))); }
-dmat3 lecture_ry(double t) { return glm::transpose(dmat3(std::cos(t), 0, std::sin(t), 0, 1, 0, -std::sin(t), 0, std::cos(t))); }
-dmat3 lecture_rz(double t) { return glm::transpose(dmat3(std::cos(t), -std::sin(t), 0, std::sin(t), std::cos(t), 0, 0, 0, 1)); }
+dmat3 lecture_rx(double t) {
+  return glm::transpose(dmat3(1, 0, 0, 0, std::cos(t), -std::sin(t), 0, std::sin(t), std::cos(t)));
+}
+dmat3 lecture_ry(double t) {
+  return glm::transpose(dmat3(std::cos(t), 0, std::sin(t), 0, 1, 0, -std::sin(t), 0, std::cos(t)));
+}
+dmat3 lecture_rz(double t) {
+  return glm::transpose(dmat3(std::cos(t), -std::sin(t), 0, std::sin(t), std::cos(t), 0, 0, 0, 1));
+}
 
 TEST(Hamilton, UnitsSquareToMinusOneAndIjkIsMinusOne) {
   Lib lib;
@@ -68,11 +80,14 @@ TEST(Hamilton, ScalarVectorFormEqualsComponentFormula) {
   Lib lib;
   Random random(7);
   for (int trial = 0; trial < 100; ++trial) {
-    const double a1 = random.uniform(-2, 2), b1 = random.uniform(-2, 2), c1 = random.uniform(-2, 2), d1 = random.uniform(-2, 2);
-    const double a2 = random.uniform(-2, 2), b2 = random.uniform(-2, 2), c2 = random.uniform(-2, 2), d2 = random.uniform(-2, 2);
+    const double a1 = random.uniform(-2, 2), b1 = random.uniform(-2, 2), c1 = random.uniform(-2, 2),
+                 d1 = random.uniform(-2, 2);
+    const double a2 = random.uniform(-2, 2), b2 = random.uniform(-2, 2), c2 = random.uniform(-2, 2),
+                 d2 = random.uniform(-2, 2);
     // The lecture's "Quaternion Product in Components".
-    const dvec4 expected{a1 * b2 + b1 * a2 + c1 * d2 - d1 * c2, a1 * c2 - b1 * d2 + c1 * a2 + d1 * b2,
-                         a1 * d2 + b1 * c2 - c1 * b2 + d1 * a2, a1 * a2 - b1 * b2 - c1 * c2 - d1 * d2};
+    const dvec4 expected{
+        a1 * b2 + b1 * a2 + c1 * d2 - d1 * c2, a1 * c2 - b1 * d2 + c1 * a2 + d1 * b2,
+        a1 * d2 + b1 * c2 - c1 * b2 + d1 * a2, a1 * a2 - b1 * b2 - c1 * c2 - d1 * d2};
     expect_near(lib.quat_multiply({b1, c1, d1, a1}, {b2, c2, d2, a2}), expected, 1e-13);
   }
 }
@@ -80,7 +95,8 @@ TEST(Hamilton, ScalarVectorFormEqualsComponentFormula) {
 TEST(Hamilton, PureImaginaryProductIsCrossMinusDot) {
   Lib lib;
   const dvec3 u{0.3, -1.2, 2.0}, v{-0.7, 0.4, 1.1};
-  expect_near(lib.quat_multiply(dvec4(u, 0), dvec4(v, 0)), dvec4(glm::cross(u, v), -glm::dot(u, v)));
+  expect_near(lib.quat_multiply(dvec4(u, 0), dvec4(v, 0)),
+              dvec4(glm::cross(u, v), -glm::dot(u, v)));
 }
 
 TEST(Rotation, SandwichEqualsLectureMatrixEqualsGlmMat3Cast) {
@@ -117,7 +133,8 @@ TEST(Rotation, ComplexMultiplyEqualsTwoByTwoMatrix) {
 
 TEST(Rotation, ThreeDimensionalOrderMattersTwoDimensionalDoesNot) {
   const double q = kPi / 2;
-  const dmat3 y_then_z = lecture_rz(q) * lecture_ry(q);  // column vectors: the first applied is rightmost
+  const dmat3 y_then_z =
+      lecture_rz(q) * lecture_ry(q);  // column vectors: the first applied is rightmost
   const dmat3 z_then_y = lecture_ry(q) * lecture_rz(q);
   // Hand-derived: Rz Ry sends x to -z... compare a column that differs.
   expect_near(y_then_z * dvec3(1, 0, 0), dvec3(0, 0, -1));

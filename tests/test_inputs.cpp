@@ -107,6 +107,7 @@ TEST(KernelTable, CpuReferencesMeetTheirBounds) {
       const glm::dquat rotation = k.oracle_rotation(c.rotation);
       const RotationParams params = k.params(c.rotation);
       std::vector<glm::vec3> out;
+      out.reserve(points.size());
       for (const glm::vec3& v : points) out.push_back(k.reference(params, v));
       const auto data = encode_points(Layout::packed, k.dim, out);
       const ErrorStats e = measure_output(Layout::packed, k.dim, points, rotation, data);

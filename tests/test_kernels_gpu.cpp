@@ -152,9 +152,10 @@ TEST(KernelRun, ChunkedDispatchesAndSegmentsGiveTheSameResult) {
   RunOptions options;
   // Odd, so the descriptor build must round dispatches to minStorageBufferOffsetAlignment.
   options.max_points_per_dispatch = 5001;
-  options.max_segment_bytes = 64 * 1024;
+  options.max_segment_bytes = std::size_t{64} * 1024;
   const auto rotations = rotation_cases(3, 2);
   std::vector<std::pair<Addressing, StorageFormat>> builds;
+  builds.reserve(kAddressings.size() + 1);
   for (Addressing addressing : kAddressings)
     builds.emplace_back(addressing, StorageFormat::float32);
   builds.emplace_back(Addressing::device_address, StorageFormat::float16);
@@ -331,7 +332,9 @@ TEST(KernelRun, PreciseVariantIsAtLeastAsCloseToTheFormulaAsWritten) {
       run.poison_output();
       run.run();
       const std::vector<float> out = run.output();
-      for (std::size_t i = 0; i < out.size(); ++i) differ[v] += out[i] != cpu[i];
+      for (std::size_t i = 0; i < out.size(); ++i) {
+        if (out[i] != cpu[i]) ++differ[v];
+      }
       ++v;
     }
     std::printf("%s: values differing from the CPU formula: default %zu, precise %zu of %zu\n",

@@ -17,7 +17,8 @@ TEST(PointsParsing, AcceptsCountsSuffixesAndPowers) {
 }
 
 TEST(PointsParsing, RejectsBadCountsWithUsageErrors) {
-  for (const char* bad : {"0", "-5", "1.5", "abc", "", "1Q", "99999999999999999999", "2^64", "1e30", "3,,4"}) {
+  for (const char* bad :
+       {"0", "-5", "1.5", "abc", "", "1Q", "99999999999999999999", "2^64", "1e30", "3,,4"}) {
     try {
       parse_point_list(bad);
       ADD_FAILURE() << "accepted '" << bad << "'";
@@ -30,7 +31,8 @@ TEST(PointsParsing, RejectsBadCountsWithUsageErrors) {
 
 TEST(NameMatching, GlobsMatchAndUnknownNamesAreNamed) {
   const std::vector<std::string> known{"copy", "mat3", "quat_fast", "quat_sandwich"};
-  EXPECT_EQ(match_names("quat_*", known, "kernel"), (std::vector<std::string>{"quat_fast", "quat_sandwich"}));
+  EXPECT_EQ(match_names("quat_*", known, "kernel"),
+            (std::vector<std::string>{"quat_fast", "quat_sandwich"}));
   EXPECT_EQ(match_names("mat3,copy", known, "kernel"), (std::vector<std::string>{"mat3", "copy"}));
   try {
     match_names("mat4", known, "kernel");

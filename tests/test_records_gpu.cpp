@@ -37,6 +37,7 @@ std::vector<std::size_t> sizes_for(const RecordKernel& k) {
 std::vector<RecordParams> params_for(const RecordKernel& k, std::size_t n) {
   if ((k.name.starts_with("euler_to") || k.name == "mat3_to_euler") && n < 10000) {
     std::vector<RecordParams> all;
+    all.reserve(math::kEulerOrders.size());
     for (const math::EulerOrder& o : math::kEulerOrders) all.push_back(oracle::euler_params(o));
     return all;
   }
@@ -116,7 +117,7 @@ TEST(RecordRun, StagedMemoryAndChunkedDispatchesGiveTheSameBits) {
   std::vector<std::vector<double>> results;
   RunOptions chunked;
   chunked.max_points_per_dispatch = 5000;
-  chunked.max_segment_bytes = 64 * 1024;
+  chunked.max_segment_bytes = std::size_t{64} * 1024;
   RunOptions staged;
   staged.memory = vk::MemoryMode::staged;
   for (const RunOptions& options : {RunOptions{}, staged, chunked}) {

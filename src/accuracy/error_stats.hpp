@@ -19,7 +19,7 @@ struct ErrorStats {
   std::size_t unwritten = 0;  // output floats still holding the poison pattern, or not finite
   double max_err_eps = 0;     // max |out - oracle| / (eps |v|)
   double rms_err_eps = 0;
-  double max_abs_err = 0;     // max |out - oracle|
+  double max_abs_err = 0;       // max |out - oracle|
   double max_norm_err_eps = 0;  // max ||out| - |v|| / (eps |v|)
 };
 

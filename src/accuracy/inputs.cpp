@@ -77,7 +77,8 @@ std::vector<glm::vec3> special_points(int dim) {
     points.push_back(e);
     points.push_back(-e);
   }
-  const glm::dvec3 direction = glm::normalize(dim == 3 ? glm::dvec3(1, -2, 3) : glm::dvec3(3, -2, 0));
+  const glm::dvec3 direction =
+      glm::normalize(dim == 3 ? glm::dvec3(1, -2, 3) : glm::dvec3(3, -2, 0));
   for (int e = -30; e <= 30; e += 5) {
     points.emplace_back(direction * std::pow(10.0, e));
   }

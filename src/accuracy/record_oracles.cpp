@@ -574,8 +574,8 @@ double chain_error(const RecordParams& params, const double*, const double*, con
                    const double* out) {
   const long double steps = params[0];
   const long double half = steps * static_cast<long double>(truth[3]) / 2;
-  const double c = static_cast<double>(std::cos(half));
-  const double s = static_cast<double>(std::sin(half));
+  const auto c = static_cast<double>(std::cos(half));
+  const auto s = static_cast<double>(std::sin(half));
   const glm::dquat exact(c, s * truth[0], s * truth[1], s * truth[2]);
   glm::dquat got;
   if constexpr (S == Storage::quat) {

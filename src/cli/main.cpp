@@ -241,6 +241,7 @@ int run_command(const RunFlags& f, const std::vector<std::string>& passthrough,
   }
   args.insert(args.end(), passthrough.begin(), passthrough.end());
   std::vector<char*> argv;
+  argv.reserve(args.size());
   for (std::string& a : args) argv.push_back(a.data());
   int argc = static_cast<int>(argv.size());
   benchmark::Initialize(&argc, argv.data());
@@ -260,6 +261,15 @@ int run_command(const RunFlags& f, const std::vector<std::string>& passthrough,
     return static_cast<int>(ExitCode::failure);
   }
   return 0;
+}
+
+// The names of an enum's values, as its parse_* function accepts them (for CLI11's IsMember).
+template <typename Values>
+std::vector<std::string> names_of(const Values& values) {
+  std::vector<std::string> names;
+  names.reserve(std::size(values));
+  for (const auto v : values) names.emplace_back(to_string(v));
+  return names;
 }
 
 int main_impl(int argc, char** argv) {
@@ -304,19 +314,15 @@ int main_impl(int argc, char** argv) {
   run->add_option("--memory", f.memory,
                   "auto, mapped (host-visible) or staged (device-local + staging)")
       ->check(CLI::IsMember({"auto", "mapped", "staged"}));
-  std::vector<std::string> addressings;  // the names parse_addressing accepts
-  for (Addressing a : kAddressings) addressings.emplace_back(to_string(a));
   run->add_option(
          "--addressing", f.addressing,
          "how the point kernels reach their buffers: device-address (default), descriptors or "
          "subgroup-uniform (device addresses the same in every lane of a subgroup)")
-      ->check(CLI::IsMember(addressings));
-  std::vector<std::string> formats;  // the names parse_storage_format accepts
-  for (StorageFormat s : kStorageFormats) formats.emplace_back(to_string(s));
+      ->check(CLI::IsMember(names_of(kAddressings)));
   run->add_option("--storage", f.storage,
                   "how the point kernels store coordinates: float32 (default) or float16 (16-bit "
                   "storage, half the bytes; computed in float; device addresses only)")
-      ->check(CLI::IsMember(formats));
+      ->check(CLI::IsMember(names_of(kStorageFormats)));
   run->add_flag("--validation", f.validation,
                 "enable the Khronos validation layer (also ROTBENCH_VALIDATION=1)");
   run->add_flag("--no-cpu", f.no_cpu, "skip the native CPU references");
@@ -388,7 +394,7 @@ int main_impl(int argc, char** argv) {
       throw Error(ExitCode::usage, "unknown argument '" + e + "'");
   }
   std::string command;
-  for (int i = 0; i < argc; ++i) command += (i ? " " : "") + std::string(argv[i]);
+  for (int i = 0; i < argc; ++i) command += (i > 0 ? " " : "") + std::string(argv[i]);
   return run_command(f, extras, command);
 }
 

@@ -53,7 +53,8 @@ std::size_t parse_points(std::string_view text) {
     const std::uint64_t base = parse_unsigned(text, text.substr(0, caret));
     const std::uint64_t exponent = parse_unsigned(text, text.substr(caret + 1));
     value = 1;
-    for (std::uint64_t i = 0; i < exponent && value != 0; ++i) value = checked_multiply(text, value, base);
+    for (std::uint64_t i = 0; i < exponent && value != 0; ++i)
+      value = checked_multiply(text, value, base);
     if (exponent > 0 && base == 0) value = 0;
   } else if (const auto e = text.find_first_of("eE"); e != std::string_view::npos) {
     const std::uint64_t mantissa = parse_unsigned(text, text.substr(0, e));
@@ -66,7 +67,7 @@ std::size_t parse_points(std::string_view text) {
       std::uint64_t factor;
     };
     constexpr Suffix kSuffixes[] = {{"Ki", 1ULL << 10}, {"Mi", 1ULL << 20}, {"Gi", 1ULL << 30},
-                                    {"K", 1000}, {"M", 1000000}, {"G", 1000000000}};
+                                    {"K", 1000},        {"M", 1000000},     {"G", 1000000000}};
     std::uint64_t factor = 1;
     std::string_view digits = text;
     for (const Suffix& s : kSuffixes) {
@@ -95,10 +96,12 @@ std::vector<double> parse_numbers(std::string_view text, std::size_t count, std:
     double v = 0;
     const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
     if (ec != std::errc() || end != s.data() + s.size() || s.empty()) {
-      throw Error(ExitCode::usage, std::string(flag) + " '" + std::string(text) + "': '" + s + "' is not a number");
+      throw Error(ExitCode::usage,
+                  std::string(flag) + " '" + std::string(text) + "': '" + s + "' is not a number");
     }
     if (!std::isfinite(v)) {
-      throw Error(ExitCode::usage, std::string(flag) + " '" + std::string(text) + "': '" + s + "' is not finite");
+      throw Error(ExitCode::usage,
+                  std::string(flag) + " '" + std::string(text) + "': '" + s + "' is not finite");
     }
     out.push_back(v);
   }
@@ -122,8 +125,15 @@ std::vector<std::string> match_names(std::string_view text, const std::vector<st
     }
     if (!any) {
       std::string list;
-      for (const std::string& k : known) list += (list.empty() ? "" : ", ") + k;
-      throw Error(ExitCode::usage, "unknown " + std::string(what) + " '" + pattern + "' (known: " + list + ")");
+      for (const std::string& k : known) list.append(list.empty() ? "" : ", ").append(k);
+      std::string message = "unknown ";
+      message.append(what)
+          .append(" '")
+          .append(pattern)
+          .append("' (known: ")
+          .append(list)
+          .append(")");
+      throw Error(ExitCode::usage, message);
     }
   }
   return out;

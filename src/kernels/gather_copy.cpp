@@ -12,7 +12,7 @@ namespace rotbench {
 #ifdef ROTBENCH_GATHER_COPY
 
 bool gather_copy_supported() {
-  return __builtin_cpu_supports("avx512f") != 0 && __builtin_cpu_supports("avx512vl") != 0;
+  return __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512vl");
 }
 
 // Lane l of step i handles element i + l, as llvmpipe's invocation l of an 8-lane step does.

@@ -11,9 +11,12 @@ constexpr std::array kLayouts2{Layout::padded, Layout::soa};
 
 std::string_view to_string(Layout layout) {
   switch (layout) {
-    case Layout::padded: return "padded";
-    case Layout::packed: return "packed";
-    case Layout::soa: return "soa";
+    case Layout::padded:
+      return "padded";
+    case Layout::packed:
+      return "packed";
+    case Layout::soa:
+      return "soa";
   }
   return "?";
 }
@@ -44,9 +47,12 @@ std::span<const Layout> layouts_for(int dim) {
 LayoutShape shape_of(Layout layout, int dim) {
   const auto d = static_cast<std::uint32_t>(dim);
   switch (layout) {
-    case Layout::padded: return {d == 3 ? 4u : d, false, d == 3 ? 4u : d};
-    case Layout::packed: return {d, false, d};
-    case Layout::soa: return {1u, true, d};
+    case Layout::padded:
+      return {d == 3 ? 4u : d, false, d == 3 ? 4u : d};
+    case Layout::packed:
+      return {d, false, d};
+    case Layout::soa:
+      return {1u, true, d};
   }
   return {d, false, d};
 }

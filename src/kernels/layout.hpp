@@ -24,9 +24,9 @@ std::span<const Layout> layouts_for(int dim);
 
 // How point i's coordinate c sits in a float array: data[i * stride + c * plane].
 struct LayoutShape {
-  std::uint32_t stride;           // floats between consecutive points
-  bool planar;                    // plane = point count (soa) or 1
-  std::uint32_t floats_per_point; // stored floats per point, padding included
+  std::uint32_t stride;            // floats between consecutive points
+  bool planar;                     // plane = point count (soa) or 1
+  std::uint32_t floats_per_point;  // stored floats per point, padding included
 };
 LayoutShape shape_of(Layout layout, int dim);
 

@@ -56,7 +56,7 @@ struct Io {
     for (int k = 0; k < N; ++k) out[k] = static_cast<double>(v[k]);
   }
   static void put(double* out, const typename L::mat3& m) {
-    for (int c = 0; c < 3; ++c) put(out + 3 * c, m[c]);
+    for (int c = 0; c < 3; ++c) put(out + std::ptrdiff_t{3} * c, m[c]);
   }
 };
 using F = Io<float>;

@@ -31,12 +31,12 @@ struct Glsl {
   static T atan(T y, T x) { return std::atan2(y, x); }
 
   // NOLINTBEGIN: GLSL text, formatted and named as a shader.
-#include "rotation.glsl"
 #include "composition.glsl"
 #include "conversions.glsl"
-#include "maps.glsl"
-#include "interpolation.glsl"
 #include "fractal.glsl"
+#include "interpolation.glsl"
+#include "maps.glsl"
+#include "rotation.glsl"
 #undef PRECISE
   // NOLINTEND
 };

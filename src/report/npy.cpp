@@ -40,8 +40,8 @@ void write_npy_impl(const std::filesystem::path& path, std::span<const T> data,
   std::string dims;
   for (std::size_t d : shape) dims += std::to_string(d) + ",";
   if (shape.size() > 1) dims.pop_back();
-  std::string header = "{'descr': '" + std::string(descr) +
-                       "', 'fortran_order': False, 'shape': (" + dims + "), }";
+  std::string header =
+      "{'descr': '" + std::string(descr) + "', 'fortran_order': False, 'shape': (" + dims + "), }";
   // The magic, version and length take 10 bytes; pad the header so data starts 64-aligned.
   const std::size_t total = (10 + header.size() + 1 + 63) / 64 * 64;
   header.append(total - 10 - header.size() - 1, ' ');
@@ -60,12 +60,12 @@ void write_npy_impl(const std::filesystem::path& path, std::span<const T> data,
 }  // namespace
 
 void write_npy(const std::filesystem::path& path, std::span<const float> data,
-               std::vector<std::size_t> shape) {
+               const std::vector<std::size_t>& shape) {
   write_npy_impl(path, data, shape, "<f4");
 }
 
 void write_npy(const std::filesystem::path& path, std::span<const double> data,
-               std::vector<std::size_t> shape) {
+               const std::vector<std::size_t>& shape) {
   write_npy_impl(path, data, shape, "<f8");
 }
 

@@ -19,8 +19,8 @@ void write_file_atomically(const std::filesystem::path& path,
 
 // A C-order array of float32 or float64 with the given shape.
 void write_npy(const std::filesystem::path& path, std::span<const float> data,
-               std::vector<std::size_t> shape);
+               const std::vector<std::size_t>& shape);
 void write_npy(const std::filesystem::path& path, std::span<const double> data,
-               std::vector<std::size_t> shape);
+               const std::vector<std::size_t>& shape);
 
 }  // namespace rotbench

@@ -20,11 +20,11 @@ namespace {
   try {
     return {context.device(), info};
   } catch (const ::vk::OutOfDeviceMemoryError&) {
-    throw Error(ExitCode::unsupported, "out of device memory allocating " +
-                                           std::to_string(requirements.size) + " bytes");
+    throw Error(ExitCode::unsupported,
+                "out of device memory allocating " + std::to_string(requirements.size) + " bytes");
   } catch (const ::vk::OutOfHostMemoryError&) {
-    throw Error(ExitCode::unsupported, "out of host memory allocating " +
-                                           std::to_string(requirements.size) + " bytes");
+    throw Error(ExitCode::unsupported,
+                "out of host memory allocating " + std::to_string(requirements.size) + " bytes");
   }
 }
 
@@ -34,7 +34,8 @@ Buffer::Buffer(const Context& context, ::vk::DeviceSize size, ::vk::BufferUsageF
                ::vk::MemoryPropertyFlags properties)
     : size_(size),
       buffer_(context.device(),
-              ::vk::BufferCreateInfo({}, size, usage | ::vk::BufferUsageFlagBits::eShaderDeviceAddress)),
+              ::vk::BufferCreateInfo({}, size,
+                                     usage | ::vk::BufferUsageFlagBits::eShaderDeviceAddress)),
       memory_(allocate(context, buffer_, properties)) {
   buffer_.bindMemory(*memory_, 0);
   address_ = context.device().getBufferAddress(::vk::BufferDeviceAddressInfo(*buffer_));

@@ -38,7 +38,7 @@ void add_extra_driver() {
 
 bool env_flag(const char* name) {
   const char* v = std::getenv(name);
-  return v != nullptr && std::string_view(v) != "0" && std::string_view(v) != "";
+  return v != nullptr && std::string_view(v) != "0" && !std::string_view(v).empty();
 }
 
 std::string version_string(std::uint32_t v) {
@@ -125,7 +125,8 @@ DeviceInfo describe(const ::vk::raii::PhysicalDevice& pd, std::uint32_t index) {
     info.timestamp_valid_bits = pd.getQueueFamilyProperties()[*family].timestampValidBits;
   }
   info.timestamp_period_ns = p.limits.timestampPeriod;
-  info.timestamps = info.timestamp_valid_bits > 0 && p.limits.timestampComputeAndGraphics;
+  info.timestamps =
+      info.timestamp_valid_bits > 0 && p.limits.timestampComputeAndGraphics == VK_TRUE;
   info.max_workgroups_x = p.limits.maxComputeWorkGroupCount[0];
   info.max_workgroup_size_x = p.limits.maxComputeWorkGroupSize[0];
   info.max_storage_buffer_range = p.limits.maxStorageBufferRange;
@@ -270,7 +271,7 @@ Context::Context(const ContextOptions& options)
   const auto supported =
       physical_device_
           .getFeatures2<::vk::PhysicalDeviceFeatures2, ::vk::PhysicalDeviceVulkan12Features>();
-  if (!supported.get<::vk::PhysicalDeviceVulkan12Features>().bufferDeviceAddress) {
+  if (supported.get<::vk::PhysicalDeviceVulkan12Features>().bufferDeviceAddress != VK_TRUE) {
     throw Error(ExitCode::unsupported,
                 "device '" + info_.name + "' lacks bufferDeviceAddress, which rotbench needs");
   }
@@ -300,7 +301,7 @@ std::optional<std::uint32_t> Context::find_memory_type(std::uint32_t type_bits,
                                                        ::vk::MemoryPropertyFlags flags) const {
   const auto memory = physical_device_.getMemoryProperties();
   for (std::uint32_t t = 0; t < memory.memoryTypeCount; ++t) {
-    if ((type_bits & (1U << t)) && (memory.memoryTypes[t].propertyFlags & flags) == flags) {
+    if ((type_bits & (1U << t)) != 0 && (memory.memoryTypes[t].propertyFlags & flags) == flags) {
       return t;
     }
   }

@@ -8,10 +8,10 @@ namespace rotbench {
 
 enum class ExitCode : int {
   ok = 0,
-  failure = 1,        // a case failed (validation message, wrong result, device error)
-  usage = 2,          // bad input: flags, values, files
-  unsupported = 3,    // the device or machine cannot do what was asked
-  timeout = 4,        // a fence wait ran past its limit
+  failure = 1,      // a case failed (validation message, wrong result, device error)
+  usage = 2,        // bad input: flags, values, files
+  unsupported = 3,  // the device or machine cannot do what was asked
+  timeout = 4,      // a fence wait ran past its limit
 };
 
 class Error : public std::runtime_error {
