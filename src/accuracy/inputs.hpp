@@ -43,14 +43,9 @@ std::vector<glm::vec3> random_points(std::size_t n, int dim, std::uint64_t seed)
 // Axis-aligned points, the zero vector, and lengths from 1e-30 to 1e30.
 std::vector<glm::vec3> special_points(int dim);
 
-// Where float16 storage's error bound holds (Kernel::error_bound_for): |v| from 2^-6, so that
-// float16's subnormal spacing stays below 2^-18 |v|, to 2^15, far from its largest finite value
-// (65504) after any rotation.
-inline constexpr double kFloat16MinLength = 0x1p-6;
-inline constexpr double kFloat16MaxLength = 0x1p15;
-
 // The same points for a float16 point array: each nonzero point scaled by a power of two (exact)
-// to a length in [2^-5, 2^8], then each coordinate rounded to the nearest float16 value. The
+// to a length in [2^-5, 2^8], inside [kFloat16MinLength, kFloat16MaxLength] (kernels/layout.hpp)
+// after rounding, then each coordinate rounded to the nearest float16 value. The
 // directions of the special points survive; their lengths from 1e-30 to 1e30 do not.
 std::vector<glm::vec3> to_float16_points(std::span<const glm::vec3> points);
 

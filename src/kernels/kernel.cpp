@@ -161,8 +161,12 @@ std::optional<Addressing> parse_addressing(std::string_view name) {
 
 double Kernel::error_bound_for(StorageFormat format) const {
   if (format == StorageFormat::float32 || is_copy()) return error_bound_eps;
+  constexpr double eps = 0x1p-23;
+  constexpr double ulp_over_value = 0x1p-10;  // a normal float16's ulp, relative
+  constexpr double subnormal_ulp = 0x1p-24;
   const double b = error_bound_eps;
-  return b + 0x1p13 * (1 + b * 0x1p-23) + std::sqrt(3.0) * 0x1p5;
+  return b + ulp_over_value / eps * (1 + b * eps) +
+         std::sqrt(3.0) * subnormal_ulp / (eps * kFloat16MinLength);
 }
 
 std::span<const Kernel> kernels() { return kKernels; }

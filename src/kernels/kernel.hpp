@@ -68,8 +68,8 @@ struct Kernel {
   // inputs (exact in float) plus the one narrowing of each output coordinate, which Vulkan lets
   // round to either neighbour (fundamentals-fp-conversion): under one float16 ulp, 2^-10 |o_c|
   // when o_c is normal and 2^-24 below, so |e| < 2^-10 |o| + sqrt(3) 2^-24 with
-  // |o| <= (1 + b eps) |v|. Over eps |v|, for |v| >= 2^-6 (accuracy/inputs.hpp: the float16
-  // inputs): b + 2^13 (1 + b eps) + sqrt(3) 2^5. The copy kernels move float16 values exactly.
+  // |o| <= (1 + b eps) |v|. Over eps |v|, for |v| >= kFloat16MinLength = 2^-6:
+  // b + 2^13 (1 + b eps) + sqrt(3) 2^5. The copy kernels move float16 values exactly.
   double error_bound_for(StorageFormat format) const;
   RotationParams (*params)(const glm::dquat& rotation);
   // The float CPU reference: the kernel's own formula (rotation.glsl through math/glsl.hpp).
