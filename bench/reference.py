@@ -12,6 +12,7 @@ largest point count in the runs. Written atomically; bad input: one stderr line,
 """
 from __future__ import annotations
 
+import math
 import os
 import re
 import sys
@@ -97,8 +98,9 @@ def kernel_entry(k: dict, defs: dict, runs: list) -> str:
     lines += [f"**Error bound:** {bound_of} error <= {k['error_bound']:g} {k['error_unit']} against the "
               f"float64 oracle: {k['error_bound_why']}.", ""]
     if "error_bound_float16" in k:
+        low, high = (f"2^{math.log2(x):g}" for x in k["float16_lengths"])
         lines += [f"**Over float16 storage** (`--storage float16`): max error <= "
-                  f"{k['error_bound_float16']:g} {k['error_unit']} for 2^-6 <= |v| <= 2^15"
+                  f"{k['error_bound_float16']:g} {k['error_unit']} for {low} <= |v| <= {high}"
                   + (" (float16 values are copied exactly)." if k["group"] == "ceiling" else
                      ": the float bound plus the one narrowing of each output coordinate to "
                      "either float16 neighbour (`Kernel::error_bound_for`, "

@@ -84,14 +84,14 @@ TEST(KernelTable, NamesAreUniqueAndCeilingsExist) {
     EXPECT_EQ(find_kernel(k.name), &k);
     EXPECT_TRUE(ceiling_of(k).is_copy());
     EXPECT_EQ(ceiling_of(k).dim, k.dim);
-    for (Addressing a : kAddressings) {
-      EXPECT_FALSE(k.spirv.build(a, StorageFormat::float32).empty());
-      EXPECT_EQ(k.spirv.build(a, StorageFormat::float32)[0], 0x07230203U) << "SPIR-V magic";
+    for (const PointBuild& b : kPointBuilds) {
+      ASSERT_FALSE(k.spirv.build(b.addressing, b.storage).empty());
+      EXPECT_EQ(k.spirv.build(b.addressing, b.storage)[0], 0x07230203U) << "SPIR-V magic";
     }
-    ASSERT_FALSE(k.spirv.float16.empty());
-    EXPECT_EQ(k.spirv.float16[0], 0x07230203U) << "SPIR-V magic";
     EXPECT_EQ(k.spirv.build(Addressing::device_address, StorageFormat::float16).data(),
               k.spirv.float16.data());
+    EXPECT_TRUE(is_built(Addressing::device_address, StorageFormat::float16));
+    EXPECT_FALSE(is_built(Addressing::descriptors, StorageFormat::float16));
   }
   EXPECT_EQ(find_kernel("nope"), nullptr);
 }

@@ -34,17 +34,12 @@ void PrintTo(const Case& c, std::ostream* os) {
       << to_string(c.storage);
 }
 
-// Every build: each addressing over float, and float16 storage (built with device addresses).
+// Every build (kPointBuilds) of every kernel in every layout.
 std::vector<Case> all_cases() {
   std::vector<Case> cases;
-  for (Addressing a : kAddressings) {
+  for (const PointBuild& b : kPointBuilds) {
     for (const Kernel& k : kernels()) {
-      for (Layout l : layouts_for(k.dim)) cases.push_back({&k, l, a});
-    }
-  }
-  for (const Kernel& k : kernels()) {
-    for (Layout l : layouts_for(k.dim)) {
-      cases.push_back({&k, l, Addressing::device_address, StorageFormat::float16});
+      for (Layout l : layouts_for(k.dim)) cases.push_back({&k, l, b.addressing, b.storage});
     }
   }
   return cases;
@@ -154,12 +149,7 @@ TEST(KernelRun, ChunkedDispatchesAndSegmentsGiveTheSameResult) {
   options.max_points_per_dispatch = 5001;
   options.max_segment_bytes = std::size_t{64} * 1024;
   const auto rotations = rotation_cases(3, 2);
-  std::vector<std::pair<Addressing, StorageFormat>> builds;
-  builds.reserve(kAddressings.size() + 1);
-  for (Addressing addressing : kAddressings)
-    builds.emplace_back(addressing, StorageFormat::float32);
-  builds.emplace_back(Addressing::device_address, StorageFormat::float16);
-  for (const auto& [addressing, storage] : builds) {
+  for (const auto& [addressing, storage] : kPointBuilds) {
     options.addressing = addressing;
     options.storage = storage;
     for (Layout layout : layouts_for(3)) {

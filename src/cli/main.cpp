@@ -84,6 +84,7 @@ int list_kernels_json() {
                    {"flops", k.flops_per_point},
                    {"error_bound", k.error_bound_eps},
                    {"error_bound_float16", k.error_bound_for(StorageFormat::float16)},
+                   {"float16_lengths", {kFloat16MinLength, kFloat16MaxLength}},
                    {"error_unit", "eps |v|"},
                    {"error_bound_why", k.error_bound_why},
                    {"precision", "f32"}});

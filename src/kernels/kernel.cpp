@@ -1,5 +1,6 @@
 #include "kernels/kernel.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "kernels/batch.hpp"
@@ -157,6 +158,12 @@ std::optional<Addressing> parse_addressing(std::string_view name) {
     if (to_string(a) == name) return a;
   }
   return std::nullopt;
+}
+
+bool is_built(Addressing addressing, StorageFormat storage) {
+  return std::ranges::any_of(kPointBuilds, [&](const PointBuild& b) {
+    return b.addressing == addressing && b.storage == storage;
+  });
 }
 
 double Kernel::error_bound_for(StorageFormat format) const {

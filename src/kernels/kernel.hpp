@@ -30,15 +30,29 @@ enum class Addressing : std::uint8_t { device_address, descriptors, subgroup_uni
 inline constexpr std::array kAddressings{Addressing::device_address, Addressing::descriptors,
                                          Addressing::subgroup_uniform};
 
-// Every build of a point kernel's shader (cmake/Shaders.cmake: rotbench_point_shader).
+// One build of a point kernel's shader: how it reaches its buffers and how it stores coordinates.
+struct PointBuild {
+  Addressing addressing;
+  StorageFormat storage;
+};
+// Every build cmake/Shaders.cmake makes (rotbench_point_shader): each addressing over float32,
+// and float16 storage over device addresses only.
+inline constexpr std::array kPointBuilds{
+    PointBuild{Addressing::device_address, StorageFormat::float32},
+    PointBuild{Addressing::descriptors, StorageFormat::float32},
+    PointBuild{Addressing::subgroup_uniform, StorageFormat::float32},
+    PointBuild{Addressing::device_address, StorageFormat::float16}};
+bool is_built(Addressing addressing, StorageFormat storage);
+
+// The SPIR-V of every build of a point kernel's shader.
 struct PointShaders {
   std::span<const std::uint32_t> device_address;
   std::span<const std::uint32_t> descriptors;
   std::span<const std::uint32_t> subgroup_uniform;
   std::span<const std::uint32_t> float16;  // device addresses, float16 storage
 
-  // The build a run in this addressing and storage format uses. float16 storage is built with
-  // device addresses only: check_build() refuses it with the others before this is asked.
+  // The build a run in this addressing and storage format uses: one of kPointBuilds, which
+  // check_build() makes sure of before this is asked.
   std::span<const std::uint32_t> build(Addressing a, StorageFormat format) const {
     if (format == StorageFormat::float16) return float16;
     switch (a) {

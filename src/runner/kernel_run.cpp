@@ -45,7 +45,7 @@ void check_build(const vk::DeviceInfo& info, const RunOptions& options) {
                                              "' lacks storageBuffer16BitAccess, which --storage "
                                              "float16 needs");
     }
-    if (options.addressing != Addressing::device_address) {
+    if (!is_built(options.addressing, options.storage)) {
       throw Error(ExitCode::usage,
                   "--storage float16 is built with --addressing device-address "
                   "only, not " +
