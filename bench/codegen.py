@@ -6,6 +6,14 @@ Usage:
         --kernels copy,mat3,quat_fast --layouts padded,soa \
         [--addressing device-address,descriptors,subgroup-uniform] [--storage float32,float16] \
         --out results/levers/CODEGEN.md
+    codegen.py --dump STDERR.txt --run RUN.json --json JIT.json
+
+The second form counts the JIT code of every case of one `rotbench run --json RUN.json`
+made with GALLIVM_DEBUG=asm and MESA_SHADER_CACHE_DISABLE=true, from its stderr: rotbench
+names each case's pipeline on a line of its own before llvmpipe compiles it, and each case's
+counts are those of the first compute function after that line, in the variant the run used.
+JIT.json holds the run's context and, per case, the counts by class: the static, exact cost
+measure of the CI gate (bench/compare.py --jit).
 
 For each build (each addressing over float32, and device addresses over float16 when --storage
 names it), kernel and layout it runs `rotbench run` on a few points with GALLIVM_DEBUG=asm (and
@@ -25,7 +33,6 @@ import subprocess
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-import report  # noqa: E402
 import rotbench_json as rj  # noqa: E402
 
 PROG = "codegen.py"
@@ -63,19 +70,54 @@ def is_backward_jump(mnemonic: str, operands: str) -> bool:
     return mnemonic.startswith("j") and operands.strip().startswith("-")
 
 
-def functions(dump: str) -> list:
-    """The bodies, as (mnemonic, operands) lists, of every FUNCTION in a GALLIVM_DEBUG=asm dump."""
-    bodies, current = [], None
+LABEL = re.compile(r"^[A-Za-z_][\w.]*:$")
+INSTRUCTION = re.compile(r"^\s+[0-9a-f]+:\s+([a-z][a-z0-9]*)\s*(.*)$")
+PIPELINE_LINE = re.compile(r"^rotbench: pipeline (\S+)$")
+
+
+def compute_functions(dump: str) -> list:
+    """(case, body) of every FUNCTION in a GALLIVM_DEBUG=asm dump, the body as (mnemonic,
+    operands) pairs and the case the last `rotbench: pipeline <case>` line before it named
+    (None before any)."""
+    out, case, current = [], None, None
     for line in dump.splitlines():
-        if re.match(r"^[A-Za-z_][\w.]*:$", line):
+        named = PIPELINE_LINE.match(line)
+        if named:
+            case, current = named.group(1), None
+        elif LABEL.match(line):
             current = [] if line[:-1] == FUNCTION else None
             if current is not None:
-                bodies.append(current)
+                out.append((case, current))
         elif current is not None:
-            match = re.match(r"^\s+[0-9a-f]+:\s+([a-z][a-z0-9]*)\s*(.*)$", line)
+            match = INSTRUCTION.match(line)
             if match:
                 current.append((match.group(1), match.group(2)))
-    return bodies
+    return out
+
+
+def functions(dump: str) -> list:
+    """The bodies of every FUNCTION in a dump."""
+    return [body for _, body in compute_functions(dump)]
+
+
+def functions_by_case(dump: str) -> dict:
+    """case -> body of the first FUNCTION after each `rotbench: pipeline <case>` line."""
+    out = {}
+    for case, body in compute_functions(dump):
+        if case is not None:
+            out.setdefault(case, body)
+    return out
+
+
+def count(body: list) -> dict:
+    """Instructions of one function by class, with the total and the backward jumps."""
+    counts = {name: 0 for name, _ in CLASSES}
+    counts["other"] = 0
+    for mnemonic, operands in body:
+        counts[classify(mnemonic, operands)] += 1
+    counts["total"] = len(body)
+    counts["backward jumps"] = sum(is_backward_jump(m, ops) for m, ops in body)
+    return counts
 
 
 def builds(addressings: str, storages: str) -> list:
@@ -109,13 +151,7 @@ def kernel_counts(rotbench: str, device: str, build: tuple, kernel: str, layout:
         raise rj.BadInput(rotbench, f"{kernel}/{layout}: expected {expected} compute functions in "
                                     f"the GALLIVM_DEBUG=asm dump, found {len(bodies)} (is "
                                     f"'{device}' an llvmpipe device?)")
-    counts = {name: 0 for name, _ in CLASSES}
-    counts["other"] = 0
-    for mnemonic, operands in bodies[-1]:
-        counts[classify(mnemonic, operands)] += 1
-    counts["total"] = len(bodies[-1])
-    counts["backward jumps"] = sum(is_backward_jump(m, ops) for m, ops in bodies[-1])
-    return counts
+    return count(bodies[-1])
 
 
 def render(rows: list, device: str, command: str) -> str:
@@ -152,17 +188,55 @@ def render(rows: list, device: str, command: str) -> str:
     ])
 
 
+def dump_counts(dump_path: str, run_path: str) -> dict:
+    """The --dump form's document: the run's context and each of its device cases' counts."""
+    try:
+        with open(dump_path, encoding="utf-8", errors="replace") as handle:
+            dump = handle.read()
+    except OSError as err:
+        raise rj.BadInput(dump_path, f"cannot read: {err.strerror or err}") from None
+    run = rj.load_run(run_path)
+    bodies = functions_by_case(dump)
+    cases = {}
+    for name in sorted(list(run.benchmarks) + list(run.records)):
+        case = rj.case_name(name)
+        if not case.startswith("gpu/"):
+            continue
+        if case not in bodies:
+            raise rj.BadInput(dump_path, f"no {FUNCTION} after a 'rotbench: pipeline {case}' "
+                                         "line (run with GALLIVM_DEBUG=asm and "
+                                         "MESA_SHADER_CACHE_DISABLE=true on llvmpipe)")
+        cases[case] = count(bodies[case])
+    if not cases:
+        raise rj.BadInput(run_path, "no device cases")
+    return {"context": run.context, "cases": cases}
+
+
 def main(argv) -> int:
     parser = rj.OneLineArgumentParser(prog=PROG, description=__doc__.splitlines()[0])
-    parser.add_argument("--rotbench", required=True)
-    parser.add_argument("--device", required=True)
-    parser.add_argument("--kernels", required=True)
-    parser.add_argument("--layouts", required=True)
+    parser.add_argument("--rotbench")
+    parser.add_argument("--device")
+    parser.add_argument("--kernels")
+    parser.add_argument("--layouts")
     parser.add_argument("--addressing", default="device-address,descriptors,subgroup-uniform")
     parser.add_argument("--storage", default="float32")
-    parser.add_argument("--out", required=True)
+    parser.add_argument("--out", help="the Markdown table (first form)")
     parser.add_argument("--command", default=None)
+    parser.add_argument("--dump", help="a run's stderr with GALLIVM_DEBUG=asm (second form)")
+    parser.add_argument("--run", help="that run's --json file")
+    parser.add_argument("--json", help="where the second form writes its counts")
     args = parser.parse_args(argv)
+    if args.dump is not None:
+        for name in ("run", "json"):
+            if getattr(args, name) is None:
+                parser.error(f"--dump needs --{name}")
+        doc = dump_counts(args.dump, args.run)
+        rj.write_atomic(args.json, (json.dumps(doc, indent=1) + "\n").encode())
+        print(args.json)
+        return 0
+    for name in ("rotbench", "device", "kernels", "layouts", "out"):
+        if getattr(args, name) is None:
+            parser.error(f"--{name} is required (or --dump, --run and --json)")
     if not os.access(args.rotbench, os.X_OK):
         raise rj.BadInput(args.rotbench, "not an executable (build rotbench first)")
     table = subprocess.run([args.rotbench, "kernels", "--json"], capture_output=True, text=True,
@@ -179,7 +253,7 @@ def main(argv) -> int:
                 rows.append((build, kernel, layout, kernel_counts(
                     args.rotbench, args.device, build, kernel, layout)))
     command = args.command or " ".join([PROG] + argv)
-    report.write_atomic(args.out, render(rows, args.device, command).encode())
+    rj.write_atomic(args.out, render(rows, args.device, command).encode())
     print(args.out)
     return 0
 

@@ -1,32 +1,50 @@
 #!/usr/bin/python3
-"""CI regression gate: compare two rotbench Google Benchmark JSON files.
+"""CI regression gate: compare two rotbench runs, each benchmark on four verdicts.
 
 Usage:
-    compare.py BASELINE.json NEW.json [--threshold 0.05] [--alpha 0.05]
+    compare.py BASELINE.json NEW.json [--counts BASE_COUNTS.json NEW_COUNTS.json]
+               [--jit BASE_JIT.json NEW_JIT.json] [--threshold 0.05] [--alpha 0.05]
+               [--raw-threshold 0.25] [--raw-alpha 0.02] [--count-threshold 0.01]
                [--families gpu,cpu_simd,...] [--same-device]
 
-Raw throughput of one process varies up to 2x between processes on the CI machines, so
-the gate judges each benchmark's *fraction of ceiling*: its bytes/s divided by the
-bytes/s of the copy (3D) or copy2 (2D) benchmark of the same family, layout and points,
-measured in the same process. A benchmark is SLOWER when the median fraction dropped by
-more than --threshold (relative) and a one-sided Mann-Whitney U test says the drop is
-significant (p < --alpha). Accuracy counters are deterministic, so any increase of
-max_err_eps, or max_err_eps above error_bound_eps, is an ACCURACY regression.
+The verdicts, each in its own column:
 
-A fraction of ceiling transfers between runs only on one machine: where another CPU's gathers
-are faster than its arithmetic, the copy speeds up more than a rotation and every fraction
-drops. --same-device refuses files from different devices or drivers; scripts/ci-gate.sh
-compares two builds measured on the same machine.
+counts      Exact costs, from `rotbench run --count-instructions` files (--counts: callgrind's
+            instructions and estimated cycles per point) and bench/codegen.py --dump files
+            (--jit: static instructions of each kernel's native JIT code). They do not vary
+            between processes (spread < 0.1%), so any increase beyond --count-threshold (1%)
+            is MORE, a regression; no statistics are needed.
+throughput  Raw points per second, the copy ceilings included, by the device's clock and by
+            the host's from submit to fence (which holds the host's part of a run: the quick
+            suite's copies at 2^10 points are mostly that). Processes drift up to 1.4x
+            apart on a shared machine, more than repetitions within one, so a file merged from
+            several processes (bench/merge_runs.py) is judged by its processes' medians: SLOWER
+            when the median drops by more than --raw-threshold and a one-sided Mann-Whitney U
+            test over the process medians gives p < --raw-alpha. A file of one process is
+            judged by its repetitions. A row "all cases" judges the geometric mean over every
+            benchmark per process: what a change that slows every kernel alike moves.
+fraction    Each benchmark's bytes/s over its copy ceiling's (same family, layout, points, and
+            repetition) in the same process, which cancels drift between processes but also
+            every slowdown the copy shares. SLOWER when the median fraction drops by more than
+            --threshold with a one-sided U p < --alpha over the repetitions.
+accuracy    max_err_eps is deterministic: any increase, or a value above error_bound_eps, is
+            ACCURACY. A benchmark that failed in NEW is ERROR.
 
-Exit status: 0 no regression, 1 at least one regression, 2 bad input (one stderr line).
+Refused as bad input (one stderr line, exit 2): files the gate cannot judge, benchmarks present
+on one side only (named), count files without their counters or counted on another CPU or
+instruction set, and with --same-device two devices or drivers.
+
+Exit status: 0 no regression, 1 at least one regression, 2 bad input.
 """
 from __future__ import annotations
 
+import json
 import math
 import os
 import sys
 import warnings
-from dataclasses import dataclass
+from dataclasses import dataclass, field
+from typing import Optional
 
 import numpy as np
 from scipy.stats import mannwhitneyu
@@ -35,31 +53,45 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import rotbench_json as rj  # noqa: E402
 
 PROG = "compare.py"
-REGRESSION_VERDICTS = ("SLOWER", "ACCURACY", "ERROR")
+REGRESSIONS = ("MORE", "SLOWER", "ACCURACY", "ERROR")
+SUITE_ROW = "all cases (geometric mean)"
+GPOINTS = 1e-9  # throughput is shown in Gpoint/s
+
+
+@dataclass
+class Check:
+    """One verdict of one row, with the numbers it was made from."""
+
+    verdict: str = "-"
+    text: str = ""
+    values: dict = field(default_factory=dict)  # the relative changes and p-values, for --json
+
+    @property
+    def regression(self) -> bool:
+        return self.verdict in REGRESSIONS
 
 
 @dataclass
 class Row:
-    """One line of the comparison table."""
-
     name: str
-    verdicts: tuple
-    base_median: float = math.nan
-    new_median: float = math.nan
-    change: float = math.nan
-    p_value: float = math.nan
-    ceiling: bool = False
-    accuracy: str = ""
-    n_base: int = 0
-    n_new: int = 0
+    checks: dict = field(default_factory=dict)  # column -> Check
 
     @property
-    def regression(self) -> bool:
-        return any(v in REGRESSION_VERDICTS for v in self.verdicts)
+    def regressions(self) -> list:
+        return [f"{column} {c.verdict}" for column, c in self.checks.items() if c.regression]
 
-    @property
-    def verdict(self) -> str:
-        return "+".join(self.verdicts)
+
+COLUMNS = ("counts", "throughput", "fraction", "accuracy")
+
+
+@dataclass
+class CountFiles:
+    """The exact counts of both sides, where given (--counts, --jit)."""
+
+    base: Optional[rj.Run] = None
+    new: Optional[rj.Run] = None
+    base_jit: Optional[rj.JitCounts] = None
+    new_jit: Optional[rj.JitCounts] = None
 
 
 def parse_args(argv):
@@ -67,21 +99,36 @@ def parse_args(argv):
         prog=PROG, description="Gate on rotbench regressions between two benchmark JSON files.")
     parser.add_argument("baseline", metavar="BASELINE.json")
     parser.add_argument("new", metavar="NEW.json")
+    parser.add_argument("--counts", nargs=2, metavar=("BASE_COUNTS.json", "NEW_COUNTS.json"),
+                        help="`rotbench run --count-instructions` files of both sides")
+    parser.add_argument("--jit", nargs=2, metavar=("BASE_JIT.json", "NEW_JIT.json"),
+                        help="bench/codegen.py --dump files of both sides")
     parser.add_argument("--threshold", type=float, default=0.05,
                         help="relative drop of the median fraction of ceiling that counts "
                              "(default 0.05 = 5%%)")
     parser.add_argument("--alpha", type=float, default=0.05,
-                        help="significance level of the one-sided Mann-Whitney U test")
+                        help="significance level of the fraction's one-sided U test")
+    parser.add_argument("--raw-threshold", type=float, default=0.25,
+                        help="relative drop of raw throughput that counts (default 0.25)")
+    parser.add_argument("--raw-alpha", type=float, default=0.02,
+                        help="significance level of the raw throughput's U test (default "
+                             "0.02: four processes a side must separate completely)")
+    parser.add_argument("--count-threshold", type=float, default=0.01,
+                        help="relative increase of an exact count that fails (default 0.01)")
     parser.add_argument("--families", type=rj.parse_families, default=None,
                         help="comma-separated families to compare (default: all)")
     parser.add_argument("--same-device", action="store_true",
                         help="refuse files whose device or driver differ (two builds "
                              "measured on one machine)")
+    parser.add_argument("--json", metavar="OUT.json",
+                        help="also write every row's verdicts here (scripts/measure-gate.sh)")
     args = parser.parse_args(argv)
-    if not args.threshold >= 0:
-        parser.error("--threshold must be >= 0")
-    if not 0 < args.alpha <= 1:
-        parser.error("--alpha must be in (0, 1]")
+    for name in ("threshold", "raw_threshold", "count_threshold"):
+        if not getattr(args, name) >= 0:
+            parser.error(f"--{name.replace('_', '-')} must be >= 0")
+    for name in ("alpha", "raw_alpha"):
+        if not 0 < getattr(args, name) <= 1:
+            parser.error(f"--{name.replace('_', '-')} must be in (0, 1]")
     return args
 
 
@@ -101,8 +148,8 @@ def one_sided_p(new: np.ndarray, base: np.ndarray, alternative: str) -> float:
 def min_attainable_p(n_base: int, n_new: int) -> float:
     """Smallest one-sided exact Mann-Whitney p for these sample sizes: 1 / C(n+m, n).
 
-    With too few repetitions the test can never reach alpha, which would make the gate
-    silently toothless; main() warns about it.
+    With too few samples the test can never reach alpha, which would make a verdict silently
+    toothless; notes() says so.
     """
     return 1.0 / math.comb(n_base + n_new, n_base)
 
@@ -114,80 +161,150 @@ def repetitions_needed(alpha: float) -> int:
     return n
 
 
-def judge(change: float, p_less: float, p_greater: float, threshold: float,
-          alpha: float) -> str:
-    """Performance verdict: a change must be both large and significant to count."""
-    if change < -threshold:
-        return "SLOWER" if p_less < alpha else "noisy"
-    if change > threshold:
-        return "faster" if p_greater < alpha else "noisy"
-    return "ok"
-
-
-def measure(base: np.ndarray, new: np.ndarray):
-    """Median of each side, relative change, and the p-value in the change's direction."""
+def judge(base: np.ndarray, new: np.ndarray, threshold: float, alpha: float,
+          scale: float = 1.0) -> Check:
+    """A change must be both large and significant to count; medians are shown times `scale`."""
     base_median, new_median = float(np.median(base)), float(np.median(new))
     change = new_median / base_median - 1.0
-    p_less = one_sided_p(new, base, "less")
-    p_greater = one_sided_p(new, base, "greater")
-    return base_median, new_median, change, p_less, p_greater
+    if change < 0:
+        p = one_sided_p(new, base, "less")
+        verdict = "SLOWER" if change < -threshold and p < alpha else "ok"
+    else:
+        p = one_sided_p(new, base, "greater")
+        verdict = "faster" if change > threshold and p < alpha else "ok"
+    if verdict == "ok" and abs(change) > threshold:
+        verdict = "noisy"
+    return Check(verdict, f"{_num(base_median * scale)}->{_num(new_median * scale)} "
+                          f"{change * 100:+.2f}% p={p:.3f} n={base.size}/{new.size}",
+                 {"change": change, "p": p})
 
 
-# --------------------------------------------------------------------------- rows
+def samples_of(bench: rj.Benchmark, counter: str) -> np.ndarray:
+    """Per-process medians where the file holds several processes, else the repetitions."""
+    by_process = bench.process_medians(counter)
+    return by_process if by_process.size > 1 else bench.samples(counter)
 
-def accuracy_check(base: rj.Benchmark, new: rj.Benchmark):
-    """(is_regression, text) for the deterministic accuracy counters.
 
-    NaN in the new error means it could not be measured or is garbage: a regression.
-    """
+def rates(bench: rj.Benchmark) -> dict:
+    """Points per second by the device's clock and by the host's, submit to fence (which holds
+    the host's part of a run), as samples; the host's only where the file has it."""
+    out = {"device": samples_of(bench, "points_per_second")}
+    e2e = samples_of(bench, "e2e_seconds")
+    if np.isfinite(e2e).all() and (e2e > 0).all():
+        out["e2e"] = bench.points / e2e
+    return out
+
+
+def throughput_check(base: dict, new: dict, args) -> Check:
+    """The device's and the host's rates, each judged; SLOWER when either is."""
+    checks = {kind: judge(base[kind], new[kind], args.raw_threshold, args.raw_alpha, GPOINTS)
+              for kind in base if kind in new}
+    verdicts = [c.verdict for c in checks.values()]
+    verdict = next((v for v in ("SLOWER", "noisy", "faster") if v in verdicts), "ok")
+    values = {}
+    for kind, c in checks.items():
+        prefix = "" if kind == "device" else kind + "_"
+        values.update({prefix + key: value for key, value in c.values.items()})
+    text = "; ".join(f"{kind} {c.text}" for kind, c in checks.items())
+    return Check(verdict, text, values)
+
+
+# --------------------------------------------------------------------------- checks
+
+def counts_check(name: str, files: CountFiles, threshold: float) -> Check:
+    """MORE if any exact count grew by more than `threshold`; fewer if all that changed fell."""
+    changes = []  # (label, base, new)
+    if files.base is not None:
+        base_b, new_b = _by_case(files.base).get(name), _by_case(files.new).get(name)
+        if base_b is not None and new_b is not None:
+            for counter, label in zip(rj.COUNT_COUNTERS, ("instr", "cycles")):
+                changes.append((label, base_b.worst(counter), new_b.worst(counter)))
+    if files.base_jit is not None and name in files.base_jit.cases and name in files.new_jit.cases:
+        changes.append(("jit", float(files.base_jit.cases[name]["total"]),
+                        float(files.new_jit.cases[name]["total"])))
+    if not changes:
+        return Check()
+    relative = [new / base - 1.0 if base > 0 else math.inf for _, base, new in changes]
+    if any(r > threshold for r in relative):
+        verdict = "MORE"
+    elif any(r < -threshold for r in relative):
+        verdict = "fewer"
+    else:
+        verdict = "same"
+    text = ", ".join(f"{label} {new:.4g} {r * 100:+.2f}%"
+                     for (label, _, new), r in zip(changes, relative))
+    return Check(verdict, text, {label: r for (label, _, _), r in zip(changes, relative)})
+
+
+def accuracy_check(base: rj.Benchmark, new: rj.Benchmark) -> Check:
+    """NaN in the new error means it could not be measured or is garbage: a regression."""
     old_err, new_err = base.worst("max_err_eps"), new.worst("max_err_eps")
     bound = new.worst("error_bound_eps")
-    text = f"{_num(old_err)} -> {_num(new_err)} / {_num(bound)}"
-    if math.isnan(new_err):
-        return True, text
+    text = f"{_num(old_err)}->{_num(new_err)}/{_num(bound)}"
     increased = not math.isnan(old_err) and new_err > old_err
     over_bound = not math.isnan(bound) and new_err > bound
-    return increased or over_bound, text
+    regression = math.isnan(new_err) or increased or over_bound
+    return Check("ACCURACY" if regression else "ok", text)
 
 
-def compare_benchmark(name: str, base_run: rj.Run, new_run: rj.Run, args) -> Row:
-    """Judge one benchmark present in both files."""
+def compare_benchmark(name: str, base_run: rj.Run, new_run: rj.Run, files: CountFiles,
+                      args) -> Row:
     base, new = base_run.benchmarks[name], new_run.benchmarks[name]
+    row = Row(name)
+    row.checks["counts"] = counts_check(rj.case_name(name), files, args.count_threshold)
+    row.checks["throughput"] = throughput_check(rates(base), rates(new), args)
     if base.is_ceiling:
-        base_s, new_s = base.samples("bytes_per_second"), new.samples("bytes_per_second")
+        row.checks["fraction"] = Check("-", "the ceiling itself")
     else:
-        base_s = rj.fraction_of_ceiling(base, base_run.ceiling_of(base))
-        new_s = rj.fraction_of_ceiling(new, new_run.ceiling_of(new))
-    base_med, new_med, change, p_less, p_greater = measure(base_s, new_s)
-    if base.is_ceiling:
-        verdicts = ["ceiling"]
-    else:
-        verdicts = [judge(change, p_less, p_greater, args.threshold, args.alpha)]
-    acc_regression, acc_text = accuracy_check(base, new)
-    if acc_regression:
-        verdicts = [v for v in verdicts if v in ("SLOWER", "ceiling")] + ["ACCURACY"]
-    return Row(name=name, verdicts=tuple(verdicts), base_median=base_med, new_median=new_med,
-               change=change, p_value=p_less if change < 0 else p_greater,
-               ceiling=base.is_ceiling, accuracy=acc_text,
-               n_base=base_s.size, n_new=new_s.size)
+        row.checks["fraction"] = judge(
+            rj.fraction_of_ceiling(base, base_run.ceiling_of(base)),
+            rj.fraction_of_ceiling(new, new_run.ceiling_of(new)), args.threshold, args.alpha)
+    row.checks["accuracy"] = accuracy_check(base, new)
+    return row
 
 
-def build_rows(base_run: rj.Run, new_run: rj.Run, args) -> list:
-    """All rows, including benchmarks present on one side only or failed in NEW."""
-    base_sel = base_run.select(args.families)
-    new_sel = new_run.select(args.families)
-    new_failed = {run_name: message for key, (run_name, message) in new_run.failed.items()
-                  if args.families is None or key.family in args.families}
+def suite_row(base_run: rj.Run, new_run: rj.Run, names: list, args) -> Row:
+    """The geometric mean of every benchmark's rates, per process (or repetition)."""
+    def geomeans(run):
+        columns = [rates(run.benchmarks[n]) for n in names]
+        out = {}
+        for kind in columns[0]:
+            if all(kind in c for c in columns):
+                size = min(c[kind].size for c in columns)
+                out[kind] = np.exp(np.mean([np.log(c[kind][:size]) for c in columns], axis=0))
+        return out
+    row = Row(SUITE_ROW)
+    row.checks["throughput"] = throughput_check(geomeans(base_run), geomeans(new_run), args)
+    return row
+
+
+def failed_in(run: rj.Run, families) -> dict:
+    """run_name -> error message of the benchmarks that failed in `run`."""
+    return {run_name: message for key, (run_name, message) in run.failed.items()
+            if families is None or key.family in families}
+
+
+def build_rows(base_run: rj.Run, new_run: rj.Run, files: CountFiles, args) -> list:
+    base_failed, new_failed = failed_in(base_run, args.families), failed_in(new_run, args.families)
     rows = []
-    for name in sorted(set(base_sel) | set(new_sel) | set(new_failed), key=_sort_key):
+    judged = []
+    for name in sorted(set(base_run.select(args.families)) | set(base_failed) | set(new_failed),
+                       key=_sort_key):
         if name in new_failed:
-            rows.append(Row(name=name, verdicts=("ERROR",), accuracy=new_failed[name]))
-        elif name in base_sel and name in new_sel:
-            rows.append(compare_benchmark(name, base_run, new_run, args))
+            rows.append(Row(name, {"accuracy": Check("ERROR", new_failed[name])}))
+        elif name in base_failed:
+            rows.append(Row(name, {"accuracy": Check("-", "failed in the baseline: "
+                                                          + base_failed[name])}))
         else:
-            rows.append(Row(name=name, verdicts=(
-                "only-in-baseline" if name in base_sel else "only-in-new",)))
+            rows.append(compare_benchmark(name, base_run, new_run, files, args))
+            judged.append(name)
+    if len(judged) > 1:
+        rows.append(suite_row(base_run, new_run, judged, args))
     return rows
+
+
+def _by_case(run: rj.Run) -> dict:
+    return {rj.case_name(name): bench for name, bench in run.benchmarks.items()}
 
 
 def _sort_key(run_name: str):
@@ -196,7 +313,9 @@ def _sort_key(run_name: str):
     return (parts[0], parts[2] if len(parts) > 2 else "", points, run_name)
 
 
-def device_of(run: rj.Run) -> str:
+# --------------------------------------------------------------------------- input checks
+
+def device_of(run) -> str:
     return (f"{run.context_str('rotbench_device') or '?'} / "
             f"{run.context_str('rotbench_driver_info') or '?'}")
 
@@ -204,14 +323,24 @@ def device_of(run: rj.Run) -> str:
 def storage_of(run: rj.Run) -> str:
     """The point kernels' storage format (`storage=` of rotbench_variant; runs from before it
     was recorded stored float32)."""
-    for field in (run.context_str("rotbench_variant") or "").split():
-        if field.startswith("storage="):
-            return field[len("storage="):]
+    for word in (run.context_str("rotbench_variant") or "").split():
+        if word.startswith("storage="):
+            return word[len("storage="):]
     return "float32"
 
 
+def require_same_cases(base: set, new: set, base_path: str, new_path: str) -> None:
+    """Both sides must hold the same benchmarks: a case on one side only is named."""
+    for missing, have, path in ((base - new, base_path, new_path),
+                                (new - base, new_path, base_path)):
+        if missing:
+            shown = ", ".join(sorted(missing)[:3]) + (", ..." if len(missing) > 3 else "")
+            raise rj.BadInput(path, f"lacks {len(missing)} benchmark"
+                                    f"{'s' if len(missing) > 1 else ''} of {have}: {shown}")
+
+
 def check_inputs(base_run: rj.Run, new_run: rj.Run, args) -> None:
-    """Refuse inputs the gate cannot judge: missing ceilings, nothing in common, two storage
+    """Refuse inputs the gate cannot judge: missing ceilings, other benchmark sets, two storage
     formats (the same case names over other bytes), and with --same-device two devices."""
     for run in (base_run, new_run):
         run.require_ceilings(run.select(args.families).values())
@@ -222,11 +351,32 @@ def check_inputs(base_run: rj.Run, new_run: rj.Run, args) -> None:
     if args.same_device and device_of(base_run) != device_of(new_run):
         raise rj.BadInput(new_run.path, f"ran on {device_of(new_run)}, {base_run.path} on "
                                         f"{device_of(base_run)} (--same-device)")
-    base_sel, new_sel = base_run.select(args.families), new_run.select(args.families)
-    scope = f" in families {','.join(args.families)}" if args.families else ""
-    if not set(base_sel) & set(new_sel):
-        raise rj.BadInput(new_run.path, f"no benchmarks{scope} in common with "
-                                        f"{base_run.path}")
+    require_same_cases(*(set(run.select(args.families)) | set(failed_in(run, args.families))
+                         for run in (base_run, new_run)), base_run.path, new_run.path)
+
+
+def check_counted_on_one_machine(base, new) -> None:
+    """Counts depend on the CPU and the instruction set the code was compiled for."""
+    for key in rj.COUNT_CONTEXT_KEYS:
+        if base.context_str(key) != new.context_str(key):
+            raise rj.BadInput(new.path, f"counted with {key} '{new.context_str(key)}', "
+                                        f"{base.path} with '{base.context_str(key)}': counts "
+                                        "compare on one CPU and instruction set")
+
+
+def load_count_files(args) -> CountFiles:
+    files = CountFiles()
+    if args.counts:
+        files.base, files.new = (rj.load_counts(path) for path in args.counts)
+        check_counted_on_one_machine(files.base, files.new)
+        require_same_cases(set(_by_case(files.base)), set(_by_case(files.new)), files.base.path,
+                           files.new.path)
+    if args.jit:
+        files.base_jit, files.new_jit = (rj.load_jit_counts(path) for path in args.jit)
+        check_counted_on_one_machine(files.base_jit, files.new_jit)
+        require_same_cases(set(files.base_jit.cases), set(files.new_jit.cases),
+                           files.base_jit.path, files.new_jit.path)
+    return files
 
 
 # --------------------------------------------------------------------------- output
@@ -235,20 +385,12 @@ def _num(value: float) -> str:
     return "-" if math.isnan(value) else f"{value:.4g}"
 
 
-def _median_text(row: Row, value: float) -> str:
-    if math.isnan(value):
-        return "-"
-    return f"{value / 1e9:.3f} GB/s" if row.ceiling else f"{value:.4f}"
-
-
 def format_table(rows: list) -> str:
-    header = ("benchmark", "baseline", "new", "change %", "p-value", "verdict",
-              "max_err_eps old -> new / bound")
-    cells = [header] + [(
-        row.name, _median_text(row, row.base_median), _median_text(row, row.new_median),
-        "-" if math.isnan(row.change) else f"{row.change * 100:+.2f}",
-        "-" if math.isnan(row.p_value) else f"{row.p_value:.4f}",
-        row.verdict, row.accuracy) for row in rows]
+    header = ("benchmark",) + COLUMNS + ("regression",)
+    cells = [header]
+    for row in rows:
+        cells.append((row.name, *(_cell(row.checks.get(c)) for c in COLUMNS),
+                      ", ".join(row.regressions) or "-"))
     widths = [max(len(line[i]) for line in cells) for i in range(len(header))]
     lines = ["  ".join(text.ljust(width) for text, width in zip(line, widths)).rstrip()
              for line in cells]
@@ -256,48 +398,65 @@ def format_table(rows: list) -> str:
     return "\n".join(lines)
 
 
+def _cell(check: Optional[Check]) -> str:
+    if check is None or (check.verdict == "-" and not check.text):
+        return "-"
+    return f"{check.verdict} {check.text}".strip()
+
+
 def legend(args) -> str:
     return "\n".join([
-        "legend: baseline/new = median over repetitions of the fraction of ceiling "
-        "(bytes_per_second / bytes_per_second of copy (dim 3) or copy2 (dim 2) of the same "
-        "family, layout and points, same repetition_index); change = relative change of "
-        "that median; p = one-sided Mann-Whitney U in the direction of the change.",
-        f"        SLOWER = drop > {args.threshold:.1%} with p < {args.alpha:g} (regression); "
-        "faster = the same upwards (never fails); noisy = beyond the threshold but not "
-        "significant; ACCURACY = max_err_eps increased or exceeds error_bound_eps "
-        "(regression); ERROR = the benchmark failed in NEW (regression).",
-        "        ceiling = a copy/copy2 ceiling itself: raw bytes/s change shown in GB/s, "
-        "never gated on throughput (its accuracy is still checked).",
+        "legend: counts = instructions (instr) and estimated cycles (cycles) per point under "
+        "callgrind, and static instructions of the native JIT code (jit): new and change; MORE "
+        f"= an increase above {args.count_threshold:.1%} (regression), fewer = a decrease.",
+        "        throughput = Gpoint/s, median over processes (or repetitions) base->new, change, "
+        f"one-sided U p, samples: SLOWER = a drop above {args.raw_threshold:.0%} with p < "
+        f"{args.raw_alpha:g} (regression).",
+        "        fraction = bytes/s over the copy ceiling in the same repetition, medians base, "
+        f"new: SLOWER = a drop above {args.threshold:.1%} with p < {args.alpha:g} (regression).",
+        "        accuracy = max_err_eps old->new/bound: ACCURACY = any increase or above the "
+        "bound (regression); ERROR = the benchmark failed in NEW. faster and noisy (a change "
+        "beyond the threshold but not significant) never fail.",
     ])
 
 
-def notes(base_run: rj.Run, new_run: rj.Run, rows: list, alpha: float) -> list:
+def notes(base_run: rj.Run, new_run: rj.Run, args) -> list:
     """Warnings that do not change the verdict but change how to read it."""
     out = []
     if device_of(base_run) != device_of(new_run):
         out.append(f"note: baseline ran on {device_of(base_run)}, new on {device_of(new_run)}")
-    sizes = {(r.n_base, r.n_new) for r in rows if r.n_base and not r.ceiling}
-    weak = sorted(s for s in sizes if min_attainable_p(*s) >= alpha)
-    if weak:
-        n_base, n_new = weak[0]
-        out.append(f"note: with {n_base} baseline and {n_new} new repetitions the "
-                   f"Mann-Whitney test cannot reach p < {alpha:g}, so no benchmark can be "
-                   f"SLOWER; use --benchmark_repetitions={repetitions_needed(alpha)} or more")
+    benches = [(base_run.benchmarks[n], new_run.benchmarks[n])
+               for n in base_run.select(args.families) if n in new_run.benchmarks]
+    for label, sizes, alpha in (
+            ("fraction", {(b.samples("bytes_per_second").size, n.samples("bytes_per_second").size)
+                          for b, n in benches if not b.is_ceiling}, args.alpha),
+            ("throughput", {(samples_of(b, "points_per_second").size,
+                             samples_of(n, "points_per_second").size) for b, n in benches},
+             args.raw_alpha)):
+        weak = sorted(s for s in sizes if min_attainable_p(*s) >= alpha)
+        if weak:
+            n_base, n_new = weak[0]
+            out.append(f"note: with {n_base} baseline and {n_new} new samples the "
+                       f"{label} test cannot reach p < {alpha:g}, so no benchmark can be "
+                       f"SLOWER on it; use {repetitions_needed(alpha)} or more")
+    if not args.counts and not args.jit:
+        out.append("note: no count files (--counts, --jit): the counts verdict is not made")
     return out
 
 
 def summary(rows: list) -> str:
-    compared = [r for r in rows if r.verdicts[0] not in ("only-in-baseline", "only-in-new")]
-    regressions = sum(r.regression for r in rows)
+    cases = [r for r in rows if r.name != SUITE_ROW]
+    regressions = sum(bool(r.regressions) for r in rows)
     counts = {}
     for row in rows:
-        for verdict in row.verdicts:
-            counts[verdict] = counts.get(verdict, 0) + 1
-    detail = ", ".join(f"{counts[v]} {v}" for v in ("SLOWER", "ACCURACY", "ERROR", "faster",
-                                                    "noisy", "only-in-baseline",
-                                                    "only-in-new") if counts.get(v))
+        for column, check in row.checks.items():
+            if check.verdict not in ("-", "ok", "same"):
+                key = f"{column} {check.verdict}"
+                counts[key] = counts.get(key, 0) + 1
+    detail = ", ".join(f"{n} {key}" for key, n in sorted(
+        counts.items(), key=lambda kv: (kv[0].split()[1] not in REGRESSIONS, kv[0])))
     plural = "" if regressions == 1 else "s"
-    text = f"compare: {len(compared)} benchmarks, {regressions} regression{plural}"
+    text = f"compare: {len(cases)} benchmarks, {regressions} regression{plural}"
     return f"{text} ({detail})" if detail else text
 
 
@@ -305,13 +464,20 @@ def main(argv) -> int:
     args = parse_args(argv)
     base_run, new_run = rj.load_run(args.baseline), rj.load_run(args.new)
     check_inputs(base_run, new_run, args)
-    rows = build_rows(base_run, new_run, args)
-    for line in notes(base_run, new_run, rows, args.alpha):
+    rows = build_rows(base_run, new_run, load_count_files(args), args)
+    for line in notes(base_run, new_run, args):
         print(line)
     print(format_table(rows))
     print(legend(args))
     print(summary(rows))
-    return 1 if any(r.regression for r in rows) else 0
+    if args.json:
+        doc = {"summary": summary(rows), "rows": [
+            {"name": row.name, "regressions": row.regressions,
+             "checks": {column: {"verdict": c.verdict, "text": c.text, **c.values}
+                        for column, c in row.checks.items()}} for row in rows]}
+        rj.write_atomic(args.json, (json.dumps(doc, indent=1) + "\n").encode())
+    return 1 if any(r.regressions for r in rows) else 0
+
 
 
 if __name__ == "__main__":

@@ -158,7 +158,7 @@ def main(argv) -> int:
                 raise rj.BadInput(path, "no such file")
     builds = [(name, dict(profile(dis, samples), rate=device_rate(run)))
               for name, dis, samples, run in args.build]
-    report.write_atomic(args.out, render(builds, args.command).encode())
+    rj.write_atomic(args.out, render(builds, args.command).encode())
     print(args.out)
     return 0
 

@@ -13,7 +13,6 @@ stderr line, exit status 2.
 """
 from __future__ import annotations
 
-import json
 import math
 import os
 import sys
@@ -271,9 +270,9 @@ def main(argv) -> int:
             raise rj.BadInput(args.kernels, "not `rotbench kernels --json` output")
         flops = {k["name"]: float(k["flops"]) for k in table if isinstance(k, dict) and "flops" in k}
     text = render(lecture, runs, args.command, flops)
-    report.write_atomic(os.path.join(args.folder, "drift.png"), plot_drift(lecture))
-    report.write_atomic(os.path.join(args.folder, "interpolation.png"), plot_interpolation(lecture))
-    report.write_atomic(os.path.join(args.folder, "LECTURE.md"), text.encode())
+    rj.write_atomic(os.path.join(args.folder, "drift.png"), plot_drift(lecture))
+    rj.write_atomic(os.path.join(args.folder, "interpolation.png"), plot_interpolation(lecture))
+    rj.write_atomic(os.path.join(args.folder, "LECTURE.md"), text.encode())
     print(f"{PROG}: wrote {os.path.join(args.folder, 'LECTURE.md')}")
     return 0
 

@@ -105,7 +105,7 @@ def main(argv) -> int:
               "the ranges: settings whose ranges overlap are not distinguished by this machine):",
               ""]
     lines += [f"- {label(*c)}: {s} ({r:.3f} Gpoint/s)" for c, (s, r) in sorted(best.items())]
-    report.write_atomic(args.out, ("\n".join(lines) + "\n").encode())
+    rj.write_atomic(args.out, ("\n".join(lines) + "\n").encode())
     print(f"{PROG}: wrote {args.out}")
     return 0
 

@@ -136,7 +136,7 @@ def main(argv) -> int:
     if not isinstance(doc, list) or not all(isinstance(k, dict) and "name" in k for k in doc):
         raise rj.BadInput(args.kernels, "not `rotbench kernels --json` output")
     runs = rj.load_runs(args.runs)
-    report.write_atomic(args.out, render(doc, runs, args.command).encode())
+    rj.write_atomic(args.out, render(doc, runs, args.command).encode())
     print(f"{PROG}: wrote {args.out}")
     return 0
 

@@ -20,7 +20,6 @@ import math
 import os
 import re
 import sys
-import tempfile
 from dataclasses import dataclass, field
 from typing import Optional
 
@@ -769,29 +768,6 @@ def render_comparison(sets: list) -> tuple:
 
 # --------------------------------------------------------------------------- writing
 
-def write_atomic(path: str, data: bytes) -> None:
-    """Write beside the target and os.replace it in: readers see old or new, never half."""
-    folder = os.path.dirname(path) or "."
-    try:
-        os.makedirs(folder, exist_ok=True)
-        fd, tmp = tempfile.mkstemp(dir=folder, prefix=f".{os.path.basename(path)}.", suffix=".tmp")
-    except OSError as err:
-        raise rj.BadInput(folder, f"cannot create output: {err.strerror or err}") from None
-    try:
-        with os.fdopen(fd, "wb") as handle:
-            handle.write(data)
-        os.chmod(tmp, 0o644)
-        os.replace(tmp, path)
-    except BaseException as err:
-        try:
-            os.unlink(tmp)
-        except OSError:
-            pass
-        if isinstance(err, OSError):
-            raise rj.BadInput(path, f"cannot write: {err.strerror or err}") from None
-        raise
-
-
 def plan(groups: list, out: str, command: Optional[str]) -> list:
     """Every (path, bytes) to write, computed before anything touches the disk.
 
@@ -834,7 +810,7 @@ def main(argv) -> int:
     groups = group_runs(runs)
     files = plan(groups, args.out, args.command)
     for path, data in files:
-        write_atomic(path, data)
+        rj.write_atomic(path, data)
     for group in groups:
         print(os.path.join(args.out, group.slug, "REPORT.md"))
     if any(path.endswith(os.path.join(COMPARISON_DIR, "REPORT.md")) for path, _ in files):

@@ -10,8 +10,10 @@ from __future__ import annotations
 import argparse
 import json
 import math
+import os
 import re
 import sys
+import tempfile
 from dataclasses import dataclass, field
 from typing import Callable, Iterable, Optional, Sequence
 
@@ -52,12 +54,21 @@ _STANDARD_KEYS = frozenset({
     "label", "big_o", "rms", "complexity_n",
 })
 
+#: The exact costs of a case in a `rotbench run --count-instructions` file: callgrind's
+#: instructions and its estimated cycles per point of one run.
+COUNT_COUNTERS = ("instructions_per_point", "estimated_cycles_per_point")
+
+#: What counts depend on besides the code: the CPU, and the instruction set it showed the
+#: process (valgrind shows AVX2 where the machine has AVX-512, and llvmpipe compiles for it).
+COUNT_CONTEXT_KEYS = ("rotbench_cpu_model", "rotbench_isa")
+
 CONTEXT_KEYS = (
     "rotbench_device", "rotbench_device_type", "rotbench_driver_name",
     "rotbench_driver_info", "rotbench_api_version", "rotbench_subgroup_size",
     "rotbench_float_controls", "rotbench_lp_num_threads", "rotbench_cpu_model",
     "rotbench_cpu_caches", "rotbench_variant",
     "rotbench_compiler", "rotbench_build_type", "rotbench_git_commit", "rotbench_command",
+    "rotbench_isa", "rotbench_instruction_counter", "rotbench_test_hooks",
 )
 
 
@@ -140,6 +151,17 @@ class Benchmark:
         if values.size == 0 or np.isnan(values).any():
             return math.nan
         return float(values.max())
+
+    def process_medians(self, counter: str) -> np.ndarray:
+        """The median of the counter in each process that measured it (bench/merge_runs.py
+        records each repetition's `process_index`; a file without it is one process)."""
+        by_process: dict = {}
+        for index in sorted(self.reps):
+            rep = self.reps[index]
+            by_process.setdefault(rep.get("process_index", 0.0), []).append(
+                rep.get(counter, math.nan))
+        return np.array([np.median(values) for _, values in sorted(by_process.items())],
+                        dtype=float)
 
     def cv_percent(self, counter: str = "points_per_second") -> float:
         """Coefficient of variation over repetitions, in percent (NaN below 2 repetitions)."""
@@ -284,6 +306,53 @@ def load_runs(paths: Sequence[str]) -> list:
     return [load_run(path) for path in paths]
 
 
+def load_counts(path: str) -> Run:
+    """A `rotbench run --count-instructions` file: a run whose every benchmark has the
+    COUNT_COUNTERS and whose context names the CPU and instruction set they were counted on."""
+    run = load_run(path)
+    for bench in list(run.benchmarks.values()) + list(run.records.values()):
+        missing = [c for c in COUNT_COUNTERS if math.isnan(bench.worst(c))]
+        if missing:
+            raise BadInput(path, f"{bench.run_name} has no {', '.join(missing)} (not a "
+                                 "`rotbench run --count-instructions` file)")
+    for key in COUNT_CONTEXT_KEYS:
+        if not run.context_str(key):
+            raise BadInput(path, f"context has no {key}, which counts depend on")
+    return run
+
+
+@dataclass
+class JitCounts:
+    """Static instruction counts of each case's JIT code (bench/codegen.py --dump)."""
+
+    path: str
+    context: dict
+    cases: dict  # run name without Google Benchmark's suffix -> {class: count, "total": n}
+
+    def context_str(self, key: str) -> str:
+        value = self.context.get(key)
+        return "" if value is None else str(value).strip()
+
+
+def load_jit_counts(path: str) -> JitCounts:
+    doc = read_json(path)
+    if not isinstance(doc, dict) or not isinstance(doc.get("cases"), dict) or not doc["cases"]:
+        raise BadInput(path, "no 'cases' object (not a bench/codegen.py --dump file)")
+    for name, counts in doc["cases"].items():
+        if not isinstance(counts, dict) or not isinstance(counts.get("total"), int):
+            raise BadInput(path, f"case {name!r} has no integer 'total'")
+    context = doc.get("context", {})
+    if not isinstance(context, dict):
+        raise BadInput(path, "'context' is not an object")
+    return JitCounts(path, context, doc["cases"])
+
+
+def case_name(run_name: str) -> str:
+    """`<family>/<kernel>/<layout>/<points>` of a run name, without what Google Benchmark
+    appends (`/iterations:1`, `/manual_time`, ...)."""
+    return "/".join(run_name.split("/")[:4])
+
+
 def _json_type(value) -> str:
     return {list: "array", str: "string", int: "number", float: "number",
             bool: "boolean", type(None): "null"}.get(type(value), type(value).__name__)
@@ -357,6 +426,32 @@ def _counters(path: str, run_name: str, entry: dict, record: bool = False) -> di
     if not record and counters["dim"] not in (2.0, 3.0):
         raise BadInput(path, f"{run_name}: dim is {counters['dim']!r}, expected 2 or 3")
     return counters
+
+
+# --------------------------------------------------------------------------- writing
+
+def write_atomic(path: str, data: bytes) -> None:
+    """Write beside the target and os.replace it in: readers see old or new, never half."""
+    folder = os.path.dirname(path) or "."
+    try:
+        os.makedirs(folder, exist_ok=True)
+        fd, tmp = tempfile.mkstemp(dir=folder, prefix=f".{os.path.basename(path)}.", suffix=".tmp")
+    except OSError as err:
+        raise BadInput(folder, f"cannot create output: {err.strerror or err}") from None
+    try:
+        with os.fdopen(fd, "wb") as handle:
+            handle.write(data)
+        os.chmod(tmp, 0o644)
+        os.replace(tmp, path)
+    except BaseException as err:
+        try:
+            os.unlink(tmp)
+        except OSError:
+            pass
+        if isinstance(err, OSError):
+            raise BadInput(path, f"cannot write: {err.strerror or err}") from None
+        raise
+
 
 
 # --------------------------------------------------------------------------- CLI plumbing

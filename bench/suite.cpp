@@ -15,6 +15,7 @@
 
 #include "accuracy/inputs.hpp"
 #include "accuracy/record_errors.hpp"
+#include "instruction_count.hpp"
 #include "kernels/batch.hpp"
 #include "kernels/gather_copy.hpp"
 #include "math/oracle.hpp"
@@ -94,6 +95,21 @@ void parallel_for(std::size_t n, F&& f) {
   }
 }
 
+// A case's benchmark name: <family>/<kernel>/<layout>/<points> (docs/benchmark-json.md); the
+// lecture catalogue's layout is "record".
+std::string case_name(std::string_view family, std::string_view kernel, std::string_view layout,
+                      std::size_t n) {
+  std::string name(family);
+  name.append("/").append(kernel).append("/").append(layout).append("/");
+  return name + std::to_string(n);
+}
+
+// With GALLIVM_DEBUG set, llvmpipe prints each shader it compiles on stderr: a line before each
+// case's pipeline names the case the next dump belongs to (bench/codegen.py reads them).
+void announce_pipeline(const std::string& name) {
+  if (std::getenv("GALLIVM_DEBUG") != nullptr) std::cerr << "rotbench: pipeline " << name << "\n";
+}
+
 const std::string kGpu = "gpu";
 const std::string kCpuGlm = "cpu_glm";
 const std::string kCpuSimd = "cpu_simd";
@@ -101,6 +117,20 @@ const std::string kCpuCopy = "cpu_copy";
 const std::string kCpuGather = "cpu_gather";
 
 }  // namespace
+
+std::string test_hooks(const SuiteOptions& o) {
+  std::string hooks;
+  const auto add = [&](const std::string& text) { hooks += (hooks.empty() ? "" : " ") + text; };
+  if (!o.slow_kernel.empty()) {
+    add("slow-kernel=" + o.slow_kernel + " slow-extra-work=" + std::to_string(o.slow_extra_work));
+  }
+  if (!o.inexact_kernel.empty()) add("inexact-kernel=" + o.inexact_kernel);
+  if (o.run.frame_repeat_every > 0) {
+    add("slow-frame-every=" + std::to_string(o.run.frame_repeat_every));
+  }
+  if (o.run.extra_submits > 0) add("slow-submits=" + std::to_string(o.run.extra_submits));
+  return hooks;
+}
 
 RotationParams case_params(const Kernel& kernel, const glm::dquat& rotation, bool inexact) {
   RotationParams p = kernel.params(rotation);
@@ -175,10 +205,16 @@ Suite::Inputs& Suite::inputs(int dim, std::size_t n) {
   return *slot;
 }
 
+// Cases of at most kKeptPoints points cost little to keep: an interleaved suite of small and
+// large point counts (the quick suite's submission-bound cases) does not set them up again.
+constexpr std::size_t kKeptPoints = std::size_t{1} << 16;
+
 void Suite::release_all_but(std::size_t n) {
-  std::erase_if(runs_, [n](const auto& r) { return std::get<2>(r.first) != n; });
-  std::erase_if(record_cases_, [n](const auto& c) { return c.first.second != n; });
-  std::erase_if(inputs_, [n](const auto& i) { return i.first.second != n; });
+  if (n <= kKeptPoints) return;
+  const auto released = [n](std::size_t m) { return m != n && m > kKeptPoints; };
+  std::erase_if(runs_, [&](const auto& r) { return released(std::get<2>(r.first)); });
+  std::erase_if(record_cases_, [&](const auto& c) { return released(c.first.second); });
+  std::erase_if(inputs_, [&](const auto& i) { return released(i.first.second); });
 }
 
 KernelRun& Suite::kernel_run(const Kernel& kernel, Layout layout, std::size_t n) {
@@ -194,6 +230,7 @@ KernelRun& Suite::kernel_run(const Kernel& kernel, Layout layout, std::size_t n)
   }
   RunOptions run_options = options_.run;
   if (kernel.name == options_.slow_kernel) run_options.extra_work = options_.slow_extra_work;
+  announce_pipeline(case_name(kGpu, kernel.name, to_string(layout), n));
   auto run = std::make_unique<KernelRun>(context_, kernel, layout, n, run_options);
   const Inputs& in = inputs(kernel.dim, n);
   run->set_points(in.points);
@@ -282,6 +319,29 @@ double time_device_runs(benchmark::State& state, Run& run, bool warm_up) {
   return timed_seconds;
 }
 
+// The points a count covers at least. What the host and the driver do around a run varies by a
+// few thousand instructions from one process to another (the order in which lavapipe's threads
+// wake); a small run is counted that many times over so that this stays below 0.1% of the count.
+constexpr double kCountedPoints = 1 << 16;
+
+// A case's one iteration in a --count-instructions process: its work counted, repeated to cover
+// kCountedPoints, per point (or element) of one run. The time Google Benchmark records for it is
+// valgrind's.
+template <typename Work>
+void count_work(benchmark::State& state, const std::string& name, double points, Work&& work) {
+  const int repeats = static_cast<int>(std::ceil(kCountedPoints / points));
+  for (auto _ : state) {
+    const auto start = std::chrono::steady_clock::now();
+    const InstructionCount c = count_instructions(name, [&] {
+      for (int r = 0; r < repeats; ++r) work();
+    });
+    state.SetIterationTime(
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+    state.counters["instructions_per_point"] = c.instructions / (repeats * points);
+    state.counters["estimated_cycles_per_point"] = c.estimated_cycles / (repeats * points);
+  }
+}
+
 }  // namespace
 
 // A device case's body; a case that fails is skipped with its error and the run goes on, one
@@ -325,35 +385,84 @@ void Suite::fail(benchmark::State& state, const std::string& name, const std::st
   state.SkipWithError(why.c_str());
 }
 
+Suite::CheckedRun Suite::checked_run(const Kernel& kernel, Layout layout, std::size_t n) {
+  KernelRun& run = kernel_run(kernel, layout, n);
+  const auto key = std::make_tuple(kGpu, kernel.name, layout, n);
+  if (const auto found = errors_.find(key); found != errors_.end()) {
+    return {run, found->second, false};
+  }
+  // The first run compiles the shader on lavapipe; it is also the checked one.
+  run.poison_output();
+  run.run();
+  const std::vector<float> out = run.output();
+  const Inputs& in = inputs(kernel.dim, n);
+  const ErrorStats e =
+      measure_output(layout, kernel.dim, in.points, kernel.oracle_rotation(in.rotation), out);
+  if (options_.dump) {
+    dump_case(*options_.dump, case_name(kGpu, kernel.name, to_string(layout), n), kernel, layout,
+              in.points, kernel.oracle_rotation(in.rotation),
+              case_params(kernel, in.rotation, kernel.name == options_.inexact_kernel), out);
+  }
+  return {run, errors_.emplace(key, e).first->second, true};
+}
+
+std::vector<Layout> Suite::case_layouts(const Kernel& kernel) const {
+  std::vector<Layout> out;
+  for (Layout layout : layouts_for(kernel.dim)) {
+    if (options_.layouts.empty() || std::find(options_.layouts.begin(), options_.layouts.end(),
+                                              layout) != options_.layouts.end()) {
+      out.push_back(layout);
+    }
+  }
+  return out;
+}
+
+// Each switch of callgrind's instrumentation discards every translation valgrind has made, and
+// compiling a shader then costs seconds: a count run compiles and checks every device case of a
+// point count with the instrumentation off, then switches it on once for all of their counts. A
+// case whose set-up fails here is set up again, and fails, in its own benchmark.
+void Suite::prepare_counts(std::size_t n) {
+  if (counted_points_ == n) return;
+  set_instrumentation(false);
+  release_all_but(n);
+  for (const auto& [kernel, layout, points] : registered_points_) {
+    if (points != n) continue;
+    try {
+      checked_run(*kernel, layout, n);
+    } catch (const Error&) {  // NOLINT(bugprone-empty-catch): reported by the case itself
+    }
+  }
+  for (const auto& [kernel, points] : registered_records_) {
+    if (points != n || missing_feature(context_.info(), *kernel)) continue;
+    try {
+      record_setup(*kernel, n);
+    } catch (const Error&) {  // NOLINT(bugprone-empty-catch): reported by the case itself
+    }
+  }
+  set_instrumentation(true);
+  counted_points_ = n;
+}
+
 void Suite::gpu_case(benchmark::State& state, const std::string& name, const Kernel& kernel,
                      Layout layout, std::size_t n) {
   guard_device_case(state, name, [&] {
-    release_all_but(n);
-    KernelRun& run = kernel_run(kernel, layout, n);
-    const auto key = std::make_tuple(kGpu, kernel.name, layout, n);
-    auto found = errors_.find(key);
-    const bool checked_before = found != errors_.end();
-    if (!checked_before) {
-      // The first run compiles the shader on lavapipe; it is also the checked one.
-      run.poison_output();
-      run.run();
-      const std::vector<float> out = run.output();
-      const Inputs& in = inputs(kernel.dim, n);
-      const ErrorStats e =
-          measure_output(layout, kernel.dim, in.points, kernel.oracle_rotation(in.rotation), out);
-      if (options_.dump) {
-        dump_case(*options_.dump, name, kernel, layout, in.points,
-                  kernel.oracle_rotation(in.rotation),
-                  case_params(kernel, in.rotation, kernel.name == options_.inexact_kernel), out);
-      }
-      found = errors_.emplace(key, e).first;
+    if (counting_instructions()) {
+      prepare_counts(n);
+    } else {
+      release_all_but(n);
     }
-    if (const std::string why = check_errors(found->second); !why.empty()) {
+    const auto [run, errors, fresh] = checked_run(kernel, layout, n);
+    if (const std::string why = check_errors(errors); !why.empty()) {
       return fail(state, name, why);
     }
-    const double timed_seconds = time_device_runs(state, run, checked_before);
-    set_counters(state, kernel, layout, options_.run.storage, n, found->second);
-    set_ceiling_fractions(state, kGpu, kernel, layout, options_.run.storage, n, timed_seconds);
+    if (counting_instructions()) {
+      const double points = static_cast<double>(n) * options_.run.runs_per_submit;
+      count_work(state, name, points, [&run = run] { run.run(); });
+    } else {
+      const double timed_seconds = time_device_runs(state, run, !fresh);
+      set_ceiling_fractions(state, kGpu, kernel, layout, options_.run.storage, n, timed_seconds);
+    }
+    set_counters(state, kernel, layout, options_.run.storage, n, errors);
   });
 }
 
@@ -421,6 +530,10 @@ void Suite::cpu_case(benchmark::State& state, const std::string& name, const std
   if (const std::string why = check_errors(found->second); !why.empty()) {
     return fail(state, name, why);
   }
+  if (counting_instructions()) {
+    count_work(state, name, static_cast<double>(n), work);
+    return set_counters(state, kernel, layout, StorageFormat::float32, n, found->second);
+  }
   const auto start = std::chrono::steady_clock::now();
   for (auto _ : state) {  // NOLINT(clang-analyzer-deadcode.DeadStores): Google Benchmark's loop
     work();
@@ -464,6 +577,7 @@ Suite::RecordCase& Suite::record_setup(const RecordKernel& kernel, std::size_t n
     std::erase_if(record_cases_, [](const auto& c) { return c.second != nullptr; });
   }
   const RecordParams& params = kernel.default_params;
+  announce_pipeline(case_name(kGpu, kernel.name, "record", n));
   auto c =
       std::make_unique<RecordCase>(RecordCase{elements,
                                               kernel.inputs(elements, params, options_.seed),
@@ -494,7 +608,11 @@ Suite::RecordCase& Suite::record_setup(const RecordKernel& kernel, std::size_t n
 void Suite::record_case(benchmark::State& state, const std::string& name,
                         const RecordKernel& kernel, std::size_t n) {
   guard_device_case(state, name, [&] {
-    release_all_but(n);
+    if (counting_instructions()) {
+      prepare_counts(n);
+    } else {
+      release_all_but(n);
+    }
     if (const auto why = missing_feature(context_.info(), kernel)) {
       const std::string line = name + ": " + *why;
       if (std::find(unsupported_.begin(), unsupported_.end(), line) == unsupported_.end()) {
@@ -510,7 +628,10 @@ void Suite::record_case(benchmark::State& state, const std::string& name,
     if (e.unwritten > 0) {
       return fail(state, name, std::to_string(e.unwritten) + " output records were not written");
     }
-    const double timed_seconds = time_device_runs(state, c.run, checked_before);
+    const double timed_seconds =
+        counting_instructions()
+            ? (count_work(state, name, static_cast<double>(c.elements), [&] { c.run.run(); }), 0.0)
+            : time_device_runs(state, c.run, checked_before);
     using benchmark::Counter;
     const auto count = static_cast<double>(c.elements);
     const auto bytes = static_cast<double>(kernel.bytes_per_element());
@@ -573,27 +694,39 @@ void Suite::register_benchmarks() {
           " addressing=" + std::string(to_string(run.addressing)) +
           " storage=" + std::string(to_string(run.storage)) +
           " runs_per_submit=" + std::to_string(run.runs_per_submit));
-
-  const auto name = [](const std::string& family, const Kernel& k, Layout l, std::size_t n) {
-    return family + "/" + std::string(k.name) + "/" + std::string(to_string(l)) + "/" +
-           std::to_string(n);
+  benchmark::AddCustomContext("rotbench_isa", instruction_set());
+  if (counting_instructions()) {
+    benchmark::AddCustomContext("rotbench_instruction_counter", instruction_counter());
+  }
+  if (const std::string hooks = test_hooks(options_); !hooks.empty()) {
+    benchmark::AddCustomContext("rotbench_test_hooks", hooks);
+  }
+  // A count run counts each case's work once: one iteration (and one repetition, run_command).
+  const auto counted = [](benchmark::internal::Benchmark* b) {
+    if (counting_instructions()) b->Iterations(1);
   };
-  for (std::size_t n : options_.points) {
+
+  std::vector<std::size_t> point_counts = options_.points;
+  if (options_.submission_points > 0) point_counts.push_back(options_.submission_points);
+  for (std::size_t n : point_counts) {
+    const bool submission_bound = n == options_.submission_points;
     for (const Kernel* k : options_.kernels) {
-      for (Layout layout : layouts_for(k->dim)) {
-        if (!options_.layouts.empty() && std::find(options_.layouts.begin(), options_.layouts.end(),
-                                                   layout) == options_.layouts.end()) {
-          continue;
-        }
-        const std::string gpu_name = name(kGpu, *k, layout, n);
-        benchmark::RegisterBenchmark(gpu_name.c_str(),
-                                     [this, gpu_name, k, layout, n](benchmark::State& s) {
-                                       gpu_case(s, gpu_name, *k, layout, n);
-                                     })
-            ->UseManualTime()
-            ->Unit(benchmark::kMillisecond);
+      if (submission_bound && !k->is_copy()) continue;
+      for (Layout layout : case_layouts(*k)) {
+        const std::string gpu_name = case_name(kGpu, k->name, to_string(layout), n);
+        auto* b = benchmark::RegisterBenchmark(gpu_name.c_str(),
+                                               [this, gpu_name, k, layout, n](benchmark::State& s) {
+                                                 gpu_case(s, gpu_name, *k, layout, n);
+                                               })
+                      ->UseManualTime()
+                      ->Unit(benchmark::kMillisecond)
+                      ->Apply(counted);
+        // Their device time is about a third of their submit-to-fence time: a third of the quick
+        // suite's minimum keeps their wall time that of the other cases.
+        if (submission_bound && !counting_instructions()) b->MinTime(0.015);
         ++cases_;
-        if (!options_.cpu) continue;
+        registered_points_.emplace_back(k, layout, n);
+        if (!options_.cpu || submission_bound) continue;
         // The CPU families run where their layout is natural: the reference loop on packed
         // points, the vectorised loop on soa; the copy passes over the bytes of every layout
         // (the gather/scatter one where the CPU has AVX-512).
@@ -605,27 +738,30 @@ void Suite::register_benchmarks() {
             {&kCpuGather, k->is_copy() && gather_copy_supported()}};
         for (const auto& [family, wanted] : cpu_families) {
           if (!wanted) continue;
-          const std::string cpu_name = name(*family, *k, layout, n);
+          const std::string cpu_name = case_name(*family, k->name, to_string(layout), n);
           benchmark::RegisterBenchmark(
               cpu_name.c_str(),
               [this, cpu_name, family = *family, k, layout, n](benchmark::State& s) {
                 cpu_case(s, cpu_name, family, *k, layout, n);
               })
               ->Unit(benchmark::kMillisecond)
-              ->UseRealTime();
+              ->UseRealTime()
+              ->Apply(counted);
           ++cases_;
         }
       }
     }
-    for (const RecordKernel* k : options_.record_kernels) {
-      const std::string record_name =
-          kGpu + "/" + std::string(k->name) + "/record/" + std::to_string(n);
+    for (const RecordKernel* k :
+         submission_bound ? std::vector<const RecordKernel*>{} : options_.record_kernels) {
+      const std::string record_name = case_name(kGpu, k->name, "record", n);
       benchmark::RegisterBenchmark(
           record_name.c_str(),
           [this, record_name, k, n](benchmark::State& s) { record_case(s, record_name, *k, n); })
           ->UseManualTime()
-          ->Unit(benchmark::kMillisecond);
+          ->Unit(benchmark::kMillisecond)
+          ->Apply(counted);
       ++cases_;
+      registered_records_.emplace_back(k, n);
     }
   }
 }

@@ -28,6 +28,9 @@ struct SuiteOptions {
   std::vector<const RecordKernel*> record_kernels;  // the lecture catalogue, in table order
   std::vector<Layout> layouts;                      // empty: every layout each kernel has
   std::vector<std::size_t> points;
+  // When not 0, the copy kernels also run at this point count, where a run costs what its
+  // submission costs, so that the host's part of a run is measured too (the quick suite: 2^10).
+  std::size_t submission_points = 0;
   bool cpu = true;  // register the cpu_glm, cpu_simd and cpu_copy families
   RunOptions run;
   std::uint64_t seed = 1;
@@ -35,7 +38,8 @@ struct SuiteOptions {
   std::optional<glm::dquat> rotation;
   std::optional<double> angle;
   std::optional<std::filesystem::path> dump;  // write each case's arrays as .npy here
-  // Test hooks for the regression gate (README "CI regression gate").
+  // Test hooks for the regression gate (README "CI regression gate"); the shared-path ones are
+  // run.frame_repeat_every and run.extra_submits.
   std::string slow_kernel;  // this kernel gets run.extra_work more work
   double slow_extra_work = 0;
   std::string inexact_kernel;  // this kernel's rotation loses its low 8 mantissa bits
@@ -61,6 +65,16 @@ class Suite {
   RecordCase& record_setup(const RecordKernel& kernel, std::size_t n);
   Inputs& inputs(int dim, std::size_t n);
   KernelRun& kernel_run(const Kernel& kernel, Layout layout, std::size_t n);
+  // A point case's run and the errors of its first, checked run; fresh: checked by this call.
+  struct CheckedRun {
+    KernelRun& run;
+    const ErrorStats& errors;
+    bool fresh;
+  };
+  CheckedRun checked_run(const Kernel& kernel, Layout layout, std::size_t n);
+  // The layouts a kernel's cases run in: those it has, filtered by options_.layouts.
+  std::vector<Layout> case_layouts(const Kernel& kernel) const;
+  void prepare_counts(std::size_t n);
   void gpu_case(benchmark::State& state, const std::string& name, const Kernel& kernel,
                 Layout layout, std::size_t n);
   void cpu_case(benchmark::State& state, const std::string& name, const std::string& family,
@@ -86,7 +100,14 @@ class Suite {
   // Bytes/s of the latest copy-kernel repetition per (family, layout, points, dim).
   std::map<std::tuple<std::string, Layout, std::size_t, int>, double> ceilings_;
   std::size_t cases_ = 0;
+  // The device cases registered, for prepare_counts().
+  std::vector<std::tuple<const Kernel*, Layout, std::size_t>> registered_points_;
+  std::vector<std::pair<const RecordKernel*, std::size_t>> registered_records_;
+  std::size_t counted_points_ = 0;  // the point count prepare_counts() last set up
 };
+
+// The test hooks in effect, as "flag=value ..." (empty when none): the JSON context says them.
+std::string test_hooks(const SuiteOptions& options);
 
 // The rotation a case applies, after the test hooks.
 RotationParams case_params(const Kernel& kernel, const glm::dquat& rotation, bool inexact);

@@ -60,16 +60,54 @@ void TableReporter::ReportRuns(const std::vector<Run>& runs) {
     row.e2e_seconds =
         row.counters.contains("e2e_seconds") ? row.counters["e2e_seconds"] : row.seconds;
     ++done_;
-    std::fprintf(stderr, "[%zu/%zu] %s: %.3f ms\n", done_, cases_, name.c_str(), row.seconds * 1e3);
+    if (counts_) {
+      std::fprintf(stderr, "[%zu/%zu] %s: %.1f instructions per point\n", done_, cases_,
+                   name.c_str(), row.counters["instructions_per_point"]);
+    } else {
+      std::fprintf(stderr, "[%zu/%zu] %s: %.3f ms\n", done_, cases_, name.c_str(),
+                   row.seconds * 1e3);
+    }
   }
 }
 
+void TableReporter::print_counts() const {
+  std::printf("%-24s %-7s %10s %14s %14s %10s %7s\n", "case", "layout", "points", "instr/point",
+              "est. cycles/pt", "max err", "bound");
+  for (const std::string& name : order_) {
+    const Name n = split(name);
+    const Row& row = rows_.at(name);
+    if (row.counters.empty()) continue;
+    const std::string label = n.family == "gpu" ? n.kernel : n.family + "/" + n.kernel;
+    const double err = row.counters.contains("bounded_err") ? row.counters.at("bounded_err")
+                                                            : row.counters.at("max_err_eps");
+    std::printf("%-24s %-7s %10s %14.2f %14.2f %10.3g %7.3g\n", label.c_str(), n.layout.c_str(),
+                n.points.c_str(), row.counters.at("instructions_per_point"),
+                row.counters.at("estimated_cycles_per_point"), err,
+                row.counters.at("error_bound_eps"));
+  }
+  std::printf(
+      "(instructions and estimated cycles per point of one run, counted by callgrind: the host's "
+      "submission and wait, the driver and the JIT code on every thread; errors as in a timed "
+      "run)\n");
+}
+
 void TableReporter::Finalize() {
+  if (counts_) {
+    print_counts();
+  } else {
+    print_times();
+  }
+  for (const std::string& e : skipped_) std::printf("SKIPPED %s\n", e.c_str());
+  for (const std::string& e : errors_) std::printf("FAILED %s\n", e.c_str());
+  std::fflush(stdout);
+}
+
+void TableReporter::print_times() const {
   std::printf("%-24s %-7s %10s %10s %10s %9s %8s %8s %10s %7s\n", "kernel", "layout", "points",
               "median ms", "e2e ms", "Gpoint/s", "GB/s", "% copy", "max err", "bound");
   for (const std::string& name : order_) {
     const Name n = split(name);
-    const Row& row = rows_[name];
+    const Row& row = rows_.at(name);
     if (row.counters.empty()) continue;
     char pct[16] = "-";
     if (const auto dim = row.counters.find("dim"); dim != row.counters.end()) {
@@ -103,9 +141,6 @@ void TableReporter::Finalize() {
       "written; %% copy: of the copy kernel of the same family, layout and points in this run; "
       "errors against the float64 oracle, in eps*|v|, or for record kernels in the unit "
       "`rotbench kernels` gives)\n");
-  for (const std::string& e : skipped_) std::printf("SKIPPED %s\n", e.c_str());
-  for (const std::string& e : errors_) std::printf("FAILED %s\n", e.c_str());
-  std::fflush(stdout);
 }
 
 }  // namespace rotbench

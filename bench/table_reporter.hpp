@@ -13,7 +13,9 @@ namespace rotbench {
 
 class TableReporter : public benchmark::BenchmarkReporter {
  public:
-  explicit TableReporter(std::size_t cases) : cases_(cases) {}
+  // counts: a --count-instructions run, whose rows show instructions and estimated cycles per
+  // point instead of times (which are valgrind's).
+  TableReporter(std::size_t cases, bool counts) : cases_(cases), counts_(counts) {}
   bool ReportContext(const Context& context) override;
   void ReportRuns(const std::vector<Run>& runs) override;
   void Finalize() override;
@@ -25,7 +27,11 @@ class TableReporter : public benchmark::BenchmarkReporter {
     double cv = 0;  // coefficient of variation of the time over repetitions
     std::map<std::string, double> counters;
   };
+  void print_counts() const;
+  void print_times() const;
+
   std::size_t cases_;
+  bool counts_;
   std::size_t done_ = 0;
   std::vector<std::string> order_;
   std::map<std::string, Row> rows_;

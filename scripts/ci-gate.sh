@@ -1,25 +1,32 @@
 #!/usr/bin/env bash
 # The CI regression gate: this tree's quick device suite against the commit that made
-# results/baseline/quick.json, both built and run here, in alternating processes (A/B). A
-# kernel's fraction of the copy ceiling does not carry from the baseline's machine to another:
-# on the CI machine of 2026-12-15 the copies ran 1.2-1.6x faster and the rotations hardly
-# faster, so the stored fractions "dropped" 20-26% with no code changed (README, "CI
-# regression gate"). bench/compare.py then judges the two merged sides: a drop of more than
-# 10% with Mann-Whitney U p < 0.01, or any larger max error. Extra arguments go to the new
-# side's `rotbench run` only (the test hooks of scripts/measure-gate.sh).
-#   GATE_ROUNDS  processes per side (default 4: README, "CI regression gate")
-#   GATE_DIR     where the sides' runs and the baseline build go (default build/gate)
+# results/baseline/quick.json, both built and measured on this machine. bench/compare.py judges
+# every case on four verdicts (README, "CI regression gate"):
+#   counts      exact, from one `rotbench run --count-instructions` per side (callgrind's
+#               instructions and estimated cycles per point) and the static instructions of
+#               each case's native JIT code (GALLIVM_DEBUG=asm, bench/codegen.py --dump): any
+#               increase above 1% fails;
+#   throughput  raw points/s over GATE_ROUNDS timed processes a side, alternating (ABBA...), by
+#               a U test over the process medians, the copy kernels included;
+#   fraction    each case's fraction of the copy kernel in the same process, as before;
+#   accuracy    any larger max error.
+# Extra arguments go to the new side's `rotbench run` only (the test hooks of
+# scripts/measure-gate.sh).
+#   GATE_ROUNDS  timed processes per side (default 4)
+#   GATE_DIR     where the runs and the baseline's build go (default build/gate)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 export XDG_RUNTIME_DIR=${XDG_RUNTIME_DIR:-/tmp}
-source scripts/point-kernels.sh
+source scripts/gate-lib.sh
 rounds=${GATE_ROUNDS:-4}
 if ! [[ $rounds =~ ^[0-9]+$ ]] || [ "$rounds" -lt 2 ]; then
   echo "ci-gate: GATE_ROUNDS must be an integer >= 2 (each side is merged from its processes), not '$rounds'" >&2
   exit 2
 fi
-dir=${GATE_DIR:-build/gate}
+export GATE_DIR=${GATE_DIR:-build/gate}
+dir=$GATE_DIR
 new_bin=build/release/src/rotbench
+start=$SECONDS
 
 # The baseline's code is the commit that last wrote it (scripts/make-baseline.sh measures the
 # tree it is committed with), or this tree while a new baseline is not yet committed.
@@ -51,26 +58,32 @@ else
     GIT_CEILING_DIRECTORIES=$PWD/$dir cmake --build "$base_src/build" --target rotbench >/dev/null
   fi
 fi
-
-# Alternate the order (ABBA...) so that a drift over the gate's minutes falls on both sides.
 mkdir -p "$dir"
-base_runs=() new_runs=()
-suite=(run --quick --no-cpu --kernels "$point_kernels")
-for i in $(seq 1 "$rounds"); do
-  order=(base new)
-  [ $((i % 2)) = 0 ] && order=(new base)
-  for side in "${order[@]}"; do
-    if [ "$side" = base ]; then
-      "$base_bin" "${suite[@]}" --json "$dir/base$i.json" >/dev/null
-      base_runs+=("$dir/base$i.json")
-    else
-      "$new_bin" "${suite[@]}" --json "$dir/new$i.json" "$@" >/dev/null
-      new_runs+=("$dir/new$i.json")
-    fi
-  done
+
+# The exact counts do not depend on what else the machine runs: both sides count at once.
+gate_count base "$base_bin" & pids=($!)
+gate_count new "$new_bin" "$@" & pids+=($!)
+sides=(base new)
+for k in 0 1; do
+  if ! wait "${pids[$k]}"; then
+    echo "ci-gate: counting the ${sides[$k]} side failed:" >&2
+    tail -n 3 "$dir/${sides[$k]}-counts.log" >&2
+    exit 1
+  fi
 done
-/usr/bin/python3 bench/merge_runs.py "${base_runs[@]}" --out "$dir/base.json" >/dev/null
-/usr/bin/python3 bench/merge_runs.py "${new_runs[@]}" --out "$dir/new.json" >/dev/null
-echo "ci-gate: baseline ${base_commit:0:12} against this tree, $rounds processes each on this machine"
-/usr/bin/python3 bench/compare.py --threshold 0.10 --alpha 0.01 --families gpu --same-device \
-  "$dir/base.json" "$dir/new.json"
+echo "ci-gate: counted both sides in $((SECONDS - start)) s" >&2
+
+# Timed: alternate the order (ABBA...) so that a drift over the gate's minutes falls on both
+# sides.
+for i in $(seq 1 "$rounds"); do
+  if [ $((i % 2)) = 1 ]; then
+    gate_time base "$base_bin" "$i" || exit 1
+    gate_time new "$new_bin" "$i" "$@" || exit 1
+  else
+    gate_time new "$new_bin" "$i" "$@" || exit 1
+    gate_time base "$base_bin" "$i" || exit 1
+  fi
+done
+echo "ci-gate: baseline ${base_commit:0:12} against this tree, $rounds timed processes a side" \
+     "and one count a side, on this machine ($((SECONDS - start)) s)"
+gate_compare base new "$rounds"

@@ -14,6 +14,7 @@ ctest --preset release -j"$(nproc)"
 if [ "${ROTBENCH_SKIP_SANITIZERS:-0}" != 1 ]; then
   cmake --preset debug >/dev/null
   cmake --build --preset debug
-  # The 20M/64M-point cases are the release run's: under ASan they only repeat it, slower.
-  ctest --preset debug -j"$(nproc)" -E 'TwentyMillion|SixtyFourMillion|python_tools'
+  # The 20M/64M-point cases are the release run's: under ASan they only repeat it, slower;
+  # valgrind (cli_count) cannot run an ASan binary.
+  ctest --preset debug -j"$(nproc)" -E 'TwentyMillion|SixtyFourMillion|python_tools|cli_count'
 fi

@@ -9,7 +9,8 @@ cd "$(dirname "$0")/.."
 packages=(cmake ninja-build g++ pkg-config git
   libvulkan-dev mesa-vulkan-drivers vulkan-validationlayers vulkan-tools
   glslang-tools spirv-tools libglm-dev libbenchmark-dev libgtest-dev libgmock-dev
-  libcli11-dev nlohmann-json3-dev libstb-dev python3-matplotlib python3-numpy python3-scipy)
+  libcli11-dev nlohmann-json3-dev libstb-dev python3-matplotlib python3-numpy python3-scipy
+  valgrind)
 case "${1:-}" in
   "") ;;
   --lint) packages+=(clang-format clang-tidy) ;;

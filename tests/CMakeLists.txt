@@ -41,3 +41,8 @@ set_tests_properties(python_tools PROPERTIES TIMEOUT 300)
 add_test(NAME cli_lecture
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_lecture.py $<TARGET_FILE:rotbench>)
 set_tests_properties(cli_lecture PROPERTIES TIMEOUT 600 ENVIRONMENT "XDG_RUNTIME_DIR=/tmp")
+
+# `rotbench run --count-instructions` under valgrind: counts that repeat and grow with the work.
+add_test(NAME cli_count
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_count.py $<TARGET_FILE:rotbench>)
+set_tests_properties(cli_count PROPERTIES TIMEOUT 600 ENVIRONMENT "XDG_RUNTIME_DIR=/tmp")

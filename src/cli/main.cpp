@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli/points.hpp"
+#include "instruction_count.hpp"
 #include "lecture/experiments.hpp"
 #include "math/rotation_input.hpp"
 #include "suite.hpp"
@@ -45,8 +46,12 @@ struct RunFlags {
   std::string rotation;
   std::string matrix;
   std::string angle;
+  bool count_instructions = false;
+  // Test hooks (README, "CI regression gate"); hidden from --help.
   std::string slow_kernel;
   double slow_extra_work = 0;
+  std::uint32_t slow_frame_every = 0;
+  std::uint32_t slow_submits = 0;
   std::string inexact_kernel;
 };
 
@@ -154,8 +159,9 @@ void check_writable(const std::filesystem::path& path) {
   std::filesystem::remove(tmp);
 }
 
+// argv: the command line as given, the program's name first.
 int run_command(const RunFlags& f, const std::vector<std::string>& passthrough,
-                const std::string& command) {
+                const std::vector<std::string>& argv) {
   SuiteOptions options;
   options.context = {f.device, f.validation};
   // Each kernel brings its copy ceiling: every "% of copy" is measured in the same run.
@@ -179,6 +185,7 @@ int run_command(const RunFlags& f, const std::vector<std::string>& passthrough,
   }
   if (f.quick) {
     options.points = {1U << 20};
+    options.submission_points = 1U << 10;
   } else if (f.sweep) {
     for (std::size_t n = 1U << 12; n <= (1U << 26); n *= 4) options.points.push_back(n);
   } else {
@@ -207,48 +214,68 @@ int run_command(const RunFlags& f, const std::vector<std::string>& passthrough,
   options.slow_kernel = f.slow_kernel;
   options.slow_extra_work = f.slow_extra_work;
   options.inexact_kernel = f.inexact_kernel;
+  options.run.frame_repeat_every = f.slow_frame_every;
+  options.run.extra_submits = f.slow_submits;
   for (const std::string* hook : {&f.slow_kernel, &f.inexact_kernel}) {
     if (!hook->empty() && find_kernel(*hook) == nullptr) {
       throw Error(ExitCode::usage, "unknown kernel '" + *hook + "' in a test hook flag");
     }
   }
   if (!f.json.empty()) check_writable(f.json);
+  if (f.count_instructions && !counting_instructions()) {
+    // The counts are of CPU instructions: only a CPU implementation's work is one.
+    const vk::Context device(options.context);
+    if (device.info().type != "cpu") {
+      throw Error(ExitCode::usage, "--count-instructions counts a CPU driver's work, and device '" +
+                                       device.info().name + "' is a " + device.info().type +
+                                       " device");
+    }
+    return run_under_callgrind({argv.begin() + 1, argv.end()});
+  }
 
   Suite suite(options);
   std::printf("rotbench: device %u: %s (%s, Vulkan %s)%s\n", suite.device().index,
               suite.device().name.c_str(), suite.device().driver_info.c_str(),
               suite.device().api_version.c_str(), f.validation ? ", validation on" : "");
   suite.register_benchmarks();
+  std::string command = argv[0];
+  for (std::size_t i = 1; i < argv.size(); ++i) command += " " + argv[i];
   benchmark::AddCustomContext("rotbench_command", command);
 
-  const int repetitions = f.quick && !f.repetitions_given ? 10 : f.repetitions;
-  std::vector<std::string> args{"rotbench",
-                                "--benchmark_repetitions=" + std::to_string(repetitions),
-                                "--benchmark_display_aggregates_only=true"};
-  if (f.quick) args.emplace_back("--benchmark_enable_random_interleaving=true");
+  // A count is exact: one repetition of one iteration (Suite::register_benchmarks).
+  const int repetitions = counting_instructions()           ? 1
+                          : f.quick && !f.repetitions_given ? 10
+                                                            : f.repetitions;
+  std::vector<std::string> gb_args{"rotbench",
+                                   "--benchmark_repetitions=" + std::to_string(repetitions),
+                                   "--benchmark_display_aggregates_only=true"};
+  if (f.quick && !counting_instructions()) {
+    gb_args.emplace_back("--benchmark_enable_random_interleaving=true");
+  }
   // Google Benchmark times each iteration as one run, so with K runs per submission a case's
   // wall time is K times the time it counts: shorten its minimum (0.5 s, 0.05 s quick) to match.
   const bool min_time_given =
       std::any_of(passthrough.begin(), passthrough.end(),
                   [](const std::string& a) { return a.starts_with("--benchmark_min_time"); });
-  if (!min_time_given && (f.quick || f.runs_per_submit > 1)) {
+  if (!min_time_given && !counting_instructions() && (f.quick || f.runs_per_submit > 1)) {
     const double min_time = (f.quick ? 0.05 : 0.5) / f.runs_per_submit;
-    args.push_back("--benchmark_min_time=" + std::to_string(min_time));
+    gb_args.push_back("--benchmark_min_time=" + std::to_string(min_time));
   }
   const std::string tmp = f.json + ".tmp";
   if (!f.json.empty()) {
-    args.push_back("--benchmark_out=" + tmp);
-    args.emplace_back("--benchmark_out_format=json");
+    gb_args.push_back("--benchmark_out=" + tmp);
+    gb_args.emplace_back("--benchmark_out_format=json");
   }
-  args.insert(args.end(), passthrough.begin(), passthrough.end());
-  std::vector<char*> argv;
-  argv.reserve(args.size());
-  for (std::string& a : args) argv.push_back(a.data());
-  int argc = static_cast<int>(argv.size());
-  benchmark::Initialize(&argc, argv.data());
-  if (argc > 1)
-    throw Error(ExitCode::usage, std::string("unrecognized benchmark flag '") + argv[1] + "'");
-  TableReporter table(suite.cases());
+  gb_args.insert(gb_args.end(), passthrough.begin(), passthrough.end());
+  std::vector<char*> gb_argv;
+  gb_argv.reserve(gb_args.size());
+  for (std::string& a : gb_args) gb_argv.push_back(a.data());
+  int gb_argc = static_cast<int>(gb_argv.size());
+  benchmark::Initialize(&gb_argc, gb_argv.data());
+  if (gb_argc > 1) {
+    throw Error(ExitCode::usage, std::string("unrecognized benchmark flag '") + gb_argv[1] + "'");
+  }
+  TableReporter table(suite.cases(), counting_instructions());
   const std::size_t ran = benchmark::RunSpecifiedBenchmarks(&table);
   benchmark::Shutdown();
   if (!f.json.empty()) std::filesystem::rename(tmp, f.json);
@@ -328,7 +355,9 @@ int main_impl(int argc, char** argv) {
                 "enable the Khronos validation layer (also ROTBENCH_VALIDATION=1)");
   run->add_flag("--no-cpu", f.no_cpu, "skip the native CPU references");
   auto* quick =
-      run->add_flag("--quick", f.quick, "the CI suite: 2^20 points, 10 interleaved repetitions");
+      run->add_flag("--quick", f.quick,
+                    "the CI suite: 2^20 points (the copy kernels also at 2^10, where a run costs "
+                    "its submission), 10 interleaved repetitions");
   auto* sweep = run->add_flag("--sweep", f.sweep, "points 2^12 to 2^26 in powers of 4");
   quick->excludes(sweep);
   points->excludes(quick)->excludes(sweep);
@@ -344,7 +373,9 @@ int main_impl(int argc, char** argv) {
       ->check(CLI::Range(1, 4096));
   run->add_option("--fence-timeout-ms", f.fence_timeout_ms, "fail a case whose submit takes longer")
       ->check(CLI::Range(std::int64_t{0}, std::int64_t{3600000}));
-  run->add_option("--seed", f.seed);
+  run->add_option("--seed", f.seed,
+                  "seed of the random points and rotations (default 1): the same seed, the same "
+                  "inputs");
   run->add_option("--rotation", f.rotation,
                   "quaternion x,y,z,w of the 3D cases (w scalar; normalised if not unit)");
   auto* matrix =
@@ -352,13 +383,30 @@ int main_impl(int argc, char** argv) {
                       "rotation matrix of the 3D cases, 9 numbers row by row (must be a rotation)");
   matrix->excludes(run->get_option("--rotation"));
   run->add_option("--angle", f.angle, "angle in radians of the 2D cases");
+  run->add_flag("--count-instructions", f.count_instructions,
+                "count each case's work in CPU instructions and estimated cycles under valgrind's "
+                "callgrind instead of timing it (CPU drivers only; README, \"CI regression "
+                "gate\")");
+  // Test hooks of the regression gate: an empty group keeps them out of --help.
+  const std::string hooks;
   run->add_option("--slow-kernel", f.slow_kernel,
-                  "test hook: give this kernel --slow-extra-work more work");
+                  "test hook: give this kernel --slow-extra-work more work")
+      ->group(hooks);
   run->add_option("--slow-extra-work", f.slow_extra_work,
                   "fraction of the points dispatched again (1 = twice)")
-      ->check(CLI::Range(0.0, 10.0));
+      ->check(CLI::Range(0.0, 10.0))
+      ->group(hooks);
+  run->add_option("--slow-frame-every", f.slow_frame_every,
+                  "test hook: every K-th workgroup of every point kernel does its work twice")
+      ->check(CLI::Range(1, 1 << 20))
+      ->group(hooks);
+  run->add_option("--slow-submits", f.slow_submits,
+                  "test hook: this many empty submissions before every point-kernel run")
+      ->check(CLI::Range(1, 1000))
+      ->group(hooks);
   run->add_option("--inexact-kernel", f.inexact_kernel,
-                  "test hook: drop 8 mantissa bits of this kernel's rotation");
+                  "test hook: drop 8 mantissa bits of this kernel's rotation")
+      ->group(hooks);
   const std::string first = argc > 1 ? argv[1] : "";
   if (!first.empty() && first[0] != '-' && first != "devices" && first != "kernels" &&
       first != "run" && first != "lecture") {
@@ -394,9 +442,7 @@ int main_impl(int argc, char** argv) {
     if (e.rfind("--benchmark_", 0) != 0)
       throw Error(ExitCode::usage, "unknown argument '" + e + "'");
   }
-  std::string command;
-  for (int i = 0; i < argc; ++i) command += (i > 0 ? " " : "") + std::string(argv[i]);
-  return run_command(f, extras, command);
+  return run_command(f, extras, std::vector<std::string>(argv, argv + argc));
 }
 
 }  // namespace

@@ -23,9 +23,9 @@ vk::ComputePipeline point_pipeline(const vk::Context& context, const Kernel& ker
                                    const RunOptions& options) {
   const vk::DeviceInfo& info = context.info();
   check_build(info, options);
-  const vk::Specialization specialization{options.variant.workgroup_size,
-                                          options.variant.points_per_invocation,
-                                          shape_of(layout, kernel.dim).stride, info.subgroup_size};
+  const vk::Specialization specialization{
+      options.variant.workgroup_size, options.variant.points_per_invocation,
+      shape_of(layout, kernel.dim).stride, info.subgroup_size, options.frame_repeat_every};
   return {context,
           kernel.spirv.build(options.addressing, options.storage),
           specialization,
@@ -87,6 +87,11 @@ KernelRun::KernelRun(const vk::Context& context, const Kernel& kernel, Layout la
   if (count == 0) throw Error(ExitCode::usage, "a kernel run needs at least one point");
   if (options.runs_per_submit == 0)
     throw Error(ExitCode::usage, "runs per submission must be >= 1");
+  if (options.extra_submits > 0) {
+    empty_commands_ = allocate_commands(context);
+    empty_commands_.begin(::vk::CommandBufferBeginInfo());
+    empty_commands_.end();
+  }
 }
 
 void KernelRun::set_points(std::span<const glm::vec3> points) {
@@ -224,8 +229,14 @@ void KernelRun::bind_ranges(std::span<const Dispatch> dispatches) {
 
 Timing KernelRun::run() {
   if (!recorded_) record();
-  Timing t = timed_submit(context_, fence_, commands_, queries_, options_.fence_timeout,
-                          case_name(kernel_, layout_, count_));
+  const std::string name = case_name(kernel_, layout_, count_);
+  const auto start = std::chrono::steady_clock::now();
+  for (std::uint32_t k = 0; k < options_.extra_submits; ++k) {
+    submit_and_wait(context_, fence_, empty_commands_, options_.fence_timeout,
+                    "in an extra submission", name);
+  }
+  Timing t = timed_submit(context_, fence_, commands_, queries_, options_.fence_timeout, name);
+  t.host_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   const double repeats = options_.runs_per_submit;
   if (t.device_seconds) *t.device_seconds /= repeats;
   t.host_seconds /= repeats;

@@ -37,9 +37,17 @@ struct RunOptions {
   // each repeat ordered after the last by a barrier, so one submission and one fence wait serve
   // them all; run() reports the time per repeat.
   std::uint32_t runs_per_submit = 1;
-  // Test hook for the regression gate: dispatch this fraction of the points again after the
-  // real work (1.0 does the work twice, 0.1 adds 10%). Results are unchanged.
+  // Test hooks for the regression gate (README, "CI regression gate"); results are unchanged.
+  // extra_work: dispatch this fraction of the points again after the real work (1.0 does the
+  // work twice, 0.1 adds 10%): one kernel's device work slowed.
   double extra_work = 0.0;
+  // frame_repeat_every: in the kernel frame, every K-th workgroup processes its points twice
+  // (shaders/lib/points.glsl, FRAME_REPEAT_EVERY), 1/K more device work for every kernel the
+  // copy included: a slowdown of the shared path. 0 is off.
+  std::uint32_t frame_repeat_every = 0;
+  // extra_submits: this many empty submissions, each waited for, before every run's own: a
+  // slowdown of the host's submission path, inside the host time a run reports.
+  std::uint32_t extra_submits = 0;
   // Test hooks that force the large-run paths at small sizes: 0 keeps the device's limits
   // (maxComputeWorkGroupCount, maxMemoryAllocationSize).
   std::size_t max_points_per_dispatch = 0;
@@ -106,6 +114,7 @@ class KernelRun {
   ::vk::raii::DescriptorPool descriptor_pool_{nullptr};
   std::vector<::vk::raii::DescriptorSet> descriptor_sets_;
   ::vk::raii::CommandBuffer commands_;
+  ::vk::raii::CommandBuffer empty_commands_{nullptr};  // for options_.extra_submits
   ::vk::raii::QueryPool queries_;
   ::vk::raii::Fence fence_;
   bool recorded_ = false;

@@ -39,6 +39,8 @@ namespace {
                                    sizeof(std::uint32_t)),
       ::vk::SpecializationMapEntry(3, offsetof(Specialization, subgroup_size),
                                    sizeof(std::uint32_t)),
+      ::vk::SpecializationMapEntry(4, offsetof(Specialization, frame_repeat_every),
+                                   sizeof(std::uint32_t)),
   };
   const ::vk::SpecializationInfo info(static_cast<std::uint32_t>(entries.size()), entries.data(),
                                       sizeof(Specialization), &specialization);

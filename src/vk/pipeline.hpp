@@ -38,6 +38,7 @@ struct Specialization {
   std::uint32_t points_per_invocation = 4;  // id 1
   std::uint32_t point_stride = 4;           // id 2
   std::uint32_t subgroup_size = 8;          // id 3: read by the subgroup-uniform build only
+  std::uint32_t frame_repeat_every = 0;     // id 4: the point frame's test hook, 0 = off
 };
 
 // The storage-buffer arrays of points.glsl's descriptor build: binding 0 src[3], binding 1

@@ -24,12 +24,16 @@ FORBIDDEN = ("Sanitizer", "Traceback", "terminate called", "Segmentation", "core
 
 def write_files(tmp):
     """The input files the table names, built from the synthetic-run fixtures."""
-    good, _ = fixtures.build(fixtures.suite(kernels=("mat3", "complex")))
+    specs = fixtures.suite(kernels=("mat3", "complex"))
+    good, _ = fixtures.build(specs)
     other, _ = fixtures.build(fixtures.suite(kernels=("quat_fast",), layouts=("padded",), points=(4096,)))
     noceiling = dict(good, benchmarks=[b for b in good["benchmarks"] if "/copy" not in b["name"]])
     files = {name: os.path.join(tmp, name + ".json") for name in
-             ("good", "other", "empty", "truncated", "notjson", "schema", "noceiling")}
+             ("good", "other", "empty", "truncated", "notjson", "schema", "noceiling", "counts",
+              "counts512")}
     fixtures.write(files["good"], good)
+    fixtures.write(files["counts"], fixtures.counts(specs))
+    fixtures.write(files["counts512"], fixtures.counts(specs, context={"rotbench_isa": "avx512f"}))
     fixtures.write(files["other"], other)
     fixtures.write(files["noceiling"], noceiling)
     text = open(files["good"]).read()

@@ -37,6 +37,7 @@ DEFAULT_CONTEXT = {
     "rotbench_float_controls": "denorm-preserve",
     "rotbench_lp_num_threads": "2",
     "rotbench_cpu_model": "Synthetic CPU @ 2.1GHz",
+    "rotbench_isa": "avx512f",
     "rotbench_compiler": "GCC 12.2.0",
     "rotbench_build_type": "Release",
     "rotbench_git_commit": "0123456789abcdef",
@@ -115,25 +116,64 @@ def modify(specs, kernel, family="gpu", **changes):
             for s in specs]
 
 
-def build(specs, reps=5, noise=0.02, seed=0, scale=1.0, slow=None, context=None):
+def build(specs, reps=5, noise=0.02, seed=0, scale=1.0, slow=None, context=None,
+          processes=1, drift=0.0):
     """A Google-Benchmark-shaped document and its per-repetition bytes/s samples.
 
     `scale` multiplies every throughput (a slower process); `slow` maps a kernel name
-    ("mat3", every family) or "family/kernel" ("gpu/mat3") to an extra factor for it; `noise` is the relative standard deviation of
-    independent Gaussian noise on each repetition.
+    ("mat3", every family) or "family/kernel" ("gpu/mat3") to an extra factor for it; `noise`
+    is the relative standard deviation of independent Gaussian noise on each repetition.
+    With `processes` > 1 the repetitions come from that many processes, as
+    bench/merge_runs.py writes them (`process_index`), each process's throughput scaled by one
+    factor exp(drift * N(0, 1)) for all its benchmarks: the drift between processes that a
+    shared machine shows.
     """
     rng = np.random.default_rng(seed)
     slow = slow or {}
+    process_of = np.arange(reps) * processes // reps
+    process_scale = np.exp(drift * rng.standard_normal(processes))
     entries, samples = [], {}
     for family_index, spec in enumerate(specs):
         factor = slow.get(f"{spec.family}/{spec.kernel}", slow.get(spec.kernel, 1.0))
         mean = FAMILY_CEILING[spec.family] * spec.fraction * scale * factor
-        bps = mean * (1.0 + noise * rng.standard_normal(reps))
+        bps = mean * process_scale[process_of] * (1.0 + noise * rng.standard_normal(reps))
         samples[spec.run_name] = bps
-        entries += _entries(spec, bps, family_index)
+        entries += _entries(spec, bps, family_index,
+                            process_of if processes > 1 else None)
     ctx = dict(DEFAULT_CONTEXT, **(context or {}))
     doc = {"context": dict(_gbench_context(), **ctx), "benchmarks": entries}
     return doc, samples
+
+
+#: Counted instructions per point of each kernel in the synthetic count runs.
+KERNEL_INSTRUCTIONS = {"copy": 40.0, "copy2": 28.0, "mat3": 50.0, "quat_fast": 51.0,
+                       "quat_exact": 51.0, "complex": 31.0, "mat2": 33.0}
+
+
+def counts(specs, more=None, context=None):
+    """A `rotbench run --count-instructions` document of the device cases of `specs`: one
+    repetition each, instructions and estimated cycles per point, the ISA in the context.
+    `more` maps a kernel to a factor on its counts."""
+    more = more or {}
+    doc, _ = build([s for s in specs if s.family == "gpu"], reps=1, noise=0.0,
+                   context=dict({"rotbench_isa": "avx2",
+                                 "rotbench_instruction_counter": "callgrind (synthetic)"},
+                                **(context or {})))
+    for entry in doc["benchmarks"]:
+        kernel = entry["run_name"].split("/")[1]
+        instructions = KERNEL_INSTRUCTIONS[kernel] * more.get(kernel, 1.0)
+        entry["instructions_per_point"] = instructions
+        entry["estimated_cycles_per_point"] = 1.5 * instructions
+    return doc
+
+
+def jit_counts(specs, more=None, isa="avx512f"):
+    """A bench/codegen.py --dump document of the device cases of `specs`."""
+    more = more or {}
+    cases = {f"{s.family}/{s.kernel}/{s.layout}/{s.points}":
+             {"total": int(round(10 * KERNEL_INSTRUCTIONS[s.kernel] * more.get(s.kernel, 1.0)))}
+             for s in specs if s.family == "gpu"}
+    return {"context": dict(DEFAULT_CONTEXT, rotbench_isa=isa), "cases": cases}
 
 
 def _gbench_context():
@@ -152,7 +192,7 @@ def _counters(spec, bps):
             "e2e_seconds": spec.points * bpp / bps * 3}
 
 
-def _entries(spec, bps, family_index):
+def _entries(spec, bps, family_index, process_of=None):
     """R iteration entries then mean/median/stddev/cv aggregates, as libbenchmark does."""
     common = {"family_index": family_index, "per_family_instance_index": 0,
               "run_name": spec.run_name, "repetitions": len(bps), "threads": 1}
@@ -162,10 +202,12 @@ def _entries(spec, bps, family_index):
                          "repetition_index": index, "iterations": 100,
                          "real_time": spec.points / value * 1e9, "cpu_time": 1e3,
                          "time_unit": "ns"}, **_counters(spec, float(value))))
+        if process_of is not None:
+            out[-1]["process_index"] = int(process_of[index])
     spread = float(np.std(bps, ddof=1)) if len(bps) > 1 else 0.0
     stats = {"mean": np.mean(bps), "median": np.median(bps), "stddev": spread}
     for name, value in stats.items():
-        counters = _counters(spec, float(value))
+        counters = _counters(spec, float(value) if name != "stddev" else 1.0)
         if name == "stddev":  # libbenchmark takes the stddev of every counter: zeros/NaN
             counters = {k: (float("nan") if k == "max_abs_err" else 0.0) for k in counters}
             counters["bytes_per_second"] = float(value)

@@ -52,6 +52,38 @@ class Functions(unittest.TestCase):
         self.assertEqual(jumps, [False] * 9 + [True, False])
 
 
+# A run's stderr with GALLIVM_DEBUG=asm: rotbench names each pipeline before llvmpipe prints
+# its functions; the second case's kernel compiles twice (a pipeline made again), and a progress
+# line falls between.
+RUN_DUMP = """\
+rotbench: pipeline gpu/copy/soa/64
+cs_variant:
+     0:\tmovl\t%eax, %ebx
+cs_co_variant:
+     0:\tvpgatherqd\t(%r10,%zmm3), %ymm4 {%k2}
+     9:\tvpscatterqd\t%ymm4, (%r11,%zmm3) {%k2}
+cs_co_variant.resume:
+     0:\tretq
+[1/2] gpu/copy/soa/64: 0.1 ms
+rotbench: pipeline gpu/mat3/soa/64
+cs_co_variant:
+     0:\tvmulps\t%ymm5, %ymm7, %ymm8
+     5:\tvaddps\t%ymm5, %ymm7, %ymm8
+     a:\tvpscatterqd\t%ymm4, (%r11,%zmm3) {%k2}
+cs_co_variant:
+     0:\tvmulps\t%ymm5, %ymm7, %ymm8
+"""
+
+
+class FunctionsByCase(unittest.TestCase):
+    def test_each_case_gets_the_first_compute_function_after_its_line(self):
+        bodies = codegen.functions_by_case(RUN_DUMP)
+        self.assertEqual(sorted(bodies), ["gpu/copy/soa/64", "gpu/mat3/soa/64"])
+        self.assertEqual([m for m, _ in bodies["gpu/copy/soa/64"]], ["vpgatherqd", "vpscatterqd"])
+        counts = codegen.count(bodies["gpu/mat3/soa/64"])
+        self.assertEqual((counts["total"], counts["FP arithmetic"], counts["scatter"]), (3, 2, 1))
+
+
 class Float16(unittest.TestCase):
     def test_16_bit_lane_accesses_are_scalar_memory_and_conversions_their_own_class(self):
         self.assertEqual(codegen.classify("vpinsrw", "$3, (%rax,%rcx,2), %xmm4, %xmm4"),

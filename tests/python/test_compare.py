@@ -13,8 +13,12 @@ import fixtures as fx
 ALL_FAMILIES = ("gpu", "cpu_simd", "cpu_glm", "cpu_copy")
 
 
+COLUMNS = ("counts", "throughput", "fraction", "accuracy")
+
+
 def table(stdout: str) -> dict:
-    """run_name -> {'change': float or None, 'verdict': str} parsed from the printed table."""
+    """run_name -> {column: verdict, column + ' text': cell, 'regression': text} from the
+    printed table; a verdict is the first word of its cell."""
     rows = {}
     lines = stdout.splitlines()
     start = next(i for i, line in enumerate(lines) if line.startswith("benchmark "))
@@ -22,9 +26,17 @@ def table(stdout: str) -> dict:
         if line.startswith("legend:"):
             break
         cells = re.split(r"\s{2,}", line.strip())
-        change = None if cells[3] == "-" else float(cells[3])
-        rows[cells[0]] = {"change": change, "verdict": cells[5]}
+        row = {"regression": cells[-1]}
+        for column, cell in zip(COLUMNS, cells[1:]):
+            row[column] = cell.split()[0]
+            row[column + " text"] = cell
+        rows[cells[0]] = row
     return rows
+
+
+def change_of(cell: str) -> float:
+    """The relative change, in percent, that a throughput or fraction cell shows."""
+    return float(re.search(r" ([+-][0-9.]+)% ", cell).group(1))
 
 
 class CompareCase(unittest.TestCase):
@@ -42,21 +54,32 @@ class CompareCase(unittest.TestCase):
         new = fx.write(self.path("new.json"), new_doc)
         return fx.run_script("compare.py", base, new, *args)
 
-    def assert_gate(self, result, status, slower=(), accuracy=()):
-        """Exit status and exactly the expected regressions; every other row is benign."""
+    def assert_gate(self, result, status, slower=(), accuracy=(), raw=(), more=()):
+        """Exit status and exactly the expected regressions: `slower` on the fraction, `raw`
+        on throughput (names, or SUITE for the geometric-mean row), `more` on the counts."""
         self.assertEqual(result.returncode, status, result.stdout + result.stderr)
         self.assertEqual(result.stderr, "")
         rows = table(result.stdout)
         for name, row in rows.items():
-            verdicts = set(row["verdict"].split("+"))
-            self.assertEqual("SLOWER" in verdicts, name in slower, f"{name}: {row}")
-            self.assertEqual("ACCURACY" in verdicts, name in accuracy, f"{name}: {row}")
-            if name not in slower and name not in accuracy:
-                self.assertIn(row["verdict"], ("ok", "ceiling", "faster"), name)
-        regressions = len(set(slower) | set(accuracy))
+            expected = {"fraction": "SLOWER" if name in slower else None,
+                        "accuracy": "ACCURACY" if name in accuracy else None,
+                        "throughput": "SLOWER" if name in raw else None,
+                        "counts": "MORE" if name in more else None}
+            for column, verdict in expected.items():
+                got = row.get(column, "-")
+                if verdict:
+                    self.assertEqual(got, verdict, f"{name} {column}: {row}")
+                else:
+                    self.assertIn(got, ("ok", "-", "faster", "same", "fewer"),
+                                  f"{name} {column}: {row}")
+        cases = len([name for name in rows if name != SUITE])
+        regressions = len(set(slower) | set(accuracy) | set(raw) | set(more))
         self.assertRegex(result.stdout.splitlines()[-1],
-                         rf"^compare: {len(rows)} benchmarks, {regressions} regressions?\b")
+                         rf"^compare: {cases} benchmarks, {regressions} regressions?\b")
         return rows
+
+
+SUITE = "all cases (geometric mean)"
 
 
 def run_name(family, kernel, layout="soa", points=1 << 20):
@@ -83,17 +106,49 @@ class SameDistribution(CompareCase):
         copy_name = run_name("gpu", "copy")
         new["benchmarks"] = [e for e in new["benchmarks"] if not (
             e["run_name"] == copy_name and e.get("repetition_index", 0) >= 3)]
-        self.assert_gate(self.compare(base, new), 1, slower={run_name("gpu", "mat3")})
+        self.assert_gate(self.compare(base, new), 1, slower={run_name("gpu", "mat3")},
+                         raw={run_name("gpu", "mat3")})
 
-    def test_uniform_slowdown_including_ceiling_is_not_a_regression(self):
+    def test_process_drift_without_a_change_passes(self):
+        # Four processes a side whose throughput drifts by 15% (sigma) between processes, all
+        # benchmarks of a process alike: the raw verdict judges process medians, not the 40
+        # repetitions as if independent.
+        specs = fx.suite(families=ALL_FAMILIES)
+        for seeds in ((1, 2), (3, 4), (5, 6), (7, 8)):
+            with self.subTest(seeds=seeds):
+                base, _ = fx.build(specs, reps=40, processes=4, drift=0.15, seed=seeds[0])
+                new, _ = fx.build(specs, reps=40, processes=4, drift=0.15, seed=seeds[1])
+                self.assert_gate(self.compare(base, new), 0)
+
+
+class UniformSlowdowns(CompareCase):
+    """A change that slows every kernel alike, the copy ceiling with them, leaves every fraction
+    of copy as it was: only raw throughput and the counts can see it."""
+
+    def test_every_kernel_twice_as_slow_is_slower_in_throughput(self):
         specs = fx.suite(families=ALL_FAMILIES)
         base, _ = fx.build(specs, seed=1)
         new, _ = fx.build(specs, seed=2, scale=0.5)
-        rows = self.assert_gate(self.compare(base, new), 0)
-        ceilings = [r for r in rows.values() if r["verdict"] == "ceiling"]
-        self.assertTrue(ceilings)
-        for row in ceilings:  # the raw drop is visible, it just does not gate
-            self.assertLess(row["change"], -40.0)
+        names = set(table(self.compare(base, base).stdout)) - {SUITE}
+        rows = self.assert_gate(self.compare(base, new), 1, raw=names | {SUITE})
+        for name in names:
+            self.assertLess(change_of(rows[name]["throughput text"]), -40.0, name)
+            if rows[name]["fraction"] != "-":  # the ceilings have no fraction
+                self.assertEqual(rows[name]["fraction"], "ok", name)
+
+    def test_twice_as_slow_over_drifting_processes(self):
+        specs = fx.suite(families=("gpu",), layouts=("padded", "soa"))
+        base, _ = fx.build(specs, reps=40, processes=4, drift=0.15, seed=1)
+        new, _ = fx.build(specs, reps=40, processes=4, drift=0.15, seed=2, scale=0.5)
+        names = set(table(self.compare(base, base).stdout)) - {SUITE}
+        self.assert_gate(self.compare(base, new), 1, raw=names | {SUITE})
+
+    def test_ten_percent_uniform_is_below_the_raw_threshold(self):
+        # What the timed verdicts cannot tell from drift; the counts verdict sees it (Counts).
+        specs = fx.suite(families=("gpu",))
+        base, _ = fx.build(specs, reps=40, processes=4, drift=0.15, seed=1)
+        new, _ = fx.build(specs, reps=40, processes=4, drift=0.15, seed=2, scale=0.9)
+        self.assert_gate(self.compare(base, new), 0)
 
 
 class Machines(CompareCase):
@@ -154,8 +209,9 @@ class Slowdowns(CompareCase):
         specs = fx.suite(families=ALL_FAMILIES)
         base, _ = fx.build(specs, seed=1)
         new, _ = fx.build(specs, seed=2, slow={"gpu/mat3": 0.5})
-        rows = self.assert_gate(self.compare(base, new), 1, slower={run_name("gpu", "mat3")})
-        self.assertLess(rows[run_name("gpu", "mat3")]["change"], -40.0)
+        rows = self.assert_gate(self.compare(base, new), 1, slower={run_name("gpu", "mat3")},
+                                raw={run_name("gpu", "mat3")})
+        self.assertLess(change_of(rows[run_name("gpu", "mat3")]["fraction text"]), -40.0)
 
     def test_ten_percent_slower_with_three_percent_noise_and_ten_repetitions(self):
         specs = fx.suite(families=("gpu", "cpu_simd"))
@@ -168,16 +224,17 @@ class Slowdowns(CompareCase):
         base, _ = fx.build(specs, seed=1)
         new, _ = fx.build(specs, seed=2, slow={"gpu/complex": 1.5})
         rows = self.assert_gate(self.compare(base, new), 0)
-        self.assertEqual(rows[run_name("gpu", "complex")]["verdict"], "faster")
+        self.assertEqual(rows[run_name("gpu", "complex")]["fraction"], "faster")
 
     def test_families_filter_ignores_other_families(self):
         specs = fx.suite(families=("gpu", "cpu_simd"))
         base, _ = fx.build(specs, seed=1)
         new, _ = fx.build(specs, seed=2, slow={"cpu_simd/mat3": 0.5})
-        self.assert_gate(self.compare(base, new), 1, slower={run_name("cpu_simd", "mat3")})
+        self.assert_gate(self.compare(base, new), 1, slower={run_name("cpu_simd", "mat3")},
+                         raw={run_name("cpu_simd", "mat3")})
         rows = self.assert_gate(self.compare(base, new, "--families", "gpu"), 0)
         self.assertTrue(rows)
-        self.assertTrue(all(name.startswith("gpu/") for name in rows))
+        self.assertTrue(all(name.startswith("gpu/") for name in rows if name != SUITE))
 
     def test_too_few_repetitions_is_flagged(self):
         specs = fx.suite()
@@ -185,8 +242,87 @@ class Slowdowns(CompareCase):
         new, _ = fx.build(specs, reps=3, seed=2, slow={"gpu/mat3": 0.5})
         result = self.compare(base, new)
         self.assertEqual(result.returncode, 0)  # the test cannot reach alpha with 3 vs 3
-        self.assertIn("cannot reach p < 0.05", result.stdout)
-        self.assertEqual(table(result.stdout)[run_name("gpu", "mat3")]["verdict"], "noisy")
+        self.assertIn("fraction test cannot reach p < 0.05", result.stdout)
+        self.assertEqual(table(result.stdout)[run_name("gpu", "mat3")]["fraction"], "noisy")
+
+
+class Counts(CompareCase):
+    """Exact counts fail on any increase beyond 1%, with no statistics."""
+
+    def setUp(self):
+        super().setUp()
+        self.specs = fx.suite(layouts=("padded", "soa"))
+        self.timed, _ = fx.build(self.specs, reps=10, seed=1)
+
+    def gate(self, base_counts, new_counts, base_jit=None, new_jit=None):
+        args = ["--counts", fx.write(self.path("base-counts.json"), base_counts),
+                fx.write(self.path("new-counts.json"), new_counts)]
+        if base_jit is not None:
+            args += ["--jit", fx.write(self.path("base-jit.json"), base_jit),
+                     fx.write(self.path("new-jit.json"), new_jit)]
+        return self.compare(self.timed, self.timed, *args)
+
+    def kernel_rows(self, kernel):
+        return {run_name("gpu", kernel, layout) for layout in ("padded", "soa")}
+
+    def test_unchanged_counts_pass(self):
+        doc = fx.counts(self.specs)
+        rows = self.assert_gate(self.gate(doc, doc), 0)
+        self.assertEqual(rows[run_name("gpu", "mat3")]["counts"], "same")
+
+    def test_two_percent_more_instructions_is_a_regression(self):
+        result = self.gate(fx.counts(self.specs), fx.counts(self.specs, more={"quat_fast": 1.02}))
+        rows = self.assert_gate(result, 1, more=self.kernel_rows("quat_fast"))
+        self.assertIn("instr 52.02 +2.00%", rows[run_name("gpu", "quat_fast")]["counts text"])
+
+    def test_every_kernel_slowed_alike_is_caught_by_counts(self):
+        # The copy ceiling too: what the fraction of copy cancels.
+        slower = {kernel: 1.1 for kernel in fx.KERNEL_INSTRUCTIONS}
+        result = self.gate(fx.counts(self.specs), fx.counts(self.specs, more=slower))
+        names = set(table(result.stdout)) - {SUITE}
+        self.assert_gate(result, 1, more=names)
+
+    def test_half_a_percent_is_within_the_threshold(self):
+        result = self.gate(fx.counts(self.specs), fx.counts(self.specs, more={"mat3": 1.005}))
+        self.assert_gate(result, 0)
+
+    def test_fewer_instructions_pass(self):
+        result = self.gate(fx.counts(self.specs), fx.counts(self.specs, more={"complex": 0.9}))
+        rows = self.assert_gate(result, 0)
+        self.assertEqual(rows[run_name("gpu", "complex")]["counts"], "fewer")
+
+    def test_more_jit_instructions_is_a_regression(self):
+        doc = fx.counts(self.specs)
+        result = self.gate(doc, doc, fx.jit_counts(self.specs),
+                           fx.jit_counts(self.specs, more={"mat3": 1.05}))
+        rows = self.assert_gate(result, 1, more=self.kernel_rows("mat3"))
+        self.assertIn("jit 525 +5.00%", rows[run_name("gpu", "mat3")]["counts text"])
+
+    def test_a_file_without_counts_is_bad_input(self):
+        timed = fx.write(self.path("timed.json"), self.timed)
+        counted = fx.write(self.path("counted.json"), fx.counts(self.specs))
+        result = self.compare(self.timed, self.timed, "--counts", counted, timed)
+        fx.assert_bad_input(self, result, timed)
+        self.assertIn("has no instructions_per_point", result.stderr)
+
+    def test_counts_of_another_instruction_set_are_bad_input(self):
+        other = fx.counts(self.specs, context={"rotbench_isa": "avx512f"})
+        result = self.gate(fx.counts(self.specs), other)
+        fx.assert_bad_input(self, result, self.path("new-counts.json"))
+        self.assertIn("rotbench_isa 'avx512f'", result.stderr)
+
+    def test_counts_of_another_cpu_are_bad_input(self):
+        other = fx.counts(self.specs, context={"rotbench_cpu_model": "Other CPU"})
+        result = self.gate(fx.counts(self.specs), other)
+        fx.assert_bad_input(self, result, self.path("new-counts.json"))
+        self.assertIn("rotbench_cpu_model 'Other CPU'", result.stderr)
+
+    def test_counts_of_other_cases_name_the_missing_ones(self):
+        fewer = fx.counts([s for s in self.specs if s.kernel != "complex"])
+        result = self.gate(fx.counts(self.specs), fewer)
+        fx.assert_bad_input(self, result, self.path("new-counts.json"))
+        self.assertIn("lacks 2 benchmarks of", result.stderr)
+        self.assertIn("gpu/complex/padded/1048576", result.stderr)
 
 
 class Accuracy(CompareCase):
@@ -221,7 +357,7 @@ class Accuracy(CompareCase):
         name = run_name("gpu", "mat3")
         result = self.compare(base, fx.fail(new, name, "VK_ERROR_DEVICE_LOST"))
         self.assertEqual(result.returncode, 1, result.stdout + result.stderr)
-        self.assertEqual(table(result.stdout)[name]["verdict"], "ERROR")
+        self.assertEqual(table(result.stdout)[name]["accuracy"], "ERROR")
 
 
 class BadInput(CompareCase):
@@ -291,6 +427,16 @@ class BadInput(CompareCase):
         base = fx.write(self.path("base.json"), broken)
         new = fx.write(self.path("new.json"), good)
         fx.assert_bad_input(self, fx.run_script("compare.py", base, new), base)
+
+    def test_other_benchmark_sets_name_the_missing_ones(self):
+        good = self.good()
+        name = run_name("gpu", "quat_fast")
+        fewer = dict(good, benchmarks=[e for e in good["benchmarks"] if e["run_name"] != name])
+        base = fx.write(self.path("base.json"), good)
+        new = fx.write(self.path("new.json"), fewer)
+        result = fx.run_script("compare.py", base, new)
+        fx.assert_bad_input(self, result, new)
+        self.assertIn(f"lacks 1 benchmark of {base}: {name}", result.stderr)
 
     def test_usage_error_is_one_line(self):
         result = fx.run_script("compare.py", "only-one.json")

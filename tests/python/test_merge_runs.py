@@ -40,6 +40,22 @@ class MergeRuns(unittest.TestCase):
         got = rj.fraction_of_ceiling(bench, merged.benchmarks[ceiling.run_name])
         np.testing.assert_allclose(got, expected, rtol=1e-12)
 
+    def test_each_repetition_names_its_process(self):
+        docs = [fx.build(SPECS, reps=3, seed=k)[0] for k in range(3)]
+        paths = [fx.write(self.path(f"{k}.json"), doc) for k, doc in enumerate(docs)]
+        result = fx.run_script("merge_runs.py", *paths[:2], "--out", self.path("ab.json"))
+        self.assertEqual(result.returncode, 0, result.stderr)
+        # A merged file merged again keeps its processes apart.
+        result = fx.run_script("merge_runs.py", self.path("ab.json"), paths[2],
+                               "--out", self.path("abc.json"))
+        self.assertEqual(result.returncode, 0, result.stderr)
+        bench = rj.load_run(self.path("abc.json")).benchmarks[fx.Spec("gpu", "mat3").run_name]
+        self.assertEqual(bench.samples("process_index").tolist(), [0, 0, 0, 1, 1, 1, 2, 2, 2])
+        expected = [np.median(fx.build(SPECS, reps=3, seed=k)[1][bench.run_name])
+                    for k in range(3)]
+        np.testing.assert_allclose(bench.process_medians("points_per_second") * 24, expected,
+                                   rtol=1e-12)
+
     def test_runs_of_other_benchmarks_are_refused(self):
         doc_a, _ = fx.build(SPECS, seed=1)
         doc_b, _ = fx.build(fx.suite(kernels=("mat3",), families=("gpu",), layouts=("soa",)), seed=2)

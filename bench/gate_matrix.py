@@ -1,0 +1,141 @@
+#!/usr/bin/python3
+"""The CI gate's detection matrix: how often each injected regression was caught, and how.
+
+Usage: gate_matrix.py TRIALS_FOLDER --out DETECTION.md
+
+TRIALS_FOLDER is what scripts/measure-gate.sh writes: configs.json (each new side's name, the
+kernel its injection affects, `*` for every kernel, and its flags) and one `compare.py --json`
+file per round and new side, r<round>-<name>.json. A trial catches an injection when the gate
+fails with a regression on a case the injection affects; a regression on any other case is a
+false alarm (every case, for the unchanged side). Writes the Markdown atomically; bad input: one
+stderr line, exit status 2.
+"""
+from __future__ import annotations
+
+import glob
+import os
+import re
+import sys
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import rotbench_json as rj  # noqa: E402
+
+PROG = "gate_matrix.py"
+VERDICTS = ("counts", "throughput", "fraction", "accuracy")
+COUNTS = ("instr", "cycles", "jit")
+
+
+SUITE_ROW = "all cases (geometric mean)"  # compare.py's row over every case
+
+
+def affects(config: dict, row_name: str) -> bool:
+    kernel = config["affected"]
+    return kernel == "*" or f"/{kernel}/" in row_name or row_name == SUITE_ROW
+
+
+def load(folder: str):
+    configs = rj.read_json(os.path.join(folder, "configs.json"))
+    if not isinstance(configs, dict) or not isinstance(configs.get("configs"), list):
+        raise rj.BadInput(folder, "configs.json has no 'configs' list")
+    trials = {}
+    for path in sorted(glob.glob(os.path.join(folder, "r*-*.json"))):
+        match = re.match(r"^r(\d+)-(.+)\.json$", os.path.basename(path))
+        doc = rj.read_json(path)
+        if not match or not isinstance(doc, dict) or not isinstance(doc.get("rows"), list):
+            raise rj.BadInput(path, "not a compare.py --json file of a round")
+        trials.setdefault(match.group(2), []).append(doc)
+    missing = [c["name"] for c in configs["configs"] if c["name"] not in trials]
+    if missing:
+        raise rj.BadInput(folder, f"no trials of {', '.join(missing)}")
+    return configs, trials
+
+
+def tally(config: dict, docs: list) -> dict:
+    """Per trial: failed, caught (an affected row regressed), by which verdicts, false alarms."""
+    out = {"trials": len(docs), "failed": 0, "caught": 0, "false_alarms": 0,
+           "false_rows": set(), **{v: 0 for v in VERDICTS}}
+    for doc in docs:
+        flagged = [row for row in doc["rows"] if row["regressions"]]
+        out["failed"] += bool(flagged)
+        hit = [row for row in flagged if config["affected"] != "-" and affects(config, row["name"])]
+        out["caught"] += bool(hit)
+        for verdict in VERDICTS:
+            out[verdict] += any(r.startswith(verdict + " ") for row in hit
+                                for r in row["regressions"])
+        wrong = [row for row in flagged if row not in hit]
+        out["false_alarms"] += len(wrong)
+        out["false_rows"].update(f"{row['name'].split('/manual_time')[0]} "
+                                 f"({', '.join(row['regressions'])})" for row in wrong)
+    return out
+
+
+def count_spread(docs: list) -> dict:
+    """The largest relative change of each exact count between two sides that ran the same code."""
+    spread = {label: 0.0 for label in COUNTS}
+    for doc in docs:
+        for row in doc["rows"]:
+            counts = row["checks"].get("counts", {})
+            for label in COUNTS:
+                if label in counts:
+                    spread[label] = max(spread[label], abs(counts[label]))
+    return spread
+
+
+def render(configs: dict, trials: dict) -> str:
+    lines = ["| new side | flags | trials | gate failed | caught | by counts | by throughput "
+             "| by fraction | by accuracy | other cases flagged |", "|" + " --- |" * 10]
+    notes = []
+    for config in configs["configs"]:
+        t = tally(config, trials[config["name"]])
+        caught = "-" if config["affected"] == "-" else f"{t['caught']}/{t['trials']}"
+        by = ["-" if config["affected"] == "-" else str(t[v]) for v in VERDICTS]
+        lines.append(f"| {config['name']} | `{config['flags'] or '-'}` | {t['trials']} | "
+                     f"{t['failed']}/{t['trials']} | {caught} | " + " | ".join(by) +
+                     f" | {t['false_alarms']} |")
+        if t["false_rows"]:
+            notes.append(f"- {config['name']}: " + "; ".join(sorted(t["false_rows"])))
+    spread = count_spread(trials["unchanged"]) if "unchanged" in trials else None
+    text = [
+        "# What the CI gate catches",
+        "",
+        "Each trial is one round of the gate's measurements (`scripts/gate-lib.sh`) of this tree "
+        "against itself: a count of each side and four timed processes of each, alternating, "
+        "judged by `bench/compare.py` at the gate's thresholds. A trial catches an injection "
+        "when the gate fails on a case the injection affects (every case for the shared-path "
+        "and host-side ones); `by ...` counts the trials in which that verdict flagged an "
+        "affected case. The rounds' new sides share their baseline's timed processes, which ran "
+        "up to nine processes apart, where the gate's run next to each other: the timed "
+        "verdicts see more drift here than in the gate.",
+        "",
+        "Reproduce with:",
+        "",
+        "```",
+        configs.get("command", "bash scripts/measure-gate.sh"),
+        "```",
+        "",
+        *lines,
+        "",
+    ]
+    if spread is not None:
+        text += ["Largest change of an exact count between two sides running the same code, over "
+                 f"every case of the {len(trials['unchanged'])} unchanged trials: "
+                 + ", ".join(f"{label} {value * 100:.3f}%" for label, value in spread.items())
+                 + " (the gate fails above 1%).", ""]
+    if notes:
+        text += ["Cases flagged that the injection did not touch:", "", *notes, ""]
+    return "\n".join(text)
+
+
+def main(argv) -> int:
+    parser = rj.OneLineArgumentParser(prog=PROG, description=__doc__.splitlines()[0])
+    parser.add_argument("folder")
+    parser.add_argument("--out", required=True)
+    args = parser.parse_args(argv)
+    configs, trials = load(args.folder)
+    rj.write_atomic(args.out, render(configs, trials).encode())
+    print(args.out)
+    return 0
+
+
+if __name__ == "__main__":
+    rj.run_main(PROG, main)

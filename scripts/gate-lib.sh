@@ -1,0 +1,48 @@
+# The CI gate's measurements, sourced by scripts/ci-gate.sh and scripts/measure-gate.sh: one
+# side's exact counts, one timed process, and the judgement of two sides. A side is a name and
+# a rotbench binary; its files go to $GATE_DIR/<name>-*.
+source scripts/point-kernels.sh
+gate_suite=(run --quick --no-cpu --kernels "$point_kernels")
+
+# gate_count NAME BINARY [rotbench flags]: callgrind's counts (<name>-counts.json) and the static
+# counts of the native JIT code (<name>-jit.json) of the quick suite. Neither depends on what
+# else the machine runs, so sides may count at once.
+gate_count() {
+  local name=$1 bin=$2
+  shift 2
+  "$bin" "${gate_suite[@]}" --count-instructions --json "$GATE_DIR/$name-counts.json" "$@" \
+    >/dev/null 2>"$GATE_DIR/$name-counts.log" &&
+  GALLIVM_DEBUG=asm MESA_SHADER_CACHE_DISABLE=true "$bin" "${gate_suite[@]}" --repetitions 1 \
+    --benchmark_min_time=0.001 --json "$GATE_DIR/$name-jit-run.json" "$@" \
+    >/dev/null 2>"$GATE_DIR/$name-jit.txt" &&
+  /usr/bin/python3 bench/codegen.py --dump "$GATE_DIR/$name-jit.txt" \
+    --run "$GATE_DIR/$name-jit-run.json" --json "$GATE_DIR/$name-jit.json" >/dev/null
+}
+
+# gate_time NAME BINARY INDEX [rotbench flags]: timed process INDEX of a side (<name>-INDEX.json);
+# on failure the end of its stderr is shown.
+gate_time() {
+  local name=$1 bin=$2 index=$3
+  shift 3
+  if ! "$bin" "${gate_suite[@]}" --json "$GATE_DIR/$name-$index.json" "$@" >/dev/null \
+       2>"$GATE_DIR/$name-$index.log"; then
+    echo "gate: timed process $index of $name failed:" >&2
+    tail -n 3 "$GATE_DIR/$name-$index.log" >&2
+    return 1
+  fi
+}
+
+# gate_compare BASE NEW ROUNDS [compare.py flags]: the two sides' timed processes merged, judged
+# with their counts by bench/compare.py at the gate's thresholds.
+gate_compare() {
+  local base=$1 new=$2 rounds=$3 side
+  shift 3
+  for side in "$base" "$new"; do
+    /usr/bin/python3 bench/merge_runs.py $(seq -f "$GATE_DIR/$side-%g.json" 1 "$rounds") \
+      --out "$GATE_DIR/$side.json" >/dev/null
+  done
+  /usr/bin/python3 bench/compare.py --threshold 0.10 --alpha 0.01 --families gpu --same-device \
+    --counts "$GATE_DIR/$base-counts.json" "$GATE_DIR/$new-counts.json" \
+    --jit "$GATE_DIR/$base-jit.json" "$GATE_DIR/$new-jit.json" "$@" \
+    "$GATE_DIR/$base.json" "$GATE_DIR/$new.json"
+}
