@@ -1,29 +1,37 @@
 #!/usr/bin/env bash
-# The CI gate's detection matrix (README, "CI regression gate"; results/gate/DETECTION.md):
-# TRIALS rounds (default 10) of the gate's measurements of this tree against itself, with
-# nothing changed on the new side and with each injected regression. A round counts the baseline
-# and every new side once (two at a time: counts do not depend on the load), then runs four timed
-# processes of each, alternating the order, and judges every new side against the round's
-# baseline with bench/compare.py as scripts/ci-gate.sh does. bench/gate_matrix.py then tabulates
-# how often each injection was caught, by which verdict, and what else was flagged.
-# Takes about 18 minutes a round on this 2-core machine.
+# The CI gate's detection matrix (docs/ci-gate.md; results/gate/DETECTION.md): ROUNDS more rounds
+# (default 10) of the gate's measurements of this tree against itself, with nothing changed on the
+# new side and with each injected regression. A round counts the baseline and every new side once
+# (two at a time: counts do not depend on the load), then runs four timed processes of each,
+# alternating the order, and judges every new side against the round's baseline with
+# bench/compare.py as scripts/ci-gate.sh does (gate-lib.sh). Rounds accumulate in MATRIX_DIR
+# (default build/matrix), measured with one copy of the binary, so that a matrix can be measured
+# in parts; bench/gate_matrix.py then tabulates every round there: how often each injection was
+# caught, by which verdict, and what else was flagged. About 18 minutes a round on this 2-core
+# machine.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 export XDG_RUNTIME_DIR=${XDG_RUNTIME_DIR:-/tmp}
 source scripts/gate-lib.sh
-trials=${1:-10}
-if ! [[ $trials =~ ^[0-9]+$ ]] || [ "$trials" -lt 1 ]; then
-  echo "measure-gate: TRIALS must be a positive integer, not '$trials'" >&2
+rounds=${1:-10}
+if ! [[ $rounds =~ ^[0-9]+$ ]] || [ "$rounds" -lt 1 ]; then
+  echo "measure-gate: ROUNDS must be a positive integer, not '$rounds'" >&2
   exit 2
 fi
-out=results/gate
-bin=build/release/src/rotbench
-export GATE_DIR
-GATE_DIR=$(mktemp -d "${TMPDIR:-/tmp}/measure-gate-XXXXXX")
-trap 'rm -rf "$GATE_DIR"' EXIT
-rm -rf "$out/trials.tmp" && mkdir -p "$out/trials.tmp"
+matrix=${MATRIX_DIR:-build/matrix}
+mkdir -p "$matrix"
+bin=$matrix/rotbench
+commit=$(build/release/src/rotbench run --kernels copy --points 64 --no-cpu --repetitions 1 \
+  --benchmark_min_time=0.001 --json "$matrix/probe.json" >/dev/null 2>&1 &&
+  /usr/bin/python3 -c 'import json,sys; print(json.load(open(sys.argv[1]))["context"]["rotbench_git_commit"])' \
+  "$matrix/probe.json")
+if [ -x "$bin" ] && [ "$(cat "$matrix/commit")" != "$commit" ]; then
+  echo "measure-gate: $matrix holds rounds of $(cat "$matrix/commit"), not of this build ($commit): remove it to start over" >&2
+  exit 2
+fi
+[ -x "$bin" ] || { cp build/release/src/rotbench "$bin"; echo "$commit" > "$matrix/commit"; }
 
-# name|what the new side is given (its affected kernel first: * for every kernel)
+# name|the kernel its injection affects (* every kernel, - none)|the new side's flags
 configs=(
   "unchanged|-|"
   "kernel-2pct|quat_fast|--slow-kernel quat_fast --slow-extra-work 0.02"
@@ -40,50 +48,51 @@ for c in "${configs[@]}"; do
   IFS='|' read -r name kernel args <<<"$c"
   names+=("$name") affected+=("$kernel") flags+=("$args")
 done
-
 {
-  echo '{"command": "bash scripts/measure-gate.sh '"$trials"'", "configs": ['
+  echo '{"command": "bash scripts/measure-gate.sh", "commit": "'"$commit"'", "configs": ['
   for k in "${!names[@]}"; do
     [ "$k" -gt 0 ] && echo ","
     printf '{"name": "%s", "affected": "%s", "flags": "%s"}' "${names[$k]}" "${affected[$k]}" "${flags[$k]}"
   done
   echo ']}'
-} > "$out/trials.tmp/configs.json"
+} > "$matrix/configs.json"
 
-for r in $(seq 1 "$trials"); do
-  echo "measure-gate: round $r of $trials" >&2
-  # Counts, two sides at a time.
-  sides=(base "${names[@]}")
-  for ((k = 0; k < ${#sides[@]}; k += 2)); do
-    pids=()
-    for j in $k $((k + 1)); do
-      [ "$j" -ge ${#sides[@]} ] && continue
-      if [ "$j" = 0 ]; then
-        gate_count base "$bin" &
-      else
-        # shellcheck disable=SC2086  # the flags are words
-        gate_count "${sides[$j]}" "$bin" ${flags[$((j - 1))]} &
-      fi
-      pids+=($!)
-    done
+side() {  # index into sides: count or time that side
+  local what=$1 j=$2
+  shift 2
+  if [ "$j" = 0 ]; then
+    "gate_$what" base "$bin" "$@"
+  else
+    # shellcheck disable=SC2086  # the flags are words
+    "gate_$what" "${names[$((j - 1))]}" "$bin" "$@" ${flags[$((j - 1))]}
+  fi
+}
+
+first=$(($(find "$matrix" -maxdepth 1 -type d -regex '.*/r[0-9]+' | wc -l) + 1))
+for r in $(seq "$first" $((first + rounds - 1))); do
+  echo "measure-gate: round $r ($((r - first + 1)) of $rounds)" >&2
+  export GATE_DIR=$matrix/r$r.tmp
+  rm -rf "$GATE_DIR" && mkdir -p "$GATE_DIR"
+  count=$((${#names[@]} + 1))
+  for ((j = 0; j < count; j += 2)); do
+    side count "$j" & pids=($!)
+    if [ $((j + 1)) -lt "$count" ]; then side count $((j + 1)) & pids+=($!); fi
     for pid in "${pids[@]}"; do wait "$pid"; done
   done
-  # Timed processes, the order reversed every other time.
   for i in 1 2 3 4; do
-    order=("${!sides[@]}")
-    [ $((i % 2)) = 0 ] && order=($(printf '%s\n' "${order[@]}" | tac))
-    for j in "${order[@]}"; do
-      if [ "$j" = 0 ]; then
-        gate_time base "$bin" "$i"
-      else
-        # shellcheck disable=SC2086
-        gate_time "${sides[$j]}" "$bin" "$i" ${flags[$((j - 1))]}
-      fi
-    done
+    order=($(seq 0 $((count - 1))))
+    [ $((i % 2)) = 0 ] && order=($(seq $((count - 1)) -1 0))
+    for j in "${order[@]}"; do side time "$j" "$i"; done
   done
   for name in "${names[@]}"; do
-    gate_compare base "$name" 4 --json "$out/trials.tmp/r$r-$name.json" >/dev/null || true
+    gate_compare base "$name" 4 --json "$GATE_DIR/verdicts-$name.json" >/dev/null || true
   done
+  mv "$GATE_DIR" "$matrix/r$r"
 done
-rm -rf "$out/trials" && mv "$out/trials.tmp" "$out/trials"
-/usr/bin/python3 bench/gate_matrix.py "$out/trials" --out "$out/DETECTION.md"
+rm -rf results/gate/trials && mkdir -p results/gate/trials
+cp "$matrix/configs.json" results/gate/trials/
+for d in $(find "$matrix" -maxdepth 1 -type d -regex '.*/r[0-9]+'); do
+  r=$(basename "$d")
+  for f in "$d"/verdicts-*.json; do cp "$f" "results/gate/trials/$r-$(basename "$f" .json | sed 's/^verdicts-//').json"; done
+done
+/usr/bin/python3 bench/gate_matrix.py results/gate/trials --out results/gate/DETECTION.md
