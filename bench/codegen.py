@@ -47,17 +47,30 @@ FUNCTION = "cs_co_variant"
 # vpinsrw/vpextrw with a memory operand are one 16-bit lane each: x86 has no 16-bit gather or
 # scatter, so a float16 array is read and written a lane at a time.
 SCALAR_MEMORY = re.compile(
-    r"^(?:v?movd|v?movss|vpinsrd|vpextrd|vpinsrw|vpextrw|vextractps|vinsertps|movl|movw|movzwl)$")
+    r"^(?:v?movd|v?movss|vpinsrd|vpextrd|vpinsrw|vpextrw|vextractps|vinsertps|movl|movw|movzwl)$"
+)
 CLASSES = (
     ("float16 conversion", lambda m, ops: m in ("vcvtph2ps", "vcvtps2ph")),
     ("gather", lambda m, ops: "gather" in m),
     ("scatter", lambda m, ops: "scatter" in m),
-    ("scalar load/store", lambda m, ops: SCALAR_MEMORY.match(m) is not None and "(" in ops
-     and "%rsp" not in ops and "%rbp" not in ops),  # stack spills are not the kernel's data
-    ("vector load/store", lambda m, ops: re.match(r"^vmov(?:aps|ups|dqa|dqu)\w*$", m) is not None
-     and "(" in ops),
-    ("FP arithmetic", lambda m, ops: re.match(
-        r"^v(?:f?n?m(?:add|sub)\d*|add|sub|mul|div|sqrt|max|min)[ps][sd]$", m) is not None),
+    (
+        "scalar load/store",
+        lambda m, ops: SCALAR_MEMORY.match(m) is not None
+        and "(" in ops
+        and "%rsp" not in ops
+        and "%rbp" not in ops,
+    ),  # stack spills are not the kernel's data
+    (
+        "vector load/store",
+        lambda m, ops: re.match(r"^vmov(?:aps|ups|dqa|dqu)\w*$", m) is not None and "(" in ops,
+    ),
+    (
+        "FP arithmetic",
+        lambda m, ops: re.match(
+            r"^v(?:f?n?m(?:add|sub)\d*|add|sub|mul|div|sqrt|max|min)[ps][sd]$", m
+        )
+        is not None,
+    ),
 )
 
 
@@ -137,10 +150,29 @@ def kernel_counts(rotbench: str, device: str, build: tuple, kernel: str, layout:
     env = dict(os.environ, GALLIVM_DEBUG="asm", MESA_SHADER_CACHE_DISABLE="true")
     env.setdefault("XDG_RUNTIME_DIR", "/tmp")
     addressing, storage = build
-    cmd = [rotbench, "run", "--device", device, "--addressing", addressing, "--storage", storage,
-           "--kernels", kernel,
-           "--layouts", layout, "--workgroup-size", str(WORKGROUP_SIZE),
-           "--points-per-invocation", str(POINTS_PER_INVOCATION), "--points", "4096", "--repetitions", "1", "--no-cpu"]
+    cmd = [
+        rotbench,
+        "run",
+        "--device",
+        device,
+        "--addressing",
+        addressing,
+        "--storage",
+        storage,
+        "--kernels",
+        kernel,
+        "--layouts",
+        layout,
+        "--workgroup-size",
+        str(WORKGROUP_SIZE),
+        "--points-per-invocation",
+        str(POINTS_PER_INVOCATION),
+        "--points",
+        "4096",
+        "--repetitions",
+        "1",
+        "--no-cpu",
+    ]
     proc = subprocess.run(cmd, env=env, capture_output=True, text=True, timeout=300, check=False)
     if proc.returncode != 0:
         last = (proc.stderr.strip().splitlines() or ["no output"])[-1]
@@ -148,44 +180,52 @@ def kernel_counts(rotbench: str, device: str, build: tuple, kernel: str, layout:
     bodies = functions(proc.stderr)
     expected = 1 if kernel in rj.CEILING_KERNELS else 2
     if len(bodies) != expected:
-        raise rj.BadInput(rotbench, f"{kernel}/{layout}: expected {expected} compute functions in "
-                                    f"the GALLIVM_DEBUG=asm dump, found {len(bodies)} (is "
-                                    f"'{device}' an llvmpipe device?)")
+        raise rj.BadInput(
+            rotbench,
+            f"{kernel}/{layout}: expected {expected} compute functions in "
+            f"the GALLIVM_DEBUG=asm dump, found {len(bodies)} (is "
+            f"'{device}' an llvmpipe device?)",
+        )
     return count(bodies[-1])
 
 
 def render(rows: list, device: str, command: str) -> str:
     columns = [name for name, _ in CLASSES] + ["other", "total", "backward jumps"]
-    lines = ["| addressing | storage | kernel | layout | " + " | ".join(columns) + " |",
-             "|" + " --- |" * (len(columns) + 4)]
+    lines = [
+        "| addressing | storage | kernel | layout | " + " | ".join(columns) + " |",
+        "|" + " --- |" * (len(columns) + 4),
+    ]
     for (addressing, storage), kernel, layout, counts in rows:
         cells = [str(counts[c]) for c in columns]
-        lines.append(f"| {addressing} | {storage} | {kernel} | {layout} | " + " | ".join(cells)
-                     + " |")
-    return "\n".join([
-        f"# What llvmpipe generates: {device}",
-        "",
-        "x86 instructions in each kernel's compute function per 8 points, counted from the "
-        "`GALLIVM_DEBUG=asm` disassembly by `bench/codegen.py`. The function (`cs_co_variant`) "
-        f"runs one 8-lane step of a {WORKGROUP_SIZE}-invocation workgroup at "
-        f"{POINTS_PER_INVOCATION} point per lane (the kernels are compiled so for this count), "
-        "so its static counts are per 8 points; the few instructions of its set-up and of "
-        "untaken branches are counted too. Scalar loads and stores exclude the stack; over "
-        "float16 storage they are the 16-bit lane inserts and extracts (`vpinsrw`, `vpextrw`) "
-        "that x86, with no 16-bit gather or scatter, reads and writes it with. The "
-        "counts are static: a backward jump marks a loop whose body runs more than once "
-        "(in the descriptor build, loops over the lanes), so those rows count fewer "
-        "instructions than run. See docs/performance.md for what the counts explain.",
-        "",
-        "Reproduce with:",
-        "",
-        "```",
-        command,
-        "```",
-        "",
-        *lines,
-        "",
-    ])
+        lines.append(
+            f"| {addressing} | {storage} | {kernel} | {layout} | " + " | ".join(cells) + " |"
+        )
+    return "\n".join(
+        [
+            f"# What llvmpipe generates: {device}",
+            "",
+            "x86 instructions in each kernel's compute function per 8 points, counted from the "
+            "`GALLIVM_DEBUG=asm` disassembly by `bench/codegen.py`. The function (`cs_co_variant`) "
+            f"runs one 8-lane step of a {WORKGROUP_SIZE}-invocation workgroup at "
+            f"{POINTS_PER_INVOCATION} point per lane (the kernels are compiled so for this count), "
+            "so its static counts are per 8 points; the few instructions of its set-up and of "
+            "untaken branches are counted too. Scalar loads and stores exclude the stack; over "
+            "float16 storage they are the 16-bit lane inserts and extracts (`vpinsrw`, `vpextrw`) "
+            "that x86, with no 16-bit gather or scatter, reads and writes it with. The "
+            "counts are static: a backward jump marks a loop whose body runs more than once "
+            "(in the descriptor build, loops over the lanes), so those rows count fewer "
+            "instructions than run. See docs/performance.md for what the counts explain.",
+            "",
+            "Reproduce with:",
+            "",
+            "```",
+            command,
+            "```",
+            "",
+            *lines,
+            "",
+        ]
+    )
 
 
 def dump_counts(dump_path: str, run_path: str) -> dict:
@@ -203,9 +243,12 @@ def dump_counts(dump_path: str, run_path: str) -> dict:
         if not case.startswith("gpu/"):
             continue
         if case not in bodies:
-            raise rj.BadInput(dump_path, f"no {FUNCTION} after a 'rotbench: pipeline {case}' "
-                                         "line (run with GALLIVM_DEBUG=asm and "
-                                         "MESA_SHADER_CACHE_DISABLE=true on llvmpipe)")
+            raise rj.BadInput(
+                dump_path,
+                f"no {FUNCTION} after a 'rotbench: pipeline {case}' "
+                "line (run with GALLIVM_DEBUG=asm and "
+                "MESA_SHADER_CACHE_DISABLE=true on llvmpipe)",
+            )
         cases[case] = count(bodies[case])
     if not cases:
         raise rj.BadInput(run_path, "no device cases")
@@ -239,8 +282,9 @@ def main(argv) -> int:
             parser.error(f"--{name} is required (or --dump, --run and --json)")
     if not os.access(args.rotbench, os.X_OK):
         raise rj.BadInput(args.rotbench, "not an executable (build rotbench first)")
-    table = subprocess.run([args.rotbench, "kernels", "--json"], capture_output=True, text=True,
-                           timeout=60, check=True).stdout
+    table = subprocess.run(
+        [args.rotbench, "kernels", "--json"], capture_output=True, text=True, timeout=60, check=True
+    ).stdout
     dims = {k["name"]: k["dim"] for k in json.loads(table) if k.get("table") == "points"}
     rows = []
     for build in builds(args.addressing, args.storage):
@@ -250,8 +294,14 @@ def main(argv) -> int:
             for layout in args.layouts.split(","):
                 if layout == "packed" and dims[kernel] == 2:
                     continue  # 2D points have no packed layout distinct from padded
-                rows.append((build, kernel, layout, kernel_counts(
-                    args.rotbench, args.device, build, kernel, layout)))
+                rows.append(
+                    (
+                        build,
+                        kernel,
+                        layout,
+                        kernel_counts(args.rotbench, args.device, build, kernel, layout),
+                    )
+                )
     command = args.command or " ".join([PROG] + argv)
     rj.write_atomic(args.out, render(rows, args.device, command).encode())
     print(args.out)

@@ -96,32 +96,69 @@ class CountFiles:
 
 def parse_args(argv):
     parser = rj.OneLineArgumentParser(
-        prog=PROG, description="Gate on rotbench regressions between two benchmark JSON files.")
+        prog=PROG, description="Gate on rotbench regressions between two benchmark JSON files."
+    )
     parser.add_argument("baseline", metavar="BASELINE.json")
     parser.add_argument("new", metavar="NEW.json")
-    parser.add_argument("--counts", nargs=2, metavar=("BASE_COUNTS.json", "NEW_COUNTS.json"),
-                        help="`rotbench run --count-instructions` files of both sides")
-    parser.add_argument("--jit", nargs=2, metavar=("BASE_JIT.json", "NEW_JIT.json"),
-                        help="bench/codegen.py --dump files of both sides")
-    parser.add_argument("--threshold", type=float, default=0.05,
-                        help="relative drop of the median fraction of ceiling that counts "
-                             "(default 0.05 = 5%%)")
-    parser.add_argument("--alpha", type=float, default=0.05,
-                        help="significance level of the fraction's one-sided U test")
-    parser.add_argument("--raw-threshold", type=float, default=0.25,
-                        help="relative drop of raw throughput that counts (default 0.25)")
-    parser.add_argument("--raw-alpha", type=float, default=0.02,
-                        help="significance level of the raw throughput's U test (default "
-                             "0.02: four processes a side must separate completely)")
-    parser.add_argument("--count-threshold", type=float, default=0.01,
-                        help="relative increase of an exact count that fails (default 0.01)")
-    parser.add_argument("--families", type=rj.parse_families, default=None,
-                        help="comma-separated families to compare (default: all)")
-    parser.add_argument("--same-device", action="store_true",
-                        help="refuse files whose device or driver differ (two builds "
-                             "measured on one machine)")
-    parser.add_argument("--json", metavar="OUT.json",
-                        help="also write every row's verdicts here (scripts/measure-gate.sh)")
+    parser.add_argument(
+        "--counts",
+        nargs=2,
+        metavar=("BASE_COUNTS.json", "NEW_COUNTS.json"),
+        help="`rotbench run --count-instructions` files of both sides",
+    )
+    parser.add_argument(
+        "--jit",
+        nargs=2,
+        metavar=("BASE_JIT.json", "NEW_JIT.json"),
+        help="bench/codegen.py --dump files of both sides",
+    )
+    parser.add_argument(
+        "--threshold",
+        type=float,
+        default=0.05,
+        help="relative drop of the median fraction of ceiling that counts " "(default 0.05 = 5%%)",
+    )
+    parser.add_argument(
+        "--alpha",
+        type=float,
+        default=0.05,
+        help="significance level of the fraction's one-sided U test",
+    )
+    parser.add_argument(
+        "--raw-threshold",
+        type=float,
+        default=0.25,
+        help="relative drop of raw throughput that counts (default 0.25)",
+    )
+    parser.add_argument(
+        "--raw-alpha",
+        type=float,
+        default=0.02,
+        help="significance level of the raw throughput's U test (default "
+        "0.02: four processes a side must separate completely)",
+    )
+    parser.add_argument(
+        "--count-threshold",
+        type=float,
+        default=0.01,
+        help="relative increase of an exact count that fails (default 0.01)",
+    )
+    parser.add_argument(
+        "--families",
+        type=rj.parse_families,
+        default=None,
+        help="comma-separated families to compare (default: all)",
+    )
+    parser.add_argument(
+        "--same-device",
+        action="store_true",
+        help="refuse files whose device or driver differ (two builds " "measured on one machine)",
+    )
+    parser.add_argument(
+        "--json",
+        metavar="OUT.json",
+        help="also write every row's verdicts here (scripts/measure-gate.sh)",
+    )
     args = parser.parse_args(argv)
     for name in ("threshold", "raw_threshold", "count_threshold"):
         if not getattr(args, name) >= 0:
@@ -133,6 +170,7 @@ def parse_args(argv):
 
 
 # --------------------------------------------------------------------------- statistics
+
 
 def one_sided_p(new: np.ndarray, base: np.ndarray, alternative: str) -> float:
     """Mann-Whitney U p-value that `new` is stochastically less/greater than `base`.
@@ -161,8 +199,9 @@ def repetitions_needed(alpha: float) -> int:
     return n
 
 
-def judge(base: np.ndarray, new: np.ndarray, threshold: float, alpha: float,
-          scale: float = 1.0) -> Check:
+def judge(
+    base: np.ndarray, new: np.ndarray, threshold: float, alpha: float, scale: float = 1.0
+) -> Check:
     """A change must be both large and significant to count; medians are shown times `scale`."""
     base_median, new_median = float(np.median(base)), float(np.median(new))
     change = new_median / base_median - 1.0
@@ -174,9 +213,12 @@ def judge(base: np.ndarray, new: np.ndarray, threshold: float, alpha: float,
         verdict = "faster" if change > threshold and p < alpha else "ok"
     if verdict == "ok" and abs(change) > threshold:
         verdict = "noisy"
-    return Check(verdict, f"{_num(base_median * scale)}->{_num(new_median * scale)} "
-                          f"{change * 100:+.2f}% p={p:.3f} n={base.size}/{new.size}",
-                 {"change": change, "p": p})
+    return Check(
+        verdict,
+        f"{_num(base_median * scale)}->{_num(new_median * scale)} "
+        f"{change * 100:+.2f}% p={p:.3f} n={base.size}/{new.size}",
+        {"change": change, "p": p},
+    )
 
 
 def samples_of(bench: rj.Benchmark, counter: str) -> np.ndarray:
@@ -197,8 +239,11 @@ def rates(bench: rj.Benchmark) -> dict:
 
 def throughput_check(base: dict, new: dict, args) -> Check:
     """The device's and the host's rates, each judged; SLOWER when either is."""
-    checks = {kind: judge(base[kind], new[kind], args.raw_threshold, args.raw_alpha, GPOINTS)
-              for kind in base if kind in new}
+    checks = {
+        kind: judge(base[kind], new[kind], args.raw_threshold, args.raw_alpha, GPOINTS)
+        for kind in base
+        if kind in new
+    }
     verdicts = [c.verdict for c in checks.values()]
     verdict = next((v for v in ("SLOWER", "noisy", "faster") if v in verdicts), "ok")
     values = {}
@@ -211,6 +256,7 @@ def throughput_check(base: dict, new: dict, args) -> Check:
 
 # --------------------------------------------------------------------------- checks
 
+
 def counts_check(name: str, files: CountFiles, threshold: float) -> Check:
     """MORE if any exact count grew by more than `threshold`; fewer if all that changed fell."""
     changes = []  # (label, base, new)
@@ -220,8 +266,13 @@ def counts_check(name: str, files: CountFiles, threshold: float) -> Check:
             for counter, label in zip(rj.COUNT_COUNTERS, ("instr", "cycles")):
                 changes.append((label, base_b.worst(counter), new_b.worst(counter)))
     if files.base_jit is not None and name in files.base_jit.cases and name in files.new_jit.cases:
-        changes.append(("jit", float(files.base_jit.cases[name]["total"]),
-                        float(files.new_jit.cases[name]["total"])))
+        changes.append(
+            (
+                "jit",
+                float(files.base_jit.cases[name]["total"]),
+                float(files.new_jit.cases[name]["total"]),
+            )
+        )
     if not changes:
         return Check()
     relative = [new / base - 1.0 if base > 0 else math.inf for _, base, new in changes]
@@ -231,8 +282,9 @@ def counts_check(name: str, files: CountFiles, threshold: float) -> Check:
         verdict = "fewer"
     else:
         verdict = "same"
-    text = ", ".join(f"{label} {new:.4g} {r * 100:+.2f}%"
-                     for (label, _, new), r in zip(changes, relative))
+    text = ", ".join(
+        f"{label} {new:.4g} {r * 100:+.2f}%" for (label, _, new), r in zip(changes, relative)
+    )
     return Check(verdict, text, {label: r for (label, _, _), r in zip(changes, relative)})
 
 
@@ -247,8 +299,7 @@ def accuracy_check(base: rj.Benchmark, new: rj.Benchmark) -> Check:
     return Check("ACCURACY" if regression else "ok", text)
 
 
-def compare_benchmark(name: str, base_run: rj.Run, new_run: rj.Run, files: CountFiles,
-                      args) -> Row:
+def compare_benchmark(name: str, base_run: rj.Run, new_run: rj.Run, files: CountFiles, args) -> Row:
     base, new = base_run.benchmarks[name], new_run.benchmarks[name]
     row = Row(name)
     row.checks["counts"] = counts_check(rj.case_name(name), files, args.count_threshold)
@@ -258,13 +309,17 @@ def compare_benchmark(name: str, base_run: rj.Run, new_run: rj.Run, files: Count
     else:
         row.checks["fraction"] = judge(
             rj.fraction_of_ceiling(base, base_run.ceiling_of(base)),
-            rj.fraction_of_ceiling(new, new_run.ceiling_of(new)), args.threshold, args.alpha)
+            rj.fraction_of_ceiling(new, new_run.ceiling_of(new)),
+            args.threshold,
+            args.alpha,
+        )
     row.checks["accuracy"] = accuracy_check(base, new)
     return row
 
 
 def suite_row(base_run: rj.Run, new_run: rj.Run, names: list, args) -> Row:
     """The geometric mean of every benchmark's rates, per process (or repetition)."""
+
     def geomeans(run):
         columns = [rates(run.benchmarks[n]) for n in names]
         out = {}
@@ -273,6 +328,7 @@ def suite_row(base_run: rj.Run, new_run: rj.Run, names: list, args) -> Row:
                 size = min(c[kind].size for c in columns)
                 out[kind] = np.exp(np.mean([np.log(c[kind][:size]) for c in columns], axis=0))
         return out
+
     row = Row(SUITE_ROW)
     row.checks["throughput"] = throughput_check(geomeans(base_run), geomeans(new_run), args)
     return row
@@ -280,21 +336,26 @@ def suite_row(base_run: rj.Run, new_run: rj.Run, names: list, args) -> Row:
 
 def failed_in(run: rj.Run, families) -> dict:
     """run_name -> error message of the benchmarks that failed in `run`."""
-    return {run_name: message for key, (run_name, message) in run.failed.items()
-            if families is None or key.family in families}
+    return {
+        run_name: message
+        for key, (run_name, message) in run.failed.items()
+        if families is None or key.family in families
+    }
 
 
 def build_rows(base_run: rj.Run, new_run: rj.Run, files: CountFiles, args) -> list:
     base_failed, new_failed = failed_in(base_run, args.families), failed_in(new_run, args.families)
     rows = []
     judged = []
-    for name in sorted(set(base_run.select(args.families)) | set(base_failed) | set(new_failed),
-                       key=_sort_key):
+    for name in sorted(
+        set(base_run.select(args.families)) | set(base_failed) | set(new_failed), key=_sort_key
+    ):
         if name in new_failed:
             rows.append(Row(name, {"accuracy": Check("ERROR", new_failed[name])}))
         elif name in base_failed:
-            rows.append(Row(name, {"accuracy": Check("-", "failed in the baseline: "
-                                                          + base_failed[name])}))
+            rows.append(
+                Row(name, {"accuracy": Check("-", "failed in the baseline: " + base_failed[name])})
+            )
         else:
             rows.append(compare_benchmark(name, base_run, new_run, files, args))
             judged.append(name)
@@ -315,9 +376,12 @@ def _sort_key(run_name: str):
 
 # --------------------------------------------------------------------------- input checks
 
+
 def device_of(run) -> str:
-    return (f"{run.context_str('rotbench_device') or '?'} / "
-            f"{run.context_str('rotbench_driver_info') or '?'}")
+    return (
+        f"{run.context_str('rotbench_device') or '?'} / "
+        f"{run.context_str('rotbench_driver_info') or '?'}"
+    )
 
 
 def storage_of(run: rj.Run) -> str:
@@ -325,18 +389,23 @@ def storage_of(run: rj.Run) -> str:
     was recorded stored float32)."""
     for word in (run.context_str("rotbench_variant") or "").split():
         if word.startswith("storage="):
-            return word[len("storage="):]
+            return word[len("storage=") :]
     return "float32"
 
 
 def require_same_cases(base: set, new: set, base_path: str, new_path: str) -> None:
     """Both sides must hold the same benchmarks: a case on one side only is named."""
-    for missing, have, path in ((base - new, base_path, new_path),
-                                (new - base, new_path, base_path)):
+    for missing, have, path in (
+        (base - new, base_path, new_path),
+        (new - base, new_path, base_path),
+    ):
         if missing:
             shown = ", ".join(sorted(missing)[:3]) + (", ..." if len(missing) > 3 else "")
-            raise rj.BadInput(path, f"lacks {len(missing)} benchmark"
-                                    f"{'s' if len(missing) > 1 else ''} of {have}: {shown}")
+            raise rj.BadInput(
+                path,
+                f"lacks {len(missing)} benchmark"
+                f"{'s' if len(missing) > 1 else ''} of {have}: {shown}",
+            )
 
 
 def check_inputs(base_run: rj.Run, new_run: rj.Run, args) -> None:
@@ -345,23 +414,38 @@ def check_inputs(base_run: rj.Run, new_run: rj.Run, args) -> None:
     for run in (base_run, new_run):
         run.require_ceilings(run.select(args.families).values())
     if storage_of(base_run) != storage_of(new_run):
-        raise rj.BadInput(new_run.path, f"stores points as {storage_of(new_run)}, "
-                                        f"{base_run.path} as {storage_of(base_run)}: compare "
-                                        "runs of one --storage")
+        raise rj.BadInput(
+            new_run.path,
+            f"stores points as {storage_of(new_run)}, "
+            f"{base_run.path} as {storage_of(base_run)}: compare "
+            "runs of one --storage",
+        )
     if args.same_device and device_of(base_run) != device_of(new_run):
-        raise rj.BadInput(new_run.path, f"ran on {device_of(new_run)}, {base_run.path} on "
-                                        f"{device_of(base_run)} (--same-device)")
-    require_same_cases(*(set(run.select(args.families)) | set(failed_in(run, args.families))
-                         for run in (base_run, new_run)), base_run.path, new_run.path)
+        raise rj.BadInput(
+            new_run.path,
+            f"ran on {device_of(new_run)}, {base_run.path} on "
+            f"{device_of(base_run)} (--same-device)",
+        )
+    require_same_cases(
+        *(
+            set(run.select(args.families)) | set(failed_in(run, args.families))
+            for run in (base_run, new_run)
+        ),
+        base_run.path,
+        new_run.path,
+    )
 
 
 def check_counted_on_one_machine(base, new) -> None:
     """Counts depend on the CPU and the instruction set the code was compiled for."""
     for key in rj.COUNT_CONTEXT_KEYS:
         if base.context_str(key) != new.context_str(key):
-            raise rj.BadInput(new.path, f"counted with {key} '{new.context_str(key)}', "
-                                        f"{base.path} with '{base.context_str(key)}': counts "
-                                        "compare on one CPU and instruction set")
+            raise rj.BadInput(
+                new.path,
+                f"counted with {key} '{new.context_str(key)}', "
+                f"{base.path} with '{base.context_str(key)}': counts "
+                "compare on one CPU and instruction set",
+            )
 
 
 def load_count_files(args) -> CountFiles:
@@ -369,17 +453,23 @@ def load_count_files(args) -> CountFiles:
     if args.counts:
         files.base, files.new = (rj.load_counts(path) for path in args.counts)
         check_counted_on_one_machine(files.base, files.new)
-        require_same_cases(set(_by_case(files.base)), set(_by_case(files.new)), files.base.path,
-                           files.new.path)
+        require_same_cases(
+            set(_by_case(files.base)), set(_by_case(files.new)), files.base.path, files.new.path
+        )
     if args.jit:
         files.base_jit, files.new_jit = (rj.load_jit_counts(path) for path in args.jit)
         check_counted_on_one_machine(files.base_jit, files.new_jit)
-        require_same_cases(set(files.base_jit.cases), set(files.new_jit.cases),
-                           files.base_jit.path, files.new_jit.path)
+        require_same_cases(
+            set(files.base_jit.cases),
+            set(files.new_jit.cases),
+            files.base_jit.path,
+            files.new_jit.path,
+        )
     return files
 
 
 # --------------------------------------------------------------------------- output
+
 
 def _num(value: float) -> str:
     return "-" if math.isnan(value) else f"{value:.4g}"
@@ -389,11 +479,17 @@ def format_table(rows: list) -> str:
     header = ("benchmark",) + COLUMNS + ("regression",)
     cells = [header]
     for row in rows:
-        cells.append((row.name, *(_cell(row.checks.get(c)) for c in COLUMNS),
-                      ", ".join(row.regressions) or "-"))
+        cells.append(
+            (
+                row.name,
+                *(_cell(row.checks.get(c)) for c in COLUMNS),
+                ", ".join(row.regressions) or "-",
+            )
+        )
     widths = [max(len(line[i]) for line in cells) for i in range(len(header))]
-    lines = ["  ".join(text.ljust(width) for text, width in zip(line, widths)).rstrip()
-             for line in cells]
+    lines = [
+        "  ".join(text.ljust(width) for text, width in zip(line, widths)).rstrip() for line in cells
+    ]
     lines.insert(1, "  ".join("-" * width for width in widths))
     return "\n".join(lines)
 
@@ -405,19 +501,23 @@ def _cell(check: Optional[Check]) -> str:
 
 
 def legend(args) -> str:
-    return "\n".join([
-        "legend: counts = instructions (instr) and estimated cycles (cycles) per point under "
-        "callgrind, and static instructions of the native JIT code (jit): new and change; MORE "
-        f"= an increase above {args.count_threshold:.1%} (regression), fewer = a decrease.",
-        "        throughput = Gpoint/s, median over processes (or repetitions) base->new, change, "
-        f"one-sided U p, samples: SLOWER = a drop above {args.raw_threshold:.0%} with p < "
-        f"{args.raw_alpha:g} (regression).",
-        "        fraction = bytes/s over the copy ceiling in the same repetition, medians base, "
-        f"new: SLOWER = a drop above {args.threshold:.1%} with p < {args.alpha:g} (regression).",
-        "        accuracy = max_err_eps old->new/bound: ACCURACY = any increase or above the "
-        "bound (regression); ERROR = the benchmark failed in NEW. faster and noisy (a change "
-        "beyond the threshold but not significant) never fail.",
-    ])
+    return "\n".join(
+        [
+            "legend: counts = instructions (instr) and estimated cycles (cycles) per point under "
+            "callgrind, and static instructions of the native JIT code (jit): new and change; "
+            f"MORE = an increase above {args.count_threshold:.1%} (regression), fewer = a "
+            "decrease.",
+            "        throughput = Gpoint/s, median over processes (or repetitions) base->new, "
+            f"change, one-sided U p, samples: SLOWER = a drop above {args.raw_threshold:.0%} "
+            f"with p < {args.raw_alpha:g} (regression).",
+            "        fraction = bytes/s over the copy ceiling in the same repetition, medians "
+            f"base, new: SLOWER = a drop above {args.threshold:.1%} with p < {args.alpha:g} "
+            "(regression).",
+            "        accuracy = max_err_eps old->new/bound: ACCURACY = any increase or above the "
+            "bound (regression); ERROR = the benchmark failed in NEW. faster and noisy (a change "
+            "beyond the threshold but not significant) never fail.",
+        ]
+    )
 
 
 def notes(base_run: rj.Run, new_run: rj.Run, args) -> list:
@@ -425,20 +525,38 @@ def notes(base_run: rj.Run, new_run: rj.Run, args) -> list:
     out = []
     if device_of(base_run) != device_of(new_run):
         out.append(f"note: baseline ran on {device_of(base_run)}, new on {device_of(new_run)}")
-    benches = [(base_run.benchmarks[n], new_run.benchmarks[n])
-               for n in base_run.select(args.families) if n in new_run.benchmarks]
+    benches = [
+        (base_run.benchmarks[n], new_run.benchmarks[n])
+        for n in base_run.select(args.families)
+        if n in new_run.benchmarks
+    ]
     for label, sizes, alpha in (
-            ("fraction", {(b.samples("bytes_per_second").size, n.samples("bytes_per_second").size)
-                          for b, n in benches if not b.is_ceiling}, args.alpha),
-            ("throughput", {(samples_of(b, "points_per_second").size,
-                             samples_of(n, "points_per_second").size) for b, n in benches},
-             args.raw_alpha)):
+        (
+            "fraction",
+            {
+                (b.samples("bytes_per_second").size, n.samples("bytes_per_second").size)
+                for b, n in benches
+                if not b.is_ceiling
+            },
+            args.alpha,
+        ),
+        (
+            "throughput",
+            {
+                (samples_of(b, "points_per_second").size, samples_of(n, "points_per_second").size)
+                for b, n in benches
+            },
+            args.raw_alpha,
+        ),
+    ):
         weak = sorted(s for s in sizes if min_attainable_p(*s) >= alpha)
         if weak:
             n_base, n_new = weak[0]
-            out.append(f"note: with {n_base} baseline and {n_new} new samples the "
-                       f"{label} test cannot reach p < {alpha:g}, so no benchmark can be "
-                       f"SLOWER on it; use {repetitions_needed(alpha)} or more")
+            out.append(
+                f"note: with {n_base} baseline and {n_new} new samples the "
+                f"{label} test cannot reach p < {alpha:g}, so no benchmark can be "
+                f"SLOWER on it; use {repetitions_needed(alpha)} or more"
+            )
     if not args.counts and not args.jit:
         out.append("note: no count files (--counts, --jit): the counts verdict is not made")
     return out
@@ -453,8 +571,12 @@ def summary(rows: list) -> str:
             if check.verdict not in ("-", "ok", "same"):
                 key = f"{column} {check.verdict}"
                 counts[key] = counts.get(key, 0) + 1
-    detail = ", ".join(f"{n} {key}" for key, n in sorted(
-        counts.items(), key=lambda kv: (kv[0].split()[1] not in REGRESSIONS, kv[0])))
+    detail = ", ".join(
+        f"{n} {key}"
+        for key, n in sorted(
+            counts.items(), key=lambda kv: (kv[0].split()[1] not in REGRESSIONS, kv[0])
+        )
+    )
     plural = "" if regressions == 1 else "s"
     text = f"compare: {len(cases)} benchmarks, {regressions} regression{plural}"
     return f"{text} ({detail})" if detail else text
@@ -471,13 +593,22 @@ def main(argv) -> int:
     print(legend(args))
     print(summary(rows))
     if args.json:
-        doc = {"summary": summary(rows), "rows": [
-            {"name": row.name, "regressions": row.regressions,
-             "checks": {column: {"verdict": c.verdict, "text": c.text, **c.values}
-                        for column, c in row.checks.items()}} for row in rows]}
+        doc = {
+            "summary": summary(rows),
+            "rows": [
+                {
+                    "name": row.name,
+                    "regressions": row.regressions,
+                    "checks": {
+                        column: {"verdict": c.verdict, "text": c.text, **c.values}
+                        for column, c in row.checks.items()
+                    },
+                }
+                for row in rows
+            ],
+        }
         rj.write_atomic(args.json, (json.dumps(doc, indent=1) + "\n").encode())
     return 1 if any(r.regressions for r in rows) else 0
-
 
 
 if __name__ == "__main__":

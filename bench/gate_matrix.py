@@ -52,20 +52,29 @@ def load(folder: str):
 
 def tally(config: dict, docs: list) -> dict:
     """Per trial: failed, caught (an affected row regressed), by which verdicts, false alarms."""
-    out = {"trials": len(docs), "failed": 0, "caught": 0, "false_alarms": 0,
-           "false_rows": set(), **{v: 0 for v in VERDICTS}}
+    out = {
+        "trials": len(docs),
+        "failed": 0,
+        "caught": 0,
+        "false_alarms": 0,
+        "false_rows": set(),
+        **{v: 0 for v in VERDICTS},
+    }
     for doc in docs:
         flagged = [row for row in doc["rows"] if row["regressions"]]
         out["failed"] += bool(flagged)
         hit = [row for row in flagged if config["affected"] != "-" and affects(config, row["name"])]
         out["caught"] += bool(hit)
         for verdict in VERDICTS:
-            out[verdict] += any(r.startswith(verdict + " ") for row in hit
-                                for r in row["regressions"])
+            out[verdict] += any(
+                r.startswith(verdict + " ") for row in hit for r in row["regressions"]
+            )
         wrong = [row for row in flagged if row not in hit]
         out["false_alarms"] += len(wrong)
-        out["false_rows"].update(f"{row['name'].split('/manual_time')[0]} "
-                                 f"({', '.join(row['regressions'])})" for row in wrong)
+        out["false_rows"].update(
+            f"{row['name'].split('/manual_time')[0]} " f"({', '.join(row['regressions'])})"
+            for row in wrong
+        )
     return out
 
 
@@ -82,16 +91,22 @@ def count_spread(docs: list) -> dict:
 
 
 def render(configs: dict, trials: dict) -> str:
-    lines = ["| new side | flags | trials | gate failed | caught | by counts | by throughput "
-             "| by fraction | by accuracy | other cases flagged |", "|" + " --- |" * 10]
+    lines = [
+        "| new side | flags | trials | gate failed | caught | by counts | by throughput "
+        "| by fraction | by accuracy | other cases flagged |",
+        "|" + " --- |" * 10,
+    ]
     notes = []
     for config in configs["configs"]:
         t = tally(config, trials[config["name"]])
         caught = "-" if config["affected"] == "-" else f"{t['caught']}/{t['trials']}"
         by = ["-" if config["affected"] == "-" else str(t[v]) for v in VERDICTS]
-        lines.append(f"| {config['name']} | `{config['flags'] or '-'}` | {t['trials']} | "
-                     f"{t['failed']}/{t['trials']} | {caught} | " + " | ".join(by) +
-                     f" | {t['false_alarms']} |")
+        lines.append(
+            f"| {config['name']} | `{config['flags'] or '-'}` | {t['trials']} | "
+            f"{t['failed']}/{t['trials']} | {caught} | "
+            + " | ".join(by)
+            + f" | {t['false_alarms']} |"
+        )
         if t["false_rows"]:
             notes.append(f"- {config['name']}: " + "; ".join(sorted(t["false_rows"])))
     spread = count_spread(trials["unchanged"]) if "unchanged" in trials else None
@@ -117,10 +132,13 @@ def render(configs: dict, trials: dict) -> str:
         "",
     ]
     if spread is not None:
-        text += ["Largest change of an exact count between two sides running the same code, over "
-                 f"every case of the {len(trials['unchanged'])} unchanged trials: "
-                 + ", ".join(f"{label} {value * 100:.3f}%" for label, value in spread.items())
-                 + " (the gate fails above 1%).", ""]
+        text += [
+            "Largest change of an exact count between two sides running the same code, over "
+            f"every case of the {len(trials['unchanged'])} unchanged trials: "
+            + ", ".join(f"{label} {value * 100:.3f}%" for label, value in spread.items())
+            + " (the gate fails above 1%).",
+            "",
+        ]
     if notes:
         text += ["Cases flagged that the injection did not touch:", "", *notes, ""]
     return "\n".join(text)

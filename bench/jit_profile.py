@@ -7,7 +7,8 @@ Usage:
 
 DISASSEMBLY is `objdump -D -b binary -m i386:x86-64 --adjust-vma=...` of the executable pages
 the JIT code lives in, SAMPLES the sampled instruction pointers (`perf script -F ip`), one per
-line, RUN.json a timed `rotbench run` of the same kernel and variant. For each build it takes the function (code between two `ret`s) that holds most samples,
+line, RUN.json a timed `rotbench run` of the same kernel and variant. For each build it takes
+the function (code between two `ret`s) that holds most samples,
 the kernel, and gives its instruction count (static, and as run when each short loop runs once
 per lane) and the rate at which those run, the share of the samples that fall inside its short
 loops (a backward jump of under 256 bytes: gallivm's loops over the 8 lanes), and the
@@ -94,20 +95,33 @@ def profile(dis_path: str, samples_path: str) -> dict:
     loops = short_loops(kernel)
     # A sample names the instruction after the one that waited, so a loop's closing jump and
     # the instruction after it count as inside.
-    in_loops = sum(n for address, n in samples.items()
-                   if any(start <= address <= end + 8 for start, end in loops))
+    in_loops = sum(
+        n
+        for address, n in samples.items()
+        if any(start <= address <= end + 8 for start, end in loops)
+    )
     after = {address: (mnemonic, operands) for address, mnemonic, operands in kernel}
     previous = {}
     for (address, _, _), (_, mnemonic, operands) in zip(kernel[1:], kernel):
         previous[address] = f"{mnemonic} {operands}".strip()
-    top = [(n, previous.get(address, " ".join(after.get(address, ("?", ""))).strip()))
-           for address, n in samples.most_common() if address in after][:TOP]
+    top = [
+        (n, previous.get(address, " ".join(after.get(address, ("?", ""))).strip()))
+        for address, n in samples.most_common()
+        if address in after
+    ][:TOP]
     # Each short loop runs once per lane: its body LANES times, not once.
-    run = len(kernel) + sum((LANES - 1) * sum(1 for a, _, _ in kernel if start <= a <= end)
-                            for start, end in loops)
-    return {"instructions": len(kernel), "run": run, "share": in_kernel / total,
-            "loops": len(loops), "in_loops": in_loops / in_kernel, "top": top,
-            "total": total}
+    run = len(kernel) + sum(
+        (LANES - 1) * sum(1 for a, _, _ in kernel if start <= a <= end) for start, end in loops
+    )
+    return {
+        "instructions": len(kernel),
+        "run": run,
+        "share": in_kernel / total,
+        "loops": len(loops),
+        "in_loops": in_loops / in_kernel,
+        "top": top,
+        "total": total,
+    }
 
 
 def device_rate(path: str) -> float:
@@ -119,22 +133,43 @@ def device_rate(path: str) -> float:
 
 
 def render(builds: list, command: str) -> str:
-    header = ["build", "Gpoint/s", "kernel function: instructions", "short loops",
-              f"instructions run per 8 points (loops x {LANES})", "instructions run per ns",
-              "samples in the kernel", "of those, inside its short loops"]
-    rows = [[name, f"{p['rate']:.3f}", p["instructions"], p["loops"], p["run"],
-             f"{p['run'] / LANES * p['rate']:.1f}", f"{p['share'] * 100:.0f}% of {p['total']}",
-             f"{p['in_loops'] * 100:.0f}%"] for name, p in builds]
-    lines = ["# Mesa 22.3.6's JIT code, sampled", "",
-             "Mesa 22.3.6's release build prints no disassembly (`GALLIVM_DEBUG` needs a debug "
-             "build), so `scripts/mesa22-jit.sh` samples a running soa copy (256 x 1 point per "
-             "invocation) with `perf record -e cpu-clock`, dumps the JIT code pages with gdb and "
-             "disassembles them with objdump; `bench/jit_profile.py` takes the function that "
-             "holds most samples (the kernel: one 8-lane step of one point per lane), counts "
-             "its instructions and where the samples fall; the rate is of a separate timed run of the same "
-             "build (all cores). A short loop is a backward jump of "
-             f"under {SHORT_LOOP_BYTES} bytes: gallivm's loops over the 8 lanes, one per load "
-             "or store. See docs/performance.md.", ""]
+    header = [
+        "build",
+        "Gpoint/s",
+        "kernel function: instructions",
+        "short loops",
+        f"instructions run per 8 points (loops x {LANES})",
+        "instructions run per ns",
+        "samples in the kernel",
+        "of those, inside its short loops",
+    ]
+    rows = [
+        [
+            name,
+            f"{p['rate']:.3f}",
+            p["instructions"],
+            p["loops"],
+            p["run"],
+            f"{p['run'] / LANES * p['rate']:.1f}",
+            f"{p['share'] * 100:.0f}% of {p['total']}",
+            f"{p['in_loops'] * 100:.0f}%",
+        ]
+        for name, p in builds
+    ]
+    lines = [
+        "# Mesa 22.3.6's JIT code, sampled",
+        "",
+        "Mesa 22.3.6's release build prints no disassembly (`GALLIVM_DEBUG` needs a debug "
+        "build), so `scripts/mesa22-jit.sh` samples a running soa copy (256 x 1 point per "
+        "invocation) with `perf record -e cpu-clock`, dumps the JIT code pages with gdb and "
+        "disassembles them with objdump; `bench/jit_profile.py` takes the function that "
+        "holds most samples (the kernel: one 8-lane step of one point per lane), counts "
+        "its instructions and where the samples fall; the rate is of a separate timed run of "
+        "the same build (all cores). A short loop is a backward jump of "
+        f"under {SHORT_LOOP_BYTES} bytes: gallivm's loops over the 8 lanes, one per load "
+        "or store. See docs/performance.md.",
+        "",
+    ]
     if command:
         lines += ["Reproduce with:", "", report.code_block(command), ""]
     lines += [report.md_table(header, rows), ""]
@@ -147,8 +182,13 @@ def render(builds: list, command: str) -> str:
 
 def main(argv) -> int:
     parser = rj.OneLineArgumentParser(prog=PROG, description=__doc__.splitlines()[0])
-    parser.add_argument("--build", nargs=4, action="append", required=True,
-                        metavar=("NAME", "DISASSEMBLY", "SAMPLES", "RUN.json"))
+    parser.add_argument(
+        "--build",
+        nargs=4,
+        action="append",
+        required=True,
+        metavar=("NAME", "DISASSEMBLY", "SAMPLES", "RUN.json"),
+    )
     parser.add_argument("--out", required=True)
     parser.add_argument("--command", default=None)
     args = parser.parse_args(argv)
@@ -156,8 +196,10 @@ def main(argv) -> int:
         for path in (dis, samples, run):
             if not os.path.isfile(path):
                 raise rj.BadInput(path, "no such file")
-    builds = [(name, dict(profile(dis, samples), rate=device_rate(run)))
-              for name, dis, samples, run in args.build]
+    builds = [
+        (name, dict(profile(dis, samples), rate=device_rate(run)))
+        for name, dis, samples, run in args.build
+    ]
     rj.write_atomic(args.out, render(builds, args.command).encode())
     print(args.out)
     return 0

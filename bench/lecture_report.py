@@ -25,9 +25,12 @@ PROG = "lecture_report.py"
 
 #: Per-point kernels: the representation, its stored bytes, and the uniform kernel beside it.
 STORAGE = {
-    "pp_mat3": ("3x3 matrix", 36), "pp_quat": ("unit quaternion", 16),
-    "pp_axis_angle": ("axis + angle", 16), "pp_euler": ("Euler angles XYZ", 12),
-    "pp_mat2": ("2x2 matrix", 16), "pp_complex": ("unit complex number", 8),
+    "pp_mat3": ("3x3 matrix", 36),
+    "pp_quat": ("unit quaternion", 16),
+    "pp_axis_angle": ("axis + angle", 16),
+    "pp_euler": ("Euler angles XYZ", 12),
+    "pp_mat2": ("2x2 matrix", 16),
+    "pp_complex": ("unit complex number", 8),
 }
 
 
@@ -35,9 +38,15 @@ def parse_args(argv):
     parser = rj.OneLineArgumentParser(prog=PROG, description="Render rotbench lecture results.")
     parser.add_argument("folder", metavar="LECTURE_DIR")
     parser.add_argument("--suite", action="append", default=[], metavar="RUN.json")
-    parser.add_argument("--command", default=None, help="the command lines that produced the inputs")
-    parser.add_argument("--kernels", default=None, metavar="KERNELS.json",
-                        help="`rotbench kernels --json`, for the cost per composition of the chains")
+    parser.add_argument(
+        "--command", default=None, help="the command lines that produced the inputs"
+    )
+    parser.add_argument(
+        "--kernels",
+        default=None,
+        metavar="KERNELS.json",
+        help="`rotbench kernels --json`, for the cost per composition of the chains",
+    )
     return parser.parse_args(argv)
 
 
@@ -67,42 +76,76 @@ def storage_section(records: dict) -> str:
             continue
         bench, _ = records[kernel]
         rate[kernel] = bench.median("points_per_second")
-        rows.append([f"`{kernel}`", label, stored, int(bench.median("bytes_per_point")),
-                     report.fmt(bench.median("points_per_second") * 1e-9, ".3f"),
-                     report.fmt(bench.median("bytes_per_second") * 1e-9, ".2f"),
-                     report.fmt(bench.median("fraction_of_copy") * 100, ".0f", "%"),
-                     report.fmt_err(bench.worst("max_err_eps"), bench.worst("error_bound_eps")),
-                     report.fmt(bench.worst("error_bound_eps"), ".3g")])
+        rows.append(
+            [
+                f"`{kernel}`",
+                label,
+                stored,
+                int(bench.median("bytes_per_point")),
+                report.fmt(bench.median("points_per_second") * 1e-9, ".3f"),
+                report.fmt(bench.median("bytes_per_second") * 1e-9, ".2f"),
+                report.fmt(bench.median("fraction_of_copy") * 100, ".0f", "%"),
+                report.fmt_err(bench.worst("max_err_eps"), bench.worst("error_bound_eps")),
+                report.fmt(bench.worst("error_bound_eps"), ".3g"),
+            ]
+        )
     if not rows:
         return "No `pp_*` benchmarks in the --suite files.\n"
-    text = [report.md_table(["kernel", "rotation stored as", "bytes stored", "bytes moved / point",
-                             "Gpoint/s", "GB/s", "% of copy", "max err (eps |v|)", "bound"], rows)]
+    text = [
+        report.md_table(
+            [
+                "kernel",
+                "rotation stored as",
+                "bytes stored",
+                "bytes moved / point",
+                "Gpoint/s",
+                "GB/s",
+                "% of copy",
+                "max err (eps |v|)",
+                "bound",
+            ],
+            rows,
+        )
+    ]
     verdicts = []
     for small, large in (("pp_quat", "pp_mat3"), ("pp_complex", "pp_mat2")):
         if small in rate and large in rate:
             ratio = rate[small] / rate[large]
-            verdicts.append(f"`{small}` runs at {ratio:.2f}x the points per second of `{large}` "
-                            f"({STORAGE[small][1]} vs {STORAGE[large][1]} bytes per rotation): the "
-                            f"claim {'holds' if ratio > 1.05 else 'does not hold'} on this device.")
-    text.append("The lecture: complex numbers and quaternions give a *moderate reduction in "
-                "computational cost/bandwidth/storage*. " + " ".join(verdicts))
-    text.append("Storage is packed: a mat3 in a std430 array is three vec4 columns, 48 bytes, so "
-                "rotbench reads 36-byte records as scalars rather than declaring `mat3[]`. "
-                "% of copy is bandwidth against the copy kernel on packed points at the same count "
-                "(the per-point kernels read two arrays, so it can pass 100%).")
+            verdicts.append(
+                f"`{small}` runs at {ratio:.2f}x the points per second of `{large}` "
+                f"({STORAGE[small][1]} vs {STORAGE[large][1]} bytes per rotation): the "
+                f"claim {'holds' if ratio > 1.05 else 'does not hold'} on this device."
+            )
+    text.append(
+        "The lecture: complex numbers and quaternions give a *moderate reduction in "
+        "computational cost/bandwidth/storage*. " + " ".join(verdicts)
+    )
+    text.append(
+        "Storage is packed: a mat3 in a std430 array is three vec4 columns, 48 bytes, so "
+        "rotbench reads 36-byte records as scalars rather than declaring `mat3[]`. "
+        "% of copy is bandwidth against the copy kernel on packed points at the same count "
+        "(the per-point kernels read two arrays, so it can pass 100%)."
+    )
     return "\n\n".join(text) + "\n"
 
 
 def catalogue_section(records: dict) -> str:
-    rows = [[f"`{kernel}`", int(bench.median("points")),
-             report.fmt(bench.median("points_per_second") * 1e-6, ".1f"),
-             report.fmt(bench.median("flops_per_second") * 1e-9, ".2f"),
-             report.fmt_err(bench.worst("bounded_err"), bench.worst("error_bound_eps")),
-             report.fmt(bench.worst("error_bound_eps"), ".3g")]
-            for kernel, (bench, _) in sorted(records.items())]
-    return (report.md_table(["kernel", "elements", "Melem/s", "GFLOP/s", "error", "bound"], rows) +
-            "\n\nErrors are in each kernel's unit (`rotbench kernels`): eps = 2^-23; chains per step; "
-            "fractals the fraction of pixels whose escape count differs from float64.\n")
+    rows = [
+        [
+            f"`{kernel}`",
+            int(bench.median("points")),
+            report.fmt(bench.median("points_per_second") * 1e-6, ".1f"),
+            report.fmt(bench.median("flops_per_second") * 1e-9, ".2f"),
+            report.fmt_err(bench.worst("bounded_err"), bench.worst("error_bound_eps")),
+            report.fmt(bench.worst("error_bound_eps"), ".3g"),
+        ]
+        for kernel, (bench, _) in sorted(records.items())
+    ]
+    return (
+        report.md_table(["kernel", "elements", "Melem/s", "GFLOP/s", "error", "bound"], rows)
+        + "\n\nErrors are in each kernel's unit (`rotbench kernels`): eps = 2^-23; chains per "
+        "step; fractals the fraction of pixels whose escape count differs from float64.\n"
+    )
 
 
 def composition_cost(records: dict, flops: dict) -> str:
@@ -118,8 +161,10 @@ def composition_cost(records: dict, flops: dict) -> str:
     parts = [p for p in parts if p]
     if not parts:
         return ""
-    return ("\n\nDevice time per composition (all elements in flight, from the catalogue's K = 1000 "
-            "runs): " + ", ".join(parts) + ".\n")
+    return (
+        "\n\nDevice time per composition (all elements in flight, from the catalogue's K = 1000 "
+        "runs): " + ", ".join(parts) + ".\n"
+    )
 
 
 def drift_section(lecture: dict, records: dict, flops: dict) -> str:
@@ -133,27 +178,51 @@ def drift_section(lecture: dict, records: dict, flops: dict) -> str:
     for kernel in kernels:
         for every in everies:
             label = [f"`{kernel}`", "never" if every == 0 else f"every {every}"]
-            cells = [report.fmt(by[(kernel, every, k)]["angle_error_max_rad"], ".2e") if (kernel, every, k) in by
-                     else "-" for k in steps]
+            cells = [
+                report.fmt(by[(kernel, every, k)]["angle_error_max_rad"], ".2e")
+                if (kernel, every, k) in by
+                else "-"
+                for k in steps
+            ]
             angle_rows.append(label + cells)
             last = max((k for k in steps if (kernel, every, k) in by), default=None)
             if last is None:
                 continue
             r = by[(kernel, every, last)]
             matrix = kernel.startswith("mat3")
-            group_rows.append(label + [f"{last:,}", report.fmt(r["scale_drift_max"], ".2e"),
-                                       report.fmt(r["orthogonality_drift_max"], ".2e") if matrix else "-",
-                                       report.fmt(r["det_drift_max"], ".2e") if matrix else "-"])
+            group_rows.append(
+                label
+                + [
+                    f"{last:,}",
+                    report.fmt(r["scale_drift_max"], ".2e"),
+                    report.fmt(r["orthogonality_drift_max"], ".2e") if matrix else "-",
+                    report.fmt(r["det_drift_max"], ".2e") if matrix else "-",
+                ]
+            )
     skipped = "".join(f"\n\nSkipped `{s['kernel']}`: {s['reason']}." for s in drift["skipped"])
-    return (f"{drift['elements']} random steps per row, each composed K times from the identity on "
-            "the device, renormalised never, every step or every 100 steps (`quat_renormalize`, "
-            "`mat3_renormalize` (Gram-Schmidt), `complex_renormalize` (2 / (1 + |z|^2)) in "
-            "`shaders/lib/composition.glsl`). Max angle error against the exact K-fold rotation "
-            "(the rotation by K times the step's angle), in radians:\n\n" +
-            report.md_table(["kernel", "renormalised"] + [f"K = {k:,}" for k in steps], angle_rows) +
-            "\n\nHow far the result left the rotation group at the largest K (max over elements):\n\n" +
-            report.md_table(["kernel", "renormalised", "K", "|q| - 1 or column norm - 1", "||R^T R - I||",
-                             "|det R - 1|"], group_rows) + skipped + composition_cost(records, flops) + "\n")
+    return (
+        f"{drift['elements']} random steps per row, each composed K times from the identity on "
+        "the device, renormalised never, every step or every 100 steps (`quat_renormalize`, "
+        "`mat3_renormalize` (Gram-Schmidt), `complex_renormalize` (2 / (1 + |z|^2)) in "
+        "`shaders/lib/composition.glsl`). Max angle error against the exact K-fold rotation "
+        "(the rotation by K times the step's angle), in radians:\n\n"
+        + report.md_table(["kernel", "renormalised"] + [f"K = {k:,}" for k in steps], angle_rows)
+        + "\n\nHow far the result left the rotation group at the largest K (max over elements):\n\n"
+        + report.md_table(
+            [
+                "kernel",
+                "renormalised",
+                "K",
+                "|q| - 1 or column norm - 1",
+                "||R^T R - I||",
+                "|det R - 1|",
+            ],
+            group_rows,
+        )
+        + skipped
+        + composition_cost(records, flops)
+        + "\n"
+    )
 
 
 def plot_drift(lecture: dict) -> bytes:
@@ -162,12 +231,21 @@ def plot_drift(lecture: dict) -> bytes:
     rows = lecture["composition_drift"]["rows"]
     for i, kernel in enumerate(sorted({r["kernel"] for r in rows})):
         for every, style in ((0, "-"), (1, ":")):
-            pts = sorted((r["steps"], r["angle_error_max_rad"]) for r in rows
-                         if r["kernel"] == kernel and r["renormalize_every"] == every)
+            pts = sorted(
+                (r["steps"], r["angle_error_max_rad"])
+                for r in rows
+                if r["kernel"] == kernel and r["renormalize_every"] == every
+            )
             if pts:
-                ax.plot([p[0] for p in pts], [max(p[1], 1e-18) for p in pts], style, marker="o",
-                        color=report.series_colour(kernel, i),
-                        label=f"{kernel} ({'renormalised every step' if every else 'never renormalised'})")
+                ax.plot(
+                    [p[0] for p in pts],
+                    [max(p[1], 1e-18) for p in pts],
+                    style,
+                    marker="o",
+                    color=report.series_colour(kernel, i),
+                    label=f"{kernel} ("
+                    f"{'renormalised every step' if every else 'never renormalised'})",
+                )
     ax.set_xscale("log")
     ax.set_yscale("log")
     ax.set_xlabel("compositions K")
@@ -180,15 +258,26 @@ def plot_drift(lecture: dict) -> bytes:
 
 def interpolation_section(lecture: dict) -> str:
     interp = lecture["interpolation"]
-    rows = [[f"`{m['method']}`", report.fmt(m["path_deviation_max_rad"], ".3g"),
-             report.fmt(m["path_deviation_median_rad"], ".3g"), report.fmt(m["speed_unevenness_max"], ".3g"),
-             report.fmt(m["speed_unevenness_median"], ".3g")] for m in interp["methods"]]
-    return (f"{interp['pairs']} pairs of rotations 0.2-2.6 rad apart, each at {interp['grid']} values "
-            "of t on the device. Path deviation: the largest angle between the method's rotation "
-            "and the float64 SLERP at the same t. Speed unevenness: (max - min) / mean of the angle "
-            "turned per step of t (0 is uniform speed).\n\n" +
-            report.md_table(["method", "path deviation max (rad)", "median", "speed unevenness max",
-                             "median"], rows) + "\n")
+    rows = [
+        [
+            f"`{m['method']}`",
+            report.fmt(m["path_deviation_max_rad"], ".3g"),
+            report.fmt(m["path_deviation_median_rad"], ".3g"),
+            report.fmt(m["speed_unevenness_max"], ".3g"),
+            report.fmt(m["speed_unevenness_median"], ".3g"),
+        ]
+        for m in interp["methods"]
+    ]
+    return (
+        f"{interp['pairs']} pairs of rotations 0.2-2.6 rad apart, each at {interp['grid']} values "
+        "of t on the device. Path deviation: the largest angle between the method's rotation "
+        "and the float64 SLERP at the same t. Speed unevenness: (max - min) / mean of the angle "
+        "turned per step of t (0 is uniform speed).\n\n"
+        + report.md_table(
+            ["method", "path deviation max (rad)", "median", "speed unevenness max", "median"], rows
+        )
+        + "\n"
+    )
 
 
 def plot_interpolation(lecture: dict) -> bytes:
@@ -209,21 +298,38 @@ def plot_interpolation(lecture: dict) -> bytes:
 
 def gimbal_section(lecture: dict) -> str:
     g = lecture["gimbal_lock"]
-    jac = [[report.fmt(r["theta_y_degrees"], "g"), report.fmt(r["det"], ".3g"),
-            report.fmt(r["angle_between_x_and_z_axes_degrees"], ".3g")] for r in g["jacobian"]]
-    ext = [[report.fmt(r["theta_y_offset_from_90_degrees_rad"], ".0e"),
-            ", ".join(f"{a:.6f}" for a in r["angles"]), "yes" if r["lock"] else "no",
-            report.fmt(r["matrix_error_eps"], ".3g")] for r in g["extraction"]]
-    return ("R = Rx Ry Rz with theta_x = 0.7, theta_z = -0.4. The axes that theta_x and theta_z turn "
-            "about are e_x and Rx Ry e_z; the Jacobian of the rotation with respect to the three "
-            "angles has determinant cos theta_y, and at theta_y = 90 degrees both angles turn about "
-            "one axis: rank 2.\n\n" +
-            report.md_table(["theta_y (deg)", "det J", "angle between the theta_x and theta_z axes (deg)"], jac) +
-            "\n\nExtraction on the device (`mat3_to_euler`, Shepperd then Bernardes-Viollet) at "
-            "theta_y = 90 degrees minus an offset: near the lock theta_x and theta_z drift apart "
-            "individually (only their sum is determined), the lock is flagged with theta_z := 0, "
-            "and the matrix of the returned angles stays within its bound of the input.\n\n" +
-            report.md_table(["offset (rad)", "angles returned", "lock", "matrix error (eps)"], ext) + "\n")
+    jac = [
+        [
+            report.fmt(r["theta_y_degrees"], "g"),
+            report.fmt(r["det"], ".3g"),
+            report.fmt(r["angle_between_x_and_z_axes_degrees"], ".3g"),
+        ]
+        for r in g["jacobian"]
+    ]
+    ext = [
+        [
+            report.fmt(r["theta_y_offset_from_90_degrees_rad"], ".0e"),
+            ", ".join(f"{a:.6f}" for a in r["angles"]),
+            "yes" if r["lock"] else "no",
+            report.fmt(r["matrix_error_eps"], ".3g"),
+        ]
+        for r in g["extraction"]
+    ]
+    return (
+        "R = Rx Ry Rz with theta_x = 0.7, theta_z = -0.4. The axes that theta_x and theta_z turn "
+        "about are e_x and Rx Ry e_z; the Jacobian of the rotation with respect to the three "
+        "angles has determinant cos theta_y, and at theta_y = 90 degrees both angles turn about "
+        "one axis: rank 2.\n\n"
+        + report.md_table(
+            ["theta_y (deg)", "det J", "angle between the theta_x and theta_z axes (deg)"], jac
+        )
+        + "\n\nExtraction on the device (`mat3_to_euler`, Shepperd then Bernardes-Viollet) at "
+        "theta_y = 90 degrees minus an offset: near the lock theta_x and theta_z drift apart "
+        "individually (only their sum is determined), the lock is flagged with theta_z := 0, "
+        "and the matrix of the returned angles stays within its bound of the input.\n\n"
+        + report.md_table(["offset (rad)", "angles returned", "lock", "matrix error (eps)"], ext)
+        + "\n"
+    )
 
 
 def fractal_section(lecture: dict, records: dict) -> str:
@@ -232,31 +338,43 @@ def fractal_section(lecture: dict, records: dict) -> str:
         rate = ""
         if f["kernel"] in records:
             bench = records[f["kernel"]][0]
-            rate = f", {bench.median('iterations_per_second') * 1e-9:.2f} G iterations/s in the suite"
-        parts.append(f"![{f['kernel']}]({f['png']})\n\n`{f['kernel']}`: {f['width']}x{f['height']}, at most "
-                     f"{f['iterations_limit']:g} iterations of z <- z^2 + c, {f['iterations_total']:,.0f} in all"
-                     f"{rate}; {f['pixels_differing_from_float64'] * 100:.2f}% of pixels escape at a "
-                     "different count than in float64.")
+            rate = (
+                f", {bench.median('iterations_per_second') * 1e-9:.2f} G iterations/s in the suite"
+            )
+        parts.append(
+            f"![{f['kernel']}]({f['png']})\n\n`{f['kernel']}`: {f['width']}x{f['height']}, at most "
+            f"{f['iterations_limit']:g} iterations of z <- z^2 + c, "
+            f"{f['iterations_total']:,.0f} in all"
+            f"{rate}; {f['pixels_differing_from_float64'] * 100:.2f}% of pixels escape at a "
+            "different count than in float64."
+        )
     return "\n\n".join(parts) + "\n"
 
 
 def render(lecture: dict, runs: list, command: str | None, flops: dict) -> str:
     records = records_of(runs)
     device = lecture["device"]
-    head = [f"# The lecture, measured: {device['name']} ({device['driver_info']})",
-            "Generated by `bench/lecture_report.py` from `rotbench lecture` and the lecture "
-            "catalogue's benchmarks in `rotbench run`."]
+    head = [
+        f"# The lecture, measured: {device['name']} ({device['driver_info']})",
+        "Generated by `bench/lecture_report.py` from `rotbench lecture` and the lecture "
+        "catalogue's benchmarks in `rotbench run`.",
+    ]
     if command:
         head.append("Reproduce with:\n\n" + report.code_block(command))
     sections = [
         ("Per-point rotations: storage and bandwidth", storage_section(records)),
         ("The catalogue", catalogue_section(records) if records else "No --suite file given.\n"),
         ("Composition drift", drift_section(lecture, records, flops) + "\n![drift](drift.png)\n"),
-        ("Interpolation", interpolation_section(lecture) + "\n![interpolation](interpolation.png)\n"),
+        (
+            "Interpolation",
+            interpolation_section(lecture) + "\n![interpolation](interpolation.png)\n",
+        ),
         ("Gimbal lock", gimbal_section(lecture)),
         ("Complex iteration", fractal_section(lecture, records)),
     ]
-    return "\n\n".join(head) + "\n\n" + "\n".join(f"## {title}\n\n{body}" for title, body in sections)
+    return (
+        "\n\n".join(head) + "\n\n" + "\n".join(f"## {title}\n\n{body}" for title, body in sections)
+    )
 
 
 def main(argv) -> int:
@@ -268,7 +386,9 @@ def main(argv) -> int:
         table = rj.read_json(args.kernels)
         if not isinstance(table, list):
             raise rj.BadInput(args.kernels, "not `rotbench kernels --json` output")
-        flops = {k["name"]: float(k["flops"]) for k in table if isinstance(k, dict) and "flops" in k}
+        flops = {
+            k["name"]: float(k["flops"]) for k in table if isinstance(k, dict) and "flops" in k
+        }
     text = render(lecture, runs, args.command, flops)
     rj.write_atomic(os.path.join(args.folder, "drift.png"), plot_drift(lecture))
     rj.write_atomic(os.path.join(args.folder, "interpolation.png"), plot_interpolation(lecture))

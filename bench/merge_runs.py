@@ -12,8 +12,8 @@ compare.py validates it and must hold the same benchmarks on the same device; re
 indices are renumbered file after file (a kernel and its copy ceiling keep their pairing),
 each entry records the process it came from as `process_index` (compare.py judges raw
 throughput by process), aggregates are dropped (the tools compute medians from the
-repetitions), and the context is the first file's, with the merge command added. Written atomically; bad input: one stderr
-line, exit status 2.
+repetitions), and the context is the first file's, with the merge command added. Written
+atomically; bad input: one stderr line, exit status 2.
 """
 from __future__ import annotations
 
@@ -46,14 +46,19 @@ def main(argv) -> int:
     docs = [rj.read_json(path) for path in args.runs]
     merged = {"context": dict(docs[0]["context"]), "benchmarks": []}
     merged["context"]["rotbench_merged_from"] = " ".join(
-        run.context_str("rotbench_command") or run.path for run in runs)
+        run.context_str("rotbench_command") or run.path for run in runs
+    )
     offset = process_offset = 0
     for doc in docs:
         entries = [e for e in doc["benchmarks"] if e.get("run_type") == "iteration"]
         for entry in entries:
-            merged["benchmarks"].append(dict(
-                entry, repetition_index=offset + entry.get("repetition_index", 0),
-                process_index=process_offset + entry.get("process_index", 0)))
+            merged["benchmarks"].append(
+                dict(
+                    entry,
+                    repetition_index=offset + entry.get("repetition_index", 0),
+                    process_index=process_offset + entry.get("process_index", 0),
+                )
+            )
         offset += 1 + max((e.get("repetition_index", 0) for e in entries), default=0)
         process_offset += 1 + max((e.get("process_index", 0) for e in entries), default=0)
     folder = os.path.dirname(os.path.abspath(args.out))

@@ -25,10 +25,14 @@ PROG = "reference.py"
 REPO = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 LIB = os.path.join(REPO, "shaders", "lib")
 GROUP_TITLES = {
-    "ceiling": "Copy ceilings", "uniform": "One rotation applied to many points",
-    "per_point": "A rotation per point, in its natural storage", "conversion": "Conversions",
-    "map": "Exponential and logarithm maps", "interpolation": "Interpolation",
-    "chain": "Composition chains", "fractal": "Complex iteration",
+    "ceiling": "Copy ceilings",
+    "uniform": "One rotation applied to many points",
+    "per_point": "A rotation per point, in its natural storage",
+    "conversion": "Conversions",
+    "map": "Exponential and logarithm maps",
+    "interpolation": "Interpolation",
+    "chain": "Composition chains",
+    "fractal": "Complex iteration",
 }
 
 
@@ -65,17 +69,29 @@ def measured(runs: list, kernel: str) -> list:
     """Per run, the benchmark of this kernel on the device with the most points."""
     rows = []
     for run in runs:
-        candidates = [b for b in list(run.benchmarks.values()) + list(run.records.values())
-                      if b.family == "gpu" and b.kernel == kernel]
+        candidates = [
+            b
+            for b in list(run.benchmarks.values()) + list(run.records.values())
+            if b.family == "gpu" and b.kernel == kernel
+        ]
         if not candidates:
             continue
         top = max(b.points for b in candidates)
         for b in sorted((b for b in candidates if b.points == top), key=lambda b: b.layout):
-            rows.append([run.context_str("rotbench_driver_info") or run.path, b.layout, f"{b.points:,}",
-                         report.fmt(b.median("points_per_second") * 1e-9, ".3f"),
-                         report.fmt(b.median("bytes_per_second") * 1e-9, ".2f"),
-                         report.fmt(b.worst("bounded_err") if b.layout == "record" else b.worst("max_err_eps"), ".3g"),
-                         report.fmt(b.worst("rms_err_eps"), ".3g")])
+            rows.append(
+                [
+                    run.context_str("rotbench_driver_info") or run.path,
+                    b.layout,
+                    f"{b.points:,}",
+                    report.fmt(b.median("points_per_second") * 1e-9, ".3f"),
+                    report.fmt(b.median("bytes_per_second") * 1e-9, ".2f"),
+                    report.fmt(
+                        b.worst("bounded_err") if b.layout == "record" else b.worst("max_err_eps"),
+                        ".3g",
+                    ),
+                    report.fmt(b.worst("rms_err_eps"), ".3g"),
+                ]
+            )
     return rows
 
 
@@ -84,42 +100,73 @@ def kernel_entry(k: dict, defs: dict, runs: list) -> str:
     fn = k["glsl"]
     if fn in defs:
         path, line, comment = defs[fn]
-        lines += [f"**GLSL:** [`{fn}`](../{path}#L{line}) in `{path}`, line {line}." +
-                  (f" {comment}" if comment else ""), ""]
+        lines += [
+            f"**GLSL:** [`{fn}`](../{path}#L{line}) in `{path}`, line {line}."
+            + (f" {comment}" if comment else ""),
+            "",
+        ]
     elif fn not in ("-", ""):
         lines += [f"**GLSL:** `{fn}` (a GLSL built-in operation).", ""]
-    cost = [f"{k['flops']:g} FLOPs" + (" per step" if k["group"] == "chain" else
-                                        " per iteration" if k["group"] == "fractal" else " per element")]
+    cost = [
+        f"{k['flops']:g} FLOPs"
+        + (
+            " per step"
+            if k["group"] == "chain"
+            else " per iteration"
+            if k["group"] == "fractal"
+            else " per element"
+        )
+    ]
     if "bytes_per_element" in k:
-        cost.append(f"{k['bytes_per_element']} bytes read + written per element "
-                    f"({k['scalars_in']} scalars in, {k['scalars_out']} out, {k['precision']})")
+        cost.append(
+            f"{k['bytes_per_element']} bytes read + written per element "
+            f"({k['scalars_in']} scalars in, {k['scalars_out']} out, {k['precision']})"
+        )
     lines += ["**Cost:** " + "; ".join(cost) + ".", ""]
     bound_of = "mean" if k.get("bound_on_mean") else "max"
-    lines += [f"**Error bound:** {bound_of} error <= {k['error_bound']:g} {k['error_unit']} against the "
-              f"float64 oracle: {k['error_bound_why']}.", ""]
+    lines += [
+        f"**Error bound:** {bound_of} error <= {k['error_bound']:g} {k['error_unit']} against the "
+        f"float64 oracle: {k['error_bound_why']}.",
+        "",
+    ]
     if "error_bound_float16" in k:
         low, high = (f"2^{math.log2(x):g}" for x in k["float16_lengths"])
-        lines += [f"**Over float16 storage** (`--storage float16`): max error <= "
-                  f"{k['error_bound_float16']:g} {k['error_unit']} for {low} <= |v| <= {high}"
-                  + (" (float16 values are copied exactly)." if k["group"] == "ceiling" else
-                     ": the float bound plus the one narrowing of each output coordinate to "
-                     "either float16 neighbour (`Kernel::error_bound_for`, "
-                     "`src/kernels/kernel.hpp`)."), ""]
+        lines += [
+            f"**Over float16 storage** (`--storage float16`): max error <= "
+            f"{k['error_bound_float16']:g} {k['error_unit']} for {low} <= |v| <= {high}"
+            + (
+                " (float16 values are copied exactly)."
+                if k["group"] == "ceiling"
+                else ": the float bound plus the one narrowing of each output coordinate to "
+                "either float16 neighbour (`Kernel::error_bound_for`, "
+                "`src/kernels/kernel.hpp`)."
+            ),
+            "",
+        ]
     rows = measured(runs, k["name"])
     if rows:
-        lines += [report.md_table(["device", "layout", "points", "Gpoint/s", "GB/s",
-                                   f"{bound_of} err", "rms err"], rows), ""]
+        lines += [
+            report.md_table(
+                ["device", "layout", "points", "Gpoint/s", "GB/s", f"{bound_of} err", "rms err"],
+                rows,
+            ),
+            "",
+        ]
     return "\n".join(lines)
 
 
 def render(kernels: list, runs: list, command: str | None) -> str:
     defs = glsl_definitions()
-    parts = ["# rotbench GPU math reference", "",
-             "Every kernel rotbench runs, generated from its one declaration (`src/kernels/kernel.cpp`, "
-             "`src/kernels/record_kernels.cpp`) by `bench/reference.py`. Each GLSL function is written "
-             "once in `shaders/lib/` in the common subset of GLSL and C++, so the same text is the "
-             "shader and the float CPU reference; the float64 oracles are independent "
-             "(`src/math/oracle.hpp`, `src/accuracy/record_oracles.cpp`). eps = 2^-23.", ""]
+    parts = [
+        "# rotbench GPU math reference",
+        "",
+        "Every kernel rotbench runs, generated from its one declaration (`src/kernels/kernel.cpp`, "
+        "`src/kernels/record_kernels.cpp`) by `bench/reference.py`. Each GLSL function is written "
+        "once in `shaders/lib/` in the common subset of GLSL and C++, so the same text is the "
+        "shader and the float CPU reference; the float64 oracles are independent "
+        "(`src/math/oracle.hpp`, `src/accuracy/record_oracles.cpp`). eps = 2^-23.",
+        "",
+    ]
     if command:
         parts += ["Regenerate with:", "", report.code_block(command), ""]
     for group, title in GROUP_TITLES.items():

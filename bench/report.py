@@ -39,6 +39,7 @@ COPY_FAMILY_ORDER = ("gpu", "cpu_gather", "cpu_copy")  # the device, then the tw
 
 # --------------------------------------------------------------------------- grouping
 
+
 @dataclass
 class Group:
     """The runs of one device + driver: they share one report folder."""
@@ -74,19 +75,24 @@ class Group:
 
     def layouts(self) -> list:
         present = {bench.layout for bench, _ in self.entries()}
-        return [l for l in LAYOUT_ORDER if l in present] + sorted(present - set(LAYOUT_ORDER))
+        ordered = [layout for layout in LAYOUT_ORDER if layout in present]
+        return ordered + sorted(present - set(LAYOUT_ORDER))
 
     def workload_points(self, layout: str) -> int:
         """The largest point count of a layout, taken from the primary family if it has one."""
         mine = [b.points for b, _ in self.entries() if b.layout == layout]
-        primary = [b.points for b, _ in self.entries()
-                   if b.layout == layout and b.family == self.primary]
+        primary = [
+            b.points for b, _ in self.entries() if b.layout == layout and b.family == self.primary
+        ]
         return max(primary or mine)
 
     def at(self, family: str, layout: str, points: Optional[int] = None) -> list:
         """(benchmark, run) pairs of a family and layout (and points), in table order."""
-        pairs = [(b, r) for b, r in self.entries() if b.family == family and b.layout == layout
-                 and (points is None or b.points == points)]
+        pairs = [
+            (b, r)
+            for b, r in self.entries()
+            if b.family == family and b.layout == layout and (points is None or b.points == points)
+        ]
         return sorted(pairs, key=lambda pair: kernel_order(pair[0]))
 
 
@@ -118,8 +124,9 @@ def group_runs(runs: list) -> list:
         if not device:
             raise rj.BadInput(run.path, "context has no rotbench_device (not a rotbench run?)")
         if not driver:
-            raise rj.BadInput(run.path, "context has no rotbench_driver_info or "
-                                        "rotbench_driver_name")
+            raise rj.BadInput(
+                run.path, "context has no rotbench_driver_info or " "rotbench_driver_name"
+            )
         groups.setdefault((device, driver), Group(device, driver)).runs.append(run)
     assign_slugs(list(groups.values()))
     return list(groups.values())
@@ -129,8 +136,10 @@ def assign_slugs(groups: list) -> None:
     """`<device>-<driver>` without parenthesised detail; fuller or numbered on collision."""
     taken = {COMPARISON_DIR}
     for group in groups:
-        candidates = [slugify(f"{short_name(group.device)} {short_name(group.driver)}"),
-                      slugify(f"{group.device} {group.driver}")]
+        candidates = [
+            slugify(f"{short_name(group.device)} {short_name(group.driver)}"),
+            slugify(f"{group.device} {group.driver}"),
+        ]
         slug = next((c for c in candidates if c not in taken), None)
         number = 2
         while slug is None:
@@ -145,17 +154,24 @@ def comparison_sets(groups: list) -> list:
     by_device = {}
     for group in groups:
         by_device.setdefault(short_name(group.device), []).append(group)
-    return [(name, sorted(members, key=lambda g: natural_key(g.driver)))
-            for name, members in by_device.items() if len(members) > 1]
+    return [
+        (name, sorted(members, key=lambda g: natural_key(g.driver)))
+        for name, members in by_device.items()
+        if len(members) > 1
+    ]
 
 
 def natural_key(text: str):
     """Sort 'Mesa 9.0' before 'Mesa 22.3.6' (numbers compared as numbers)."""
-    return [(0, int(part), "") if part.isdigit() else (1, 0, part)
-            for part in re.split(r"(\d+)", text) if part]
+    return [
+        (0, int(part), "") if part.isdigit() else (1, 0, part)
+        for part in re.split(r"(\d+)", text)
+        if part
+    ]
 
 
 # --------------------------------------------------------------------------- numbers
+
 
 @dataclass
 class Numbers:
@@ -191,16 +207,16 @@ def numbers(group: Group, bench: rj.Benchmark, run: rj.Run) -> Numbers:
             return None  # "speedup over itself" is noise in a table
         return group.find(family, kernel, bench.layout, bench.points, bench.dim, prefer=run)
 
-    cpu_copy = group.find("cpu_copy", rj.CEILING_KERNEL[bench.dim], bench.layout,
-                          bench.points, bench.dim, prefer=run)
+    cpu_copy = group.find(
+        "cpu_copy", rj.CEILING_KERNEL[bench.dim], bench.layout, bench.points, bench.dim, prefer=run
+    )
     return Numbers(
         gpts=bench.median("points_per_second") / 1e9,
         gbps=bench.median("bytes_per_second") / 1e9,
         pct_copy=pct_of_copy(bench, run),
         pct_cpu_copy=ratio_of_medians(bench, cpu_copy, "bytes_per_second") * 100.0,
         x_glm=ratio_of_medians(bench, counterpart("cpu_glm", bench.kernel), "points_per_second"),
-        x_simd=ratio_of_medians(bench, counterpart("cpu_simd", bench.kernel),
-                                "points_per_second"),
+        x_simd=ratio_of_medians(bench, counterpart("cpu_simd", bench.kernel), "points_per_second"),
         max_err=bench.worst("max_err_eps"),
         rms_err=bench.worst("rms_err_eps"),
         bound=bench.worst("error_bound_eps"),
@@ -209,6 +225,7 @@ def numbers(group: Group, bench: rj.Benchmark, run: rj.Run) -> Numbers:
 
 
 # --------------------------------------------------------------------------- markdown
+
 
 def fmt(value: float, spec: str, suffix: str = "") -> str:
     return DASH if value is None or not math.isfinite(value) else f"{value:{spec}}{suffix}"
@@ -229,6 +246,7 @@ def points_text(points: int) -> str:
 def md_table(header: list, rows: list) -> str:
     def line(cells):
         return "| " + " | ".join(str(c).replace("|", "\\|") for c in cells) + " |"
+
     return "\n".join([line(header), line(["---"] * len(header))] + [line(r) for r in rows])
 
 
@@ -239,31 +257,58 @@ def code_block(text: str) -> str:
 
 def result_table(group: Group, pairs: list, copy_header: str, with_family: bool) -> str:
     header = (["family"] if with_family else []) + [
-        "kernel", "dim", "Gpoints/s (median)", "GB/s", copy_header, "% of CPU copy pass",
-        "\u00d7 cpu_glm", "\u00d7 cpu_simd", "max err (eps\u00b7|v|)", "bound", "cv %"]
+        "kernel",
+        "dim",
+        "Gpoints/s (median)",
+        "GB/s",
+        copy_header,
+        "% of CPU copy pass",
+        "\u00d7 cpu_glm",
+        "\u00d7 cpu_simd",
+        "max err (eps\u00b7|v|)",
+        "bound",
+        "cv %",
+    ]
     rows = []
     for bench, run in pairs:
         n = numbers(group, bench, run)
-        rows.append(([bench.family] if with_family else []) + [
-            bench.kernel, bench.dim, fmt(n.gpts, ".4g"), fmt(n.gbps, ".4g"),
-            fmt(n.pct_copy, ".1f"), fmt(n.pct_cpu_copy, ".1f"), fmt(n.x_glm, ".2f", "\u00d7"),
-            fmt(n.x_simd, ".2f", "\u00d7"), fmt_err(n.max_err, n.bound), fmt(n.bound, ".3g"),
-            fmt(n.cv, ".1f")])
+        rows.append(
+            ([bench.family] if with_family else [])
+            + [
+                bench.kernel,
+                bench.dim,
+                fmt(n.gpts, ".4g"),
+                fmt(n.gbps, ".4g"),
+                fmt(n.pct_copy, ".1f"),
+                fmt(n.pct_cpu_copy, ".1f"),
+                fmt(n.x_glm, ".2f", "\u00d7"),
+                fmt(n.x_simd, ".2f", "\u00d7"),
+                fmt_err(n.max_err, n.bound),
+                fmt(n.bound, ".3g"),
+                fmt(n.cv, ".1f"),
+            ]
+        )
     return md_table(header, rows)
 
 
 def workload_section(group: Group, layout: str) -> str:
     points = group.workload_points(layout)
     primary = group.at(group.primary, layout, points)
-    cpu = [pair for family in FAMILY_ORDER if family != group.primary
-           for pair in group.at(family, layout, points)]
+    cpu = [
+        pair
+        for family in FAMILY_ORDER
+        if family != group.primary
+        for pair in group.at(family, layout, points)
+    ]
     copy_header = "% of device copy" if group.primary == "gpu" else f"% of {group.primary} copy"
     parts = [f"### {layout}, {points_text(points)} points"]
     if primary:
         parts += [f"{group.primary}:", result_table(group, primary, copy_header, False)]
     if cpu:
-        parts += ["CPU references (% of copy: of the same family's copy):",
-                  result_table(group, cpu, "% of own copy", True)]
+        parts += [
+            "CPU references (% of copy: of the same family's copy):",
+            result_table(group, cpu, "% of own copy", True),
+        ]
     return "\n\n".join(parts)
 
 
@@ -273,42 +318,51 @@ def sweep_section(group: Group, layout: str) -> str:
     all_points = sorted({b.points for b, _ in pairs})
     cells = {}
     for bench, _ in pairs:
-        cells.setdefault((bench.kernel, bench.dim), {})[bench.points] = \
+        cells.setdefault((bench.kernel, bench.dim), {})[bench.points] = (
             bench.median("points_per_second") / 1e9
-    rows = [[kernel, dim] + [fmt(values.get(p, math.nan), ".4g") for p in all_points]
-            for (kernel, dim), values in cells.items()]
+        )
+    rows = [
+        [kernel, dim] + [fmt(values.get(p, math.nan), ".4g") for p in all_points]
+        for (kernel, dim), values in cells.items()
+    ]
     return f"### {layout}\n\n" + md_table(["kernel", "dim"] + [f"{p:,}" for p in all_points], rows)
 
 
 # --------------------------------------------------------------------------- best variants
 
-def largest_points(group: Group, family: str, kernel: str,
-                   also: tuple = ()) -> Optional[int]:
+
+def largest_points(group: Group, family: str, kernel: str, also: tuple = ()) -> Optional[int]:
     """The largest point count of a family's kernel, preferring one where a family in `also`
     ran the same kernel too (a CPU counterpart to compare with)."""
     mine = {b.points for b, _ in group.entries() if b.family == family and b.kernel == kernel}
-    shared = mine & {b.points for b, _ in group.entries()
-                     if b.family in also and b.kernel == kernel}
+    shared = mine & {
+        b.points for b, _ in group.entries() if b.family in also and b.kernel == kernel
+    }
     return max(shared or mine, default=None)
 
 
 def best_variant(group: Group, families, kernel: str, dim: int, points: int):
     """(bench, run) with the highest median points/s among these families and every layout at
     this point count: the variant a user of the device (or of the CPU) would pick."""
-    pairs = [(b, r) for b, r in group.entries() if b.family in families and b.kernel == kernel
-             and b.dim == dim and b.points == points]
+    pairs = [
+        (b, r)
+        for b, r in group.entries()
+        if b.family in families and b.kernel == kernel and b.dim == dim and b.points == points
+    ]
     return max(pairs, key=lambda pair: pair[0].median("points_per_second"), default=None)
 
 
 def best_variants(group: Group) -> list:
     """Per primary-family kernel: (kernel, dim, points, best device pair, best CPU pair)."""
-    kernels = sorted({(b.kernel, b.dim, b.is_ceiling) for b, _ in group.entries()
-                      if b.family == group.primary},
-                     key=lambda k: (-k[1], not k[2], k[0]))
+    kernels = sorted(
+        {(b.kernel, b.dim, b.is_ceiling) for b, _ in group.entries() if b.family == group.primary},
+        key=lambda k: (-k[1], not k[2], k[0]),
+    )
     rows = []
     for kernel, dim, is_ceiling in kernels:
-        cpu_families = ["cpu_copy"] if is_ceiling else [f for f in CPU_REFERENCES
-                                                        if f != group.primary]
+        cpu_families = (
+            ["cpu_copy"] if is_ceiling else [f for f in CPU_REFERENCES if f != group.primary]
+        )
         points = largest_points(group, group.primary, kernel, also=tuple(cpu_families))
         device = best_variant(group, [group.primary], kernel, dim, points)
         cpu = best_variant(group, cpu_families, kernel, dim, points)
@@ -325,67 +379,111 @@ def best_variant_section(group: Group) -> str:
     for kernel, dim, points, (bench, run), cpu in best_variants(group):
         n = numbers(group, bench, run)
         cpu_bench = cpu[0] if cpu else None
-        gather = group.find("cpu_gather", rj.CEILING_KERNEL[dim], bench.layout, points, dim,
-                            prefer=run)
+        gather = group.find(
+            "cpu_gather", rj.CEILING_KERNEL[dim], bench.layout, points, dim, prefer=run
+        )
         pct_gather = ratio_of_medians(bench, gather, "bytes_per_second") * 100.0
-        rows.append([kernel, dim, f"{points:,}", bench.layout, fmt(n.gpts, ".3g"),
-                     fmt(n.gbps, ".3g"), fmt(n.pct_copy, ".0f"), fmt(pct_gather, ".0f"),
-                     fmt(n.pct_cpu_copy, ".0f"),
-                     f"{cpu_bench.family} {cpu_bench.layout}" if cpu_bench else DASH,
-                     fmt(_gpts(cpu_bench), ".3g"),
-                     fmt(ratio_of_medians(bench, cpu_bench, "points_per_second"), ".2f",
-                         "\u00d7")])
-    table = md_table(["kernel", "dim", "points", "best layout", "Gpoints/s", "GB/s",
-                      "% of device copy (same layout)", "% of gather/scatter copy (same bytes)",
-                      "% of CPU copy pass (same bytes)",
-                      "best CPU reference", "its Gpoints/s", "device \u00d7 CPU"], rows)
-    return "\n\n".join([
-        "The fastest layout of each kernel on the device at its largest point count with a CPU "
-        "counterpart, against: the device's copy kernel in that layout (its ceiling); the "
-        "gather/scatter copy over the same bytes (cpu_gather, where the CPU has AVX-512: a "
-        "plain loop of one 8-lane gather and one scatter per 8 elements, the instruction class "
-        "llvmpipe emits for every load and store; a reference rate, not a bound, since code "
-        "that overlaps more gathers can beat it); the CPU copy pass (memcpy) over the same "
-        "bytes, the CPU's ceiling. Then the fastest native CPU reference of the same kernel in "
-        "any layout (for the copy kernels: the CPU copy pass). Plot: `best-variants.png`.",
-        table, access_rate_text(group)])
+        rows.append(
+            [
+                kernel,
+                dim,
+                f"{points:,}",
+                bench.layout,
+                fmt(n.gpts, ".3g"),
+                fmt(n.gbps, ".3g"),
+                fmt(n.pct_copy, ".0f"),
+                fmt(pct_gather, ".0f"),
+                fmt(n.pct_cpu_copy, ".0f"),
+                f"{cpu_bench.family} {cpu_bench.layout}" if cpu_bench else DASH,
+                fmt(_gpts(cpu_bench), ".3g"),
+                fmt(ratio_of_medians(bench, cpu_bench, "points_per_second"), ".2f", "\u00d7"),
+            ]
+        )
+    table = md_table(
+        [
+            "kernel",
+            "dim",
+            "points",
+            "best layout",
+            "Gpoints/s",
+            "GB/s",
+            "% of device copy (same layout)",
+            "% of gather/scatter copy (same bytes)",
+            "% of CPU copy pass (same bytes)",
+            "best CPU reference",
+            "its Gpoints/s",
+            "device \u00d7 CPU",
+        ],
+        rows,
+    )
+    return "\n\n".join(
+        [
+            "The fastest layout of each kernel on the device at its largest point count with a CPU "
+            "counterpart, against: the device's copy kernel in that layout (its ceiling); the "
+            "gather/scatter copy over the same bytes (cpu_gather, where the CPU has AVX-512: a "
+            "plain loop of one 8-lane gather and one scatter per 8 elements, the instruction class "
+            "llvmpipe emits for every load and store; a reference rate, not a bound, since code "
+            "that overlaps more gathers can beat it); the CPU copy pass (memcpy) over the same "
+            "bytes, the CPU's ceiling. Then the fastest native CPU reference of the same kernel in "
+            "any layout (for the copy kernels: the CPU copy pass). Plot: `best-variants.png`.",
+            table,
+            access_rate_text(group),
+        ]
+    )
 
 
 def access_rate_text(group: Group) -> str:
     """Copy throughput as 32-bit elements moved per second: on llvmpipe every element is one
     lane of a gather or scatter (docs/performance.md), so this rate, not bytes, is its limit."""
-    copies = sorted((b for b, _ in group.entries()
-                     if b.family in COPY_FAMILY_ORDER and b.is_ceiling
-                     and b.points == largest_points(group, b.family, b.kernel,
-                                                    also=("cpu_copy",))),
-                    key=lambda b: (COPY_FAMILY_ORDER.index(b.family), -b.dim, b.layout))
+    copies = sorted(
+        (
+            b
+            for b, _ in group.entries()
+            if b.family in COPY_FAMILY_ORDER
+            and b.is_ceiling
+            and b.points == largest_points(group, b.family, b.kernel, also=("cpu_copy",))
+        ),
+        key=lambda b: (COPY_FAMILY_ORDER.index(b.family), -b.dim, b.layout),
+    )
     if not copies:
         return ""
-    rates = "; ".join(f"{b.family} {b.kernel} {b.layout} {b.median('bytes_per_second') / 4e9:.2f}"
-                      for b in copies)
-    return ("32-bit elements read + written per second by the copy kernels (G/s, largest point "
-            f"count): {rates}. A device whose copies move about the same number of elements "
-            "per second in layouts of different widths is limited by its per-element memory "
-            "instructions, not by bytes (llvmpipe's code: rotbench's docs/performance.md).")
+    rates = "; ".join(
+        f"{b.family} {b.kernel} {b.layout} {b.median('bytes_per_second') / 4e9:.2f}" for b in copies
+    )
+    return (
+        "32-bit elements read + written per second by the copy kernels (G/s, largest point "
+        f"count): {rates}. A device whose copies move about the same number of elements "
+        "per second in layouts of different widths is limited by its per-element memory "
+        "instructions, not by bytes (llvmpipe's code: rotbench's docs/performance.md)."
+    )
 
 
 def context_rows(group: Group) -> list:
     """Context facts; differing values across a group's files are all shown."""
-    items = [("Device", "rotbench_device"), ("Device type", "rotbench_device_type"),
-             ("Driver", "rotbench_driver_name"), ("Driver info", "rotbench_driver_info"),
-             ("Vulkan API version", "rotbench_api_version"),
-             ("Subgroup size", "rotbench_subgroup_size"),
-             ("Float controls", "rotbench_float_controls"),
-             ("CPU model", "rotbench_cpu_model"),
-             ("CPU caches (bytes, as reported)", "rotbench_cpu_caches"),
-             ("LP_NUM_THREADS", "rotbench_lp_num_threads"),
-             ("Compiler", "rotbench_compiler"), ("Build type", "rotbench_build_type"),
-             ("Git commit", "rotbench_git_commit"), ("Point-kernel variant", "rotbench_variant"),
-             ("Timing", "rotbench_timing"),
-             ("Date", "date"), ("Host", "host_name"),
-             ("CPUs", "num_cpus")]
-    return [[label, "; ".join(unique(run.context_str(key) for run in group.runs)) or DASH]
-            for label, key in items]
+    items = [
+        ("Device", "rotbench_device"),
+        ("Device type", "rotbench_device_type"),
+        ("Driver", "rotbench_driver_name"),
+        ("Driver info", "rotbench_driver_info"),
+        ("Vulkan API version", "rotbench_api_version"),
+        ("Subgroup size", "rotbench_subgroup_size"),
+        ("Float controls", "rotbench_float_controls"),
+        ("CPU model", "rotbench_cpu_model"),
+        ("CPU caches (bytes, as reported)", "rotbench_cpu_caches"),
+        ("LP_NUM_THREADS", "rotbench_lp_num_threads"),
+        ("Compiler", "rotbench_compiler"),
+        ("Build type", "rotbench_build_type"),
+        ("Git commit", "rotbench_git_commit"),
+        ("Point-kernel variant", "rotbench_variant"),
+        ("Timing", "rotbench_timing"),
+        ("Date", "date"),
+        ("Host", "host_name"),
+        ("CPUs", "num_cpus"),
+    ]
+    return [
+        [label, "; ".join(unique(run.context_str(key) for run in group.runs)) or DASH]
+        for label, key in items
+    ]
 
 
 def unique(values) -> list:
@@ -404,24 +502,25 @@ def command_text(group: Group, command: Optional[str]) -> str:
 
 def legend(group: Group) -> str:
     device = group.primary
-    return "\n".join([
-        "- Gpoints/s, GB/s: median over repetitions of points_per_second / bytes_per_second.",
-        f"- % of device copy: median over repetitions of bytes/s divided by the {device} copy "
-        "(3D) or copy2 (2D) of the same layout and points at the same repetition, i.e. the "
-        "share of the bandwidth a pure copy reaches; stable across processes.",
-        "- % of CPU copy pass: median bytes/s over the median bytes/s of cpu_copy with the "
-        "same layout, points and dim.",
-        "- \u00d7 cpu_glm, \u00d7 cpu_simd: median points/s over that of the same kernel, "
-        "layout and points on the CPU reference.",
-        "- max err: max_err_eps, in units of eps\u00b7|v| with eps = 2^-23; bold when above "
-        "the kernel's declared bound.",
-        "- cv %: standard deviation over mean of points/s across repetitions.",
-        f"- {DASH}: no counterpart benchmark in the input (or fewer than 2 repetitions).",
-    ])
+    return "\n".join(
+        [
+            "- Gpoints/s, GB/s: median over repetitions of points_per_second / bytes_per_second.",
+            f"- % of device copy: median over repetitions of bytes/s divided by the {device} copy "
+            "(3D) or copy2 (2D) of the same layout and points at the same repetition, i.e. the "
+            "share of the bandwidth a pure copy reaches; stable across processes.",
+            "- % of CPU copy pass: median bytes/s over the median bytes/s of cpu_copy with the "
+            "same layout, points and dim.",
+            "- \u00d7 cpu_glm, \u00d7 cpu_simd: median points/s over that of the same kernel, "
+            "layout and points on the CPU reference.",
+            "- max err: max_err_eps, in units of eps\u00b7|v| with eps = 2^-23; bold when above "
+            "the kernel's declared bound.",
+            "- cv %: standard deviation over mean of points/s across repetitions.",
+            f"- {DASH}: no counterpart benchmark in the input (or fewer than 2 repetitions).",
+        ]
+    )
 
 
-def render_report(group: Group, plots: list, command: Optional[str],
-                  comparison_link: bool) -> str:
+def render_report(group: Group, plots: list, command: Optional[str], comparison_link: bool) -> str:
     cmd = command_text(group, command)
     parts = [
         f"# rotbench: {group.device} \u2014 {group.driver}",
@@ -429,18 +528,23 @@ def render_report(group: Group, plots: list, command: Optional[str],
         "## Command\n\n" + (code_block(cmd) if cmd else f"{DASH} (not recorded)"),
         "## Context\n\n" + md_table(["", ""], context_rows(group)),
         "## How to read the tables\n\n" + legend(group),
-        "## Results at the largest point count\n\n" + "\n\n".join(
-            workload_section(group, layout) for layout in group.layouts()),
-        f"## Point-count sweep ({group.primary}, Gpoints/s)\n\n" + "\n\n".join(
-            sweep_section(group, layout) for layout in group.layouts()),
-        "## Best variant per kernel against the ceilings\n\n" + (
-            best_variant_section(group) or f"{DASH} (no device runs)"),
-        "## Plots\n\n" + ("\n\n".join(f"![{title}]({name})" for name, _, title in plots)
-                          or f"{DASH} (nothing to plot)"),
+        "## Results at the largest point count\n\n"
+        + "\n\n".join(workload_section(group, layout) for layout in group.layouts()),
+        f"## Point-count sweep ({group.primary}, Gpoints/s)\n\n"
+        + "\n\n".join(sweep_section(group, layout) for layout in group.layouts()),
+        "## Best variant per kernel against the ceilings\n\n"
+        + (best_variant_section(group) or f"{DASH} (no device runs)"),
+        "## Plots\n\n"
+        + (
+            "\n\n".join(f"![{title}]({name})" for name, _, title in plots)
+            or f"{DASH} (nothing to plot)"
+        ),
     ]
     if comparison_link:
-        parts.append("## Driver comparison\n\nOther drivers of this device: see "
-                     f"[the driver comparison](../{COMPARISON_DIR}/REPORT.md).")
+        parts.append(
+            "## Driver comparison\n\nOther drivers of this device: see "
+            f"[the driver comparison](../{COMPARISON_DIR}/REPORT.md)."
+        )
     failed = failed_lines(group)
     if failed:
         parts.append("## Failed benchmarks\n\n" + failed)
@@ -448,17 +552,23 @@ def render_report(group: Group, plots: list, command: Optional[str],
 
 
 def failed_lines(group: Group) -> str:
-    return "\n".join(f"- `{name}`: {message}" for run in group.runs
-                     for name, message in sorted(run.failed.values()))
+    return "\n".join(
+        f"- `{name}`: {message}"
+        for run in group.runs
+        for name, message in sorted(run.failed.values())
+    )
 
 
 # --------------------------------------------------------------------------- plots
 
+
 def pyplot():
     """Import matplotlib lazily with the file-only Agg backend (CI has no display)."""
     import matplotlib
+
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+
     return plt
 
 
@@ -488,8 +598,10 @@ def plain_log_ticks(ax) -> None:
 
 def series(pairs: list) -> tuple:
     ordered = sorted(pairs, key=lambda pair: pair[0].points)
-    return ([b.points for b, _ in ordered],
-            [b.median("points_per_second") / 1e9 for b, _ in ordered])
+    return (
+        [b.points for b, _ in ordered],
+        [b.median("points_per_second") / 1e9 for b, _ in ordered],
+    )
 
 
 def throughput_axes(ax, title: str, xlabel: str) -> None:
@@ -514,19 +626,24 @@ def plot_throughput(group: Group, layout: str) -> Optional[bytes]:
     fig, axes = plt.subplots(1, len(dims), figsize=(6.4 * len(dims), 4.8), squeeze=False)
     for ax, dim in zip(axes[0], dims):
         for kernel in sorted({b.kernel for b, _ in pairs if b.dim == dim and not b.is_ceiling}):
-            ax.plot(*series([p for p in pairs if p[0].kernel == kernel]), marker="o",
-                    label=kernel)
+            ax.plot(*series([p for p in pairs if p[0].kernel == kernel]), marker="o", label=kernel)
         ceiling = [p for p in pairs if p[0].kernel == rj.CEILING_KERNEL[dim]]
         if ceiling:
-            ax.plot(*series(ceiling), "k--", linewidth=2,
-                    label=f"{group.primary} {rj.CEILING_KERNEL[dim]} (ceiling)")
+            ax.plot(
+                *series(ceiling),
+                "k--",
+                linewidth=2,
+                label=f"{group.primary} {rj.CEILING_KERNEL[dim]} (ceiling)",
+            )
         cpu_copy = [p for p in group.at("cpu_copy", layout) if p[0].dim == dim]
         if cpu_copy and group.primary != "cpu_copy":
-            ax.plot(*series(cpu_copy), color="grey", linestyle="-.", linewidth=2,
-                    label="CPU copy pass")
+            ax.plot(
+                *series(cpu_copy), color="grey", linestyle="-.", linewidth=2, label="CPU copy pass"
+            )
         throughput_axes(ax, f"{layout}, {dim}D points", "points per dispatch")
-    fig.suptitle(f"Throughput vs points \u2014 {short_name(group.device)}, "
-                 f"{short_name(group.driver)}")
+    fig.suptitle(
+        f"Throughput vs points \u2014 {short_name(group.device)}, " f"{short_name(group.driver)}"
+    )
     fig.tight_layout()
     return png_bytes(fig)
 
@@ -537,8 +654,11 @@ def common_points(group: Group, layout: str) -> Optional[int]:
     for bench, run in group.at(group.primary, layout):
         if bench.is_ceiling:
             continue
-        if any(group.find(f, bench.kernel, layout, bench.points, bench.dim, prefer=run)
-               for f in CPU_REFERENCES if f != group.primary):
+        if any(
+            group.find(f, bench.kernel, layout, bench.points, bench.dim, prefer=run)
+            for f in CPU_REFERENCES
+            if f != group.primary
+        ):
             best = max(best or 0, bench.points)
     return best
 
@@ -549,14 +669,22 @@ def grouped_bars(ax, labels: list, series_by_name: dict, log: bool) -> None:
     Series without any value are dropped (no empty slots); a missing single value leaves
     its bar out rather than drawing it as zero.
     """
-    drawable = {name: values for name, values in series_by_name.items()
-                if any(math.isfinite(v) and (v > 0 or not log) for v in values)}
+    drawable = {
+        name: values
+        for name, values in series_by_name.items()
+        if any(math.isfinite(v) and (v > 0 or not log) for v in values)
+    }
     width = 0.8 / max(1, len(drawable))
     for i, (name, values) in enumerate(drawable.items()):
         xs = [x + (i - (len(drawable) - 1) / 2) * width for x in range(len(labels))]
         keep = [(x, v) for x, v in zip(xs, values) if math.isfinite(v) and (v > 0 or not log)]
-        ax.bar([x for x, _ in keep], [v for _, v in keep], width, label=name,
-               color=series_colour(name, list(series_by_name).index(name)))
+        ax.bar(
+            [x for x, _ in keep],
+            [v for _, v in keep],
+            width,
+            label=name,
+            color=series_colour(name, list(series_by_name).index(name)),
+        )
     ax.set_xticks(range(len(labels)))
     ax.set_xticklabels(labels, rotation=30, ha="right")
     if log:
@@ -565,8 +693,14 @@ def grouped_bars(ax, labels: list, series_by_name: dict, log: bool) -> None:
     ax.grid(True, axis="y", which="both", alpha=0.3)
 
 
-SERIES_COLOURS = {"gpu": "tab:blue", "cpu_simd": "tab:orange", "cpu_glm": "tab:green",
-                  "cpu_copy": "tab:grey", "max err": "tab:purple", "RMS err": "tab:cyan"}
+SERIES_COLOURS = {
+    "gpu": "tab:blue",
+    "cpu_simd": "tab:orange",
+    "cpu_glm": "tab:green",
+    "cpu_copy": "tab:grey",
+    "max err": "tab:purple",
+    "RMS err": "tab:cyan",
+}
 
 
 def series_colour(name: str, index: int) -> str:
@@ -575,8 +709,8 @@ def series_colour(name: str, index: int) -> str:
 
 def plot_device_vs_cpu(group: Group) -> Optional[bytes]:
     """Device and CPU reference Gpoints/s per kernel at the largest common point count."""
-    layouts = [(l, common_points(group, l)) for l in group.layouts()]
-    layouts = [(l, p) for l, p in layouts if p]
+    layouts = [(layout, common_points(group, layout)) for layout in group.layouts()]
+    layouts = [(layout, p) for layout, p in layouts if p]
     if not layouts:
         return None
     plt = pyplot()
@@ -584,15 +718,19 @@ def plot_device_vs_cpu(group: Group) -> Optional[bytes]:
     families = [group.primary] + [f for f in CPU_REFERENCES if f != group.primary]
     for ax, (layout, points) in zip(axes[0], layouts):
         kernels = [b for b, _ in group.at(group.primary, layout, points) if not b.is_ceiling]
-        values = {f: [_gpts(group.find(f, b.kernel, layout, points, b.dim)) for b in kernels]
-                  for f in families}
+        values = {
+            f: [_gpts(group.find(f, b.kernel, layout, points, b.dim)) for b in kernels]
+            for f in families
+        }
         grouped_bars(ax, [b.kernel for b in kernels], values, log=True)
         ax.set_title(f"{layout}, {points:,} points")
         ax.set_ylabel("throughput (Gpoints/s, median, log)")
         ax.set_xlabel("kernel")
         legend_outside(ax)
-    fig.suptitle(f"Device vs CPU references \u2014 {short_name(group.device)}, "
-                 f"{short_name(group.driver)}")
+    fig.suptitle(
+        f"Device vs CPU references \u2014 {short_name(group.device)}, "
+        f"{short_name(group.driver)}"
+    )
     fig.tight_layout()
     return png_bytes(fig)
 
@@ -612,25 +750,35 @@ def draw_bounds(ax, bounds: list) -> None:
 
 def plot_accuracy(group: Group) -> Optional[bytes]:
     """Max and RMS error per kernel against its declared bound (log y)."""
-    layouts = [(l, group.workload_points(l)) for l in group.layouts()]
-    layouts = [(l, p, [b for b, _ in group.at(group.primary, l, p) if not b.is_ceiling])
-               for l, p in layouts]
+    layouts = [(layout, group.workload_points(layout)) for layout in group.layouts()]
+    layouts = [
+        (layout, p, [b for b, _ in group.at(group.primary, layout, p) if not b.is_ceiling])
+        for layout, p in layouts
+    ]
     layouts = [item for item in layouts if item[2]]
     if not layouts:
         return None
     plt = pyplot()
     fig, axes = plt.subplots(1, len(layouts), figsize=(6.4 * len(layouts), 4.8), squeeze=False)
     for ax, (layout, points, kernels) in zip(axes[0], layouts):
-        grouped_bars(ax, [b.kernel for b in kernels], {
-            "max err": [b.worst("max_err_eps") for b in kernels],
-            "RMS err": [b.worst("rms_err_eps") for b in kernels]}, log=True)
+        grouped_bars(
+            ax,
+            [b.kernel for b in kernels],
+            {
+                "max err": [b.worst("max_err_eps") for b in kernels],
+                "RMS err": [b.worst("rms_err_eps") for b in kernels],
+            },
+            log=True,
+        )
         draw_bounds(ax, [b.worst("error_bound_eps") for b in kernels])
         ax.set_title(f"{group.primary}, {layout}, {points:,} points")
         ax.set_ylabel("error (eps\u00b7|v|, eps = 2^-23, log)")
         ax.set_xlabel("kernel (bars missing where the error is 0)")
         legend_outside(ax)
-    fig.suptitle(f"Accuracy vs float64 oracle \u2014 {short_name(group.device)}, "
-                 f"{short_name(group.driver)}")
+    fig.suptitle(
+        f"Accuracy vs float64 oracle \u2014 {short_name(group.device)}, "
+        f"{short_name(group.driver)}"
+    )
     fig.tight_layout()
     return png_bytes(fig)
 
@@ -660,21 +808,35 @@ def plot_best_variants(group: Group) -> Optional[bytes]:
     for ax, dim in zip(axes[0], dims):
         for i, (kernel, _, _, (device, _), cpu) in enumerate(r for r in rows if r[1] == dim):
             colour = "black" if device.is_ceiling else f"C{i % 10}"
-            ax.plot(*series([p for p in group.at(group.primary, device.layout)
-                             if p[0].kernel == kernel]),
-                    color=colour, marker="o", linewidth=2.5 if device.is_ceiling else 1.5,
-                    label=f"{kernel} {device.layout}" + (" (device ceiling)"
-                                                         if device.is_ceiling else ""))
+            ax.plot(
+                *series(
+                    [p for p in group.at(group.primary, device.layout) if p[0].kernel == kernel]
+                ),
+                color=colour,
+                marker="o",
+                linewidth=2.5 if device.is_ceiling else 1.5,
+                label=f"{kernel} {device.layout}"
+                + (" (device ceiling)" if device.is_ceiling else ""),
+            )
             if cpu:
-                ax.plot(*series([p for p in group.at(cpu[0].family, cpu[0].layout)
-                                 if p[0].kernel == cpu[0].kernel and p[0].dim == dim]),
-                        color="grey" if device.is_ceiling else colour, linestyle="--",
-                        linewidth=2.5 if device.is_ceiling else 1.5,
-                        label=f"{cpu[0].family} {cpu[0].kernel} {cpu[0].layout}")
+                ax.plot(
+                    *series(
+                        [
+                            p
+                            for p in group.at(cpu[0].family, cpu[0].layout)
+                            if p[0].kernel == cpu[0].kernel and p[0].dim == dim
+                        ]
+                    ),
+                    color="grey" if device.is_ceiling else colour,
+                    linestyle="--",
+                    linewidth=2.5 if device.is_ceiling else 1.5,
+                    label=f"{cpu[0].family} {cpu[0].kernel} {cpu[0].layout}",
+                )
         edge = cache_edge(group, dim)
         if edge:
-            ax.axvspan(*edge, color="tab:red", alpha=0.08,
-                       label="CPU copy leaves the cache (measured)")
+            ax.axvspan(
+                *edge, color="tab:red", alpha=0.08, label="CPU copy leaves the cache (measured)"
+            )
         throughput_axes(ax, f"{dim}D points: best device layout vs best CPU reference", "points")
     fig.suptitle(f"Best variants \u2014 {short_name(group.device)}, {short_name(group.driver)}")
     fig.tight_layout()
@@ -683,17 +845,32 @@ def plot_best_variants(group: Group) -> Optional[bytes]:
 
 def report_plots(group: Group) -> list:
     """(file name, PNG bytes, title) of every plot that has data."""
-    candidates = [(f"throughput-{slugify(layout)}.png", plot_throughput(group, layout),
-                   f"Throughput vs points, {layout}") for layout in group.layouts()]
-    candidates += [("best-variants.png", plot_best_variants(group),
-                    "Best variants vs points, with both ceilings"),
-                   ("device-vs-cpu.png", plot_device_vs_cpu(group),
-                    "Device vs CPU references at the largest common point count"),
-                   ("accuracy.png", plot_accuracy(group), "Max and RMS error vs bound")]
+    candidates = [
+        (
+            f"throughput-{slugify(layout)}.png",
+            plot_throughput(group, layout),
+            f"Throughput vs points, {layout}",
+        )
+        for layout in group.layouts()
+    ]
+    candidates += [
+        (
+            "best-variants.png",
+            plot_best_variants(group),
+            "Best variants vs points, with both ceilings",
+        ),
+        (
+            "device-vs-cpu.png",
+            plot_device_vs_cpu(group),
+            "Device vs CPU references at the largest common point count",
+        ),
+        ("accuracy.png", plot_accuracy(group), "Max and RMS error vs bound"),
+    ]
     return [(name, data, title) for name, data, title in candidates if data]
 
 
 # --------------------------------------------------------------------------- comparison
+
 
 def comparison_points(groups: list, layout: str) -> Optional[int]:
     """The largest point count every driver ran for this layout."""
@@ -707,27 +884,39 @@ def comparison_cells(groups: list, layout: str, points: int):
     kernels = {}
     for index, group in enumerate(groups):
         for bench, run in group.at(group.primary, layout, points):
-            kernels.setdefault((bench.dim, bench.kernel),
-                               [(math.nan, math.nan)] * len(groups))[index] = (
-                bench.median("points_per_second") / 1e9, pct_of_copy(bench, run))
-    return sorted(kernels.items(), key=lambda kv: (-kv[0][0], kv[0][1] not in rj.CEILING_KERNELS,
-                                                     kv[0][1]))
+            kernels.setdefault((bench.dim, bench.kernel), [(math.nan, math.nan)] * len(groups))[
+                index
+            ] = (bench.median("points_per_second") / 1e9, pct_of_copy(bench, run))
+    return sorted(
+        kernels.items(), key=lambda kv: (-kv[0][0], kv[0][1] not in rj.CEILING_KERNELS, kv[0][1])
+    )
 
 
 def comparison_section(device: str, groups: list) -> tuple:
     """Markdown and one PNG comparing the drivers of one device."""
     drivers = [short_name(g.driver) for g in groups]
-    layouts = [l for l in unique(l for g in groups for l in g.layouts())
-               if comparison_points(groups, l)]
+    layouts = [
+        layout
+        for layout in unique(x for g in groups for x in g.layouts())
+        if comparison_points(groups, layout)
+    ]
     links = ", ".join(f"[{g.driver}](../{g.slug}/REPORT.md)" for g in groups)
     parts = [f"## {device}", f"Reports: {links}"]
     for layout in layouts:
         points = comparison_points(groups, layout)
-        header = ["kernel"] + [f"Gpoints/s {d}" for d in drivers] + \
-            [f"% of copy {d}" for d in drivers] + [f"{drivers[-1]} / {drivers[0]}"]
-        rows = [[kernel] + [fmt(g, ".4g") for g, _ in cells] + [fmt(c, ".1f") for _, c in cells]
-                + [fmt(cells[-1][0] / cells[0][0], ".2f", "\u00d7")]
-                for (_, kernel), cells in comparison_cells(groups, layout, points)]
+        header = (
+            ["kernel"]
+            + [f"Gpoints/s {d}" for d in drivers]
+            + [f"% of copy {d}" for d in drivers]
+            + [f"{drivers[-1]} / {drivers[0]}"]
+        )
+        rows = [
+            [kernel]
+            + [fmt(g, ".4g") for g, _ in cells]
+            + [fmt(c, ".1f") for _, c in cells]
+            + [fmt(cells[-1][0] / cells[0][0], ".2f", "\u00d7")]
+            for (_, kernel), cells in comparison_cells(groups, layout, points)
+        ]
         parts += [f"### {layout}, {points_text(points)} points", md_table(header, rows)]
     name = f"comparison-{slugify(device)}.png"
     png = plot_comparison(device, groups, layouts) if layouts else None
@@ -754,10 +943,12 @@ def plot_comparison(device: str, groups: list, layouts: list) -> bytes:
 
 
 def render_comparison(sets: list) -> tuple:
-    parts = ["# rotbench driver comparison",
-             "Gpoints/s are raw medians from different processes, which can differ up to 2x "
-             "on a shared machine; % of copy (median of bytes/s over the same run's copy "
-             "ceiling, per repetition) is the like-for-like figure."]
+    parts = [
+        "# rotbench driver comparison",
+        "Gpoints/s are raw medians from different processes, which can differ up to 2x "
+        "on a shared machine; % of copy (median of bytes/s over the same run's copy "
+        "ceiling, per repetition) is the like-for-like figure.",
+    ]
     files = []
     for device, groups in sets:
         text, pngs = comparison_section(device, groups)
@@ -767,6 +958,7 @@ def render_comparison(sets: list) -> tuple:
 
 
 # --------------------------------------------------------------------------- writing
+
 
 def plan(groups: list, out: str, command: Optional[str]) -> list:
     """Every (path, bytes) to write, computed before anything touches the disk.
@@ -793,12 +985,15 @@ def plan(groups: list, out: str, command: Optional[str]) -> list:
 
 def parse_args(argv):
     parser = rj.OneLineArgumentParser(
-        prog=PROG, description="Write per-device Markdown reports from rotbench JSON runs.")
+        prog=PROG, description="Write per-device Markdown reports from rotbench JSON runs."
+    )
     parser.add_argument("runs", nargs="+", metavar="RUN.json")
     parser.add_argument("--out", default="results", help="output folder (default: results)")
-    parser.add_argument("--command", default=None,
-                        help="command line to quote in the report (default: context "
-                             "rotbench_command)")
+    parser.add_argument(
+        "--command",
+        default=None,
+        help="command line to quote in the report (default: context " "rotbench_command)",
+    )
     return parser.parse_args(argv)
 
 

@@ -39,20 +39,43 @@ REQUIRED_COUNTERS = (
 #: per-element kernels with no copy ceiling of their own, kept apart in Run.records so that the
 #: gate and the point-kernel report never pair them with one.
 RECORD_LAYOUT = "record"
-RECORD_REQUIRED_COUNTERS = ("bytes_per_second", "points_per_second", "points", "max_err_eps",
-                            "error_bound_eps")
+RECORD_REQUIRED_COUNTERS = (
+    "bytes_per_second",
+    "points_per_second",
+    "points",
+    "max_err_eps",
+    "error_bound_eps",
+)
 
 #: Rates that divide other rates: zero, negative or non-finite values would make every
 #: derived ratio meaningless, so they are rejected up front.
 POSITIVE_COUNTERS = ("bytes_per_second", "points_per_second")
 
 #: Keys Google Benchmark writes next to the counters; everything else numeric is a counter.
-_STANDARD_KEYS = frozenset({
-    "name", "family_index", "per_family_instance_index", "run_name", "run_type",
-    "repetitions", "repetition_index", "threads", "iterations", "real_time", "cpu_time",
-    "time_unit", "aggregate_name", "aggregate_unit", "error_occurred", "error_message",
-    "label", "big_o", "rms", "complexity_n",
-})
+_STANDARD_KEYS = frozenset(
+    {
+        "name",
+        "family_index",
+        "per_family_instance_index",
+        "run_name",
+        "run_type",
+        "repetitions",
+        "repetition_index",
+        "threads",
+        "iterations",
+        "real_time",
+        "cpu_time",
+        "time_unit",
+        "aggregate_name",
+        "aggregate_unit",
+        "error_occurred",
+        "error_message",
+        "label",
+        "big_o",
+        "rms",
+        "complexity_n",
+    }
+)
 
 #: The exact costs of a case in a `rotbench run --count-instructions` file: callgrind's
 #: instructions and its estimated cycles per point of one run.
@@ -63,12 +86,24 @@ COUNT_COUNTERS = ("instructions_per_point", "estimated_cycles_per_point")
 COUNT_CONTEXT_KEYS = ("rotbench_cpu_model", "rotbench_isa")
 
 CONTEXT_KEYS = (
-    "rotbench_device", "rotbench_device_type", "rotbench_driver_name",
-    "rotbench_driver_info", "rotbench_api_version", "rotbench_subgroup_size",
-    "rotbench_float_controls", "rotbench_lp_num_threads", "rotbench_cpu_model",
-    "rotbench_cpu_caches", "rotbench_variant",
-    "rotbench_compiler", "rotbench_build_type", "rotbench_git_commit", "rotbench_command",
-    "rotbench_isa", "rotbench_instruction_counter", "rotbench_test_hooks",
+    "rotbench_device",
+    "rotbench_device_type",
+    "rotbench_driver_name",
+    "rotbench_driver_info",
+    "rotbench_api_version",
+    "rotbench_subgroup_size",
+    "rotbench_float_controls",
+    "rotbench_lp_num_threads",
+    "rotbench_cpu_model",
+    "rotbench_cpu_caches",
+    "rotbench_variant",
+    "rotbench_compiler",
+    "rotbench_build_type",
+    "rotbench_git_commit",
+    "rotbench_command",
+    "rotbench_isa",
+    "rotbench_instruction_counter",
+    "rotbench_test_hooks",
 )
 
 
@@ -134,8 +169,9 @@ class Benchmark:
 
     def samples(self, counter: str) -> np.ndarray:
         """Per-repetition values in repetition order; NaN where the counter is absent."""
-        return np.array([self.reps[i].get(counter, math.nan) for i in sorted(self.reps)],
-                        dtype=float)
+        return np.array(
+            [self.reps[i].get(counter, math.nan) for i in sorted(self.reps)], dtype=float
+        )
 
     def median(self, counter: str) -> float:
         values = self.samples(counter)
@@ -159,9 +195,11 @@ class Benchmark:
         for index in sorted(self.reps):
             rep = self.reps[index]
             by_process.setdefault(rep.get("process_index", 0.0), []).append(
-                rep.get(counter, math.nan))
-        return np.array([np.median(values) for _, values in sorted(by_process.items())],
-                        dtype=float)
+                rep.get(counter, math.nan)
+            )
+        return np.array(
+            [np.median(values) for _, values in sorted(by_process.items())], dtype=float
+        )
 
     def cv_percent(self, counter: str = "points_per_second") -> float:
         """Coefficient of variation over repetitions, in percent (NaN below 2 repetitions)."""
@@ -181,12 +219,22 @@ class Run:
     failed: dict  # Key -> (run_name, error_message), benchmarks that called SkipWithError
     records: dict = field(default_factory=dict)  # run_name -> Benchmark, the lecture catalogue
 
-    def find(self, family: str, kernel: str, layout: str, points: int,
-             dim: Optional[int] = None, suffix: Optional[str] = None) -> Optional[Benchmark]:
+    def find(
+        self,
+        family: str,
+        kernel: str,
+        layout: str,
+        points: int,
+        dim: Optional[int] = None,
+        suffix: Optional[str] = None,
+    ) -> Optional[Benchmark]:
         """The benchmark with these coordinates, preferring the same name suffix."""
-        matches = [b for b in self.benchmarks.values()
-                   if (b.family, b.kernel, b.layout, b.points) == (family, kernel, layout, points)
-                   and (dim is None or b.dim == dim)]
+        matches = [
+            b
+            for b in self.benchmarks.values()
+            if (b.family, b.kernel, b.layout, b.points) == (family, kernel, layout, points)
+            and (dim is None or b.dim == dim)
+        ]
         same_suffix = [b for b in matches if b.key.suffix == suffix]
         chosen = same_suffix or sorted(matches, key=lambda b: b.run_name)
         return chosen[0] if chosen else None
@@ -194,8 +242,9 @@ class Run:
     def ceiling_of(self, bench: Benchmark) -> Optional[Benchmark]:
         """The copy/copy2 benchmark of the same family, layout and points with equal dim."""
         kernel = CEILING_KERNEL[bench.dim]
-        return self.find(bench.family, kernel, bench.layout, bench.points,
-                         dim=bench.dim, suffix=bench.key.suffix)
+        return self.find(
+            bench.family, kernel, bench.layout, bench.points, dim=bench.dim, suffix=bench.key.suffix
+        )
 
     def require_ceilings(self, benches: Iterable[Benchmark]) -> None:
         """Reject the file if a benchmark's ceiling is absent: every ratio needs one."""
@@ -206,10 +255,14 @@ class Run:
             want = f"{bench.family}/{kernel}/{bench.layout}/{bench.points}"
             failure = self._failure_of(bench.family, kernel, bench.layout, bench.points)
             if failure:
-                raise BadInput(self.path, f"ceiling {failure[0]} of {bench.run_name} "
-                                          f"failed: {failure[1]}")
-            raise BadInput(self.path, f"{bench.run_name} has no ceiling benchmark {want} "
-                                      f"(dim {bench.dim}) in the same file")
+                raise BadInput(
+                    self.path, f"ceiling {failure[0]} of {bench.run_name} " f"failed: {failure[1]}"
+                )
+            raise BadInput(
+                self.path,
+                f"{bench.run_name} has no ceiling benchmark {want} "
+                f"(dim {bench.dim}) in the same file",
+            )
 
     def _failure_of(self, family, kernel, layout, points):
         for key, failure in sorted(self.failed.items(), key=lambda kv: kv[1][0]):
@@ -219,8 +272,11 @@ class Run:
 
     def select(self, families: Optional[Sequence[str]] = None) -> dict:
         """Benchmarks whose family is in `families` (all when None), by run_name."""
-        return {name: b for name, b in self.benchmarks.items()
-                if families is None or b.family in families}
+        return {
+            name: b
+            for name, b in self.benchmarks.items()
+            if families is None or b.family in families
+        }
 
     def context_str(self, key: str) -> str:
         """A context value as text, '' when absent, so callers can fall back cleanly."""
@@ -238,12 +294,18 @@ def fraction_of_ceiling(bench: Benchmark, ceiling: Benchmark) -> np.ndarray:
     """
     if bench.reps.keys() == ceiling.reps.keys():
         order = sorted(bench.reps)
-        return np.array([bench.reps[i]["bytes_per_second"] / ceiling.reps[i]["bytes_per_second"]
-                         for i in order], dtype=float)
+        return np.array(
+            [
+                bench.reps[i]["bytes_per_second"] / ceiling.reps[i]["bytes_per_second"]
+                for i in order
+            ],
+            dtype=float,
+        )
     return bench.samples("bytes_per_second") / ceiling.median("bytes_per_second")
 
 
 # --------------------------------------------------------------------------- loading
+
 
 def read_json(path: str):
     """Parse a file as JSON, turning every way it can fail into a one-line BadInput."""
@@ -283,8 +345,11 @@ def load_run(path: str) -> Run:
     """Read and validate one rotbench output file (benchmark shape, names, counters)."""
     doc = read_json(path)
     if not isinstance(doc, dict):
-        raise BadInput(path, f"top level is a JSON {_json_type(doc)}, expected an object "
-                             "with 'context' and 'benchmarks'")
+        raise BadInput(
+            path,
+            f"top level is a JSON {_json_type(doc)}, expected an object "
+            "with 'context' and 'benchmarks'",
+        )
     entries = doc.get("benchmarks")
     if not isinstance(entries, list):
         raise BadInput(path, "no 'benchmarks' list (not Google Benchmark JSON output)")
@@ -297,8 +362,11 @@ def load_run(path: str) -> Run:
     records = {name: b for name, b in benchmarks.items() if b.layout == RECORD_LAYOUT}
     benchmarks = {name: b for name, b in benchmarks.items() if b.layout != RECORD_LAYOUT}
     if not benchmarks and not failed and not records:
-        raise BadInput(path, "no iteration entries, only aggregates (run without "
-                             "--benchmark_report_aggregates_only)")
+        raise BadInput(
+            path,
+            "no iteration entries, only aggregates (run without "
+            "--benchmark_report_aggregates_only)",
+        )
     return Run(path=path, context=context, benchmarks=benchmarks, failed=failed, records=records)
 
 
@@ -313,8 +381,11 @@ def load_counts(path: str) -> Run:
     for bench in list(run.benchmarks.values()) + list(run.records.values()):
         missing = [c for c in COUNT_COUNTERS if math.isnan(bench.worst(c))]
         if missing:
-            raise BadInput(path, f"{bench.run_name} has no {', '.join(missing)} (not a "
-                                 "`rotbench run --count-instructions` file)")
+            raise BadInput(
+                path,
+                f"{bench.run_name} has no {', '.join(missing)} (not a "
+                "`rotbench run --count-instructions` file)",
+            )
     for key in COUNT_CONTEXT_KEYS:
         if not run.context_str(key):
             raise BadInput(path, f"context has no {key}, which counts depend on")
@@ -354,8 +425,14 @@ def case_name(run_name: str) -> str:
 
 
 def _json_type(value) -> str:
-    return {list: "array", str: "string", int: "number", float: "number",
-            bool: "boolean", type(None): "null"}.get(type(value), type(value).__name__)
+    return {
+        list: "array",
+        str: "string",
+        int: "number",
+        float: "number",
+        bool: "boolean",
+        type(None): "null",
+    }.get(type(value), type(value).__name__)
 
 
 def _parse_entries(path: str, entries: list):
@@ -372,8 +449,10 @@ def _parse_entries(path: str, entries: list):
         if run_type == "aggregate":
             continue
         if run_type != "iteration":
-            raise BadInput(path, f"{run_name}: run_type is {run_type!r}, expected "
-                                 "'iteration' or 'aggregate'")
+            raise BadInput(
+                path,
+                f"{run_name}: run_type is {run_type!r}, expected " "'iteration' or 'aggregate'",
+            )
         key = parse_name(path, run_name)
         if entry.get("error_occurred"):
             message = str(entry.get("error_message") or "error_occurred").replace("\n", " ")
@@ -390,16 +469,18 @@ def parse_name(path: str, run_name: str) -> Key:
     """Split `<family>/<kernel>/<layout>/<points>[/suffix...]`, rejecting other names."""
     parts = run_name.split("/")
     if len(parts) < 4 or not all(parts[:3]) or not parts[3].isdigit():
-        raise BadInput(path, f"benchmark name {run_name!r} is not "
-                             "<family>/<kernel>/<layout>/<points>")
+        raise BadInput(
+            path, f"benchmark name {run_name!r} is not " "<family>/<kernel>/<layout>/<points>"
+        )
     return Key(parts[0], parts[1], parts[2], int(parts[3]), "/".join(parts[4:]))
 
 
 def _add_repetition(path: str, bench: Benchmark, entry: dict) -> None:
     index = entry.get("repetition_index", len(bench.reps))
     if isinstance(index, bool) or not isinstance(index, int) or index < 0:
-        raise BadInput(path, f"{bench.run_name}: repetition_index {index!r} is not a "
-                             "non-negative integer")
+        raise BadInput(
+            path, f"{bench.run_name}: repetition_index {index!r} is not a " "non-negative integer"
+        )
     if index in bench.reps:
         raise BadInput(path, f"{bench.run_name}: repetition_index {index} appears twice")
     bench.reps[index] = _counters(path, bench.run_name, entry, bench.layout == RECORD_LAYOUT)
@@ -417,18 +498,24 @@ def _counters(path: str, run_name: str, entry: dict, record: bool = False) -> di
     required = RECORD_REQUIRED_COUNTERS if record else REQUIRED_COUNTERS
     missing = [name for name in required if name not in counters]
     if missing:
-        raise BadInput(path, f"{run_name}: missing counter{'s' if len(missing) > 1 else ''} "
-                             f"{', '.join(missing)}")
+        raise BadInput(
+            path,
+            f"{run_name}: missing counter{'s' if len(missing) > 1 else ''} "
+            f"{', '.join(missing)}",
+        )
     for name in POSITIVE_COUNTERS:
         if not (math.isfinite(counters[name]) and counters[name] > 0):
-            raise BadInput(path, f"{run_name}: {name} is {counters[name]!r}, expected a "
-                                 "positive finite rate")
+            raise BadInput(
+                path,
+                f"{run_name}: {name} is {counters[name]!r}, expected a " "positive finite rate",
+            )
     if not record and counters["dim"] not in (2.0, 3.0):
         raise BadInput(path, f"{run_name}: dim is {counters['dim']!r}, expected 2 or 3")
     return counters
 
 
 # --------------------------------------------------------------------------- writing
+
 
 def write_atomic(path: str, data: bytes) -> None:
     """Write beside the target and os.replace it in: readers see old or new, never half."""
@@ -453,8 +540,8 @@ def write_atomic(path: str, data: bytes) -> None:
         raise
 
 
-
 # --------------------------------------------------------------------------- CLI plumbing
+
 
 class OneLineArgumentParser(argparse.ArgumentParser):
     """argparse prints usage plus an error over several lines; CI wants one line, exit 2."""

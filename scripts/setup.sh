@@ -2,7 +2,7 @@
 # Installs what rotbench needs on Debian 12, idempotently: Debian packages (skipped when
 # present), and Mesa 25.0.7's lavapipe from bookworm-backports unpacked into .deps/ beside the
 # system's Mesa 22.3.6, with its own ICD manifest (src/vk/context.cpp adds it to the loader).
-# --lint also installs clang-format and clang-tidy (scripts/lint.sh).
+# --lint also installs clang-format, clang-tidy, black and flake8 (scripts/lint.sh).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -13,7 +13,7 @@ packages=(cmake ninja-build g++ pkg-config git
   valgrind)
 case "${1:-}" in
   "") ;;
-  --lint) packages+=(clang-format clang-tidy) ;;
+  --lint) packages+=(clang-format clang-tidy black flake8) ;;
   *) echo "setup: unknown argument '$1' (the one option is --lint)" >&2; exit 2 ;;
 esac
 

@@ -26,11 +26,24 @@ def write_files(tmp):
     """The input files the table names, built from the synthetic-run fixtures."""
     specs = fixtures.suite(kernels=("mat3", "complex"))
     good, _ = fixtures.build(specs)
-    other, _ = fixtures.build(fixtures.suite(kernels=("quat_fast",), layouts=("padded",), points=(4096,)))
+    other, _ = fixtures.build(
+        fixtures.suite(kernels=("quat_fast",), layouts=("padded",), points=(4096,))
+    )
     noceiling = dict(good, benchmarks=[b for b in good["benchmarks"] if "/copy" not in b["name"]])
-    files = {name: os.path.join(tmp, name + ".json") for name in
-             ("good", "other", "empty", "truncated", "notjson", "schema", "noceiling", "counts",
-              "counts512")}
+    files = {
+        name: os.path.join(tmp, name + ".json")
+        for name in (
+            "good",
+            "other",
+            "empty",
+            "truncated",
+            "notjson",
+            "schema",
+            "noceiling",
+            "counts",
+            "counts512",
+        )
+    }
     fixtures.write(files["good"], good)
     fixtures.write(files["counts"], fixtures.counts(specs))
     fixtures.write(files["counts512"], fixtures.counts(specs, context={"rotbench_isa": "avx512f"}))
@@ -67,17 +80,25 @@ def main():
             while "=" in words[0]:
                 key, value = words.pop(0).split("=", 1)
                 env[key] = value
-            program = {"rotbench": [binary],
-                       "compare": ["/usr/bin/python3", os.path.join(REPO, "bench", "compare.py")],
-                       "report": ["/usr/bin/python3", os.path.join(REPO, "bench", "report.py")]}[words[0]]
+            program = {
+                "rotbench": [binary],
+                "compare": ["/usr/bin/python3", os.path.join(REPO, "bench", "compare.py")],
+                "report": ["/usr/bin/python3", os.path.join(REPO, "bench", "report.py")],
+            }[words[0]]
             try:
-                r = subprocess.run(program + words[1:], env=env, capture_output=True, text=True,
-                                   timeout=300, stdin=subprocess.DEVNULL)
+                r = subprocess.run(
+                    program + words[1:],
+                    env=env,
+                    capture_output=True,
+                    text=True,
+                    timeout=300,
+                    stdin=subprocess.DEVNULL,
+                )
             except subprocess.TimeoutExpired:
                 print(f"row {number}: FAIL: hung: {command}")
                 failures += 1
                 continue
-            lines = [l for l in r.stderr.splitlines() if l.strip() and not PROGRESS.match(l)]
+            lines = [x for x in r.stderr.splitlines() if x.strip() and not PROGRESS.match(x)]
             problems = []
             if r.returncode != int(code):
                 problems.append(f"exit {r.returncode}, want {code}")
@@ -88,7 +109,8 @@ def main():
             if any(f in r.stderr + r.stdout for f in FORBIDDEN):
                 problems.append("crash, sanitizer report or traceback")
             status = "ok" if not problems else "FAIL: " + "; ".join(problems)
-            print(f"row {number}: {status}: {command}\n    -> exit {r.returncode}: {r.stderr.strip()[:300]}")
+            print(f"row {number}: {status}: {command}")
+            print(f"    -> exit {r.returncode}: {r.stderr.strip()[:300]}")
             failures += bool(problems)
     print(f"bad input: {len(rows) - failures} passed, {failures} failed")
     sys.exit(1 if failures else 0)

@@ -3,10 +3,11 @@
 usage: test_count.py ROTBENCH_BINARY
 
 The same command counted in two processes gives the same instructions per point to within 0.1%
-and the same estimated cycles to within 1% (callgrind counts, it does not time). Dispatching every point twice (the
-gate's --slow-extra-work 1.0 hook) adds the device work again: the count grows by at least half
-(the device work is most of a run at 2^16 points) and at most doubles (the host's part of a run is
-not repeated). The frame hook (every 2nd workgroup twice) adds half the device work.
+and the same estimated cycles to within 1% (callgrind counts, it does not time). Dispatching every
+point twice (the gate's --slow-extra-work 1.0 hook) adds the device work again: the count grows by
+at least half (the device work is most of a run at 2^16 points) and at most doubles (the host's
+part of a run is not repeated). The frame hook (every 2nd workgroup twice) adds half the device
+work.
 """
 import json
 import os
@@ -21,10 +22,28 @@ CASE = "gpu/copy/soa/65536"
 
 def count(tmp, name, *extra):
     path = os.path.join(tmp, name + ".json")
-    cmd = [BINARY, "run", "--count-instructions", "--kernels", "copy", "--layouts", "soa",
-           "--points", "64Ki", "--no-cpu", "--json", path, *extra]
-    result = subprocess.run(cmd, capture_output=True, text=True, timeout=300,
-                            env=dict(os.environ, XDG_RUNTIME_DIR="/tmp"))
+    cmd = [
+        BINARY,
+        "run",
+        "--count-instructions",
+        "--kernels",
+        "copy",
+        "--layouts",
+        "soa",
+        "--points",
+        "64Ki",
+        "--no-cpu",
+        "--json",
+        path,
+        *extra,
+    ]
+    result = subprocess.run(
+        cmd,
+        capture_output=True,
+        text=True,
+        timeout=300,
+        env=dict(os.environ, XDG_RUNTIME_DIR="/tmp"),
+    )
     if result.returncode != 0:
         raise AssertionError(f"{' '.join(cmd)}: exit {result.returncode}: {result.stderr}")
     with open(path, encoding="utf-8") as handle:
@@ -37,10 +56,15 @@ class CountInstructions(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
         cls.tmp = tempfile.TemporaryDirectory()
-        cls.runs = {name: count(cls.tmp.name, name, *extra) for name, extra in (
-            ("first", ()), ("second", ()),
-            ("twice", ("--slow-kernel", "copy", "--slow-extra-work", "1.0")),
-            ("frame", ("--slow-frame-every", "2")))}
+        cls.runs = {
+            name: count(cls.tmp.name, name, *extra)
+            for name, extra in (
+                ("first", ()),
+                ("second", ()),
+                ("twice", ("--slow-kernel", "copy", "--slow-extra-work", "1.0")),
+                ("frame", ("--slow-frame-every", "2")),
+            )
+        }
 
     @classmethod
     def tearDownClass(cls):
@@ -54,8 +78,9 @@ class CountInstructions(unittest.TestCase):
         # Instructions to 0.1%; the cache simulation sees the order in which lavapipe's threads
         # interleave, which the machine's load moves (0.3% seen with the tests running beside
         # it), so the estimated cycles to the gate's 1%.
-        for first, second, tolerance in zip(self.counts("first"), self.counts("second"),
-                                            (1e-3, 1e-2)):
+        for first, second, tolerance in zip(
+            self.counts("first"), self.counts("second"), (1e-3, 1e-2)
+        ):
             self.assertGreater(first, 0)
             self.assertLess(abs(second / first - 1), tolerance, (first, second))
 

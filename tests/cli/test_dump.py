@@ -15,7 +15,7 @@ import unittest
 import numpy as np
 
 BINARY = sys.argv.pop(1) if len(sys.argv) > 1 else "build/release/src/rotbench"
-EPS = 2.0 ** -23
+EPS = 2.0**-23
 POINTS = 1000
 KERNELS = ("copy", "mat3", "quat_fast", "copy2", "complex")
 LAYOUTS = ("padded", "soa")
@@ -25,9 +25,13 @@ LAYER_ENV = dict(os.environ, ASAN_OPTIONS="detect_leaks=0")
 
 def rotation_matrix(x, y, z, w):
     """The unit quaternion's rotation matrix, in float64."""
-    return np.array([[1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
-                     [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
-                     [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)]])
+    return np.array(
+        [
+            [1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
+            [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
+            [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)],
+        ]
+    )
 
 
 class Dump(unittest.TestCase):
@@ -35,13 +39,32 @@ class Dump(unittest.TestCase):
     def setUpClass(cls):
         cls.tmp = tempfile.TemporaryDirectory()
         cls.dir = os.path.join(cls.tmp.name, "dump")
-        run = subprocess.run([BINARY, "run", "--kernels", ",".join(KERNELS), "--layouts",
-                              ",".join(LAYOUTS), "--points", str(POINTS), "--repetitions", "1",
-                              "--no-cpu", "--validation", "--dump", cls.dir],
-                             capture_output=True, text=True, timeout=600, env=LAYER_ENV)
+        run = subprocess.run(
+            [
+                BINARY,
+                "run",
+                "--kernels",
+                ",".join(KERNELS),
+                "--layouts",
+                ",".join(LAYOUTS),
+                "--points",
+                str(POINTS),
+                "--repetitions",
+                "1",
+                "--no-cpu",
+                "--validation",
+                "--dump",
+                cls.dir,
+            ],
+            capture_output=True,
+            text=True,
+            timeout=600,
+            env=LAYER_ENV,
+        )
         assert run.returncode == 0, run.stderr[-2000:]
-        table = subprocess.run([BINARY, "kernels", "--json"], capture_output=True, text=True,
-                               timeout=60, check=True).stdout
+        table = subprocess.run(
+            [BINARY, "kernels", "--json"], capture_output=True, text=True, timeout=60, check=True
+        ).stdout
         cls.bounds = {k["name"]: k["error_bound"] for k in json.loads(table)}
 
     @classmethod
@@ -50,8 +73,10 @@ class Dump(unittest.TestCase):
 
     def load(self, kernel, layout):
         folder = os.path.join(self.dir, f"gpu_{kernel}_{layout}_{POINTS}")
-        return {name: np.load(os.path.join(folder, f"{name}.npy"))
-                for name in ("input", "output", "oracle", "rotation_xyzw", "params")}
+        return {
+            name: np.load(os.path.join(folder, f"{name}.npy"))
+            for name in ("input", "output", "oracle", "rotation_xyzw", "params")
+        }
 
     def test_every_case_is_dumped_with_its_shapes(self):
         for kernel in KERNELS:
@@ -62,12 +87,15 @@ class Dump(unittest.TestCase):
                     self.assertEqual(d["input"].shape, (POINTS, dim))
                     self.assertEqual(d["output"].shape, (POINTS, dim))
                     self.assertEqual(d["oracle"].shape, (POINTS, dim))
-                    self.assertEqual((d["input"].dtype, d["output"].dtype, d["oracle"].dtype),
-                                     (np.float32, np.float32, np.float64))
+                    self.assertEqual(
+                        (d["input"].dtype, d["output"].dtype, d["oracle"].dtype),
+                        (np.float32, np.float32, np.float64),
+                    )
                     self.assertEqual(d["rotation_xyzw"].shape, (4,))
                     self.assertEqual(d["params"].shape, (3, 4))
-                    self.assertAlmostEqual(float(np.linalg.norm(d["rotation_xyzw"])), 1.0,
-                                           places=12)
+                    self.assertAlmostEqual(
+                        float(np.linalg.norm(d["rotation_xyzw"])), 1.0, places=12
+                    )
 
     def test_the_oracle_is_the_dumped_rotation_of_the_input(self):
         for kernel in KERNELS:
@@ -78,8 +106,11 @@ class Dump(unittest.TestCase):
                     dim = v.shape[1]
                     v3 = np.hstack([v, np.zeros((POINTS, 3 - dim))])  # 2D: (x, y, 0)
                     # Copies are checked against the identity whatever rotation the case drew.
-                    r = (np.eye(3) if kernel.startswith("copy")
-                         else rotation_matrix(*d["rotation_xyzw"]))
+                    r = (
+                        np.eye(3)
+                        if kernel.startswith("copy")
+                        else rotation_matrix(*d["rotation_xyzw"])
+                    )
                     expected = (v3 @ r.T)[:, :dim]
                     scale = np.maximum(np.linalg.norm(v, axis=1), np.finfo(np.float64).tiny)
                     err = np.abs(d["oracle"] - expected).max(axis=1) / scale

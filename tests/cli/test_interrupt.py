@@ -21,15 +21,32 @@ def main():
     with tempfile.TemporaryDirectory() as tmp:
         path = os.path.join(tmp, "results.json")
         # A complete earlier run is the file to protect.
-        subprocess.run([binary, "run", "--points", "4096", "--kernels", "copy", "--no-cpu",
-                        "--repetitions", "1", "--json", path],
-                       check=True, capture_output=True, timeout=300)
+        subprocess.run(
+            [
+                binary,
+                "run",
+                "--points",
+                "4096",
+                "--kernels",
+                "copy",
+                "--no-cpu",
+                "--repetitions",
+                "1",
+                "--json",
+                path,
+            ],
+            check=True,
+            capture_output=True,
+            timeout=300,
+        )
         before = open(path, "rb").read()
         json.loads(before)
         for delay in (0.05, 0.5, 1.5, 3.0):
-            p = subprocess.Popen([binary, "run", "--points", "1Mi", "--repetitions", "3",
-                                  "--json", path], stdout=subprocess.DEVNULL,
-                                 stderr=subprocess.DEVNULL)
+            p = subprocess.Popen(
+                [binary, "run", "--points", "1Mi", "--repetitions", "3", "--json", path],
+                stdout=subprocess.DEVNULL,
+                stderr=subprocess.DEVNULL,
+            )
             time.sleep(delay)
             p.send_signal(signal.SIGKILL)
             p.wait(timeout=60)

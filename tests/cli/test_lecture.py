@@ -36,10 +36,32 @@ class Lecture(unittest.TestCase):
         run(BINARY, "lecture", "--quick", "--out", os.path.join(cls.out, "leak-checked"))
         run(BINARY, "lecture", "--quick", "--validation", "--out", cls.out, env=LAYER_ENV)
         cls.suite = os.path.join(cls.out, "suite.json")
-        run(BINARY, "run", "--kernels", "copy,pp_*,mandelbrot", "--layouts", "packed", "--no-cpu",
-            "--points", "65536", "--repetitions", "2", "--validation", "--json", cls.suite, env=LAYER_ENV)
-        run("/usr/bin/python3", os.path.join(REPO, "bench", "lecture_report.py"), cls.out,
-            "--suite", cls.suite, "--command", "rotbench lecture --quick")
+        run(
+            BINARY,
+            "run",
+            "--kernels",
+            "copy,pp_*,mandelbrot",
+            "--layouts",
+            "packed",
+            "--no-cpu",
+            "--points",
+            "65536",
+            "--repetitions",
+            "2",
+            "--validation",
+            "--json",
+            cls.suite,
+            env=LAYER_ENV,
+        )
+        run(
+            "/usr/bin/python3",
+            os.path.join(REPO, "bench", "lecture_report.py"),
+            cls.out,
+            "--suite",
+            cls.suite,
+            "--command",
+            "rotbench lecture --quick",
+        )
         with open(os.path.join(cls.out, "lecture.json")) as f:
             cls.j = json.load(f)
         with open(os.path.join(cls.out, "LECTURE.md")) as f:
@@ -50,15 +72,20 @@ class Lecture(unittest.TestCase):
         cls.tmp.cleanup()
 
     def drift(self, kernel, steps, every):
-        return next(r for r in self.j["composition_drift"]["rows"]
-                    if (r["kernel"], r["steps"], r["renormalize_every"]) == (kernel, steps, every))
+        return next(
+            r
+            for r in self.j["composition_drift"]["rows"]
+            if (r["kernel"], r["steps"], r["renormalize_every"]) == (kernel, steps, every)
+        )
 
     def test_float_drift_grows_with_k_and_renormalisation_holds_the_group(self):
         for kernel in ("quat_chain", "complex_chain", "mat3_chain"):
             never = self.drift(kernel, 1000, 0)
-            self.assertGreater(never["scale_drift_max"], 10 * self.drift(kernel, 1, 0)["scale_drift_max"])
+            self.assertGreater(
+                never["scale_drift_max"], 10 * self.drift(kernel, 1, 0)["scale_drift_max"]
+            )
             self.assertLess(self.drift(kernel, 1000, 1)["scale_drift_max"], 1e-6)
-            self.assertLess(never["angle_error_max_rad"], 1000 * 8 * 2 ** -23)  # the declared bound
+            self.assertLess(never["angle_error_max_rad"], 1000 * 8 * 2**-23)  # the declared bound
         self.assertGreater(self.drift("mat3_chain", 1000, 0)["orthogonality_drift_max"], 1e-6)
         self.assertLess(self.drift("mat3_chain", 1000, 1)["orthogonality_drift_max"], 1e-6)
         # float64 chains drift about 2^29 times less.
@@ -93,8 +120,13 @@ class Lecture(unittest.TestCase):
             self.assertGreater(f["iterations_total"], f["width"] * f["height"])
 
     def test_report_has_every_section_and_the_storage_verdict(self):
-        for heading in ("Per-point rotations", "Composition drift", "Interpolation", "Gimbal lock",
-                        "Complex iteration"):
+        for heading in (
+            "Per-point rotations",
+            "Composition drift",
+            "Interpolation",
+            "Gimbal lock",
+            "Complex iteration",
+        ):
             self.assertIn("## " + heading, self.md)
         self.assertIn("`pp_quat` runs at", self.md)
         self.assertIn("rotbench lecture --quick", self.md)

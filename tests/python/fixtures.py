@@ -18,15 +18,32 @@ REPO = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)
 BENCH = os.path.join(REPO, "bench")
 PYTHON = "/usr/bin/python3"
 
-KERNEL_DIM = {"copy": 3, "copy2": 2, "mat3": 3, "quat_fast": 3, "quat_exact": 3,
-              "complex": 2, "mat2": 2}
-BYTES_PER_POINT = {("padded", 3): 32, ("packed", 3): 24, ("soa", 3): 24,
-                   ("padded", 2): 16, ("packed", 2): 16, ("soa", 2): 16}
+KERNEL_DIM = {
+    "copy": 3,
+    "copy2": 2,
+    "mat3": 3,
+    "quat_fast": 3,
+    "quat_exact": 3,
+    "complex": 2,
+    "mat2": 2,
+}
+BYTES_PER_POINT = {
+    ("padded", 3): 32,
+    ("packed", 3): 24,
+    ("soa", 3): 24,
+    ("padded", 2): 16,
+    ("packed", 2): 16,
+    ("soa", 2): 16,
+}
 #: Ceiling bytes/s of each family, so families differ the way real runs do.
 FAMILY_CEILING = {"gpu": 40e9, "cpu_simd": 12e9, "cpu_glm": 3e9, "cpu_copy": 15e9}
 #: What Google Benchmark appends to the name (UseManualTime / UseRealTime).
-FAMILY_SUFFIX = {"gpu": "/manual_time", "cpu_simd": "/real_time", "cpu_glm": "",
-                 "cpu_copy": "/real_time"}
+FAMILY_SUFFIX = {
+    "gpu": "/manual_time",
+    "cpu_simd": "/real_time",
+    "cpu_glm": "",
+    "cpu_copy": "/real_time",
+}
 DEFAULT_CONTEXT = {
     "rotbench_device": "llvmpipe (LLVM 15.0.6, 256 bits)",
     "rotbench_device_type": "cpu",
@@ -64,12 +81,19 @@ class Spec:
 
     @property
     def run_name(self) -> str:
-        return (f"{self.family}/{self.kernel}/{self.layout}/{self.points}"
-                f"{FAMILY_SUFFIX.get(self.family, '')}")
+        return (
+            f"{self.family}/{self.kernel}/{self.layout}/{self.points}"
+            f"{FAMILY_SUFFIX.get(self.family, '')}"
+        )
 
 
-def suite(kernels=("mat3", "quat_fast", "complex"), families=("gpu",), layouts=("soa",),
-          points=(1 << 20,), seed=1):
+def suite(
+    kernels=("mat3", "quat_fast", "complex"),
+    families=("gpu",),
+    layouts=("soa",),
+    points=(1 << 20,),
+    seed=1,
+):
     """Kernels of every family/layout/points plus the copy/copy2 ceilings they need.
 
     Per-kernel efficiency and errors are drawn from `seed`, so different kernels differ
@@ -86,14 +110,25 @@ def suite(kernels=("mat3", "quat_fast", "complex"), families=("gpu",), layouts=(
                     continue
                 for kernel in kernels:
                     fraction, err = traits[kernel]
-                    specs.append(Spec(family, kernel, layout, n, fraction,
-                                      max_err=err, rms_err=err / 4, bound=4 * err))
+                    specs.append(
+                        Spec(
+                            family,
+                            kernel,
+                            layout,
+                            n,
+                            fraction,
+                            max_err=err,
+                            rms_err=err / 4,
+                            bound=4 * err,
+                        )
+                    )
     return specs
 
 
 def registered(specs):
     """Only the benchmarks rotbench registers (bench/suite.cpp): scalar GLM on the packed
     3D / padded 2D layout, SIMD on soa, the CPU copy pass on every layout, no 2D packed."""
+
     def wanted(spec):
         if spec.dim == 2 and spec.layout == "packed":
             return False
@@ -102,6 +137,7 @@ def registered(specs):
         if spec.family == "cpu_simd":
             return spec.layout == "soa"
         return True
+
     return [spec for spec in specs if wanted(spec)]
 
 
@@ -112,12 +148,12 @@ def _ceilings(family, layout, n, kernels):
 
 def modify(specs, kernel, family="gpu", **changes):
     """The specs with `changes` applied to one kernel of one family."""
-    return [replace(s, **changes) if (s.kernel, s.family) == (kernel, family) else s
-            for s in specs]
+    return [replace(s, **changes) if (s.kernel, s.family) == (kernel, family) else s for s in specs]
 
 
-def build(specs, reps=5, noise=0.02, seed=0, scale=1.0, slow=None, context=None,
-          processes=1, drift=0.0):
+def build(
+    specs, reps=5, noise=0.02, seed=0, scale=1.0, slow=None, context=None, processes=1, drift=0.0
+):
     """A Google-Benchmark-shaped document and its per-repetition bytes/s samples.
 
     `scale` multiplies every throughput (a slower process); `slow` maps a kernel name
@@ -138,16 +174,22 @@ def build(specs, reps=5, noise=0.02, seed=0, scale=1.0, slow=None, context=None,
         mean = FAMILY_CEILING[spec.family] * spec.fraction * scale * factor
         bps = mean * process_scale[process_of] * (1.0 + noise * rng.standard_normal(reps))
         samples[spec.run_name] = bps
-        entries += _entries(spec, bps, family_index,
-                            process_of if processes > 1 else None)
+        entries += _entries(spec, bps, family_index, process_of if processes > 1 else None)
     ctx = dict(DEFAULT_CONTEXT, **(context or {}))
     doc = {"context": dict(_gbench_context(), **ctx), "benchmarks": entries}
     return doc, samples
 
 
 #: Counted instructions per point of each kernel in the synthetic count runs.
-KERNEL_INSTRUCTIONS = {"copy": 40.0, "copy2": 28.0, "mat3": 50.0, "quat_fast": 51.0,
-                       "quat_exact": 51.0, "complex": 31.0, "mat2": 33.0}
+KERNEL_INSTRUCTIONS = {
+    "copy": 40.0,
+    "copy2": 28.0,
+    "mat3": 50.0,
+    "quat_fast": 51.0,
+    "quat_exact": 51.0,
+    "complex": 31.0,
+    "mat2": 33.0,
+}
 
 
 def counts(specs, more=None, context=None):
@@ -155,10 +197,15 @@ def counts(specs, more=None, context=None):
     repetition each, instructions and estimated cycles per point, the ISA in the context.
     `more` maps a kernel to a factor on its counts."""
     more = more or {}
-    doc, _ = build([s for s in specs if s.family == "gpu"], reps=1, noise=0.0,
-                   context=dict({"rotbench_isa": "avx2",
-                                 "rotbench_instruction_counter": "callgrind (synthetic)"},
-                                **(context or {})))
+    doc, _ = build(
+        [s for s in specs if s.family == "gpu"],
+        reps=1,
+        noise=0.0,
+        context=dict(
+            {"rotbench_isa": "avx2", "rotbench_instruction_counter": "callgrind (synthetic)"},
+            **(context or {}),
+        ),
+    )
     for entry in doc["benchmarks"]:
         kernel = entry["run_name"].split("/")[1]
         instructions = KERNEL_INSTRUCTIONS[kernel] * more.get(kernel, 1.0)
@@ -170,38 +217,75 @@ def counts(specs, more=None, context=None):
 def jit_counts(specs, more=None, isa="avx512f"):
     """A bench/codegen.py --dump document of the device cases of `specs`."""
     more = more or {}
-    cases = {f"{s.family}/{s.kernel}/{s.layout}/{s.points}":
-             {"total": int(round(10 * KERNEL_INSTRUCTIONS[s.kernel] * more.get(s.kernel, 1.0)))}
-             for s in specs if s.family == "gpu"}
+    cases = {
+        f"{s.family}/{s.kernel}/{s.layout}/{s.points}": {
+            "total": int(round(10 * KERNEL_INSTRUCTIONS[s.kernel] * more.get(s.kernel, 1.0)))
+        }
+        for s in specs
+        if s.family == "gpu"
+    }
     return {"context": dict(DEFAULT_CONTEXT, rotbench_isa=isa), "cases": cases}
 
 
 def _gbench_context():
-    return {"date": "2025-06-01T12:00:00+00:00", "host_name": "ci", "executable": "rotbench",
-            "num_cpus": 2, "mhz_per_cpu": 2096, "cpu_scaling_enabled": False,
-            "caches": [], "load_avg": [0.1, 0.2, 0.3], "library_build_type": "release"}
+    return {
+        "date": "2025-06-01T12:00:00+00:00",
+        "host_name": "ci",
+        "executable": "rotbench",
+        "num_cpus": 2,
+        "mhz_per_cpu": 2096,
+        "cpu_scaling_enabled": False,
+        "caches": [],
+        "load_avg": [0.1, 0.2, 0.3],
+        "library_build_type": "release",
+    }
 
 
 def _counters(spec, bps):
     bpp = BYTES_PER_POINT[(spec.layout, spec.dim)]
-    return {"bytes_per_second": bps, "points_per_second": bps / bpp,
-            "flops_per_second": bps / bpp * 20, "dim": spec.dim, "points": spec.points,
-            "bytes_per_point": bpp, "flops_per_point": 20, "max_err_eps": spec.max_err,
-            "rms_err_eps": spec.rms_err, "max_abs_err": spec.max_err * 2.0 ** -23,
-            "max_norm_err_eps": spec.max_err / 2, "error_bound_eps": spec.bound,
-            "e2e_seconds": spec.points * bpp / bps * 3}
+    return {
+        "bytes_per_second": bps,
+        "points_per_second": bps / bpp,
+        "flops_per_second": bps / bpp * 20,
+        "dim": spec.dim,
+        "points": spec.points,
+        "bytes_per_point": bpp,
+        "flops_per_point": 20,
+        "max_err_eps": spec.max_err,
+        "rms_err_eps": spec.rms_err,
+        "max_abs_err": spec.max_err * 2.0**-23,
+        "max_norm_err_eps": spec.max_err / 2,
+        "error_bound_eps": spec.bound,
+        "e2e_seconds": spec.points * bpp / bps * 3,
+    }
 
 
 def _entries(spec, bps, family_index, process_of=None):
     """R iteration entries then mean/median/stddev/cv aggregates, as libbenchmark does."""
-    common = {"family_index": family_index, "per_family_instance_index": 0,
-              "run_name": spec.run_name, "repetitions": len(bps), "threads": 1}
+    common = {
+        "family_index": family_index,
+        "per_family_instance_index": 0,
+        "run_name": spec.run_name,
+        "repetitions": len(bps),
+        "threads": 1,
+    }
     out = []
     for index, value in enumerate(bps):
-        out.append(dict({"name": spec.run_name, **common, "run_type": "iteration",
-                         "repetition_index": index, "iterations": 100,
-                         "real_time": spec.points / value * 1e9, "cpu_time": 1e3,
-                         "time_unit": "ns"}, **_counters(spec, float(value))))
+        out.append(
+            dict(
+                {
+                    "name": spec.run_name,
+                    **common,
+                    "run_type": "iteration",
+                    "repetition_index": index,
+                    "iterations": 100,
+                    "real_time": spec.points / value * 1e9,
+                    "cpu_time": 1e3,
+                    "time_unit": "ns",
+                },
+                **_counters(spec, float(value)),
+            )
+        )
         if process_of is not None:
             out[-1]["process_index"] = int(process_of[index])
     spread = float(np.std(bps, ddof=1)) if len(bps) > 1 else 0.0
@@ -211,10 +295,22 @@ def _entries(spec, bps, family_index, process_of=None):
         if name == "stddev":  # libbenchmark takes the stddev of every counter: zeros/NaN
             counters = {k: (float("nan") if k == "max_abs_err" else 0.0) for k in counters}
             counters["bytes_per_second"] = float(value)
-        out.append(dict({"name": f"{spec.run_name}_{name}", **common, "run_type": "aggregate",
-                         "aggregate_name": name, "aggregate_unit": "time",
-                         "iterations": len(bps), "real_time": 1.0, "cpu_time": 1.0,
-                         "time_unit": "ns"}, **counters))
+        out.append(
+            dict(
+                {
+                    "name": f"{spec.run_name}_{name}",
+                    **common,
+                    "run_type": "aggregate",
+                    "aggregate_name": name,
+                    "aggregate_unit": "time",
+                    "iterations": len(bps),
+                    "real_time": 1.0,
+                    "cpu_time": 1.0,
+                    "time_unit": "ns",
+                },
+                **counters,
+            )
+        )
     return out
 
 
@@ -227,9 +323,14 @@ def write(path, doc):
 
 def run_script(script, *args, timeout=60):
     """Run bench/<script> as a subprocess, as CI does; returns CompletedProcess."""
-    return subprocess.run([PYTHON, os.path.join(BENCH, script), *map(str, args)],
-                          capture_output=True, text=True, timeout=timeout, cwd=REPO,
-                          env=dict(os.environ, PYTHONDONTWRITEBYTECODE="1"))
+    return subprocess.run(
+        [PYTHON, os.path.join(BENCH, script), *map(str, args)],
+        capture_output=True,
+        text=True,
+        timeout=timeout,
+        cwd=REPO,
+        env=dict(os.environ, PYTHONDONTWRITEBYTECODE="1"),
+    )
 
 
 def assert_bad_input(test, result, path):
@@ -248,11 +349,29 @@ def fail(doc, run_name, message="device lost"):
         if entry["run_name"] != run_name:
             out.append(entry)
         elif entry["run_type"] == "iteration":
-            out.append({k: entry[k] for k in ("name", "family_index", "per_family_instance_index",
-                                              "run_name", "run_type", "repetitions",
-                                              "repetition_index", "threads")}
-                       | {"error_occurred": True, "error_message": message, "iterations": 1,
-                          "real_time": 0.0, "cpu_time": 0.0, "time_unit": "ns"})
+            out.append(
+                {
+                    k: entry[k]
+                    for k in (
+                        "name",
+                        "family_index",
+                        "per_family_instance_index",
+                        "run_name",
+                        "run_type",
+                        "repetitions",
+                        "repetition_index",
+                        "threads",
+                    )
+                }
+                | {
+                    "error_occurred": True,
+                    "error_message": message,
+                    "iterations": 1,
+                    "real_time": 0.0,
+                    "cpu_time": 0.0,
+                    "time_unit": "ns",
+                }
+            )
     return dict(doc, benchmarks=out)
 
 

@@ -42,10 +42,22 @@ class Functions(unittest.TestCase):
 
     def test_classes(self):
         classes = [codegen.classify(m, ops) for m, ops in codegen.functions(DUMP)[1]]
-        self.assertEqual(classes, ["gather", "FP arithmetic", "FP arithmetic",
-                                   "scalar load/store", "other",  # a stack spill is not data
-                                   "vector load/store", "other",  # register move
-                                   "scatter", "other", "other", "other"])
+        self.assertEqual(
+            classes,
+            [
+                "gather",
+                "FP arithmetic",
+                "FP arithmetic",
+                "scalar load/store",
+                "other",  # a stack spill is not data
+                "vector load/store",
+                "other",  # register move
+                "scatter",
+                "other",
+                "other",
+                "other",
+            ],
+        )
 
     def test_backward_jumps_are_the_loops(self):
         jumps = [codegen.is_backward_jump(m, ops) for m, ops in codegen.functions(DUMP)[1]]
@@ -86,16 +98,22 @@ class FunctionsByCase(unittest.TestCase):
 
 class Float16(unittest.TestCase):
     def test_16_bit_lane_accesses_are_scalar_memory_and_conversions_their_own_class(self):
-        self.assertEqual(codegen.classify("vpinsrw", "$3, (%rax,%rcx,2), %xmm4, %xmm4"),
-                         "scalar load/store")
+        self.assertEqual(
+            codegen.classify("vpinsrw", "$3, (%rax,%rcx,2), %xmm4, %xmm4"), "scalar load/store"
+        )
         self.assertEqual(codegen.classify("vpextrw", "$1, %xmm4, 6(%r11)"), "scalar load/store")
         self.assertEqual(codegen.classify("vpextrw", "$1, %xmm4, %eax"), "other")
         self.assertEqual(codegen.classify("vcvtph2ps", "%xmm4, %ymm4"), "float16 conversion")
 
     def test_float16_is_built_with_device_addresses_only(self):
-        self.assertEqual(codegen.builds("device-address,descriptors", "float32,float16"),
-                         [("device-address", "float32"), ("descriptors", "float32"),
-                          ("device-address", "float16")])
+        self.assertEqual(
+            codegen.builds("device-address,descriptors", "float32,float16"),
+            [
+                ("device-address", "float32"),
+                ("descriptors", "float32"),
+                ("device-address", "float16"),
+            ],
+        )
         with self.assertRaises(codegen.rj.BadInput):
             codegen.builds("device-address", "float8")
 

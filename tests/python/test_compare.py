@@ -22,7 +22,7 @@ def table(stdout: str) -> dict:
     rows = {}
     lines = stdout.splitlines()
     start = next(i for i, line in enumerate(lines) if line.startswith("benchmark "))
-    for line in lines[start + 2:]:
+    for line in lines[start + 2 :]:
         if line.startswith("legend:"):
             break
         cells = re.split(r"\s{2,}", line.strip())
@@ -61,21 +61,26 @@ class CompareCase(unittest.TestCase):
         self.assertEqual(result.stderr, "")
         rows = table(result.stdout)
         for name, row in rows.items():
-            expected = {"fraction": "SLOWER" if name in slower else None,
-                        "accuracy": "ACCURACY" if name in accuracy else None,
-                        "throughput": "SLOWER" if name in raw else None,
-                        "counts": "MORE" if name in more else None}
+            expected = {
+                "fraction": "SLOWER" if name in slower else None,
+                "accuracy": "ACCURACY" if name in accuracy else None,
+                "throughput": "SLOWER" if name in raw else None,
+                "counts": "MORE" if name in more else None,
+            }
             for column, verdict in expected.items():
                 got = row.get(column, "-")
                 if verdict:
                     self.assertEqual(got, verdict, f"{name} {column}: {row}")
                 else:
-                    self.assertIn(got, ("ok", "-", "faster", "same", "fewer"),
-                                  f"{name} {column}: {row}")
+                    self.assertIn(
+                        got, ("ok", "-", "faster", "same", "fewer"), f"{name} {column}: {row}"
+                    )
         cases = len([name for name in rows if name != SUITE])
         regressions = len(set(slower) | set(accuracy) | set(raw) | set(more))
-        self.assertRegex(result.stdout.splitlines()[-1],
-                         rf"^compare: {cases} benchmarks, {regressions} regressions?\b")
+        self.assertRegex(
+            result.stdout.splitlines()[-1],
+            rf"^compare: {cases} benchmarks, {regressions} regressions?\b",
+        )
         return rows
 
 
@@ -104,10 +109,17 @@ class SameDistribution(CompareCase):
         base, _ = fx.build(specs, seed=1)
         new, _ = fx.build(specs, seed=2, slow={"gpu/mat3": 0.5})
         copy_name = run_name("gpu", "copy")
-        new["benchmarks"] = [e for e in new["benchmarks"] if not (
-            e["run_name"] == copy_name and e.get("repetition_index", 0) >= 3)]
-        self.assert_gate(self.compare(base, new), 1, slower={run_name("gpu", "mat3")},
-                         raw={run_name("gpu", "mat3")})
+        new["benchmarks"] = [
+            e
+            for e in new["benchmarks"]
+            if not (e["run_name"] == copy_name and e.get("repetition_index", 0) >= 3)
+        ]
+        self.assert_gate(
+            self.compare(base, new),
+            1,
+            slower={run_name("gpu", "mat3")},
+            raw={run_name("gpu", "mat3")},
+        )
 
     def test_process_drift_without_a_change_passes(self):
         # Four processes a side whose throughput drifts by 15% (sigma) between processes, all
@@ -165,16 +177,21 @@ class Machines(CompareCase):
         specs = fx.suite()
         base, _ = fx.build(specs, reps=10, noise=0.01, seed=1)
         new, _ = fx.build(specs, reps=10, noise=0.01, seed=2, slow={"gpu/copy": 1.6})
-        self.assert_gate(self.compare(base, new), 1,
-                         slower={run_name("gpu", "mat3"), run_name("gpu", "quat_fast")})
+        self.assert_gate(
+            self.compare(base, new),
+            1,
+            slower={run_name("gpu", "mat3"), run_name("gpu", "quat_fast")},
+        )
 
     def test_another_driver_is_a_note(self):
         doc, _ = fx.build(fx.suite(), seed=1)
         result = self.compare(doc, self.other_driver(doc))
         self.assertEqual(result.returncode, 0, result.stdout + result.stderr)
-        self.assertIn("note: baseline ran on llvmpipe (LLVM 15.0.6, 256 bits) / Mesa 25.0.7 "
-                      "(LLVM 15.0.6), new on llvmpipe (LLVM 15.0.6, 256 bits) / Mesa 22.3.6",
-                      result.stdout)
+        self.assertIn(
+            "note: baseline ran on llvmpipe (LLVM 15.0.6, 256 bits) / Mesa 25.0.7 "
+            "(LLVM 15.0.6), new on llvmpipe (LLVM 15.0.6, 256 bits) / Mesa 22.3.6",
+            result.stdout,
+        )
 
     def test_same_device_refuses_another_driver(self):
         doc, _ = fx.build(fx.suite(), seed=1)
@@ -209,8 +226,12 @@ class Slowdowns(CompareCase):
         specs = fx.suite(families=ALL_FAMILIES)
         base, _ = fx.build(specs, seed=1)
         new, _ = fx.build(specs, seed=2, slow={"gpu/mat3": 0.5})
-        rows = self.assert_gate(self.compare(base, new), 1, slower={run_name("gpu", "mat3")},
-                                raw={run_name("gpu", "mat3")})
+        rows = self.assert_gate(
+            self.compare(base, new),
+            1,
+            slower={run_name("gpu", "mat3")},
+            raw={run_name("gpu", "mat3")},
+        )
         self.assertLess(change_of(rows[run_name("gpu", "mat3")]["fraction text"]), -40.0)
 
     def test_ten_percent_slower_with_three_percent_noise_and_ten_repetitions(self):
@@ -230,8 +251,12 @@ class Slowdowns(CompareCase):
         specs = fx.suite(families=("gpu", "cpu_simd"))
         base, _ = fx.build(specs, seed=1)
         new, _ = fx.build(specs, seed=2, slow={"cpu_simd/mat3": 0.5})
-        self.assert_gate(self.compare(base, new), 1, slower={run_name("cpu_simd", "mat3")},
-                         raw={run_name("cpu_simd", "mat3")})
+        self.assert_gate(
+            self.compare(base, new),
+            1,
+            slower={run_name("cpu_simd", "mat3")},
+            raw={run_name("cpu_simd", "mat3")},
+        )
         rows = self.assert_gate(self.compare(base, new, "--families", "gpu"), 0)
         self.assertTrue(rows)
         self.assertTrue(all(name.startswith("gpu/") for name in rows if name != SUITE))
@@ -255,11 +280,17 @@ class Counts(CompareCase):
         self.timed, _ = fx.build(self.specs, reps=10, seed=1)
 
     def gate(self, base_counts, new_counts, base_jit=None, new_jit=None):
-        args = ["--counts", fx.write(self.path("base-counts.json"), base_counts),
-                fx.write(self.path("new-counts.json"), new_counts)]
+        args = [
+            "--counts",
+            fx.write(self.path("base-counts.json"), base_counts),
+            fx.write(self.path("new-counts.json"), new_counts),
+        ]
         if base_jit is not None:
-            args += ["--jit", fx.write(self.path("base-jit.json"), base_jit),
-                     fx.write(self.path("new-jit.json"), new_jit)]
+            args += [
+                "--jit",
+                fx.write(self.path("base-jit.json"), base_jit),
+                fx.write(self.path("new-jit.json"), new_jit),
+            ]
         return self.compare(self.timed, self.timed, *args)
 
     def kernel_rows(self, kernel):
@@ -293,8 +324,9 @@ class Counts(CompareCase):
 
     def test_more_jit_instructions_is_a_regression(self):
         doc = fx.counts(self.specs)
-        result = self.gate(doc, doc, fx.jit_counts(self.specs),
-                           fx.jit_counts(self.specs, more={"mat3": 1.05}))
+        result = self.gate(
+            doc, doc, fx.jit_counts(self.specs), fx.jit_counts(self.specs, more={"mat3": 1.05})
+        )
         rows = self.assert_gate(result, 1, more=self.kernel_rows("mat3"))
         self.assertIn("jit 525 +5.00%", rows[run_name("gpu", "mat3")]["counts text"])
 
@@ -381,8 +413,9 @@ class BadInput(CompareCase):
         del no_counter["benchmarks"][0]["bytes_per_second"]
         other_points = fx.build(fx.suite(points=(1 << 12,)), seed=1)[0]
         copy_name = run_name("gpu", "copy")
-        no_ceiling = dict(good, benchmarks=[e for e in good["benchmarks"]
-                                            if e["run_name"] != copy_name])
+        no_ceiling = dict(
+            good, benchmarks=[e for e in good["benchmarks"] if e["run_name"] != copy_name]
+        )
         return {
             "empty": "",
             "whitespace": " \n",
@@ -395,8 +428,11 @@ class BadInput(CompareCase):
             "no-counters": json.dumps(no_counter),
             "no-common-benchmarks": json.dumps(other_points),
             "missing-ceiling": json.dumps(no_ceiling),
-            "bad-name": json.dumps(dict(good, benchmarks=[
-                dict(good["benchmarks"][0], run_name="BM_Foo", name="BM_Foo")])),
+            "bad-name": json.dumps(
+                dict(
+                    good, benchmarks=[dict(good["benchmarks"][0], run_name="BM_Foo", name="BM_Foo")]
+                )
+            ),
         }
 
     def test_each_bad_new_file(self):
@@ -422,8 +458,9 @@ class BadInput(CompareCase):
     def test_missing_ceiling_in_baseline(self):
         good = self.good()
         copy_name = run_name("gpu", "copy2")
-        broken = dict(good, benchmarks=[e for e in good["benchmarks"]
-                                        if e["run_name"] != copy_name])
+        broken = dict(
+            good, benchmarks=[e for e in good["benchmarks"] if e["run_name"] != copy_name]
+        )
         base = fx.write(self.path("base.json"), broken)
         new = fx.write(self.path("new.json"), good)
         fx.assert_bad_input(self, fx.run_script("compare.py", base, new), base)

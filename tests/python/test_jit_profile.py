@@ -50,7 +50,7 @@ class JitProfile(unittest.TestCase):
     def test_the_kernel_its_loops_and_where_the_samples_fall(self):
         # 6 samples in the loop (one on the instruction after its jump), 2 outside it, 1 in the
         # driver function.
-        ips = [0x113] * 3 + [0x118, 0x11a, 0x110] + [0x104, 0x106] + [0x101]
+        ips = [0x113] * 3 + [0x118, 0x11A, 0x110] + [0x104, 0x106] + [0x101]
         p = jit_profile.profile(self.dis, self.samples(ips))
         self.assertEqual(p["instructions"], 6)
         self.assertEqual(p["loops"], 1)
@@ -62,8 +62,16 @@ class JitProfile(unittest.TestCase):
     def test_samples_outside_the_code_are_bad_input(self):
         doc, _ = fx.build([fx.Spec("gpu", "copy")])
         run = fx.write(os.path.join(self.tmp.name, "run.json"), doc)
-        result = fx.run_script("jit_profile.py", "--build", "x", self.dis, self.samples([0x9999]),
-                               run, "--out", os.path.join(self.tmp.name, "out.md"))
+        result = fx.run_script(
+            "jit_profile.py",
+            "--build",
+            "x",
+            self.dis,
+            self.samples([0x9999]),
+            run,
+            "--out",
+            os.path.join(self.tmp.name, "out.md"),
+        )
         fx.assert_bad_input(self, result, os.path.join(self.tmp.name, "k.ips"))
 
 

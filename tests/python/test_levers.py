@@ -35,6 +35,7 @@ class Levers(unittest.TestCase):
         self.assertEqual(result.returncode, 0, result.stderr)
         with open(out, encoding="utf-8") as handle:
             text = handle.read()
+
         def cells(line):
             return [cell.strip() for cell in line.strip().strip("|").split("|")]
 
@@ -61,8 +62,9 @@ class Levers(unittest.TestCase):
                 column = header.index(f"{kernel} soa {points:,} Gpoint/s [range] (% copy)")
                 for setting, row in rows.items():
                     got = float(row[column].split()[0])
-                    self.assertAlmostEqual(got, self.expected(setting, kernel, points, e2e),
-                                           places=3)
+                    self.assertAlmostEqual(
+                        got, self.expected(setting, kernel, points, e2e), places=3
+                    )
 
     def test_a_column_per_point_count_from_the_device_time(self):
         self.check(e2e=False)

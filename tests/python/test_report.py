@@ -22,16 +22,20 @@ LAYOUTS = ("padded", "soa")
 POINTS = (1 << 16, 1 << 20)
 LARGEST = max(POINTS)
 SLUG = "llvmpipe-mesa-25.0.7"
-OLD_DRIVER = {"rotbench_device": "llvmpipe (LLVM 14.0.6, 256 bits)",
-              "rotbench_driver_info": "Mesa 22.3.6 (LLVM 14.0.6)"}
+OLD_DRIVER = {
+    "rotbench_device": "llvmpipe (LLVM 14.0.6, 256 bits)",
+    "rotbench_driver_info": "Mesa 22.3.6 (LLVM 14.0.6)",
+}
 PNG_MAGIC = b"\x89PNG\r\n\x1a\n"
 
 
 def run_specs():
     """A full run, except that scalar GLM skipped the largest point count (as it may)."""
-    return [s for s in fx.suite(kernels=KERNELS, families=FAMILIES, layouts=LAYOUTS,
-                                points=POINTS)
-            if not (s.family == "cpu_glm" and s.points == LARGEST)]
+    return [
+        s
+        for s in fx.suite(kernels=KERNELS, families=FAMILIES, layouts=LAYOUTS, points=POINTS)
+        if not (s.family == "cpu_glm" and s.points == LARGEST)
+    ]
 
 
 def md_tables(text: str, heading: str) -> list:
@@ -41,8 +45,9 @@ def md_tables(text: str, heading: str) -> list:
     tables, current = [], []
     for line in section.splitlines() + [""]:
         if line.startswith("|"):
-            current.append([c.strip().replace("\\|", "|")
-                            for c in re.split(r"(?<!\\)\|", line.strip())[1:-1]])
+            current.append(
+                [c.strip().replace("\\|", "|") for c in re.split(r"(?<!\\)\|", line.strip())[1:-1]]
+            )
         elif current:
             header, rows = current[0], current[2:]
             tables.append([dict(zip(header, row)) for row in rows])
@@ -115,8 +120,15 @@ class SingleDriver(ReportCase):
         self.assertIn(context["rotbench_device"], self.text.splitlines()[0])
         self.assertIn(context["rotbench_driver_info"], self.text.splitlines()[0])
         self.assertIn(context["rotbench_command"], self.text)
-        for key in ("rotbench_api_version", "rotbench_cpu_model", "rotbench_lp_num_threads",
-                    "rotbench_compiler", "rotbench_build_type", "rotbench_git_commit", "date"):
+        for key in (
+            "rotbench_api_version",
+            "rotbench_cpu_model",
+            "rotbench_lp_num_threads",
+            "rotbench_compiler",
+            "rotbench_build_type",
+            "rotbench_git_commit",
+            "date",
+        ):
             self.assertIn(f"| {context[key]} |", self.text, key)
 
     def test_tables_contain_every_kernel(self):
@@ -139,12 +151,16 @@ class SingleDriver(ReportCase):
             simd = fx.Spec("cpu_simd", kernel, "soa", LARGEST)
             row = self.gpu_rows()[kernel]
             gpu = np.median(self.samples[spec.run_name])
-            self.assertAlmostEqual(number(row["% of CPU copy pass"]),
-                                   gpu / np.median(self.samples[cpu_copy.run_name]) * 100,
-                                   delta=0.05 + 1e-9)
-            self.assertAlmostEqual(number(row["\u00d7 cpu_simd"]),
-                                   gpu / np.median(self.samples[simd.run_name]),
-                                   delta=0.005 + 1e-9)
+            self.assertAlmostEqual(
+                number(row["% of CPU copy pass"]),
+                gpu / np.median(self.samples[cpu_copy.run_name]) * 100,
+                delta=0.05 + 1e-9,
+            )
+            self.assertAlmostEqual(
+                number(row["\u00d7 cpu_simd"]),
+                gpu / np.median(self.samples[simd.run_name]),
+                delta=0.005 + 1e-9,
+            )
 
     def test_missing_counterpart_is_an_em_dash(self):
         for row in self.gpu_rows().values():
@@ -165,29 +181,45 @@ class SingleDriver(ReportCase):
         specs = {(s.family, s.kernel, s.layout, s.points): s for s in run_specs()}
         for kernel, row in self.gpu_rows().items():
             spec = specs[("gpu", kernel, "soa", LARGEST)]
-            self.assertAlmostEqual(number(row["max err (eps\u00b7|v|)"]), spec.max_err,
-                                   delta=abs(spec.max_err) * 0.01 + 1e-12)
-            self.assertAlmostEqual(number(row["bound"]), spec.bound,
-                                   delta=abs(spec.bound) * 0.01 + 1e-12)
+            self.assertAlmostEqual(
+                number(row["max err (eps\u00b7|v|)"]),
+                spec.max_err,
+                delta=abs(spec.max_err) * 0.01 + 1e-12,
+            )
+            self.assertAlmostEqual(
+                number(row["bound"]), spec.bound, delta=abs(spec.bound) * 0.01 + 1e-12
+            )
 
     def median_pps(self, spec) -> float:
-        return float(np.median(self.samples[spec.run_name] / fx.BYTES_PER_POINT[(spec.layout, spec.dim)]))
+        return float(
+            np.median(self.samples[spec.run_name] / fx.BYTES_PER_POINT[(spec.layout, spec.dim)])
+        )
 
     def test_best_variant_is_the_fastest_layout_against_the_fastest_cpu_reference(self):
-        rows = {row["kernel"]: row for row in
-                md_tables(self.text, "## Best variant per kernel against the ceilings")[0]}
+        rows = {
+            row["kernel"]: row
+            for row in md_tables(self.text, "## Best variant per kernel against the ceilings")[0]
+        }
         specs = run_specs()
         for kernel in KERNELS:
             gpu = [s for s in specs if (s.family, s.kernel, s.points) == ("gpu", kernel, LARGEST)]
             best = max(gpu, key=self.median_pps)
-            cpu = [s for s in specs if s.family in ("cpu_simd", "cpu_glm") and s.kernel == kernel
-                   and s.points == LARGEST]
+            cpu = [
+                s
+                for s in specs
+                if s.family in ("cpu_simd", "cpu_glm")
+                and s.kernel == kernel
+                and s.points == LARGEST
+            ]
             best_cpu = max(cpu, key=self.median_pps)
             row = rows[kernel]
             self.assertEqual(row["best layout"], best.layout, kernel)
             self.assertEqual(row["best CPU reference"], f"{best_cpu.family} {best_cpu.layout}")
-            self.assertAlmostEqual(number(row["device \u00d7 CPU"]),
-                                   self.median_pps(best) / self.median_pps(best_cpu), delta=0.006)
+            self.assertAlmostEqual(
+                number(row["device \u00d7 CPU"]),
+                self.median_pps(best) / self.median_pps(best_cpu),
+                delta=0.006,
+            )
 
     def test_no_comparison_with_a_single_driver(self):
         self.assertFalse(os.path.exists(os.path.join(self.cls_out, "comparison")))
@@ -234,12 +266,22 @@ class Behaviour(ReportCase):
 
     def test_bad_inputs(self):
         good = fx.build(fx.suite(), seed=1)[0]
-        no_ceiling = dict(good, benchmarks=[e for e in good["benchmarks"]
-                                            if not e["run_name"].startswith("gpu/copy2/")])
-        no_device = dict(good, context={k: v for k, v in good["context"].items()
-                                        if k != "rotbench_device"})
-        cases = {"empty": "", "not-json": "<html>", "missing-ceiling": no_ceiling,
-                 "no-device": no_device, "wrong-schema": {"benchmarks": [{"name": "x"}]}}
+        no_ceiling = dict(
+            good,
+            benchmarks=[
+                e for e in good["benchmarks"] if not e["run_name"].startswith("gpu/copy2/")
+            ],
+        )
+        no_device = dict(
+            good, context={k: v for k, v in good["context"].items() if k != "rotbench_device"}
+        )
+        cases = {
+            "empty": "",
+            "not-json": "<html>",
+            "missing-ceiling": no_ceiling,
+            "no-device": no_device,
+            "wrong-schema": {"benchmarks": [{"name": "x"}]},
+        }
         for name, content in cases.items():
             with self.subTest(name):
                 path = self.path(f"{name}.json")
@@ -254,8 +296,9 @@ class Behaviour(ReportCase):
         self.assertFalse(os.path.exists(self.out))
 
     def test_counterparts_follow_the_registered_layouts(self):
-        specs = fx.registered(fx.suite(kernels=KERNELS, families=FAMILIES,
-                                       layouts=("padded", "packed", "soa")))
+        specs = fx.registered(
+            fx.suite(kernels=KERNELS, families=FAMILIES, layouts=("padded", "packed", "soa"))
+        )
         doc, samples = fx.build(specs, seed=3)
         result = self.report(fx.write(self.path("run.json"), doc))
         self.assertEqual(result.returncode, 0, result.stderr)
@@ -266,8 +309,9 @@ class Behaviour(ReportCase):
         for kernel in ("mat3", "quat_fast"):
             gpu, glm = (fx.Spec(f, kernel, "packed").run_name for f in ("gpu", "cpu_glm"))
             expected = np.median(samples[gpu]) / np.median(samples[glm])
-            self.assertAlmostEqual(number(packed[kernel]["\u00d7 cpu_glm"]), expected,
-                                   delta=0.005 + 1e-9)
+            self.assertAlmostEqual(
+                number(packed[kernel]["\u00d7 cpu_glm"]), expected, delta=0.005 + 1e-9
+            )
             self.assertEqual(packed[kernel]["\u00d7 cpu_simd"], "\u2014")
             self.assertEqual(soa[kernel]["\u00d7 cpu_glm"], "\u2014")
             self.assertNotEqual(soa[kernel]["\u00d7 cpu_simd"], "\u2014")
@@ -294,9 +338,11 @@ class Slugs(unittest.TestCase):
             self.assertRegex(slug, r"^[a-z0-9][a-z0-9.-]*$")
 
     def test_colliding_slugs_stay_distinct(self):
-        groups = [report.Group("llvmpipe (LLVM 15.0.6, 256 bits)", "Mesa 25.0.7"),
-                  report.Group("llvmpipe (LLVM 19.1.7, 256 bits)", "Mesa 25.0.7"),
-                  report.Group("../comparison", "")]
+        groups = [
+            report.Group("llvmpipe (LLVM 15.0.6, 256 bits)", "Mesa 25.0.7"),
+            report.Group("llvmpipe (LLVM 19.1.7, 256 bits)", "Mesa 25.0.7"),
+            report.Group("../comparison", ""),
+        ]
         report.assign_slugs(groups)
         slugs = [g.slug for g in groups]
         self.assertEqual(len(set(slugs)), 3)
