@@ -33,26 +33,13 @@ endif()
 set(ROTBENCH_EXTRA_ICD "${CMAKE_SOURCE_DIR}/.deps/mesa-25.0.7/icd.json" CACHE FILEPATH
     "Vulkan ICD manifest added beside the system drivers when it exists")
 
+# Every kernel's SPIR-V, from the kernel tables (cmake/Shaders.cmake reads their .name, .shader
+# and .defines fields): the point kernels in each of their builds, the lecture catalogue by group.
 include(cmake/Shaders.cmake)
-rotbench_point_shader(NAME copy SOURCE copy.comp DEFINES POINT_DIM=3)
-rotbench_point_shader(NAME copy2 SOURCE copy.comp DEFINES POINT_DIM=2)
-foreach(kernel mat3 quat_sandwich quat_fast axis_angle mat2 complex)
-  rotbench_point_shader(NAME ${kernel} SOURCE ${kernel}.comp)
-endforeach()
-# GLSL `precise` on the quaternion formula: exact arithmetic, which the driver's compiler may not
-# reassociate or fuse, to measure what its rewriting of the default build does.
-rotbench_point_shader(NAME quat_fast_precise SOURCE quat_fast.comp DEFINES ROTBENCH_PRECISE)
-rotbench_point_shader_umbrella()
-# The lecture catalogue (src/kernels/record_kernels.cpp); the chains also in double.
-foreach(kernel pp_mat3 pp_quat pp_axis_angle pp_euler pp_complex pp_mat2
-               quat_to_mat3 mat3_to_quat euler_to_mat3 euler_to_quat mat3_to_euler
-               axis_angle_to_quat quat_to_axis_angle so3_exp so3_log so2_exp so2_log
-               slerp nlerp euler_lerp mat3_lerp quat_chain mat3_chain complex_chain mandelbrot julia)
-  rotbench_shader(NAME ${kernel} SOURCE ${kernel}.comp)
-endforeach()
-foreach(kernel quat_chain mat3_chain complex_chain)
-  rotbench_shader(NAME ${kernel}_f64 SOURCE ${kernel}.comp DEFINES REAL_DOUBLE)
-endforeach()
+rotbench_kernel_table(KIND point FILES ${CMAKE_SOURCE_DIR}/src/kernels/point_kernels.cpp)
+file(GLOB ROTBENCH_CATALOGUE_GROUPS CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/catalogue/*.cpp)
+rotbench_kernel_table(KIND record FILES ${ROTBENCH_CATALOGUE_GROUPS})
+rotbench_spirv_registry()
 add_custom_target(rotbench_shaders DEPENDS ${ROTBENCH_SPIRV_HEADERS})
 
 # The commit in every JSON context is the one built, not the one configured (cmake/GitCommit.cmake).

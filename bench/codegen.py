@@ -2,7 +2,7 @@
 """What llvmpipe generates for rotbench's point kernels: x86 instruction counts per kernel.
 
 Usage:
-    codegen.py --rotbench build/release/src/rotbench --device "Mesa 25.0.7" \
+    codegen.py --rotbench build/release/rotbench --device "Mesa 25.0.7" \
         --kernels copy,mat3,quat_fast --layouts padded,soa \
         [--addressing device-address,descriptors,subgroup-uniform] [--storage float32,float16] \
         --out results/levers/CODEGEN.md
@@ -42,6 +42,7 @@ PROG = "codegen.py"
 WORKGROUP_SIZE = 256
 POINTS_PER_INVOCATION = 1
 FUNCTION = "cs_co_variant"
+POINTS = 4096
 
 # Instruction classes, tested in order on (mnemonic, operands) in AT&T syntax.
 # vpinsrw/vpextrw with a memory operand are one 16-bit lane each: x86 has no 16-bit gather or
@@ -133,15 +134,16 @@ def count(body: list) -> dict:
     return counts
 
 
-def builds(addressings: str, storages: str) -> list:
-    """(addressing, storage) pairs: every addressing over float32, float16 over device addresses
-    (the only build it has)."""
+def builds(built: list, addressings: str, storages: str) -> list:
+    """The (addressing, storage) pairs asked for that the kernels are built in (`builds` of
+    `rotbench kernels --json`), in the order asked."""
+    known = {storage for _, storage in built}
     out = []
     for storage in storages.split(","):
-        if storage not in ("float32", "float16"):
-            raise rj.BadInput("--storage", f"'{storage}' is not float32 or float16")
+        if storage not in known:
+            raise rj.BadInput("--storage", f"'{storage}' is not one of {', '.join(sorted(known))}")
         for addressing in addressings.split(","):
-            if storage == "float32" or addressing == "device-address":
+            if (addressing, storage) in built:
                 out.append((addressing, storage))
     return out
 
@@ -168,7 +170,7 @@ def kernel_counts(rotbench: str, device: str, build: tuple, kernel: str, layout:
         "--points-per-invocation",
         str(POINTS_PER_INVOCATION),
         "--points",
-        "4096",
+        str(POINTS),
         "--repetitions",
         "1",
         "--no-cpu",
@@ -177,16 +179,15 @@ def kernel_counts(rotbench: str, device: str, build: tuple, kernel: str, layout:
     if proc.returncode != 0:
         last = (proc.stderr.strip().splitlines() or ["no output"])[-1]
         raise rj.BadInput(rotbench, f"'{' '.join(cmd)}' failed: {last}")
-    bodies = functions(proc.stderr)
-    expected = 1 if kernel in rj.CEILING_KERNELS else 2
-    if len(bodies) != expected:
+    case = f"gpu/{kernel}/{layout}/{POINTS}"
+    body = functions_by_case(proc.stderr).get(case)
+    if body is None:
         raise rj.BadInput(
             rotbench,
-            f"{kernel}/{layout}: expected {expected} compute functions in "
-            f"the GALLIVM_DEBUG=asm dump, found {len(bodies)} (is "
+            f"no {FUNCTION} of {case} in the GALLIVM_DEBUG=asm dump (is "
             f"'{device}' an llvmpipe device?)",
         )
-    return count(bodies[-1])
+    return count(body)
 
 
 def render(rows: list, device: str, command: str) -> str:
@@ -285,9 +286,10 @@ def main(argv) -> int:
     table = subprocess.run(
         [args.rotbench, "kernels", "--json"], capture_output=True, text=True, timeout=60, check=True
     ).stdout
-    dims = {k["name"]: k["dim"] for k in json.loads(table) if k.get("table") == "points"}
+    points = [k for k in json.loads(table) if k.get("table") == "points"]
+    dims = {k["name"]: k["dim"] for k in points}
     rows = []
-    for build in builds(args.addressing, args.storage):
+    for build in builds([tuple(b) for b in points[0]["builds"]], args.addressing, args.storage):
         for kernel in args.kernels.split(","):
             if kernel not in dims:
                 raise rj.BadInput(args.rotbench, f"'{kernel}' is not a point kernel")

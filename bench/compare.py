@@ -385,12 +385,11 @@ def device_of(run) -> str:
 
 
 def storage_of(run: rj.Run) -> str:
-    """The point kernels' storage format (`storage=` of rotbench_variant; runs from before it
-    was recorded stored float32)."""
-    for word in (run.context_str("rotbench_variant") or "").split():
-        if word.startswith("storage="):
-            return word[len("storage=") :]
-    return "float32"
+    """The point kernels' storage format."""
+    storage = run.context_str("rotbench_storage")
+    if not storage:
+        raise rj.BadInput(run.path, "context has no rotbench_storage (not written by rotbench run)")
+    return storage
 
 
 def require_same_cases(base: set, new: set, base_path: str, new_path: str) -> None:
@@ -507,9 +506,10 @@ def legend(args) -> str:
             "callgrind, and static instructions of the native JIT code (jit): new and change; "
             f"MORE = an increase above {args.count_threshold:.1%} (regression), fewer = a "
             "decrease.",
-            "        throughput = Gpoint/s, median over processes (or repetitions) base->new, "
-            f"change, one-sided U p, samples: SLOWER = a drop above {args.raw_threshold:.0%} "
-            f"with p < {args.raw_alpha:g} (regression).",
+            "        throughput = Gpoint/s by the device's clock (device) and the host's, submit "
+            "to fence (e2e), median over processes (or repetitions) base->new, change, one-sided "
+            f"U p, samples: SLOWER = a drop of either above {args.raw_threshold:.0%} with p < "
+            f"{args.raw_alpha:g} (regression).",
             "        fraction = bytes/s over the copy ceiling in the same repetition, medians "
             f"base, new: SLOWER = a drop above {args.threshold:.1%} with p < {args.alpha:g} "
             "(regression).",

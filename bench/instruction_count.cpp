@@ -13,7 +13,7 @@
 #include <map>
 #include <sstream>
 
-#include "vk/error.hpp"
+#include "common/error.hpp"
 
 namespace rotbench {
 

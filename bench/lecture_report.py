@@ -23,15 +23,24 @@ import rotbench_json as rj  # noqa: E402
 
 PROG = "lecture_report.py"
 
-#: Per-point kernels: the representation, its stored bytes, and the uniform kernel beside it.
-STORAGE = {
-    "pp_mat3": ("3x3 matrix", 36),
-    "pp_quat": ("unit quaternion", 16),
-    "pp_axis_angle": ("axis + angle", 16),
-    "pp_euler": ("Euler angles XYZ", 12),
-    "pp_mat2": ("2x2 matrix", 16),
-    "pp_complex": ("unit complex number", 8),
+#: The per-point kernels, each with the representation its rotations are stored in; the bytes a
+#: rotation takes come from the kernel table (`rotbench kernels --json`: its second stream).
+STORED_AS = {
+    "pp_mat3": "3x3 matrix",
+    "pp_quat": "unit quaternion",
+    "pp_axis_angle": "axis + angle",
+    "pp_euler": "Euler angles XYZ",
+    "pp_mat2": "2x2 matrix",
+    "pp_complex": "unit complex number",
 }
+
+
+def stored_bytes(table: dict, kernel: str) -> float:
+    """Bytes of one stored rotation: the kernel's second input stream."""
+    entry = table.get(kernel)
+    if entry is None or "scalars_in1" not in entry:
+        return math.nan
+    return entry["scalars_in1"] * (8 if entry.get("precision") == "f64" else 4)
 
 
 def parse_args(argv):
@@ -45,7 +54,7 @@ def parse_args(argv):
         "--kernels",
         default=None,
         metavar="KERNELS.json",
-        help="`rotbench kernels --json`, for the cost per composition of the chains",
+        help="`rotbench kernels --json`: bytes per stored rotation, FLOPs per " "composition",
     )
     return parser.parse_args(argv)
 
@@ -69,9 +78,10 @@ def records_of(runs: list) -> dict:
     return out
 
 
-def storage_section(records: dict) -> str:
+def storage_section(records: dict, table: dict) -> str:
     rows, rate = [], {}
-    for kernel, (label, stored) in STORAGE.items():
+    for kernel, label in STORED_AS.items():
+        stored = report.fmt(stored_bytes(table, kernel), ".0f")
         if kernel not in records:
             continue
         bench, _ = records[kernel]
@@ -113,7 +123,8 @@ def storage_section(records: dict) -> str:
             ratio = rate[small] / rate[large]
             verdicts.append(
                 f"`{small}` runs at {ratio:.2f}x the points per second of `{large}` "
-                f"({STORAGE[small][1]} vs {STORAGE[large][1]} bytes per rotation): the "
+                f"({stored_bytes(table, small):.0f} vs {stored_bytes(table, large):.0f} "
+                "bytes per rotation): the "
                 f"claim {'holds' if ratio > 1.05 else 'does not hold'} on this device."
             )
     text.append(
@@ -148,14 +159,14 @@ def catalogue_section(records: dict) -> str:
     )
 
 
-def composition_cost(records: dict, flops: dict) -> str:
+def composition_cost(records: dict, table: dict) -> str:
     """Device time per composition of the chain kernels in the --suite files: K = the FLOPs per
     element over the kernel table's FLOPs per step (`rotbench kernels --json`)."""
     parts = []
     for kernel, (bench, _) in sorted(records.items()):
-        if "_chain" not in kernel or kernel not in flops:
+        if "_chain" not in kernel or kernel not in table:
             continue
-        steps = bench.median("flops_per_point") / flops[kernel]
+        steps = bench.median("flops_per_point") / float(table[kernel]["flops"])
         rate = bench.median("points_per_second") * steps
         parts.append(f"`{kernel}` {1e9 / rate:.2f} ns" if math.isfinite(rate) and rate > 0 else "")
     parts = [p for p in parts if p]
@@ -167,7 +178,7 @@ def composition_cost(records: dict, flops: dict) -> str:
     )
 
 
-def drift_section(lecture: dict, records: dict, flops: dict) -> str:
+def drift_section(lecture: dict, records: dict, table: dict) -> str:
     drift = lecture["composition_drift"]
     rows = drift["rows"]
     steps = sorted({r["steps"] for r in rows})
@@ -220,7 +231,7 @@ def drift_section(lecture: dict, records: dict, flops: dict) -> str:
             group_rows,
         )
         + skipped
-        + composition_cost(records, flops)
+        + composition_cost(records, table)
         + "\n"
     )
 
@@ -351,7 +362,7 @@ def fractal_section(lecture: dict, records: dict) -> str:
     return "\n\n".join(parts) + "\n"
 
 
-def render(lecture: dict, runs: list, command: str | None, flops: dict) -> str:
+def render(lecture: dict, runs: list, command: str | None, table: dict) -> str:
     records = records_of(runs)
     device = lecture["device"]
     head = [
@@ -362,9 +373,9 @@ def render(lecture: dict, runs: list, command: str | None, flops: dict) -> str:
     if command:
         head.append("Reproduce with:\n\n" + report.code_block(command))
     sections = [
-        ("Per-point rotations: storage and bandwidth", storage_section(records)),
+        ("Per-point rotations: storage and bandwidth", storage_section(records, table)),
         ("The catalogue", catalogue_section(records) if records else "No --suite file given.\n"),
-        ("Composition drift", drift_section(lecture, records, flops) + "\n![drift](drift.png)\n"),
+        ("Composition drift", drift_section(lecture, records, table) + "\n![drift](drift.png)\n"),
         (
             "Interpolation",
             interpolation_section(lecture) + "\n![interpolation](interpolation.png)\n",
@@ -381,15 +392,13 @@ def main(argv) -> int:
     args = parse_args(argv)
     lecture = load_lecture(args.folder)
     runs = rj.load_runs(args.suite)
-    flops = {}
+    table = {}
     if args.kernels:
-        table = rj.read_json(args.kernels)
-        if not isinstance(table, list):
+        kernels = rj.read_json(args.kernels)
+        if not isinstance(kernels, list):
             raise rj.BadInput(args.kernels, "not `rotbench kernels --json` output")
-        flops = {
-            k["name"]: float(k["flops"]) for k in table if isinstance(k, dict) and "flops" in k
-        }
-    text = render(lecture, runs, args.command, flops)
+        table = {k["name"]: k for k in kernels if isinstance(k, dict) and "name" in k}
+    text = render(lecture, runs, args.command, table)
     rj.write_atomic(os.path.join(args.folder, "drift.png"), plot_drift(lecture))
     rj.write_atomic(os.path.join(args.folder, "interpolation.png"), plot_interpolation(lecture))
     rj.write_atomic(os.path.join(args.folder, "LECTURE.md"), text.encode())

@@ -96,7 +96,7 @@ def main(argv) -> int:
             rates = [rate(b, args.e2e) for b, _ in pairs]
             median = float(np.median(rates))
             cell = f"{median:.3f} [{min(rates):.3f}-{max(rates):.3f}]"
-            if column[0] not in rj.CEILING_KERNELS:
+            if not pairs[0][0].is_ceiling:
                 pct = np.median([pct_of_copy(b, run, args.e2e) for b, run in pairs])
                 cell += f" ({pct:.0f}%)"
             row.append(cell)

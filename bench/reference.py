@@ -160,11 +160,12 @@ def render(kernels: list, runs: list, command: str | None) -> str:
     parts = [
         "# rotbench GPU math reference",
         "",
-        "Every kernel rotbench runs, generated from its one declaration (`src/kernels/kernel.cpp`, "
-        "`src/kernels/record_kernels.cpp`) by `bench/reference.py`. Each GLSL function is written "
-        "once in `shaders/lib/` in the common subset of GLSL and C++, so the same text is the "
-        "shader and the float CPU reference; the float64 oracles are independent "
-        "(`src/math/oracle.hpp`, `src/accuracy/record_oracles.cpp`). eps = 2^-23.",
+        "Every kernel rotbench runs, generated from its one declaration (the point kernels in "
+        "`src/kernels/point_kernels.cpp`, the lecture catalogue in `src/catalogue/`, one file "
+        "per group) by `bench/reference.py`. Each GLSL function is written once in "
+        "`shaders/lib/` in the common subset of GLSL and C++, so the same text is the shader "
+        "and the float CPU reference; the float64 oracles are independent "
+        "(`src/math/oracle.hpp`, and each group's file in `src/catalogue/`). eps = 2^-23.",
         "",
     ]
     if command:

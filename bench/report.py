@@ -86,6 +86,10 @@ class Group:
         ]
         return max(primary or mine)
 
+    def ceiling(self, dim: int) -> str:
+        """The copy kernel of a dimension, as the group's runs name it."""
+        return self.runs[0].ceilings[dim]
+
     def at(self, family: str, layout: str, points: Optional[int] = None) -> list:
         """(benchmark, run) pairs of a family and layout (and points), in table order."""
         pairs = [
@@ -208,7 +212,7 @@ def numbers(group: Group, bench: rj.Benchmark, run: rj.Run) -> Numbers:
         return group.find(family, kernel, bench.layout, bench.points, bench.dim, prefer=run)
 
     cpu_copy = group.find(
-        "cpu_copy", rj.CEILING_KERNEL[bench.dim], bench.layout, bench.points, bench.dim, prefer=run
+        "cpu_copy", group.ceiling(bench.dim), bench.layout, bench.points, bench.dim, prefer=run
     )
     return Numbers(
         gpts=bench.median("points_per_second") / 1e9,
@@ -379,9 +383,7 @@ def best_variant_section(group: Group) -> str:
     for kernel, dim, points, (bench, run), cpu in best_variants(group):
         n = numbers(group, bench, run)
         cpu_bench = cpu[0] if cpu else None
-        gather = group.find(
-            "cpu_gather", rj.CEILING_KERNEL[dim], bench.layout, points, dim, prefer=run
-        )
+        gather = group.find("cpu_gather", group.ceiling(dim), bench.layout, points, dim, prefer=run)
         pct_gather = ratio_of_medians(bench, gather, "bytes_per_second") * 100.0
         rows.append(
             [
@@ -627,13 +629,13 @@ def plot_throughput(group: Group, layout: str) -> Optional[bytes]:
     for ax, dim in zip(axes[0], dims):
         for kernel in sorted({b.kernel for b, _ in pairs if b.dim == dim and not b.is_ceiling}):
             ax.plot(*series([p for p in pairs if p[0].kernel == kernel]), marker="o", label=kernel)
-        ceiling = [p for p in pairs if p[0].kernel == rj.CEILING_KERNEL[dim]]
+        ceiling = [p for p in pairs if p[0].kernel == group.ceiling(dim)]
         if ceiling:
             ax.plot(
                 *series(ceiling),
                 "k--",
                 linewidth=2,
-                label=f"{group.primary} {rj.CEILING_KERNEL[dim]} (ceiling)",
+                label=f"{group.primary} {group.ceiling(dim)} (ceiling)",
             )
         cpu_copy = [p for p in group.at("cpu_copy", layout) if p[0].dim == dim]
         if cpu_copy and group.primary != "cpu_copy":
@@ -881,15 +883,15 @@ def comparison_points(groups: list, layout: str) -> Optional[int]:
 
 def comparison_cells(groups: list, layout: str, points: int):
     """kernel -> per-driver (Gpoints/s, % of copy), NaN where a driver lacks the kernel."""
-    kernels = {}
+    kernels, ceilings = {}, set()
     for index, group in enumerate(groups):
         for bench, run in group.at(group.primary, layout, points):
             kernels.setdefault((bench.dim, bench.kernel), [(math.nan, math.nan)] * len(groups))[
                 index
             ] = (bench.median("points_per_second") / 1e9, pct_of_copy(bench, run))
-    return sorted(
-        kernels.items(), key=lambda kv: (-kv[0][0], kv[0][1] not in rj.CEILING_KERNELS, kv[0][1])
-    )
+            if bench.is_ceiling:
+                ceilings.add(bench.kernel)
+    return sorted(kernels.items(), key=lambda kv: (-kv[0][0], kv[0][1] not in ceilings, kv[0][1]))
 
 
 def comparison_section(device: str, groups: list) -> tuple:

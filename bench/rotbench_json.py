@@ -19,9 +19,10 @@ from typing import Callable, Iterable, Optional, Sequence
 
 import numpy as np
 
-#: The kernel that is the memory-bandwidth ceiling of a benchmark, keyed by its `dim`.
-CEILING_KERNEL = {3: "copy", 2: "copy2"}
-CEILING_KERNELS = frozenset(CEILING_KERNEL.values())
+#: The context key naming each dimension's copy kernel, the memory-bandwidth ceiling of the
+#: benchmarks of that `dim`: a JSON object {"3": "copy", "2": "copy2"} the suite writes from its
+#: kernel table (bench/suite.cpp), so that no tool restates which kernel is a ceiling.
+CEILINGS_KEY = "rotbench_ceilings"
 
 #: Counters every iteration entry must carry: throughput, shape and the accuracy verdict.
 #: The contract promises more (rms_err_eps, e2e_seconds, ...); those stay optional so a
@@ -85,27 +86,6 @@ COUNT_COUNTERS = ("instructions_per_point", "estimated_cycles_per_point")
 #: process (valgrind shows AVX2 where the machine has AVX-512, and llvmpipe compiles for it).
 COUNT_CONTEXT_KEYS = ("rotbench_cpu_model", "rotbench_isa")
 
-CONTEXT_KEYS = (
-    "rotbench_device",
-    "rotbench_device_type",
-    "rotbench_driver_name",
-    "rotbench_driver_info",
-    "rotbench_api_version",
-    "rotbench_subgroup_size",
-    "rotbench_float_controls",
-    "rotbench_lp_num_threads",
-    "rotbench_cpu_model",
-    "rotbench_cpu_caches",
-    "rotbench_variant",
-    "rotbench_compiler",
-    "rotbench_build_type",
-    "rotbench_git_commit",
-    "rotbench_command",
-    "rotbench_isa",
-    "rotbench_instruction_counter",
-    "rotbench_test_hooks",
-)
-
 
 class BadInput(Exception):
     """A problem with an input file (or output path) that the user has to fix.
@@ -141,6 +121,7 @@ class Benchmark:
     key: Key
     source: str
     reps: dict = field(default_factory=dict)  # repetition_index -> {counter: float}
+    is_ceiling: bool = False  # a copy kernel: the yardstick, not a subject
 
     @property
     def family(self) -> str:
@@ -161,11 +142,6 @@ class Benchmark:
     @property
     def dim(self) -> int:
         return int(self.reps[min(self.reps)]["dim"])
-
-    @property
-    def is_ceiling(self) -> bool:
-        """Copy kernels are the yardstick, not a subject: nothing gates their throughput."""
-        return self.kernel in CEILING_KERNELS
 
     def samples(self, counter: str) -> np.ndarray:
         """Per-repetition values in repetition order; NaN where the counter is absent."""
@@ -218,6 +194,7 @@ class Run:
     benchmarks: dict  # run_name -> Benchmark
     failed: dict  # Key -> (run_name, error_message), benchmarks that called SkipWithError
     records: dict = field(default_factory=dict)  # run_name -> Benchmark, the lecture catalogue
+    ceilings: dict = field(default_factory=dict)  # dim -> the copy kernel of that dimension
 
     def find(
         self,
@@ -241,7 +218,7 @@ class Run:
 
     def ceiling_of(self, bench: Benchmark) -> Optional[Benchmark]:
         """The copy/copy2 benchmark of the same family, layout and points with equal dim."""
-        kernel = CEILING_KERNEL[bench.dim]
+        kernel = self.ceilings[bench.dim]
         return self.find(
             bench.family, kernel, bench.layout, bench.points, dim=bench.dim, suffix=bench.key.suffix
         )
@@ -251,7 +228,7 @@ class Run:
         for bench in benches:
             if self.ceiling_of(bench) is not None:
                 continue
-            kernel = CEILING_KERNEL[bench.dim]
+            kernel = self.ceilings[bench.dim]
             want = f"{bench.family}/{kernel}/{bench.layout}/{bench.points}"
             failure = self._failure_of(bench.family, kernel, bench.layout, bench.points)
             if failure:
@@ -367,7 +344,36 @@ def load_run(path: str) -> Run:
             "no iteration entries, only aggregates (run without "
             "--benchmark_report_aggregates_only)",
         )
-    return Run(path=path, context=context, benchmarks=benchmarks, failed=failed, records=records)
+    ceilings = _ceilings(path, context) if benchmarks else {}
+    for bench in benchmarks.values():
+        bench.is_ceiling = bench.kernel in ceilings.values()
+        if bench.dim not in ceilings:
+            raise BadInput(
+                path,
+                f"{bench.run_name}: context {CEILINGS_KEY} names no copy kernel "
+                f"of dim {bench.dim}",
+            )
+    return Run(
+        path=path,
+        context=context,
+        benchmarks=benchmarks,
+        failed=failed,
+        records=records,
+        ceilings=ceilings,
+    )
+
+
+def _ceilings(path: str, context: dict) -> dict:
+    text = context.get(CEILINGS_KEY)
+    if not isinstance(text, str):
+        raise BadInput(path, f"context has no {CEILINGS_KEY} (not written by rotbench run)")
+    try:
+        value = json.loads(text)
+        return {int(dim): str(kernel) for dim, kernel in value.items()}
+    except (ValueError, AttributeError, TypeError):
+        raise BadInput(
+            path, f"context {CEILINGS_KEY} is not a JSON object of dim to " f"kernel: {text!r}"
+        ) from None
 
 
 def load_runs(paths: Sequence[str]) -> list:

@@ -13,15 +13,17 @@
 #include <numbers>
 #include <thread>
 
+#include <nlohmann/json.hpp>
+
 #include "accuracy/inputs.hpp"
 #include "accuracy/record_errors.hpp"
+#include "common/error.hpp"
 #include "instruction_count.hpp"
 #include "kernels/batch.hpp"
 #include "kernels/gather_copy.hpp"
 #include "math/oracle.hpp"
 #include "report/npy.hpp"
 #include "rotbench_git_commit.hpp"
-#include "vk/error.hpp"
 
 #ifndef ROTBENCH_BUILD_TYPE
 #define ROTBENCH_BUILD_TYPE "unknown"
@@ -132,8 +134,8 @@ std::string test_hooks(const SuiteOptions& o) {
   return hooks;
 }
 
-RotationParams case_params(const Kernel& kernel, const glm::dquat& rotation, bool inexact) {
-  RotationParams p = kernel.params(rotation);
+PointParams case_params(const Kernel& kernel, const Transform& transform, bool inexact) {
+  PointParams p = kernel.params(transform);
   if (inexact) {
     for (glm::vec4& v : p) {
       for (int c = 0; c < 4; ++c) {
@@ -148,7 +150,7 @@ RotationParams case_params(const Kernel& kernel, const glm::dquat& rotation, boo
 // and layout, special points first, and host arrays for the CPU families.
 struct Suite::Inputs {
   std::vector<glm::vec3> points;
-  glm::dquat rotation;
+  Transform transform;  // the translation is only applied by the translating kernels
   std::vector<float> packed_in, packed_out;  // cpu_glm: float3 (2D: float2) interleaved
   std::vector<float> planar_in, planar_out;  // cpu_simd: soa
 };
@@ -193,8 +195,9 @@ Suite::Inputs& Suite::inputs(int dim, std::size_t n) {
   Random random(options_.seed + 1);
   const glm::dquat random_3d = uniform_rotation(random);
   const double random_angle = random.uniform(-std::numbers::pi, std::numbers::pi);
-  in->rotation = dim == 3 ? options_.rotation.value_or(random_3d)
-                          : math::rotation_about_z(options_.angle.value_or(random_angle));
+  in->transform.rotation = dim == 3 ? options_.rotation.value_or(random_3d)
+                                    : math::rotation_about_z(options_.angle.value_or(random_angle));
+  for (int c = 0; c < 3; ++c) in->transform.translation[c] = random.uniform(-1, 1);
   if (options_.cpu) {
     in->packed_in = encode_points(Layout::packed, dim, in->points);
     in->planar_in = encode_points(Layout::soa, dim, in->points);
@@ -234,7 +237,7 @@ KernelRun& Suite::kernel_run(const Kernel& kernel, Layout layout, std::size_t n)
   auto run = std::make_unique<KernelRun>(context_, kernel, layout, n, run_options);
   const Inputs& in = inputs(kernel.dim, n);
   run->set_points(in.points);
-  run->set_rotation(case_params(kernel, in.rotation, kernel.name == options_.inexact_kernel));
+  run->set_params(case_params(kernel, in.transform, kernel.name == options_.inexact_kernel));
   auto& fresh = runs_[{kernel.name, layout, n}];
   fresh = std::move(run);
   return *fresh;
@@ -270,8 +273,8 @@ std::string check_errors(const ErrorStats& e) {
 }
 
 void dump_case(const std::filesystem::path& dir, const std::string& name, const Kernel& kernel,
-               Layout layout, std::span<const glm::vec3> points, const glm::dquat& rotation,
-               const RotationParams& params, std::span<const float> output) {
+               Layout layout, std::span<const glm::vec3> points, const Transform& transform,
+               const PointParams& params, std::span<const float> output) {
   std::string folder = name;
   std::replace(folder.begin(), folder.end(), '/', '_');
   const std::filesystem::path d = dir / folder;
@@ -284,19 +287,24 @@ void dump_case(const std::filesystem::path& dir, const std::string& name, const 
   std::vector<double> oracle(n * dim);
   for (std::size_t i = 0; i < n; ++i) {
     const glm::vec3 o = decode_point(layout, kernel.dim, output, n, i);
-    const glm::dvec3 r = math::oracle_rotate(rotation, glm::dvec3(points[i]));
+    const glm::dvec3 r =
+        math::oracle_rotate(transform.rotation, glm::dvec3(points[i])) + transform.translation;
     for (std::size_t c = 0; c < dim; ++c) {
       in[i * dim + c] = points[i][static_cast<int>(c)];
       out[i * dim + c] = o[static_cast<int>(c)];
       oracle[i * dim + c] = r[static_cast<int>(c)];
     }
   }
+  const glm::dquat& rotation = transform.rotation;
   const std::array<double, 4> q{rotation.x, rotation.y, rotation.z, rotation.w};
+  const std::array<double, 3> t{transform.translation.x, transform.translation.y,
+                                transform.translation.z};
   write_npy(d / "input.npy", in, {n, dim});
   write_npy(d / "output.npy", out, {n, dim});
   write_npy(d / "oracle.npy", oracle, {n, dim});
   write_npy(d / "rotation_xyzw.npy", q, {4});
-  write_npy(d / "params.npy", std::span<const float>(&params[0].x, 12), {3, 4});
+  write_npy(d / "translation.npy", t, {3});
+  write_npy(d / "params.npy", std::span<const float>(&params[0].x, 16), {4, 4});
 }
 
 // The timed loop of a device case, after a warm-up run when another case ran since this one's
@@ -397,11 +405,11 @@ Suite::CheckedRun Suite::checked_run(const Kernel& kernel, Layout layout, std::s
   const std::vector<float> out = run.output();
   const Inputs& in = inputs(kernel.dim, n);
   const ErrorStats e =
-      measure_output(layout, kernel.dim, in.points, kernel.oracle_rotation(in.rotation), out);
+      measure_output(layout, kernel.dim, in.points, kernel.oracle_transform(in.transform), out);
   if (options_.dump) {
     dump_case(*options_.dump, case_name(kGpu, kernel.name, to_string(layout), n), kernel, layout,
-              in.points, kernel.oracle_rotation(in.rotation),
-              case_params(kernel, in.rotation, kernel.name == options_.inexact_kernel), out);
+              in.points, kernel.oracle_transform(in.transform),
+              case_params(kernel, in.transform, kernel.name == options_.inexact_kernel), out);
   }
   return {run, errors_.emplace(key, e).first->second, true};
 }
@@ -470,8 +478,8 @@ void Suite::cpu_case(benchmark::State& state, const std::string& name, const std
                      const Kernel& kernel, Layout layout, std::size_t n) {
   release_all_but(n);
   Inputs& in = inputs(kernel.dim, n);
-  const RotationParams params =
-      case_params(kernel, in.rotation, kernel.name == options_.inexact_kernel);
+  const PointParams params =
+      case_params(kernel, in.transform, kernel.name == options_.inexact_kernel);
   // cpu_copy moves the bytes of the case's own layout with memcpy on every core (STREAM copy),
   // cpu_gather the same bytes with gathers and scatters as llvmpipe's (kernels/gather_copy.hpp);
   // cpu_glm runs the reference loop on packed points on one thread; cpu_simd on soa, every core.
@@ -524,7 +532,7 @@ void Suite::cpu_case(benchmark::State& state, const std::string& name, const std
     work();
     found = errors_
                 .emplace(key, measure_output(measured, kernel.dim, in.points,
-                                             kernel.oracle_rotation(in.rotation), dst))
+                                             kernel.oracle_transform(in.transform), dst))
                 .first;
   }
   if (const std::string why = check_errors(found->second); !why.empty()) {
@@ -694,6 +702,14 @@ void Suite::register_benchmarks() {
           " addressing=" + std::string(to_string(run.addressing)) +
           " storage=" + std::string(to_string(run.storage)) +
           " runs_per_submit=" + std::to_string(run.runs_per_submit));
+  // For the tools that read the JSON (bench/rotbench_json.py): each dimension's copy kernel, the
+  // ceiling its benchmarks are measured against, and how the point kernels store coordinates.
+  nlohmann::json ceilings = nlohmann::json::object();
+  for (const Kernel& k : kernels()) {
+    if (k.is_copy()) ceilings[std::to_string(k.dim)] = k.name;
+  }
+  benchmark::AddCustomContext("rotbench_ceilings", ceilings.dump());
+  benchmark::AddCustomContext("rotbench_storage", std::string(to_string(run.storage)));
   benchmark::AddCustomContext("rotbench_isa", instruction_set());
   if (counting_instructions()) {
     benchmark::AddCustomContext("rotbench_instruction_counter", instruction_counter());

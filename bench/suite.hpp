@@ -34,7 +34,8 @@ struct SuiteOptions {
   bool cpu = true;  // register the cpu_glm, cpu_simd and cpu_copy families
   RunOptions run;
   std::uint64_t seed = 1;
-  // The rotation of the 3D cases and the angle of the 2D ones; seeded random when absent.
+  // The rotation of the 3D cases and the angle of the 2D ones; seeded random when absent (and
+  // the translation of the translating kernels always).
   std::optional<glm::dquat> rotation;
   std::optional<double> angle;
   std::optional<std::filesystem::path> dump;  // write each case's arrays as .npy here
@@ -109,8 +110,8 @@ class Suite {
 // The test hooks in effect, as "flag=value ..." (empty when none): the JSON context says them.
 std::string test_hooks(const SuiteOptions& options);
 
-// The rotation a case applies, after the test hooks.
-RotationParams case_params(const Kernel& kernel, const glm::dquat& rotation, bool inexact);
+// The parameters a case's kernel applies, after the test hooks.
+PointParams case_params(const Kernel& kernel, const Transform& transform, bool inexact);
 
 // Elements of a record kernel's case of n points: the per-point, conversion, map and
 // interpolation kernels take one element per point; a chain element is K = 1000 steps and a

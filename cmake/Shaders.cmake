@@ -1,24 +1,40 @@
-# Build-time SPIR-V: each kernel is compiled by glslangValidator, checked by spirv-val and
-# embedded as a uint32_t array in a generated header, so the binaries read no file at run time.
-# glslang's depfile makes an edit to a shader or to anything it includes rebuild what uses it.
+# Build-time SPIR-V, read from the kernel tables: each kernel is compiled by glslangValidator,
+# checked by spirv-val and embedded as a uint32_t array in a generated header, so the binaries
+# read no file at run time. glslang's depfile makes an edit to a shader or to anything it
+# includes rebuild what uses it.
+#
+# The tables (src/kernels/point_kernels.cpp, src/catalogue/*.cpp) declare every kernel once, with
+# designated initializers; this file reads three of their fields, in table order:
+#   .name = "quat_fast"            a kernel, and the name of its SPIR-V
+#   .shader = "quat_fast.comp"     its source in shaders/kernels/
+#   .defines = "ROTBENCH_PRECISE"  preprocessor definitions of its build (optional, space-separated)
+# A variant that needs different code is another entry with other defines, as uVkCompute's
+# shader permutations, never a copied shader file. A point kernel is also built with each of
+# its other buffer accesses (shaders/lib/points.glsl: ROTBENCH_DESCRIPTORS, ..._SUBGROUP_UNIFORM,
+# ..._FLOAT16), as <name>_descriptors, <name>_subgroup_uniform and <name>_float16.
+# rotbench_spirv_registry() then writes rotbench/spirv/registry.h: every SPIR-V by name, which
+# src/kernels/spirv.cpp serves to the tables.
 
 find_program(GLSLANG_VALIDATOR glslangValidator REQUIRED)
 find_program(SPIRV_VAL spirv-val REQUIRED)
 
 set(ROTBENCH_SPIRV_DIR ${CMAKE_BINARY_DIR}/generated/rotbench/spirv)
 set(ROTBENCH_SPIRV_HEADERS "")
+set(ROTBENCH_SPIRV_NAMES "")
+set(ROTBENCH_POINT_BUILDS descriptors subgroup_uniform float16)
 
-# rotbench_shader(NAME name SOURCE file.comp [DEFINES D=V ...])
-# A variant of a kernel that needs different code (not just other constants) is a second call
-# with other DEFINES, as uVkCompute's shader permutations, never a copied shader file.
-function(rotbench_shader)
-  cmake_parse_arguments(ARG "" "NAME;SOURCE" "DEFINES" ${ARGN})
-  set(src ${CMAKE_SOURCE_DIR}/shaders/kernels/${ARG_SOURCE})
-  set(spv ${ROTBENCH_SPIRV_DIR}/${ARG_NAME}.spv)
-  set(hdr ${ROTBENCH_SPIRV_DIR}/${ARG_NAME}.h)
+function(rotbench_shader NAME SOURCE DEFINES)
+  set(src ${CMAKE_SOURCE_DIR}/shaders/kernels/${SOURCE})
+  if(NOT EXISTS ${src})
+    message(FATAL_ERROR "kernel ${NAME}: no shader shaders/kernels/${SOURCE}")
+  endif()
+  set(spv ${ROTBENCH_SPIRV_DIR}/${NAME}.spv)
+  set(hdr ${ROTBENCH_SPIRV_DIR}/${NAME}.h)
   set(defines "")
-  foreach(d IN LISTS ARG_DEFINES)
-    list(APPEND defines -D${d})
+  foreach(d IN LISTS DEFINES)
+    if(d)
+      list(APPEND defines -D${d})
+    endif()
   endforeach()
   set(glslang ${GLSLANG_VALIDATOR} --quiet --target-env vulkan1.2 -I${CMAKE_SOURCE_DIR}/shaders/lib ${defines})
   add_custom_command(
@@ -28,40 +44,89 @@ function(rotbench_shader)
     COMMAND ${SPIRV_VAL} --target-env vulkan1.2 ${spv}
     # The depfile comes from the command that writes the output, so that it names ${hdr}:
     # naming the .spv left every header dirty and every build rebuilt all.
-    COMMAND ${glslang} --vn spirv_${ARG_NAME} --depfile ${hdr}.d -o ${hdr} ${src}
+    COMMAND ${glslang} --vn spirv_${NAME} --depfile ${hdr}.d -o ${hdr} ${src}
     DEPENDS ${src}
     DEPFILE ${hdr}.d
-    COMMENT "GLSL -> SPIR-V ${ARG_NAME}"
+    COMMENT "GLSL -> SPIR-V ${NAME}"
     VERBATIM)
   set(ROTBENCH_SPIRV_HEADERS ${ROTBENCH_SPIRV_HEADERS} ${hdr} PARENT_SCOPE)
+  set(ROTBENCH_SPIRV_NAMES ${ROTBENCH_SPIRV_NAMES} ${NAME} PARENT_SCOPE)
 endfunction()
 
-# rotbench_point_shader(NAME name SOURCE file.comp [DEFINES ...])
-# A point kernel in each of its buffer-access builds (shaders/lib/points.glsl): buffer device
-# addresses as spirv_<name>, storage-buffer descriptors (ROTBENCH_DESCRIPTORS) as
-# spirv_<name>_descriptors, subgroup-uniform device addresses (ROTBENCH_SUBGROUP_UNIFORM) as
-# spirv_<name>_subgroup_uniform, and device addresses over float16 storage (ROTBENCH_FLOAT16) as
-# spirv_<name>_float16. rotbench_point_shader_umbrella() then writes one header that includes
-# every point kernel's four.
-function(rotbench_point_shader)
-  cmake_parse_arguments(ARG "" "NAME;SOURCE" "DEFINES" ${ARGN})
-  rotbench_shader(NAME ${ARG_NAME} SOURCE ${ARG_SOURCE} DEFINES ${ARG_DEFINES})
-  foreach(build descriptors subgroup_uniform float16)
-    string(TOUPPER ${build} define)
-    rotbench_shader(NAME ${ARG_NAME}_${build} SOURCE ${ARG_SOURCE}
-                    DEFINES ${ARG_DEFINES} ROTBENCH_${define})
-  endforeach()
-  set(ROTBENCH_SPIRV_HEADERS ${ROTBENCH_SPIRV_HEADERS} PARENT_SCOPE)
-  set_property(GLOBAL APPEND PROPERTY ROTBENCH_POINT_KERNELS ${ARG_NAME})
-endfunction()
-
-function(rotbench_point_shader_umbrella)
-  get_property(kernels GLOBAL PROPERTY ROTBENCH_POINT_KERNELS)
-  set(text "// Generated by cmake/Shaders.cmake: every build of every point kernel.\n#pragma once\n")
-  foreach(k IN LISTS kernels)
-    foreach(suffix "" _descriptors _subgroup_uniform _float16)
-      string(APPEND text "#include \"rotbench/spirv/${k}${suffix}.h\"\n")
+# rotbench_kernel_table(KIND point|record FILES table.cpp...): every kernel the tables declare.
+macro(rotbench_kernel_table)
+  cmake_parse_arguments(TABLE "" "KIND" "FILES" ${ARGN})
+  foreach(table IN LISTS TABLE_FILES)
+    set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${table})
+    file(STRINGS ${table} lines REGEX "\\.(name|shader|defines) = \"")
+    set(entries "")
+    set(name "")
+    foreach(line IN LISTS lines)
+      if(line MATCHES "\\.name = \"([^\"]+)\"")
+        if(name)
+          list(APPEND entries "${name}|${shader}|${defines}")
+        endif()
+        set(name ${CMAKE_MATCH_1})
+        set(shader "")
+        set(defines "")
+      endif()
+      if(line MATCHES "\\.shader = \"([^\"]+)\"")
+        set(shader ${CMAKE_MATCH_1})
+      endif()
+      if(line MATCHES "\\.defines = \"([^\"]*)\"")
+        set(defines "${CMAKE_MATCH_1}")
+      endif()
+    endforeach()
+    if(name)
+      list(APPEND entries "${name}|${shader}|${defines}")
+    endif()
+    foreach(entry IN LISTS entries)
+      string(REPLACE "|" ";" fields "${entry}")
+      list(GET fields 0 name)
+      list(GET fields 1 shader)
+      list(GET fields 2 defines)
+      string(REPLACE " " ";" defines "${defines}")
+      if(NOT shader)
+        message(FATAL_ERROR "kernel ${name} in ${table} has no .shader")
+      endif()
+      rotbench_shader(${name} ${shader} "${defines}")
+      if(TABLE_KIND STREQUAL "point")
+        foreach(build IN LISTS ROTBENCH_POINT_BUILDS)
+          string(TOUPPER ${build} define)
+          rotbench_shader(${name}_${build} ${shader} "${defines};ROTBENCH_${define}")
+        endforeach()
+      endif()
     endforeach()
   endforeach()
-  file(CONFIGURE OUTPUT ${ROTBENCH_SPIRV_DIR}/point_kernels.h CONTENT "${text}")
+endmacro()
+
+function(rotbench_spirv_registry)
+  set(includes "")
+  set(entries "")
+  foreach(name IN LISTS ROTBENCH_SPIRV_NAMES)
+    string(APPEND includes "#include \"rotbench/spirv/${name}.h\"\n")
+    string(APPEND entries "    SpirvEntry{\"${name}\", spirv_${name}},\n")
+  endforeach()
+  file(CONFIGURE OUTPUT ${ROTBENCH_SPIRV_DIR}/registry.h CONTENT
+"// Generated by cmake/Shaders.cmake from the kernel tables: every SPIR-V by name.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <span>
+#include <string_view>
+
+${includes}
+namespace rotbench::generated {
+
+struct SpirvEntry {
+  std::string_view name;
+  std::span<const std::uint32_t> words;
+};
+
+inline constexpr std::array kSpirv{
+${entries}};
+
+}  // namespace rotbench::generated
+")
 endfunction()

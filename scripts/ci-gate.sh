@@ -25,7 +25,7 @@ if ! [[ $rounds =~ ^[0-9]+$ ]] || [ "$rounds" -lt 2 ]; then
 fi
 export GATE_DIR=${GATE_DIR:-build/gate}
 dir=$GATE_DIR
-new_bin=build/release/src/rotbench
+new_bin=build/release/rotbench
 start=$SECONDS
 
 # The baseline's code is the commit that last wrote it (scripts/make-baseline.sh measures the
@@ -46,8 +46,9 @@ if ! git diff --quiet HEAD -- results/baseline/quick.json ||
   base_bin=$new_bin  # nothing the binary is built from has changed since the baseline
 else
   base_src=$dir/baseline-${base_commit:0:12}
-  base_bin=$base_src/build/src/rotbench
-  if [ ! -x "$base_bin" ]; then
+  # Where the baseline's build puts rotbench: the top of the build folder, or src/ in older trees.
+  base_binary() { ls "$base_src/build/rotbench" "$base_src/build/src/rotbench" 2>/dev/null | head -n 1; }
+  if [ -z "$(base_binary)" ]; then
     echo "ci-gate: building the baseline's commit ${base_commit:0:12} in $base_src" >&2
     rm -rf "$base_src" && mkdir -p "$base_src"
     git archive "$base_commit" | tar -x -C "$base_src"
@@ -57,8 +58,12 @@ else
       -DROTBENCH_EXTRA_ICD="$PWD/.deps/mesa-25.0.7/icd.json" >/dev/null
     GIT_CEILING_DIRECTORIES=$PWD/$dir cmake --build "$base_src/build" --target rotbench >/dev/null
   fi
+  base_bin=$(base_binary)
 fi
 mkdir -p "$dir"
+kernels=$(gate_kernels "$new_bin" "$base_bin")
+gate_suite_of "$kernels"
+echo "ci-gate: gating $kernels" >&2
 
 # The exact counts do not depend on what else the machine runs: both sides count at once.
 gate_count base "$base_bin" & pids=($!)

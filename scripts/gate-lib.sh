@@ -1,8 +1,23 @@
 # The CI gate's measurements, sourced by scripts/ci-gate.sh and scripts/measure-gate.sh: one
 # side's exact counts, one timed process, and the judgement of two sides. A side is a name and
 # a rotbench binary; its files go to $GATE_DIR/<name>-*.
-source scripts/point-kernels.sh
-gate_suite=(run --quick --no-cpu --kernels "$point_kernels")
+
+# gate_kernels NEW_BINARY BASE_BINARY: the point kernels both sides have, of those the new side's
+# table has the gate measure (`rotbench kernels --names points`: all but the diagnostic builds).
+# A kernel the baseline lacks is gated from the next baseline on.
+gate_kernels() {
+  local theirs
+  theirs=$("$2" kernels --json | /usr/bin/python3 -c \
+    'import json, sys; print(" ".join(k["name"] for k in json.load(sys.stdin) if k["table"] == "points"))')
+  local kept=()
+  for k in $("$1" kernels --names points | tr , ' '); do
+    [[ " $theirs " == *" $k "* ]] && kept+=("$k")
+  done
+  (IFS=,; echo "${kept[*]}")
+}
+
+# gate_suite KERNELS: the quick suite's arguments.
+gate_suite_of() { gate_suite=(run --quick --no-cpu --kernels "$1"); }
 
 # gate_count NAME BINARY [rotbench flags]: callgrind's counts (<name>-counts.json) and the static
 # counts of the native JIT code (<name>-jit.json) of the quick suite. Neither depends on what

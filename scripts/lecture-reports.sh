@@ -6,8 +6,9 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 export XDG_RUNTIME_DIR=${XDG_RUNTIME_DIR:-/tmp}
-rotbench=build/release/src/rotbench
-catalogue="copy,pp_*,*_to_*,so*,*lerp,*chain*,mandelbrot,julia"
+rotbench=build/release/rotbench
+# The catalogue, and the copy kernel its bandwidth is measured against.
+catalogue="copy,$("$rotbench" kernels --names records)"
 command="bash scripts/lecture-reports.sh"
 suites=()
 mkdir -p results/lecture

@@ -24,14 +24,14 @@ wg256=(--workgroup-size 256 --points-per-invocation 4)
 run() {  # name, then rotbench run flags
   local name=$1
   shift
-  build/release/src/rotbench run "${common[@]}" --json "$tmp/$name-r$round.json" "$@" >/dev/null
+  build/release/rotbench run "${common[@]}" --json "$tmp/$name-r$round.json" "$@" >/dev/null
 }
 # K runs per submission: the minimum time is per counted run, so it is divided by K to keep the
 # wall time of every setting the same.
 run_small() {  # K, then rotbench run flags
   local k=$1
   shift
-  build/release/src/rotbench run --kernels copy,quat_fast --layouts soa --points 1Ki,16Ki,256Ki \
+  build/release/rotbench run --kernels copy,quat_fast --layouts soa --points 1Ki,16Ki,256Ki \
     --repetitions 10 --no-cpu --device "Mesa 25.0.7" --runs-per-submit "$k" \
     --benchmark_min_time="$(awk "BEGIN { print 0.05 / $k }")" \
     --json "$tmp/small-n/mesa25-runs-per-submit-$k-r$round.json" "$@" >/dev/null
@@ -60,7 +60,7 @@ mv "$tmp/small-n" "$out/small-n"
 /usr/bin/python3 bench/levers.py "$out"/*.json --out "$out/LEVERS.md" --command "bash scripts/levers.sh $*"
 /usr/bin/python3 bench/levers.py "$out"/small-n/*.json --e2e --title "Small-N batching on lavapipe" \
   --out "$out/SMALL-N.md" --command "bash scripts/levers.sh $*"
-/usr/bin/python3 bench/codegen.py --rotbench build/release/src/rotbench --device "Mesa 25.0.7" \
+/usr/bin/python3 bench/codegen.py --rotbench build/release/rotbench --device "Mesa 25.0.7" \
   --kernels copy,mat3,quat_fast,quat_fast_precise,quat_sandwich,axis_angle,copy2,mat2,complex \
   --layouts padded,packed,soa --storage float32,float16 --out "$out/CODEGEN.md" \
   --command "bash scripts/levers.sh $*"

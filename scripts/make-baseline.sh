@@ -6,13 +6,13 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 export XDG_RUNTIME_DIR=${XDG_RUNTIME_DIR:-/tmp}
-source scripts/point-kernels.sh
+point_kernels=$(build/release/rotbench kernels --names points)  # all but the diagnostic builds
 runs=${RUNS:-3}
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 files=()
 for i in $(seq 1 "$runs"); do
-  build/release/src/rotbench run --quick --kernels "$point_kernels" --json "$tmp/run$i.json" >/dev/null
+  build/release/rotbench run --quick --kernels "$point_kernels" --json "$tmp/run$i.json" >/dev/null
   files+=("$tmp/run$i.json")
 done
 /usr/bin/python3 bench/merge_runs.py "${files[@]}" --out results/baseline/quick.json

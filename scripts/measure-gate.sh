@@ -21,7 +21,7 @@ fi
 matrix=${MATRIX_DIR:-build/matrix}
 mkdir -p "$matrix"
 bin=$matrix/rotbench
-commit=$(build/release/src/rotbench run --kernels copy --points 64 --no-cpu --repetitions 1 \
+commit=$(build/release/rotbench run --kernels copy --points 64 --no-cpu --repetitions 1 \
   --benchmark_min_time=0.001 --json "$matrix/probe.json" >/dev/null 2>&1 &&
   /usr/bin/python3 -c 'import json,sys; print(json.load(open(sys.argv[1]))["context"]["rotbench_git_commit"])' \
   "$matrix/probe.json")
@@ -29,7 +29,8 @@ if [ -x "$bin" ] && [ "$(cat "$matrix/commit")" != "$commit" ]; then
   echo "measure-gate: $matrix holds rounds of $(cat "$matrix/commit"), not of this build ($commit): remove it to start over" >&2
   exit 2
 fi
-[ -x "$bin" ] || { cp build/release/src/rotbench "$bin"; echo "$commit" > "$matrix/commit"; }
+[ -x "$bin" ] || { cp build/release/rotbench "$bin"; echo "$commit" > "$matrix/commit"; }
+gate_suite_of "$("$bin" kernels --names points)"
 
 # name|the kernel its injection affects (* every kernel, - none)|the new side's flags
 configs=(

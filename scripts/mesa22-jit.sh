@@ -17,8 +17,8 @@ builds=()
 for addressing in device-address descriptors; do
   flags=(--device "Mesa 22.3.6" --kernels copy --layouts soa --points 4Mi --no-cpu
          --workgroup-size 256 --points-per-invocation 1 --addressing "$addressing")
-  build/release/src/rotbench run "${flags[@]}" --repetitions 5 --json "$work/$addressing.json" >/dev/null
-  build/release/src/rotbench run "${flags[@]}" --repetitions 1000 >/dev/null &
+  build/release/rotbench run "${flags[@]}" --repetitions 5 --json "$work/$addressing.json" >/dev/null
+  build/release/rotbench run "${flags[@]}" --repetitions 1000 >/dev/null &
   pid=$!
   sleep 8  # past the input set-up and the shader compile, into the timed repetitions
   perf record -q -e cpu-clock -p "$pid" -o "$work/$addressing.perf" -- sleep 3 2>/dev/null

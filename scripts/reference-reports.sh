@@ -1,18 +1,20 @@
 #!/usr/bin/env bash
 # The committed reference reports: the main benchmark on both lavapipes of this machine (Mesa
 # 22.3.6 from Debian 12, Mesa 25.0.7 from bookworm-backports), then one report per driver and
-# their comparison under results/. Extra arguments go to both `rotbench run`s.
+# their comparison under results/, and the README's headline (bench/readme.py). Extra arguments
+# go to both `rotbench run`s.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 export XDG_RUNTIME_DIR=${XDG_RUNTIME_DIR:-/tmp}
 mkdir -p results/runs
 runs=()
-source scripts/point-kernels.sh
+point_kernels=$(build/release/rotbench kernels --names points)  # all but the diagnostic builds
 for driver in "Mesa 22.3.6" "Mesa 25.0.7"; do
   json="results/runs/lavapipe-${driver// /-}.json"
-  build/release/src/rotbench run --device "$driver" --kernels "$point_kernels" --points 64Ki,1Mi,16Mi --repetitions 5 \
+  build/release/rotbench run --device "$driver" --kernels "$point_kernels" --points 64Ki,1Mi,16Mi --repetitions 5 \
     --json "$json" "$@"
   runs+=("$json")
 done
 /usr/bin/python3 bench/report.py "${runs[@]}" --out results \
   --command "bash scripts/reference-reports.sh $*"
+/usr/bin/python3 bench/readme.py "${runs[@]}" --readme README.md

@@ -9,7 +9,7 @@ cmake --preset release >/dev/null
 cmake --build --preset release
 export XDG_RUNTIME_DIR=${XDG_RUNTIME_DIR:-/tmp}
 mkdir -p results/latest
-cmd=(build/release/src/rotbench run --json results/latest/run.json "$@")
+cmd=(build/release/rotbench run --json results/latest/run.json "$@")
 "${cmd[@]}"
 /usr/bin/python3 bench/report.py results/latest/run.json --out results/latest --command "${cmd[*]}"
 echo "report: results/latest/ (REPORT.md per device and driver)"

@@ -10,8 +10,8 @@ cd "$(dirname "$0")/.."
 export XDG_RUNTIME_DIR=${XDG_RUNTIME_DIR:-/tmp}
 out=results/scaling
 mkdir -p "$out"
-bin=build/release/src/rotbench
-source scripts/point-kernels.sh
+bin=build/release/rotbench
+point_kernels=$(build/release/rotbench kernels --names points)  # all but the diagnostic builds
 $bin run --device "Mesa 25.0.7" --kernels "$point_kernels" --layouts soa \
   --points 2^10,2^12,2^14,2^16,2^18,2^20,2^22,2^24,2^26 --repetitions 5 --json "$out/sweep.json" "$@"
 $bin run --device "Mesa 25.0.7" --kernels copy,mat3,quat_fast --layouts soa --points 2^28 \

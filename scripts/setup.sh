@@ -26,7 +26,7 @@ as_root() {
   if [ "$(id -u)" = 0 ]; then "$@"
   elif command -v sudo >/dev/null && sudo -n true 2>/dev/null; then sudo "$@"
   else
-    echo "setup: not root and no sudo: run 'apt-get install ${missing[*]}' as root, then retry" >&2
+    echo "setup: not root and no sudo: run '$*' as root, then retry" >&2
     exit 1
   fi
 }
@@ -37,6 +37,18 @@ if [ ${#missing[@]} -gt 0 ]; then
   as_root env DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
 fi
 
+# The URI this system's apt sources fetch Debian's bookworm suite from: the other suites come
+# from the same mirror, whichever it is.
+debian_uri() {
+  apt-cache policy 2>/dev/null | awk '$3 == "bookworm/main" {print $2; exit}'
+}
+if [ -z "$(debian_uri)" ]; then as_root apt-get update -qq; fi
+uri=$(debian_uri)
+if [ -z "$uri" ]; then
+  echo "setup: the system's apt sources have no bookworm suite to take a mirror from" >&2
+  exit 1
+fi
+
 # The second lavapipe: downloaded as a .deb with a private apt state (the system's sources are
 # not changed), unpacked with dpkg -x into .deps/, never installed.
 mesa_version=25.0.7-2~bpo12+1
@@ -45,7 +57,7 @@ if [ ! -f "$mesa_dir/icd.json" ]; then
   state=$(mktemp -d)
   trap 'rm -rf "$state"' EXIT
   mkdir -p "$state/lists/partial" "$mesa_dir"
-  echo "deb http://deb.debian.org/debian bookworm-backports main" > "$state/sources.list"
+  echo "deb $uri bookworm-backports main" > "$state/sources.list"
   apt_opts=(-o "Dir::Etc::SourceList=$state/sources.list" -o Dir::Etc::SourceParts=/dev/null
             -o "Dir::State::Lists=$state/lists" -o Debug::NoLocking=1)
   if apt-get "${apt_opts[@]}" update -qq 2>/dev/null &&

@@ -1,24 +1,38 @@
-# rotbench_core: the Vulkan host (vk/), the kernel table (kernels/), the math references
-# (math/), accuracy (accuracy/) and the runner that ties them together (runner/).
+# rotbench_core, the library, in layers that include only downwards:
+#   common/    the error type
+#   math/      the GLSL library compiled as C++, the float64 oracle, Euler conventions
+#   vk/        the Vulkan host (Vulkan-Hpp RAII)
+#   kernels/   data layouts, the point kernel table, the record kernel type, the SPIR-V
+#   accuracy/  seeded inputs and error statistics against the oracles
+#   catalogue/ the lecture catalogue: one file per group of record kernels
+#   runner/    one kernel run on a device
+#   lecture/   the `rotbench lecture` experiments
+#   report/    .npy files
 add_library(rotbench_core STATIC
   accuracy/error_stats.cpp
   accuracy/inputs.cpp
   accuracy/record_errors.cpp
-  accuracy/record_oracles.cpp
+  catalogue/catalogue.cpp
+  catalogue/chains.cpp
+  catalogue/conversions.cpp
+  catalogue/fractals.cpp
+  catalogue/interpolation.cpp
+  catalogue/maps.cpp
+  catalogue/per_point.cpp
+  catalogue/records.cpp
   kernels/gather_copy.cpp
-  kernels/kernel.cpp
   kernels/layout.cpp
-  kernels/record_kernels.cpp
+  kernels/point_kernels.cpp
+  kernels/spirv.cpp
   lecture/experiments.cpp
-  cli/points.cpp
   report/npy.cpp
   runner/kernel_run.cpp
   runner/record_run.cpp
   runner/submission.cpp
   vk/buffer.cpp
   vk/context.cpp
-  vk/pipeline.cpp
-  vk/point_storage.cpp)
+  vk/device_array.cpp
+  vk/pipeline.cpp)
 add_dependencies(rotbench_core rotbench_shaders)
 target_include_directories(rotbench_core PUBLIC
   ${CMAKE_CURRENT_SOURCE_DIR}
@@ -28,6 +42,3 @@ target_compile_definitions(rotbench_core PUBLIC
   GLM_FORCE_XYZW_ONLY
   ROTBENCH_EXTRA_ICD="${ROTBENCH_EXTRA_ICD}")
 target_link_libraries(rotbench_core PUBLIC Vulkan::Vulkan glm::glm nlohmann_json::nlohmann_json)
-
-add_executable(rotbench cli/main.cpp)
-target_link_libraries(rotbench PRIVATE rotbench_suite CLI11::CLI11)

@@ -3,7 +3,7 @@ include(GoogleTest)
 
 # Pure math: the lecture's identities and the CPU references against independent formulas.
 add_executable(rotbench_math_tests test_identities.cpp test_inputs.cpp test_lecture.cpp test_points_parsing.cpp)
-target_link_libraries(rotbench_math_tests PRIVATE rotbench_core GTest::gtest_main)
+target_link_libraries(rotbench_math_tests PRIVATE rotbench_suite GTest::gtest_main)
 gtest_discover_tests(rotbench_math_tests DISCOVERY_TIMEOUT 60)
 
 # Every kernel on lavapipe (every CPU Vulkan device present), with the validation layer on.

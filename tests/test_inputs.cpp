@@ -67,16 +67,28 @@ TEST(Layout, EncodeDecodeRoundTrips) {
 }
 
 TEST(ErrorStats, MeasuresInUnitsOfEpsTimesLength) {
+  const glm::dvec3 none(0);
   ErrorAccumulator acc;
-  acc.add({2, 0, 0}, {2, 0, 0}, {2 + 4 * kEps, 0, 0});  // 2 eps |v| off
-  acc.add({0, 0, 0}, {0, 0, 0}, {0, 0, 0});
+  acc.add({2, 0, 0}, none, {2, 0, 0}, {2 + 4 * kEps, 0, 0});  // 2 eps |v| off
+  acc.add({0, 0, 0}, none, {0, 0, 0}, {0, 0, 0});
   const ErrorStats s = acc.result();
   EXPECT_DOUBLE_EQ(s.max_err_eps, 2.0);
   EXPECT_DOUBLE_EQ(s.max_abs_err, 4 * kEps);
   EXPECT_DOUBLE_EQ(s.rms_err_eps, std::sqrt(4.0 / 2));
   ErrorAccumulator zero;
-  zero.add({0, 0, 0}, {0, 0, 0}, {1e-30, 0, 0});
+  zero.add({0, 0, 0}, none, {0, 0, 0}, {1e-30, 0, 0});
   EXPECT_TRUE(std::isinf(zero.result().max_err_eps));
+}
+
+// With a translation t the unit is eps (|v| + |t|): the zero point moved to t is no special case,
+// and the norm error is that of out - t.
+TEST(ErrorStats, TranslationsCountInTheUnit) {
+  ErrorAccumulator acc;
+  acc.add({0, 0, 0}, {4, 0, 0}, {4, 0, 0}, {4 + 8 * kEps, 0, 0});  // 2 eps (|v| + |t|) off
+  acc.add({0, 3, 0}, {1, 0, 0}, {1, 3, 0}, {1, 3, 0});
+  const ErrorStats s = acc.result();
+  EXPECT_DOUBLE_EQ(s.max_err_eps, 2.0);
+  EXPECT_DOUBLE_EQ(s.max_norm_err_eps, 2.0);
 }
 
 TEST(KernelTable, NamesAreUniqueAndCeilingsExist) {
@@ -85,11 +97,12 @@ TEST(KernelTable, NamesAreUniqueAndCeilingsExist) {
     EXPECT_TRUE(ceiling_of(k).is_copy());
     EXPECT_EQ(ceiling_of(k).dim, k.dim);
     for (const PointBuild& b : kPointBuilds) {
-      ASSERT_FALSE(k.spirv.build(b.addressing, b.storage).empty());
-      EXPECT_EQ(k.spirv.build(b.addressing, b.storage)[0], 0x07230203U) << "SPIR-V magic";
+      ASSERT_FALSE(k.spirv(b.addressing, b.storage).empty());
+      EXPECT_EQ(k.spirv(b.addressing, b.storage)[0], 0x07230203U) << "SPIR-V magic";
     }
-    EXPECT_EQ(k.spirv.build(Addressing::device_address, StorageFormat::float16).data(),
-              k.spirv.float16.data());
+    // Each build is its own module: the float16 one differs from the device-address one.
+    EXPECT_NE(k.spirv(Addressing::device_address, StorageFormat::float16).data(),
+              k.spirv(Addressing::device_address, StorageFormat::float32).data());
     EXPECT_TRUE(is_built(Addressing::device_address, StorageFormat::float16));
     EXPECT_FALSE(is_built(Addressing::descriptors, StorageFormat::float16));
   }
@@ -97,20 +110,20 @@ TEST(KernelTable, NamesAreUniqueAndCeilingsExist) {
 }
 
 // The float CPU reference of every kernel against the float64 oracle, within its bound, on
-// every rotation case and the special points.
+// every transform case and the special points.
 TEST(KernelTable, CpuReferencesMeetTheirBounds) {
   for (const Kernel& k : kernels()) {
     auto points = random_points(20000, k.dim, 3);
     const auto special = special_points(k.dim);
     points.insert(points.end(), special.begin(), special.end());
-    for (const RotationCase& c : rotation_cases(k.dim, 4)) {
-      const glm::dquat rotation = k.oracle_rotation(c.rotation);
-      const RotationParams params = k.params(c.rotation);
+    for (const TransformCase& c : transform_cases(k.dim, 4, k.translates)) {
+      const Transform oracle = k.oracle_transform(c.transform);
+      const PointParams params = k.params(c.transform);
       std::vector<glm::vec3> out;
       out.reserve(points.size());
       for (const glm::vec3& v : points) out.push_back(k.reference(params, v));
       const auto data = encode_points(Layout::packed, k.dim, out);
-      const ErrorStats e = measure_output(Layout::packed, k.dim, points, rotation, data);
+      const ErrorStats e = measure_output(Layout::packed, k.dim, points, oracle, data);
       EXPECT_LE(e.max_err_eps, k.error_bound_eps) << k.name << " " << c.name;
       if (k.is_copy()) {
         EXPECT_EQ(e.max_err_eps, 0.0);
@@ -163,8 +176,8 @@ TEST(KernelTable, Float16StorageMeetsItsBound) {
     const auto special = special_points(k.dim);
     points.insert(points.end(), special.begin(), special.end());
     points = to_float16_points(points);
-    for (const RotationCase& c : rotation_cases(k.dim, 7)) {
-      const RotationParams params = k.params(c.rotation);
+    for (const TransformCase& c : transform_cases(k.dim, 7, k.translates)) {
+      const PointParams params = k.params(c.transform);
       for (bool toward_zero : {false, true}) {
         std::vector<glm::vec3> out;
         for (const glm::vec3& v : points) {
@@ -175,7 +188,7 @@ TEST(KernelTable, Float16StorageMeetsItsBound) {
           out.push_back(r);
         }
         const ErrorStats e =
-            measure_output(Layout::packed, k.dim, points, k.oracle_rotation(c.rotation),
+            measure_output(Layout::packed, k.dim, points, k.oracle_transform(c.transform),
                            encode_points(Layout::packed, k.dim, out));
         EXPECT_LE(e.max_err_eps, k.error_bound_for(StorageFormat::float16))
             << k.name << " " << c.name << (toward_zero ? " toward zero" : " nearest");

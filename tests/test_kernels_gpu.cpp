@@ -9,9 +9,9 @@
 
 #include "accuracy/error_stats.hpp"
 #include "accuracy/inputs.hpp"
+#include "common/error.hpp"
 #include "runner/kernel_run.hpp"
 #include "vk/context.hpp"
-#include "vk/error.hpp"
 
 #include "gpu_test_devices.hpp"
 
@@ -52,14 +52,14 @@ RunOptions with(Addressing addressing, StorageFormat storage = StorageFormat::fl
   return options;
 }
 
-// Runs the kernel on `points` for every rotation case and checks each output.
+// Runs the kernel on `points` for every transform case and checks each output.
 void check_kernel(vk::Context& context, const Kernel& kernel, Layout layout,
                   const std::vector<glm::vec3>& points, const RunOptions& options,
-                  const std::vector<RotationCase>& rotations) {
+                  const std::vector<TransformCase>& rotations) {
   KernelRun run(context, kernel, layout, points.size(), options);
   run.set_points(points);
-  for (const RotationCase& c : rotations) {
-    run.set_rotation(kernel.params(c.rotation));
+  for (const TransformCase& c : rotations) {
+    run.set_params(kernel.params(c.transform));
     run.poison_output();
     const Timing t = run.run();
     EXPECT_GT(t.host_seconds, 0.0);
@@ -68,7 +68,7 @@ void check_kernel(vk::Context& context, const Kernel& kernel, Layout layout,
       EXPECT_GT(*t.device_seconds, 0.0);
     }
     const ErrorStats e = measure_output(layout, kernel.dim, points,
-                                        kernel.oracle_rotation(c.rotation), run.output());
+                                        kernel.oracle_transform(c.transform), run.output());
     EXPECT_EQ(e.unwritten, 0U) << c.name;
     EXPECT_EQ(e.points, points.size());
     EXPECT_LE(e.max_err_eps, kernel.error_bound_for(options.storage)) << c.name;
@@ -99,7 +99,7 @@ TEST_P(KernelOnDevice, MatchesOracleWithinBound) {
     vk::Context& context = context_for(device);
     SCOPED_TRACE(context.info().driver_info);
     ASSERT_TRUE(context.validation());
-    const auto rotations = rotation_cases(c.kernel->dim, 17);
+    const auto rotations = transform_cases(c.kernel->dim, 17, c.kernel->translates);
     // Not multiples of the workgroup (256 x 4 points), and one a prime past a million (past
     // 100 000 under the sanitizers: test::kLargeCase).
     for (std::size_t n : {1UL, 63UL, 64UL, test::kLargeCase}) {
@@ -148,7 +148,7 @@ TEST(KernelRun, ChunkedDispatchesAndSegmentsGiveTheSameResult) {
   // Odd, so the descriptor build must round dispatches to minStorageBufferOffsetAlignment.
   options.max_points_per_dispatch = 5001;
   options.max_segment_bytes = std::size_t{64} * 1024;
-  const auto rotations = rotation_cases(3, 2);
+  const auto rotations = transform_cases(3, 2);
   for (const auto& [addressing, storage] : kPointBuilds) {
     options.addressing = addressing;
     options.storage = storage;
@@ -158,21 +158,21 @@ TEST(KernelRun, ChunkedDispatchesAndSegmentsGiveTheSameResult) {
       const auto points = points_with_specials(100003, 3, storage);
       KernelRun probe(default_context(), *find_kernel("quat_fast"), layout, points.size(), options);
       probe.set_points(points);
-      probe.set_rotation(find_kernel("quat_fast")->params(rotations[1].rotation));
+      probe.set_params(find_kernel("quat_fast")->params(rotations[1].transform));
       probe.run();
       EXPECT_GT(probe.dispatches(), 20U);
       check_kernel(default_context(), *find_kernel("quat_fast"), layout, points, options,
                    rotations);
       check_kernel(default_context(), *find_kernel("complex"),
                    layout == Layout::packed ? Layout::padded : layout,
-                   points_with_specials(100003, 2, storage), options, rotation_cases(2, 2));
+                   points_with_specials(100003, 2, storage), options, transform_cases(2, 2));
     }
   }
 }
 
 TEST(KernelRun, StagedMemoryGivesTheSameBitsAsMapped) {
   const Kernel& k = *find_kernel("quat_sandwich");
-  const auto q = rotation_cases(3, 8)[7].rotation;
+  const Transform q = transform_cases(3, 8)[7].transform;
   for (StorageFormat storage : kStorageFormats) {
     SCOPED_TRACE(std::string(to_string(storage)));
     const auto points = points_with_specials(300007, 3, storage);
@@ -183,7 +183,7 @@ TEST(KernelRun, StagedMemoryGivesTheSameBitsAsMapped) {
       options.memory = mode;
       KernelRun run(default_context(), k, Layout::soa, points.size(), options);
       run.set_points(points);
-      run.set_rotation(k.params(q));
+      run.set_params(k.params(q));
       run.poison_output();
       run.run();
       results[i++] = run.output();
@@ -204,8 +204,7 @@ TEST(KernelRun, PoisonedOutputThatNoKernelWroteIsCountedUnwritten) {
                   with(Addressing::device_address, storage));
     run.set_points(points);
     run.poison_output();
-    const ErrorStats e =
-        measure_output(Layout::padded, 3, points, glm::dquat(1, 0, 0, 0), run.output());
+    const ErrorStats e = measure_output(Layout::padded, 3, points, Transform{}, run.output());
     EXPECT_EQ(e.unwritten, points.size() * 4);
   }
 }
@@ -237,14 +236,14 @@ TEST(KernelRun, RunsPerSubmitRepeatsTheDispatches) {
   probe.run();
   EXPECT_EQ(probe.dispatches(), 3U * 5U);  // 20011 points in dispatches of at most 5001
   check_kernel(default_context(), *find_kernel("mat3"), Layout::soa, points, options,
-               rotation_cases(3, 3));
+               transform_cases(3, 3));
 }
 
 TEST(KernelRun, ExtraWorkLeavesResultsUnchanged) {
   RunOptions options;
   options.extra_work = 1.0;
   check_kernel(default_context(), *find_kernel("mat3"), Layout::padded,
-               points_with_specials(70001, 3), options, rotation_cases(3, 3));
+               points_with_specials(70001, 3), options, transform_cases(3, 3));
 }
 
 // Past maxStorageBufferRange (128 MiB): 20M padded points are 320 MiB per array, 64M are 1 GiB.
@@ -253,7 +252,7 @@ TEST(KernelRun, TwentyMillionPointsEveryKernel) {
   for (const Kernel& k : kernels()) {
     SCOPED_TRACE(std::string(k.name));
     check_kernel(default_context(), k, Layout::padded, points_with_specials(20000000, k.dim), {},
-                 {rotation_cases(k.dim, 5).back()});
+                 {transform_cases(k.dim, 5, k.translates).back()});
   }
   for (const char* name : {"copy", "quat_fast"}) {
     SCOPED_TRACE(std::string(name) + " descriptors");
@@ -265,13 +264,13 @@ TEST(KernelRun, TwentyMillionPointsEveryKernel) {
     probe.run();
     EXPECT_GE(probe.dispatches(), 3U);  // 320 MiB in ranges of at most 128 MiB
     check_kernel(default_context(), k, Layout::padded, points, with(Addressing::descriptors),
-                 {rotation_cases(3, 5).back()});
+                 {transform_cases(3, 5).back()});
   }
 }
 
 TEST(KernelRun, SixtyFourMillionPointsValidationSilent) {
   check_kernel(default_context(), *find_kernel("quat_fast"), Layout::padded,
-               points_with_specials(64U << 20, 3), {}, {rotation_cases(3, 6).back()});
+               points_with_specials(64U << 20, 3), {}, {transform_cases(3, 6).back()});
 }
 
 TEST(KernelRun, FenceTimeoutIsAnErrorNotAHang) {
@@ -303,9 +302,9 @@ namespace {
 // rewrite (lavapipe reassociates the last sum). The counts are printed for the report.
 TEST(KernelRun, PreciseVariantIsAtLeastAsCloseToTheFormulaAsWritten) {
   const auto points = random_points(100003, 3, 21);
-  const glm::dquat q = rotation_cases(3, 22).back().rotation;
+  const Transform q = transform_cases(3, 22).back().transform;
   const Kernel& fast = *find_kernel("quat_fast");
-  const RotationParams params = fast.params(q);
+  const PointParams params = fast.params(q);
   std::vector<float> cpu(points.size() * 3);
   for (std::size_t i = 0; i < points.size(); ++i) {
     const glm::vec3 r = fast.reference(params, points[i]);
@@ -318,7 +317,7 @@ TEST(KernelRun, PreciseVariantIsAtLeastAsCloseToTheFormulaAsWritten) {
     for (const char* name : {"quat_fast", "quat_fast_precise"}) {
       KernelRun run(context, *find_kernel(name), Layout::packed, points.size());
       run.set_points(points);
-      run.set_rotation(params);
+      run.set_params(params);
       run.poison_output();
       run.run();
       const std::vector<float> out = run.output();

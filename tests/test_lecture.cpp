@@ -8,7 +8,7 @@
 #include <glm/gtc/matrix_transform.hpp>
 
 #include "accuracy/inputs.hpp"
-#include "accuracy/record_oracles.hpp"
+#include "catalogue/catalogue.hpp"
 #include "math/euler.hpp"
 #include "math/glsl.hpp"
 #include "math/rotation_input.hpp"
@@ -111,9 +111,9 @@ TEST(Euler, ExtractionRoundTripsInEveryConventionIncludingGimbalLock) {
                    random.uniform(-kPi, kPi));
       if (i % 4 == 0) t.y = (i % 8 == 0 ? 1 : -1) * lock;
       if (i % 4 == 1 && order.proper()) t.y = kPi;
-      const glm::dmat3 m = oracle::euler_matrix(ax, t);
+      const glm::dmat3 m = catalogue::euler_matrix(ax, t);
       const glm::dvec4 e = D{}.mat3_to_euler(m, ax[0], ax[1], ax[2]);
-      EXPECT_LT(max_diff(oracle::euler_matrix(ax, glm::dvec3(e)), m), 1e-12) << i;
+      EXPECT_LT(max_diff(catalogue::euler_matrix(ax, glm::dvec3(e)), m), 1e-12) << i;
       const bool at_lock = i % 4 == 0 || (i % 4 == 1 && order.proper());
       EXPECT_EQ(e.w, at_lock ? 1.0 : 0.0) << i;
       if (at_lock) {
@@ -193,12 +193,12 @@ TEST(Slerp, ConstantSpeedShortestPathAndEdgeCases) {
     const glm::dquat a = uniform_rotation(random);
     const glm::dquat b = uniform_rotation(random);
     const glm::dvec4 q0(a.x, a.y, a.z, a.w), q1(b.x, b.y, b.z, b.w);
-    const double total = oracle::rotation_distance(a, b);
+    const double total = catalogue::rotation_distance(a, b);
     for (double t : {0.0, 0.25, 0.5, 1.0}) {
       const glm::dvec4 s = D{}.quat_slerp(q0, q1, t);
       const glm::dquat sq(s.w, s.x, s.y, s.z);
-      EXPECT_NEAR(oracle::rotation_distance(a, sq), t * total, 1e-12);
-      const glm::dquat o = oracle::slerp(a, b, t);
+      EXPECT_NEAR(catalogue::rotation_distance(a, sq), t * total, 1e-12);
+      const glm::dquat o = catalogue::slerp(a, b, t);
       EXPECT_LT(glm::length(glm::dvec4(o.x, o.y, o.z, o.w) - s), 1e-14);
     }
     EXPECT_LT(glm::length(D{}.quat_slerp(q0, -q0, 0.7) - q0), 1e-15);

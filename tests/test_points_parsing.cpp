@@ -1,7 +1,7 @@
 #include <gtest/gtest.h>
 
-#include "cli/points.hpp"
-#include "vk/error.hpp"
+#include "arguments.hpp"
+#include "common/error.hpp"
 
 namespace rotbench {
 namespace {

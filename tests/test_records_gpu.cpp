@@ -7,10 +7,10 @@
 #include <cstdlib>
 
 #include "accuracy/record_errors.hpp"
-#include "accuracy/record_oracles.hpp"
+#include "catalogue/catalogue.hpp"
+#include "common/error.hpp"
 #include "gpu_test_devices.hpp"
 #include "runner/record_run.hpp"
-#include "vk/error.hpp"
 
 namespace rotbench {
 namespace {
@@ -35,10 +35,10 @@ std::vector<std::size_t> sizes_for(const RecordKernel& k) {
 
 // The Euler kernels in all 24 conventions (at the smaller sizes; the largest runs the default).
 std::vector<RecordParams> params_for(const RecordKernel& k, std::size_t n) {
-  if ((k.name.starts_with("euler_to") || k.name == "mat3_to_euler") && n < 10000) {
+  if (k.euler_order && n < 10000) {
     std::vector<RecordParams> all;
     all.reserve(math::kEulerOrders.size());
-    for (const math::EulerOrder& o : math::kEulerOrders) all.push_back(oracle::euler_params(o));
+    for (const math::EulerOrder& o : math::kEulerOrders) all.push_back(catalogue::euler_params(o));
     return all;
   }
   return {k.default_params};

@@ -1,9 +1,10 @@
 // rotbench point kernel frame: the push constants, the data layouts and main(), shared by every
-// kernel in shaders/kernels/. A kernel defines POINT_DIM (2 or 3), includes this file and
+// point kernel in shaders/kernels/. A kernel defines POINT_DIM (2 or 3), includes this file and
 // defines `point_t rotate_point(point_t v)` with one call into rotation.glsl.
 //
-// Buffers are reached in one of two ways, one build each (CMakeLists.txt,
-// rotbench_point_shader), so their cost can be measured (scripts/levers.sh):
+// Buffers are reached in one of three ways, one build each (cmake/Shaders.cmake builds every
+// point kernel of src/kernels/point_kernels.cpp in each), so their cost can be measured
+// (scripts/levers.sh):
 // - by default through buffer device addresses (GL_EXT_buffer_reference), one base address per
 //   coordinate: the host splits a large run into dispatches that each stay inside one
 //   allocation and within maxComputeWorkGroupCount, so no binding range limit
@@ -78,10 +79,10 @@ layout(set = 0, binding = 0, std430) readonly buffer SourceBinding { float f[]; 
 layout(set = 0, binding = 1, std430) writeonly buffer DestinationBinding { float f[]; } dst_binding[3];
 #endif
 
-// Mirrors rotbench::vk::PushConstants (src/vk/pipeline.hpp); 104 bytes, within the 128 that
+// Mirrors rotbench::vk::PushConstants (src/vk/pipeline.hpp); 120 bytes, within the 128 that
 // every Vulkan device offers.
 layout(push_constant, std430) uniform PushConstants {
-  vec4 params[3];     // the rotation, rounded once to float on the host (src/kernels/)
+  vec4 params[4];     // the transform, rounded once to float on the host (src/kernels/)
   Source src[3];      // coordinate c of this dispatch's point i is src[c].f[i * POINT_STRIDE]
   Destination dst[3];
   uint count;         // points in this dispatch

@@ -5,15 +5,14 @@
 #include <limits>
 
 #include "math/oracle.hpp"
-#include "runner/kernel_run.hpp"
 
 namespace rotbench {
 
-void ErrorAccumulator::add(const glm::dvec3& input, const glm::dvec3& oracle,
-                           const glm::dvec3& output) {
-  const double scale = kEps * glm::length(input);
+void ErrorAccumulator::add(const glm::dvec3& input, const glm::dvec3& translation,
+                           const glm::dvec3& oracle, const glm::dvec3& output) {
+  const double scale = kEps * (glm::length(input) + glm::length(translation));
   const double abs_err = glm::length(output - oracle);
-  const double norm_err = std::abs(glm::length(output) - glm::length(input));
+  const double norm_err = std::abs(glm::length(output - translation) - glm::length(input));
   const auto relative = [&](double e) {
     if (e == 0) return 0.0;
     return scale > 0 ? e / scale : std::numeric_limits<double>::infinity();
@@ -33,7 +32,7 @@ ErrorStats ErrorAccumulator::result() const {
 }
 
 ErrorStats measure_output(Layout layout, int dim, std::span<const glm::vec3> inputs,
-                          const glm::dquat& rotation, std::span<const float> output) {
+                          const Transform& t, std::span<const float> output) {
   ErrorAccumulator acc;
   std::size_t unwritten = 0;
   for (float f : output) {
@@ -42,7 +41,7 @@ ErrorStats measure_output(Layout layout, int dim, std::span<const glm::vec3> inp
   acc.add_unwritten(unwritten);
   for (std::size_t i = 0; i < inputs.size(); ++i) {
     const glm::dvec3 v(inputs[i]);
-    acc.add(v, math::oracle_rotate(rotation, v),
+    acc.add(v, t.translation, math::oracle_rotate(t.rotation, v) + t.translation,
             glm::dvec3(decode_point(layout, dim, output, inputs.size(), i)));
   }
   return acc.result();

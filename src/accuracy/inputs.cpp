@@ -33,28 +33,40 @@ glm::dvec3 random_axis(Random& random) {
 
 }  // namespace
 
-std::vector<RotationCase> rotation_cases(int dim, std::uint64_t seed) {
+std::vector<TransformCase> transform_cases(int dim, std::uint64_t seed, bool translations) {
   Random random(seed);
   const double pi = std::numbers::pi;
-  std::vector<RotationCase> cases{{"identity", glm::dquat(1, 0, 0, 0)}};
+  std::vector<TransformCase> cases{{"identity", {glm::dquat(1, 0, 0, 0)}}};
   if (dim == 3) {
-    cases.push_back({"half turn about x", about({1, 0, 0}, pi)});
-    cases.push_back({"half turn about y", about({0, 1, 0}, pi)});
-    cases.push_back({"half turn about z", about({0, 0, 1}, pi)});
-    cases.push_back({"half turn about a random axis", about(random_axis(random), pi)});
-    cases.push_back({"1e-4 rad about a random axis", about(random_axis(random), 1e-4)});
-    cases.push_back({"1e-7 rad about a random axis", about(random_axis(random), 1e-7)});
+    cases.push_back({"half turn about x", {about({1, 0, 0}, pi)}});
+    cases.push_back({"half turn about y", {about({0, 1, 0}, pi)}});
+    cases.push_back({"half turn about z", {about({0, 0, 1}, pi)}});
+    cases.push_back({"half turn about a random axis", {about(random_axis(random), pi)}});
+    cases.push_back({"1e-4 rad about a random axis", {about(random_axis(random), 1e-4)}});
+    cases.push_back({"1e-7 rad about a random axis", {about(random_axis(random), 1e-7)}});
     for (int i = 0; i < 4; ++i) {
-      cases.push_back({"uniform random " + std::to_string(i), uniform_rotation(random)});
+      cases.push_back({"uniform random " + std::to_string(i), {uniform_rotation(random)}});
     }
   } else {
     const glm::dvec3 z{0, 0, 1};
-    cases.push_back({"quarter turn", about(z, pi / 2)});
-    cases.push_back({"half turn", about(z, pi)});
-    cases.push_back({"1e-4 rad", about(z, 1e-4)});
-    cases.push_back({"1e-7 rad", about(z, 1e-7)});
+    cases.push_back({"quarter turn", {about(z, pi / 2)}});
+    cases.push_back({"half turn", {about(z, pi)}});
+    cases.push_back({"1e-4 rad", {about(z, 1e-4)}});
+    cases.push_back({"1e-7 rad", {about(z, 1e-7)}});
     for (int i = 0; i < 4; ++i) {
-      cases.push_back({"random angle " + std::to_string(i), about(z, random.uniform(-pi, pi))});
+      cases.push_back({"random angle " + std::to_string(i), {about(z, random.uniform(-pi, pi))}});
+    }
+  }
+  if (translations) {
+    const std::size_t rotations = cases.size();
+    for (const glm::dvec3& t : {glm::dvec3(0.3, -0.7, 1.1), glm::dvec3(1e3, -2e3, 5e2)}) {
+      for (std::size_t i = rotations - 4; i < rotations; ++i) {
+        TransformCase c = cases[i];
+        c.name += " translated by (" + std::to_string(t.x) + ", " + std::to_string(t.y) + ", " +
+                  std::to_string(t.z) + ")";
+        c.transform.translation = t;
+        cases.push_back(c);
+      }
     }
   }
   return cases;

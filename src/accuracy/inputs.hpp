@@ -11,6 +11,8 @@
 #include <glm/glm.hpp>
 #include <glm/gtc/quaternion.hpp>
 
+#include "kernels/kernel.hpp"
+
 namespace rotbench {
 
 // std::mt19937_64 is specified bit for bit; the distributions of <random> are not, so uniform
@@ -28,14 +30,16 @@ class Random {
 // Shoemake, "Uniform random rotations" (Graphics Gems III, 1992): uniform on SO(3).
 glm::dquat uniform_rotation(Random& random);
 
-struct RotationCase {
+struct TransformCase {
   std::string name;
-  glm::dquat rotation;
+  Transform transform;
 };
 
 // 3D: identity, 180 degrees about x, y, z and a random axis, near-identity turns, and random
 // rotations. 2D (rotations about z): identity, quarter and half turns, near-identity, random.
-std::vector<RotationCase> rotation_cases(int dim, std::uint64_t seed);
+// With translations (for a translating kernel), the random rotations again with a translation of
+// the points' scale and with one of 10^3 times it.
+std::vector<TransformCase> transform_cases(int dim, std::uint64_t seed, bool translations = false);
 
 // n points uniform in [-1, 1]^dim (z = 0 in 2D).
 std::vector<glm::vec3> random_points(std::size_t n, int dim, std::uint64_t seed);

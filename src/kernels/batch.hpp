@@ -32,7 +32,7 @@ struct StridedArrays {
 // a run-time stride and six possibly aliasing arrays GCC's vectoriser gives up (more alias checks
 // than it will version for), and the loop runs one point at a time.
 template <auto Reference, int Dim, std::size_t Stride>
-ROTBENCH_SIMD_CLONES void apply_strided(const RotationParams& params, const float* __restrict x,
+ROTBENCH_SIMD_CLONES void apply_strided(const PointParams& params, const float* __restrict x,
                                         const float* __restrict y, const float* __restrict z,
                                         float* __restrict ox, float* __restrict oy,
                                         float* __restrict oz, std::size_t begin, std::size_t end) {
@@ -46,7 +46,7 @@ ROTBENCH_SIMD_CLONES void apply_strided(const RotationParams& params, const floa
 }
 
 template <auto Reference>
-void apply_batch(const RotationParams& params, const StridedArrays& a, std::size_t begin,
+void apply_batch(const PointParams& params, const StridedArrays& a, std::size_t begin,
                  std::size_t end, int dim) {
   const auto run = [&]<int Dim, std::size_t Stride>() {
     apply_strided<Reference, Dim, Stride>(params, a.in[0], a.in[1], a.in[2], a.out[0], a.out[1],

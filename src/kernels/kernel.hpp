@@ -1,7 +1,8 @@
-// The kernel table: the one declaration of every rotbench kernel. The benchmark, the tests, the
-// accuracy checks and the report all read it; adding a kernel is one shader in shaders/kernels/,
-// one rotbench_point_shader() line in CMakeLists.txt (every build) and one row in
-// kernel.cpp.
+// A point kernel: one uniform transform applied to every point of an array. The table in
+// point_kernels.cpp declares each once, with named fields: the build reads .name, .shader and
+// .defines (cmake/Shaders.cmake), and the benchmark, the tests, the gate, `rotbench kernels`
+// and docs/reference.md read the rest. Adding a point kernel is its shader in shaders/kernels/,
+// its formula in shaders/lib/ if the formula is new, and one entry in point_kernels.cpp.
 #pragma once
 
 #include <array>
@@ -17,10 +18,17 @@
 
 namespace rotbench {
 
-// The rotation as the kernel reads it: three vec4 of push constants, built on the host in double
-// and rounded once to float, so shaders only multiply and add (GLSL sin/cos are only specified
-// to 2^-11 absolute and are no reference).
-using RotationParams = std::array<glm::vec4, 3>;
+// The kernel's parameters as the point frame's push constants hold them (shaders/lib/points.glsl:
+// params[4]): built on the host in double and rounded once to float, so shaders only multiply and
+// add (GLSL sin/cos are only specified to 2^-11 absolute and are no reference).
+using PointParams = std::array<glm::vec4, 4>;
+
+// What a case applies to its points: a rotation, and a translation that only a translating kernel
+// (mat4) adds.
+struct Transform {
+  glm::dquat rotation{1, 0, 0, 0};
+  glm::dvec3 translation{0};
+};
 
 struct StridedArrays;  // kernels/batch.hpp
 
@@ -35,8 +43,8 @@ struct PointBuild {
   Addressing addressing;
   StorageFormat storage;
 };
-// Every build cmake/Shaders.cmake makes (rotbench_point_shader): each addressing over float32,
-// and float16 storage over device addresses only.
+// Every build cmake/Shaders.cmake makes of a point kernel: each addressing over float32, and
+// float16 storage over device addresses only.
 inline constexpr std::array kPointBuilds{
     PointBuild{Addressing::device_address, StorageFormat::float32},
     PointBuild{Addressing::descriptors, StorageFormat::float32},
@@ -44,59 +52,46 @@ inline constexpr std::array kPointBuilds{
     PointBuild{Addressing::device_address, StorageFormat::float16}};
 bool is_built(Addressing addressing, StorageFormat storage);
 
-// The SPIR-V of every build of a point kernel's shader.
-struct PointShaders {
-  std::span<const std::uint32_t> device_address;
-  std::span<const std::uint32_t> descriptors;
-  std::span<const std::uint32_t> subgroup_uniform;
-  std::span<const std::uint32_t> float16;  // device addresses, float16 storage
-
-  // The build a run in this addressing and storage format uses: one of kPointBuilds, which
-  // check_build() makes sure of before this is asked.
-  std::span<const std::uint32_t> build(Addressing a, StorageFormat format) const {
-    if (format == StorageFormat::float16) return float16;
-    switch (a) {
-      case Addressing::descriptors:
-        return descriptors;
-      case Addressing::subgroup_uniform:
-        return subgroup_uniform;
-      case Addressing::device_address:
-        break;
-    }
-    return device_address;
-  }
-};
-
 struct Kernel {
-  std::string_view name;
-  int dim;                   // 3: points are vec3; 2: vec2 (the oracle sees (x, y, 0))
-  std::string_view formula;  // as the lecture writes it
-  std::string_view glsl;     // the rotation.glsl function the kernel calls
-  PointShaders spirv;
-  int flops_per_point;  // as the formula is written: mul, add and sub each count one
-  // Bound on max |out - oracle| / (eps |v|), eps = 2^-23, for every finite input with no
-  // intermediate overflow or underflow; error_bound_why gives the derivation.
-  double error_bound_eps;
-  std::string_view error_bound_why;
+  std::string_view name{};
+  int dim = 3;                 // 3: points are vec3; 2: vec2 (the oracle sees (x, y, 0))
+  std::string_view formula{};  // as the lecture writes it
+  std::string_view glsl{};     // the shaders/lib function the kernel calls
+  std::string_view shader{};   // its source in shaders/kernels/
+  std::string_view defines{};  // preprocessor definitions of its build, space-separated
+  int flops_per_point = 0;     // as the formula is written: mul, add and sub each count one
+  // Bound on max |out - oracle| / (eps (|v| + |t|)), eps = 2^-23, t the translation (0 but for a
+  // translating kernel), for every finite input with no intermediate overflow or underflow;
+  // error_bound_why gives the derivation.
+  double error_bound_eps = 0;
+  std::string_view error_bound_why{};
+  PointParams (*params)(const Transform& transform) = nullptr;
+  // The float CPU reference: the kernel's own formula (shaders/lib through math/glsl.hpp).
+  glm::vec3 (*reference)(const PointParams& params, const glm::vec3& v) = nullptr;
+  // The same reference over whole arrays, points [begin, end) (kernels/batch.hpp).
+  void (*batch)(const PointParams& params, const StridedArrays& arrays, std::size_t begin,
+                std::size_t end, int dim) = nullptr;
+  bool translates = false;  // adds the case's translation (mat4: v' = M (v, 1))
+  // A build of another kernel that answers one question the tests check (quat_fast_precise:
+  // does the driver rewrite quat_fast's arithmetic?): not measured by the gate and the reports.
+  bool diagnostic = false;
+
+  bool is_copy() const { return flops_per_point == 0; }
   // The bound over a point array in this storage format. float16: the float error b on float16
   // inputs (exact in float) plus the one narrowing of each output coordinate, which Vulkan lets
   // round to either neighbour (fundamentals-fp-conversion): under one float16 ulp, 2^-10 |o_c|
   // when o_c is normal and 2^-24 below, so |e| < 2^-10 |o| + sqrt(3) 2^-24 with
-  // |o| <= (1 + b eps) |v|. Over eps |v|, for |v| >= kFloat16MinLength = 2^-6:
-  // b + 2^13 (1 + b eps) + sqrt(3) 2^5. The copy kernels move float16 values exactly.
+  // |o| <= (1 + b eps)(|v| + |t|). Over eps (|v| + |t|), for |v| + |t| >= kFloat16MinLength =
+  // 2^-6: b + 2^13 (1 + b eps) + sqrt(3) 2^5. The copy kernels move float16 values exactly.
   double error_bound_for(StorageFormat format) const;
-  RotationParams (*params)(const glm::dquat& rotation);
-  // The float CPU reference: the kernel's own formula (rotation.glsl through math/glsl.hpp).
-  glm::vec3 (*reference)(const RotationParams& params, const glm::vec3& v);
-  // The same reference over whole arrays, points [begin, end) (kernels/batch.hpp).
-  void (*batch)(const RotationParams& params, const StridedArrays& arrays, std::size_t begin,
-                std::size_t end, int dim);
-
-  bool is_copy() const { return flops_per_point == 0; }
-  // What the oracle applies: the case's rotation, or the identity for the copy kernels.
-  glm::dquat oracle_rotation(const glm::dquat& rotation) const {
-    return is_copy() ? glm::dquat(1, 0, 0, 0) : rotation;
+  // What the oracle applies: the case's transform; the identity for the copy kernels, and no
+  // translation for a kernel that does not translate.
+  Transform oracle_transform(const Transform& t) const {
+    if (is_copy()) return {};
+    return {t.rotation, translates ? t.translation : glm::dvec3(0)};
   }
+  // The SPIR-V of one of its builds (kPointBuilds), which check_build() makes sure of first.
+  std::span<const std::uint32_t> spirv(Addressing addressing, StorageFormat storage) const;
 };
 
 std::string_view to_string(Addressing addressing);  // device-address, descriptors, subgroup-uniform

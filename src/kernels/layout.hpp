@@ -49,6 +49,11 @@ inline std::size_t element_bytes(StorageFormat format) {
 inline constexpr double kFloat16MinLength = 0x1p-6;
 inline constexpr double kFloat16MaxLength = 0x1p15;
 
+// The bit pattern written over every output float before a run: a NaN no kernel produces from
+// finite input, so a float still holding it was not written (accuracy/error_stats.hpp counts
+// them).
+inline constexpr std::uint32_t kPoisonBits = 0x7fc0dead;
+
 // Host copies of point arrays in a layout. Points are held as vec3 (z = 0 in 2D); the padded
 // 3D layout stores w = 1 so the pass-through lane is distinguishable from the poison pattern.
 std::vector<float> encode_points(Layout layout, int dim, std::span<const glm::vec3> points);

@@ -1,11 +1,14 @@
-// The lecture catalogue: kernels that map each element's input records to one output record
-// (shaders/lib/records.glsl). A per-point rotation reads a point and that point's own rotation in
-// its natural storage; a conversion reads one representation and writes another; an exp/log map,
-// an interpolation, a composition chain and a fractal iteration likewise. As in kernel.hpp, each
-// row declares once the shader, the float CPU reference (the same shaders/lib function through
-// math/glsl.hpp), the float64 oracle (accuracy/record_oracles.hpp), the scalars moved, the FLOPs
-// and the error bound; the benchmark, the tests, `rotbench kernels` and docs/reference.md read it.
-// Adding a kernel is one shader, one CMake line and one row in record_kernels.cpp.
+// A record kernel, the lecture catalogue's kind: it maps each element's input records to one
+// output record (shaders/lib/records.glsl). A per-point rotation reads a point and that point's
+// own rotation in its natural storage; a conversion reads one representation and writes another;
+// an exp/log map, an interpolation, a composition chain and a fractal iteration likewise. Each
+// entry of the catalogue (src/catalogue/, one file per group) declares once, with named fields,
+// its shader, its float CPU reference (the same shaders/lib function through math/glsl.hpp), its
+// inputs and float64 oracle, the scalars it moves, its FLOPs and its error bound; the build reads
+// .name, .shader and .defines (cmake/Shaders.cmake), and the benchmark, the tests,
+// `rotbench kernels` and docs/reference.md read the rest. Adding a catalogue kernel is its shader,
+// its formula in shaders/lib/ if the formula is new, and one entry (with its reference, inputs
+// and oracle when new) in its group's file.
 #pragma once
 
 #include <algorithm>
@@ -48,41 +51,43 @@ struct Drift {
 };
 
 struct RecordKernel {
-  std::string_view name;
-  std::string_view group;  // per_point, conversion, map, interpolation, chain, fractal
-  std::string_view formula;
-  std::string_view glsl;  // the shaders/lib function the kernel calls
-  std::span<const std::uint32_t> spirv;
-  Precision precision;
-  int in0, in1, out;  // scalars per element in each stream (in1 = 0: no second input)
-  int truth_size;
-  double flops;  // per element, as the formula is written (chains: per step;
-                 // fractals: per iteration; sin, cos, atan2 and sqrt count one each)
+  std::string_view name{};
+  std::string_view group{};  // per_point, conversion, map, interpolation, chain, fractal
+  std::string_view formula{};
+  std::string_view glsl{};     // the shaders/lib function the kernel calls
+  std::string_view shader{};   // its source in shaders/kernels/
+  std::string_view defines{};  // preprocessor definitions of its build, space-separated
+  Precision precision = Precision::f32;
+  int in0 = 0, in1 = 0, out = 0;  // scalars per element in each stream (in1 = 0: no second input)
+  int truth_size = 0;
+  double flops = 0;  // per element, as the formula is written (chains: per step;
+                     // fractals: per iteration; sin, cos, atan2 and sqrt count one each)
   // Bound on the error against the float64 oracle, in error_unit, for the default parameters:
   // on the largest element error, or on the mean when bound_on_mean (the fractals, where an
   // escape count either matches or does not).
-  double error_bound;
-  std::string_view error_unit;
-  std::string_view error_bound_why;
-  bool bound_on_mean;
-  RecordParams default_params;
-  // n elements of seeded inputs, the hard cases first (accuracy/record_oracles.cpp).
-  Records (*inputs)(std::size_t n, const RecordParams& params, std::uint64_t seed);
+  double error_bound = 0;
+  std::string_view error_unit{};
+  std::string_view error_bound_why{};
+  bool bound_on_mean = false;
+  RecordParams default_params{};
+  // Its params 0-2 are an Euler axis order (XYZ by default): the tests run all 24 conventions.
+  bool euler_order = false;
+  // n elements of seeded inputs, the hard cases first.
+  Records (*inputs)(std::size_t n, const RecordParams& params, std::uint64_t seed) = nullptr;
   // Element by element, the float (or double) CPU reference: in0, in1 -> out.
-  void (*reference)(const RecordParams& params, const double* in0, const double* in1, double* out);
+  void (*reference)(const RecordParams& params, const double* in0, const double* in1,
+                    double* out) = nullptr;
   // The error of one output record against the float64 oracle, in error_unit.
   double (*error)(const RecordParams& params, const double* in0, const double* in1,
-                  const double* truth, const double* out);
-  Drift (*drift)(const double* out);  // chain kernels only; nullptr elsewhere
+                  const double* truth, const double* out) = nullptr;
+  Drift (*drift)(const double* out) = nullptr;  // chain kernels only
 
   std::size_t scalar_bytes() const { return precision == Precision::f64 ? 8 : 4; }
   // Bytes read and written per element.
   std::size_t bytes_per_element() const {
     return static_cast<std::size_t>(in0 + in1 + out) * scalar_bytes();
   }
+  std::span<const std::uint32_t> spirv() const;  // kernels/spirv.hpp
 };
-
-std::span<const RecordKernel> record_kernels();
-const RecordKernel* find_record_kernel(std::string_view name);
 
 }  // namespace rotbench

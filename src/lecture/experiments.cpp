@@ -11,11 +11,11 @@
 
 #include "accuracy/inputs.hpp"
 #include "accuracy/record_errors.hpp"
-#include "accuracy/record_oracles.hpp"
+#include "catalogue/catalogue.hpp"
+#include "common/error.hpp"
 #include "math/glsl.hpp"
 #include "report/npy.hpp"
 #include "runner/record_run.hpp"
-#include "vk/error.hpp"
 
 namespace rotbench::lecture {
 
@@ -66,7 +66,7 @@ nlohmann::json composition_drift(const vk::Context& context, const Options& opti
     for (int every : {0, 1, 100}) {
       for (int K : steps) {
         if (every > K) continue;
-        const RecordParams params = oracle::chain_params(K, every);
+        const RecordParams params = catalogue::chain_params(K, every);
         const Records records = k.inputs(elements, params, options.seed);
         const std::vector<double> out = run_on_device(context, k, params, records);
         std::vector<double> angle;
@@ -140,17 +140,17 @@ nlohmann::json interpolation_paths(const vk::Context& context, const Options& op
     nlohmann::json example = nlohmann::json::array();
     for (std::size_t p = 0; p < pairs; ++p) {
       const auto& [q0, q1] = qs[p];
-      const double total = oracle::rotation_distance(q0, q1);
+      const double total = catalogue::rotation_distance(q0, q1);
       double worst = 0;
       std::vector<double> step;
       for (std::size_t j = 0; j < grid; ++j) {
         const double t = static_cast<double>(j) / static_cast<double>(grid - 1);
         const glm::dquat got = quat_of(out.data() + 4 * (p * grid + j));
-        worst = std::max(worst, oracle::rotation_distance(got, oracle::slerp(q0, q1, t)));
+        worst = std::max(worst, catalogue::rotation_distance(got, catalogue::slerp(q0, q1, t)));
         if (j > 0)
           step.push_back(
-              oracle::rotation_distance(got, quat_of(out.data() + 4 * (p * grid + j - 1))));
-        if (p == 0) example.push_back(oracle::rotation_distance(q0, got) / total);
+              catalogue::rotation_distance(got, quat_of(out.data() + 4 * (p * grid + j - 1))));
+        if (p == 0) example.push_back(catalogue::rotation_distance(q0, got) / total);
       }
       deviation.push_back(worst);
       double mean = 0;
@@ -190,12 +190,12 @@ nlohmann::json gimbal_lock(const vk::Context& context) {
                          std::acos(std::clamp(glm::dot(wx, wz), -1.0, 1.0)) * 180 / kPi}});
   }
   const RecordKernel& k = *find_record_kernel("mat3_to_euler");
-  const RecordParams params = oracle::euler_params(*math::parse_euler_order("XYZ"));
+  const RecordParams params = catalogue::euler_params(*math::parse_euler_order("XYZ"));
   const std::vector<double> offsets{1e-1, 1e-3, 1e-5, 1e-6, 1e-7, 0};
   Records r;
   r.count = offsets.size();
   for (double d : offsets) {
-    const glm::dmat3 m = oracle::euler_matrix({0, 1, 2}, {base.x, kPi / 2 - d, base.z});
+    const glm::dmat3 m = catalogue::euler_matrix({0, 1, 2}, {base.x, kPi / 2 - d, base.z});
     for (int c = 0; c < 3; ++c) {
       for (int row = 0; row < 3; ++row)
         r.in0.push_back(static_cast<double>(static_cast<float>(m[c][row])));
@@ -225,7 +225,7 @@ nlohmann::json fractal_images(const vk::Context& context, const Options& options
                                    std::pair{"julia", glm::dvec4(-1.6, -1.0, 1.6, 1.0)}}) {
     const RecordKernel& k = *find_record_kernel(name);
     const RecordParams& params = k.default_params;
-    const Records r = oracle::pixel_inputs(width, height, view);
+    const Records r = catalogue::pixel_inputs(width, height, view);
     const std::vector<double> out = run_on_device(context, k, params, r);
     const RecordErrors e = measure_records(k, params, r, out);
     // Escape counts coloured by a smooth polynomial palette (black at 0 and at the limit, so

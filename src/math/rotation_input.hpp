@@ -10,8 +10,8 @@
 #include <glm/glm.hpp>
 #include <glm/gtc/quaternion.hpp>
 
+#include "common/error.hpp"
 #include "math/glsl.hpp"
-#include "vk/error.hpp"
 
 namespace rotbench::math {
 

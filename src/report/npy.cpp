@@ -4,7 +4,7 @@
 #include <string>
 #include <system_error>
 
-#include "vk/error.hpp"
+#include "common/error.hpp"
 
 namespace rotbench {
 

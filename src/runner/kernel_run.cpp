@@ -5,8 +5,8 @@
 #include <cmath>
 #include <numeric>
 
+#include "common/error.hpp"
 #include "runner/submission.hpp"
-#include "vk/error.hpp"
 
 namespace rotbench {
 
@@ -27,7 +27,7 @@ vk::ComputePipeline point_pipeline(const vk::Context& context, const Kernel& ker
       options.variant.workgroup_size, options.variant.points_per_invocation,
       shape_of(layout, kernel.dim).stride, info.subgroup_size, options.frame_repeat_every};
   return {context,
-          kernel.spirv.build(options.addressing, options.storage),
+          kernel.spirv(options.addressing, options.storage),
           specialization,
           sizeof(vk::PushConstants),
           options.addressing == Addressing::descriptors
@@ -36,9 +36,22 @@ vk::ComputePipeline point_pipeline(const vk::Context& context, const Kernel& ker
           options.addressing == Addressing::subgroup_uniform};
 }
 
+// A point array in the device's memory: one plane per coordinate in a planar layout.
+vk::ArrayShape array_shape(Layout layout, int dim, StorageFormat storage) {
+  const LayoutShape shape = shape_of(layout, dim);
+  return {shape.planar ? static_cast<std::uint32_t>(dim) : 1U,
+          shape.planar ? 1U : shape.floats_per_point, storage == StorageFormat::float16};
+}
+
 }  // namespace
 
 void check_build(const vk::DeviceInfo& info, const RunOptions& options) {
+  if (options.variant.workgroup_size > info.max_workgroup_size_x) {
+    throw Error(ExitCode::usage, "--workgroup-size " +
+                                     std::to_string(options.variant.workgroup_size) +
+                                     " is above device '" + info.name + "''s maximum of " +
+                                     std::to_string(info.max_workgroup_size_x));
+  }
   if (options.storage == StorageFormat::float16) {
     if (!info.storage_float16) {
       throw Error(ExitCode::unsupported, "device '" + info.name +
@@ -77,9 +90,9 @@ KernelRun::KernelRun(const vk::Context& context, const Kernel& kernel, Layout la
       count_(count),
       options_(resolve_variant(options, shape_of(layout, kernel.dim).planar)),
       pipeline_(point_pipeline(context, kernel, layout, options_)),
-      input_(context, layout, kernel.dim, count, options.memory, options.storage,
+      input_(context, array_shape(layout, kernel.dim, options.storage), count, options.memory,
              options.max_segment_bytes),
-      output_(context, layout, kernel.dim, count, options.memory, options.storage,
+      output_(context, array_shape(layout, kernel.dim, options.storage), count, options.memory,
               options.max_segment_bytes),
       commands_(allocate_commands(context)),
       queries_(make_timestamp_queries(context)),
@@ -100,7 +113,7 @@ void KernelRun::set_points(std::span<const glm::vec3> points) {
   recorded_ = false;
 }
 
-void KernelRun::set_rotation(const RotationParams& params) {
+void KernelRun::set_params(const PointParams& params) {
   params_ = params;
   recorded_ = false;
 }
@@ -171,7 +184,7 @@ void KernelRun::record() {
   if (descriptors) bind_ranges(dispatches);
   cmd.begin(::vk::CommandBufferBeginInfo());
   const auto compute = ::vk::PipelineStageFlagBits::eComputeShader;
-  const std::array<const vk::PointStorage*, 1> inputs{&input_};
+  const std::array<const vk::DeviceArray*, 1> inputs{&input_};
   record_run_start(cmd, inputs, queries_);
   cmd.bindPipeline(::vk::PipelineBindPoint::eCompute, *pipeline_.pipeline());
   for (std::size_t d = 0; d < dispatches.size(); ++d) {

@@ -10,8 +10,8 @@
 
 #include "kernels/kernel.hpp"
 #include "runner/submission.hpp"
+#include "vk/device_array.hpp"
 #include "vk/pipeline.hpp"
-#include "vk/point_storage.hpp"
 
 namespace rotbench {
 
@@ -58,9 +58,9 @@ struct RunOptions {
 RunOptions resolve_variant(RunOptions options, bool planar);
 
 // Throws the usage or unsupported error that a run with these (resolved) options would meet on
-// the device: subgroup-uniform needs subgroup shuffles, full subgroups, and a workgroup size
-// that is a multiple of the subgroup size; float16 storage needs storageBuffer16BitAccess and
-// is built with device addresses only.
+// the device: a workgroup no larger than the device's maximum; subgroup-uniform needs subgroup
+// shuffles, full subgroups, and a workgroup size that is a multiple of the subgroup size;
+// float16 storage needs storageBuffer16BitAccess and is built with device addresses only.
 void check_build(const vk::DeviceInfo& info, const RunOptions& options);
 
 // Points one workgroup of the variant covers.
@@ -87,7 +87,7 @@ class KernelRun {
   std::size_t dispatches() const { return dispatches_; }
 
   void set_points(std::span<const glm::vec3> points);
-  void set_rotation(const RotationParams& params);
+  void set_params(const PointParams& params);
   void poison_output();
   Timing run();
   std::vector<float> output() const;  // in encode_points()'s encoding
@@ -108,9 +108,9 @@ class KernelRun {
   std::size_t count_;
   RunOptions options_;
   vk::ComputePipeline pipeline_;
-  vk::PointStorage input_;
-  vk::PointStorage output_;
-  RotationParams params_{};
+  vk::DeviceArray input_;
+  vk::DeviceArray output_;
+  PointParams params_{};
   ::vk::raii::DescriptorPool descriptor_pool_{nullptr};
   std::vector<::vk::raii::DescriptorSet> descriptor_sets_;
   ::vk::raii::CommandBuffer commands_;

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cstring>
 
-#include "vk/error.hpp"
+#include "common/error.hpp"
 
 namespace rotbench {
 
@@ -30,7 +30,7 @@ std::vector<float> encode(const RecordKernel& k, const std::vector<double>& valu
 // without shaderFloat64 is invalid usage, so the check comes before the pipeline.
 std::span<const std::uint32_t> supported_spirv(const vk::Context& context, const RecordKernel& k) {
   if (const auto why = missing_feature(context.info(), k)) throw Error(ExitCode::unsupported, *why);
-  return k.spirv;
+  return k.spirv();
 }
 
 }  // namespace
@@ -53,14 +53,16 @@ RecordRun::RecordRun(const vk::Context& context, const RecordKernel& kernel, std
       pipeline_(context, supported_spirv(context, kernel),
                 {options_.variant.workgroup_size, options_.variant.points_per_invocation, 1},
                 sizeof(vk::RecordPushConstants)),
-      in0_(context, words(kernel, kernel.in0), count, options.memory, options.max_segment_bytes),
-      out_(context, words(kernel, kernel.out), count, options.memory, options.max_segment_bytes),
+      in0_(context, {1, words(kernel, kernel.in0)}, count, options.memory,
+           options.max_segment_bytes),
+      out_(context, {1, words(kernel, kernel.out)}, count, options.memory,
+           options.max_segment_bytes),
       commands_(allocate_commands(context)),
       queries_(make_timestamp_queries(context)),
       fence_(context.device(), ::vk::FenceCreateInfo()) {
   if (count == 0) throw Error(ExitCode::usage, "a kernel run needs at least one element");
   if (kernel.in1 > 0) {
-    in1_.emplace(context, words(kernel, kernel.in1), count, options.memory,
+    in1_.emplace(context, vk::ArrayShape{1, words(kernel, kernel.in1)}, count, options.memory,
                  options.max_segment_bytes);
   }
 }
@@ -90,17 +92,17 @@ void RecordRun::record() {
   const ::vk::raii::CommandBuffer& cmd = commands_;
   cmd.reset();
   cmd.begin(::vk::CommandBufferBeginInfo());
-  std::vector<const vk::PointStorage*> inputs{&in0_};
+  std::vector<const vk::DeviceArray*> inputs{&in0_};
   if (in1_) inputs.push_back(&*in1_);
   record_run_start(cmd, inputs, queries_);
   cmd.bindPipeline(::vk::PipelineBindPoint::eCompute, *pipeline_.pipeline());
   const std::size_t per_group = points_per_workgroup(options_.variant);
   const std::size_t max_points = max_dispatch_points(context_, options_);
-  std::vector<const vk::PointStorage*> streams = inputs;
+  std::vector<const vk::DeviceArray*> streams = inputs;
   streams.push_back(&out_);
   for (std::size_t first = 0; first < count_;) {
     std::size_t n = std::min(count_ - first, max_points);
-    for (const vk::PointStorage* s : streams) {
+    for (const vk::DeviceArray* s : streams) {
       const std::size_t seg = s->segment_points();
       n = std::min(n, (first / seg + 1) * seg - first);
     }

@@ -37,9 +37,9 @@ class RecordRun {
   std::size_t count_;
   RunOptions options_;
   vk::ComputePipeline pipeline_;
-  vk::PointStorage in0_;
-  std::optional<vk::PointStorage> in1_;
-  vk::PointStorage out_;
+  vk::DeviceArray in0_;
+  std::optional<vk::DeviceArray> in1_;
+  vk::DeviceArray out_;
   RecordParams params_{};
   ::vk::raii::CommandBuffer commands_;
   ::vk::raii::QueryPool queries_;

@@ -2,7 +2,8 @@
 
 #include <bit>
 
-#include "vk/error.hpp"
+#include "common/error.hpp"
+#include "kernels/layout.hpp"
 
 namespace rotbench {
 
@@ -24,7 +25,7 @@ void memory_barrier(const ::vk::raii::CommandBuffer& cmd, ::vk::PipelineStageFla
   cmd.pipelineBarrier(src_stage, dst_stage, {}, ::vk::MemoryBarrier(src, dst), {}, {});
 }
 
-void poison(const vk::Context& context, const ::vk::raii::Fence& fence, vk::PointStorage& output,
+void poison(const vk::Context& context, const ::vk::raii::Fence& fence, vk::DeviceArray& output,
             std::chrono::milliseconds timeout, const std::string& case_name) {
   output.fill(std::bit_cast<float>(kPoisonBits));
   if (!output.staged()) return;
@@ -39,10 +40,10 @@ void poison(const vk::Context& context, const ::vk::raii::Fence& fence, vk::Poin
 }
 
 void record_run_start(const ::vk::raii::CommandBuffer& cmd,
-                      std::span<const vk::PointStorage* const> inputs,
+                      std::span<const vk::DeviceArray* const> inputs,
                       const ::vk::raii::QueryPool& queries) {
   bool staged = false;
-  for (const vk::PointStorage* in : inputs) {
+  for (const vk::DeviceArray* in : inputs) {
     if (in->staged()) in->record_upload(cmd);
     staged = staged || in->staged();
   }
@@ -57,7 +58,7 @@ void record_run_start(const ::vk::raii::CommandBuffer& cmd,
   }
 }
 
-void record_run_end(const ::vk::raii::CommandBuffer& cmd, const vk::PointStorage& output,
+void record_run_end(const ::vk::raii::CommandBuffer& cmd, const vk::DeviceArray& output,
                     const ::vk::raii::QueryPool& queries) {
   const auto compute = ::vk::PipelineStageFlagBits::eComputeShader;
   const auto transfer = ::vk::PipelineStageFlagBits::eTransfer;

@@ -9,7 +9,7 @@
 #include <string_view>
 
 #include "vk/context.hpp"
-#include "vk/point_storage.hpp"
+#include "vk/device_array.hpp"
 
 namespace rotbench {
 
@@ -17,10 +17,6 @@ struct Timing {
   std::optional<double> device_seconds;  // timestamps around the dispatches, when available
   double host_seconds = 0;               // submit to fence signalled, transfers included
 };
-
-// The bit pattern written over every output float before a run: a NaN no kernel produces from
-// finite input, so a float still holding it was not written.
-inline constexpr std::uint32_t kPoisonBits = 0x7fc0dead;
 
 ::vk::raii::CommandBuffer allocate_commands(const vk::Context& context);
 // Two timestamps, or a null pool when the queue has none.
@@ -30,15 +26,15 @@ void memory_barrier(const ::vk::raii::CommandBuffer& cmd, ::vk::PipelineStageFla
                     ::vk::AccessFlags dst);
 
 // Writes kPoisonBits over every word of `output` (on the device too when it is staged).
-void poison(const vk::Context& context, const ::vk::raii::Fence& fence, vk::PointStorage& output,
+void poison(const vk::Context& context, const ::vk::raii::Fence& fence, vk::DeviceArray& output,
             std::chrono::milliseconds timeout, const std::string& case_name);
 
 // The start of a run's command buffer: staged inputs uploaded, then the first timestamp.
 void record_run_start(const ::vk::raii::CommandBuffer& cmd,
-                      std::span<const vk::PointStorage* const> inputs,
+                      std::span<const vk::DeviceArray* const> inputs,
                       const ::vk::raii::QueryPool& queries);
 // Its end: the second timestamp, then the output made visible to the host (downloaded if staged).
-void record_run_end(const ::vk::raii::CommandBuffer& cmd, const vk::PointStorage& output,
+void record_run_end(const ::vk::raii::CommandBuffer& cmd, const vk::DeviceArray& output,
                     const ::vk::raii::QueryPool& queries);
 
 // Submits cmd and waits for `fence`; throws Error with `what` and `case_name` in its message on

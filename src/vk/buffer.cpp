@@ -1,6 +1,6 @@
 #include "vk/buffer.hpp"
 
-#include "vk/error.hpp"
+#include "common/error.hpp"
 
 namespace rotbench::vk {
 

@@ -7,7 +7,7 @@
 #include <iostream>
 #include <sstream>
 
-#include "vk/error.hpp"
+#include "common/error.hpp"
 
 namespace rotbench::vk {
 

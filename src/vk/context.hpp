@@ -29,10 +29,10 @@ struct DeviceInfo {
   bool timestamps = false;
   float timestamp_period_ns = 0;
   std::uint32_t timestamp_valid_bits = 0;
-  std::uint64_t heap_bytes = 0;            // the largest device-local heap
-  std::uint64_t max_allocation_bytes = 0;  // maxMemoryAllocationSize
-  std::uint32_t max_workgroups_x = 0;      // maxComputeWorkGroupCount[0]
-  std::uint32_t max_workgroup_size_x = 0;
+  std::uint64_t heap_bytes = 0;                // the largest device-local heap
+  std::uint64_t max_allocation_bytes = 0;      // maxMemoryAllocationSize
+  std::uint32_t max_workgroups_x = 0;          // maxComputeWorkGroupCount[0]
+  std::uint32_t max_workgroup_size_x = 0;      // maxComputeWorkGroupSize[0]
   std::uint32_t max_storage_buffer_range = 0;  // bytes one storage-buffer descriptor spans
   std::uint64_t min_storage_buffer_offset_alignment = 0;
   bool unified_memory = false;  // a device-local, host-visible, host-coherent memory type exists
@@ -54,7 +54,6 @@ class Context {
 
   const DeviceInfo& info() const { return info_; }
   const ::vk::raii::Device& device() const { return device_; }
-  const ::vk::raii::PhysicalDevice& physical_device() const { return physical_device_; }
   const ::vk::raii::Queue& queue() const { return queue_; }
   const ::vk::raii::CommandPool& command_pool() const { return command_pool_; }
   bool validation() const { return messenger_.has_value(); }

@@ -14,13 +14,13 @@ namespace rotbench::vk {
 
 // Mirrors the push_constant block of shaders/lib/points.glsl (std430).
 struct PushConstants {
-  std::array<glm::vec4, 3> params;
+  std::array<glm::vec4, 4> params;
   std::array<::vk::DeviceAddress, 3> src;
   std::array<::vk::DeviceAddress, 3> dst;
   std::uint32_t count;
   std::uint32_t pad;
 };
-static_assert(sizeof(PushConstants) == 104);
+static_assert(sizeof(PushConstants) == 120);
 
 // Mirrors the push_constant block of shaders/lib/records.glsl (std430).
 struct RecordPushConstants {

@@ -1,7 +1,8 @@
 """`rotbench run --dump` end to end, with the validation layer on: every device case leaves its
-input, rotation, output and float64 oracle as .npy files that agree with each other. The oracle
-is checked against the dumped rotation applied here in numpy (an independent float64 rotation),
-and the output against the oracle within the kernel's error bound from `rotbench kernels`.
+input, rotation, translation, output and float64 oracle as .npy files that agree with each other.
+The oracle is checked against the dumped rotation (and, for a translating kernel, translation)
+applied here in numpy (an independent float64 transform), and the output against the oracle
+within the kernel's error bound from `rotbench kernels`, in eps (|v| + |t|).
 
 usage: test_dump.py ROTBENCH_BINARY
 """
@@ -14,7 +15,7 @@ import unittest
 
 import numpy as np
 
-BINARY = sys.argv.pop(1) if len(sys.argv) > 1 else "build/release/src/rotbench"
+BINARY = sys.argv.pop(1) if len(sys.argv) > 1 else "build/release/rotbench"
 EPS = 2.0**-23
 POINTS = 1000
 KERNELS = ("copy", "mat3", "quat_fast", "copy2", "complex")
@@ -65,7 +66,7 @@ class Dump(unittest.TestCase):
         table = subprocess.run(
             [BINARY, "kernels", "--json"], capture_output=True, text=True, timeout=60, check=True
         ).stdout
-        cls.bounds = {k["name"]: k["error_bound"] for k in json.loads(table)}
+        cls.table = {k["name"]: k for k in json.loads(table)}
 
     @classmethod
     def tearDownClass(cls):
@@ -75,8 +76,12 @@ class Dump(unittest.TestCase):
         folder = os.path.join(self.dir, f"gpu_{kernel}_{layout}_{POINTS}")
         return {
             name: np.load(os.path.join(folder, f"{name}.npy"))
-            for name in ("input", "output", "oracle", "rotation_xyzw", "params")
+            for name in ("input", "output", "oracle", "rotation_xyzw", "translation", "params")
         }
+
+    def translation(self, kernel, d):
+        """What the oracle adds: the case's translation, for a translating kernel only."""
+        return d["translation"] if self.table[kernel].get("translates") else np.zeros(3)
 
     def test_every_case_is_dumped_with_its_shapes(self):
         for kernel in KERNELS:
@@ -92,7 +97,8 @@ class Dump(unittest.TestCase):
                         (np.float32, np.float32, np.float64),
                     )
                     self.assertEqual(d["rotation_xyzw"].shape, (4,))
-                    self.assertEqual(d["params"].shape, (3, 4))
+                    self.assertEqual(d["translation"].shape, (3,))
+                    self.assertEqual(d["params"].shape, (4, 4))
                     self.assertAlmostEqual(
                         float(np.linalg.norm(d["rotation_xyzw"])), 1.0, places=12
                     )
@@ -111,8 +117,11 @@ class Dump(unittest.TestCase):
                         if kernel.startswith("copy")
                         else rotation_matrix(*d["rotation_xyzw"])
                     )
-                    expected = (v3 @ r.T)[:, :dim]
-                    scale = np.maximum(np.linalg.norm(v, axis=1), np.finfo(np.float64).tiny)
+                    t = 0 if kernel.startswith("copy") else self.translation(kernel, d)
+                    expected = (v3 @ r.T + t)[:, :dim]
+                    scale = np.maximum(
+                        np.linalg.norm(v, axis=1) + np.linalg.norm(t), np.finfo(np.float64).tiny
+                    )
                     err = np.abs(d["oracle"] - expected).max(axis=1) / scale
                     self.assertLess(float(err.max()), 1e-14)
 
@@ -122,12 +131,14 @@ class Dump(unittest.TestCase):
                 with self.subTest(kernel=kernel, layout=layout):
                     d = self.load(kernel, layout)
                     self.assertTrue(np.isfinite(d["output"]).all())  # no poison left
-                    norm = np.linalg.norm(d["input"].astype(np.float64), axis=1)
+                    norm = np.linalg.norm(d["input"].astype(np.float64), axis=1) + np.linalg.norm(
+                        self.translation(kernel, d)
+                    )
                     diff = np.abs(d["output"].astype(np.float64) - d["oracle"]).max(axis=1)
                     zero = norm == 0
                     self.assertTrue((diff[zero] == 0).all())
                     worst = float((diff[~zero] / (EPS * norm[~zero])).max())
-                    self.assertLessEqual(worst, self.bounds[kernel])
+                    self.assertLessEqual(worst, self.table[kernel]["error_bound"])
 
 
 if __name__ == "__main__":

@@ -11,7 +11,7 @@ import tempfile
 import unittest
 
 REPO = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-BINARY = sys.argv.pop(1) if len(sys.argv) > 1 else "build/release/src/rotbench"
+BINARY = sys.argv.pop(1) if len(sys.argv) > 1 else "build/release/rotbench"
 PNG_MAGIC = b"\x89PNG\r\n\x1a\n"
 
 

@@ -55,6 +55,8 @@ DEFAULT_CONTEXT = {
     "rotbench_lp_num_threads": "2",
     "rotbench_cpu_model": "Synthetic CPU @ 2.1GHz",
     "rotbench_isa": "avx512f",
+    "rotbench_ceilings": '{"3": "copy", "2": "copy2"}',
+    "rotbench_storage": "float32",
     "rotbench_compiler": "GCC 12.2.0",
     "rotbench_build_type": "Release",
     "rotbench_git_commit": "0123456789abcdef",

@@ -105,9 +105,15 @@ class Float16(unittest.TestCase):
         self.assertEqual(codegen.classify("vpextrw", "$1, %xmm4, %eax"), "other")
         self.assertEqual(codegen.classify("vcvtph2ps", "%xmm4, %ymm4"), "float16 conversion")
 
-    def test_float16_is_built_with_device_addresses_only(self):
+    def test_the_builds_asked_for_are_those_the_table_has(self):
+        built = [
+            ("device-address", "float32"),
+            ("descriptors", "float32"),
+            ("subgroup-uniform", "float32"),
+            ("device-address", "float16"),
+        ]
         self.assertEqual(
-            codegen.builds("device-address,descriptors", "float32,float16"),
+            codegen.builds(built, "device-address,descriptors", "float32,float16"),
             [
                 ("device-address", "float32"),
                 ("descriptors", "float32"),
@@ -115,7 +121,7 @@ class Float16(unittest.TestCase):
             ],
         )
         with self.assertRaises(codegen.rj.BadInput):
-            codegen.builds("device-address", "float8")
+            codegen.builds(built, "device-address", "float8")
 
 
 if __name__ == "__main__":

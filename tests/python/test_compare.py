@@ -207,7 +207,10 @@ class StorageFormats(CompareCase):
 
     def with_storage(self, doc, storage):
         other = copy.deepcopy(doc)
-        other["context"]["rotbench_variant"] = f"workgroup_size=layout-default storage={storage}"
+        if storage is None:
+            del other["context"]["rotbench_storage"]
+        else:
+            other["context"]["rotbench_storage"] = storage
         return other
 
     def test_float16_against_float32_is_bad_input(self):
@@ -216,9 +219,11 @@ class StorageFormats(CompareCase):
         fx.assert_bad_input(self, result, self.path("new.json"))
         self.assertIn("stores points as float16", result.stderr)
 
-    def test_a_run_without_storage_field_is_float32(self):
+    def test_a_run_without_its_storage_format_is_bad_input(self):
         doc, _ = fx.build(fx.suite(), seed=1)
-        self.assert_gate(self.compare(doc, self.with_storage(doc, "float32")), 0)
+        result = self.compare(doc, self.with_storage(doc, None))
+        fx.assert_bad_input(self, result, self.path("new.json"))
+        self.assertIn("no rotbench_storage", result.stderr)
 
 
 class Slowdowns(CompareCase):

@@ -1,4 +1,4 @@
-// Parsing of point counts and name lists given on the command line.
+// Parsing of the values given on the command line: point counts, numbers and name lists.
 #pragma once
 
 #include <cstddef>

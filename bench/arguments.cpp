@@ -1,4 +1,4 @@
-#include "cli/points.hpp"
+#include "arguments.hpp"
 
 #include <fnmatch.h>
 
@@ -7,7 +7,7 @@
 #include <cmath>
 #include <limits>
 
-#include "vk/error.hpp"
+#include "common/error.hpp"
 
 namespace rotbench {
 

@@ -11,13 +11,14 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
-#include "cli/points.hpp"
+#include "arguments.hpp"
+#include "catalogue/catalogue.hpp"
+#include "common/error.hpp"
 #include "instruction_count.hpp"
 #include "lecture/experiments.hpp"
 #include "math/rotation_input.hpp"
 #include "suite.hpp"
 #include "table_reporter.hpp"
-#include "vk/error.hpp"
 
 namespace rotbench {
 namespace {
@@ -79,6 +80,10 @@ int list_devices_command() {
 // Both tables as JSON: what docs/reference.md is generated from (bench/reference.py).
 int list_kernels_json() {
   nlohmann::json out = nlohmann::json::array();
+  nlohmann::json builds = nlohmann::json::array();
+  for (const PointBuild& b : kPointBuilds) {
+    builds.push_back({to_string(b.addressing), to_string(b.storage)});
+  }
   for (const Kernel& k : kernels()) {
     out.push_back({{"name", k.name},
                    {"table", "points"},
@@ -86,6 +91,11 @@ int list_kernels_json() {
                    {"dim", k.dim},
                    {"formula", k.formula},
                    {"glsl", k.glsl},
+                   {"shader", k.shader},
+                   {"defines", k.defines},
+                   {"translates", k.translates},
+                   {"diagnostic", k.diagnostic},
+                   {"builds", builds},
                    {"flops", k.flops_per_point},
                    {"error_bound", k.error_bound_eps},
                    {"error_bound_float16", k.error_bound_for(StorageFormat::float16)},
@@ -100,6 +110,9 @@ int list_kernels_json() {
                    {"group", k.group},
                    {"formula", k.formula},
                    {"glsl", k.glsl},
+                   {"shader", k.shader},
+                   {"defines", k.defines},
+                   {"euler_order", k.euler_order},
                    {"flops", k.flops},
                    {"error_bound", k.error_bound},
                    {"error_unit", k.error_unit},
@@ -107,6 +120,8 @@ int list_kernels_json() {
                    {"bound_on_mean", k.bound_on_mean},
                    {"precision", to_string(k.precision)},
                    {"scalars_in", k.in0 + k.in1},
+                   {"scalars_in0", k.in0},
+                   {"scalars_in1", k.in1},
                    {"scalars_out", k.out},
                    {"bytes_per_element", k.bytes_per_element()}});
   }
@@ -114,11 +129,29 @@ int list_kernels_json() {
   return 0;
 }
 
+// The kernels the reports and the gate measure, comma-separated, for scripts: every point kernel
+// but the diagnostic builds, or every catalogue kernel.
+int list_kernel_names(const std::string& table) {
+  std::string names;
+  const auto add = [&](std::string_view name) {
+    names += (names.empty() ? "" : ",") + std::string(name);
+  };
+  if (table == "points") {
+    for (const Kernel& k : kernels()) {
+      if (!k.diagnostic) add(k.name);
+    }
+  } else {
+    for (const RecordKernel& k : record_kernels()) add(k.name);
+  }
+  std::printf("%s\n", names.c_str());
+  return 0;
+}
+
 int list_kernels_command() {
-  std::printf("Uniform rotations of point arrays (bound in eps |v|):\n");
-  std::printf("%-14s %-3s %-6s %-9s %s\n", "kernel", "dim", "FLOPs", "bound", "formula");
+  std::printf("Point kernels: one transform of every point (bound in eps (|v| + |t|)):\n");
+  std::printf("%-18s %-3s %-6s %-9s %s\n", "kernel", "dim", "FLOPs", "bound", "formula");
   for (const Kernel& k : kernels()) {
-    std::printf("%-14s %-3d %-6d %-9.2f %s\n", std::string(k.name).c_str(), k.dim,
+    std::printf("%-18s %-3d %-6d %-9.2f %s\n", std::string(k.name).c_str(), k.dim,
                 k.flops_per_point, k.error_bound_eps, std::string(k.formula).c_str());
   }
   std::printf("\nThe lecture catalogue (per element; chains per step, fractals per iteration):\n");
@@ -306,8 +339,15 @@ int main_impl(int argc, char** argv) {
   app.add_subcommand("devices", "list Vulkan devices");
   CLI::App* kernels_cmd = app.add_subcommand("kernels", "list the kernel tables");
   bool kernels_json = false;
+  std::string kernels_names;
   kernels_cmd->add_flag("--json", kernels_json,
                         "as JSON (what docs/reference.md is generated from)");
+  kernels_cmd
+      ->add_option("--names", kernels_names,
+                   "only the names, comma-separated, of the point kernels the reports and the "
+                   "gate measure (points) or of the catalogue (records)")
+      ->check(CLI::IsMember({"points", "records"}))
+      ->excludes(kernels_cmd->get_option("--json"));
   CLI::App* lecture = app.add_subcommand(
       "lecture",
       "measure composition drift, interpolation paths and gimbal lock, render the fractals");
@@ -422,8 +462,10 @@ int main_impl(int argc, char** argv) {
   }
   f.repetitions_given = run->count("--repetitions") > 0;
   if (app.got_subcommand("devices")) return list_devices_command();
-  if (app.got_subcommand("kernels"))
+  if (app.got_subcommand("kernels")) {
+    if (!kernels_names.empty()) return list_kernel_names(kernels_names);
     return kernels_json ? list_kernels_json() : list_kernels_command();
+  }
   if (app.got_subcommand("lecture")) {
     const vk::Context context({lecture_device, lecture_validation});
     std::printf("rotbench: device %u: %s (%s)\n", context.info().index, context.info().name.c_str(),

@@ -1,0 +1,327 @@
+// Conversions between rotation representations: quaternion <-> matrix (Shepperd), Euler angles ->
+// matrix and quaternion in all 24 conventions, matrix and quaternion -> Euler angles with gimbal
+// lock flagged, axis-angle <-> quaternion. Each judged against GLM in double.
+#include <algorithm>
+#include <array>
+
+#include <glm/gtc/matrix_transform.hpp>
+
+#include "accuracy/error_stats.hpp"
+#include "catalogue/catalogue.hpp"
+#include "catalogue/groups.hpp"
+#include "catalogue/records.hpp"
+
+namespace rotbench::catalogue {
+
+RecordParams euler_params(const math::EulerOrder& order) {
+  const auto axes = order.intrinsic_axes();
+  RecordParams p{};
+  for (std::size_t k = 0; k < 3; ++k) p[k] = static_cast<float>(axes[k]);
+  return p;
+}
+
+glm::dmat3 euler_matrix(const std::array<int, 3>& axes, const glm::dvec3& t) {
+  glm::dmat4 m(1);
+  for (int k = 0; k < 3; ++k) {
+    glm::dvec3 axis(0);
+    axis[axes[static_cast<std::size_t>(k)]] = 1;
+    m = glm::rotate(m, t[k], axis);
+  }
+  return glm::dmat3(m);
+}
+
+namespace {
+
+constexpr std::string_view kGroup = "conversion";
+
+std::array<int, 3> axes_of(const RecordParams& p) {
+  return {static_cast<int>(p[0]), static_cast<int>(p[1]), static_cast<int>(p[2])};
+}
+int axis(const RecordParams& p, std::size_t k) { return static_cast<int>(p[k]); }
+
+// --- inputs ------------------------------------------------------------------------------------
+
+// Angles with the middle one at and near its gimbal-lock values (+-pi/2 for Tait-Bryan orders,
+// 0 and pi for proper Euler orders), then random; rounded to float.
+std::vector<glm::dvec3> euler_angles(std::size_t n, const std::array<int, 3>& axes,
+                                     std::uint64_t seed) {
+  const bool proper = axes[0] == axes[2];
+  const double lock = proper ? 0 : kPi / 2;
+  std::vector<glm::dvec3> out;
+  for (double offset : {0.0, 1e-8, -1e-6, 1e-4, -1e-2}) {
+    out.emplace_back(0.3, lock + std::abs(offset), -1.1);
+    out.emplace_back(-2.0, (proper ? kPi : -kPi / 2) - std::abs(offset), 0.7);
+  }
+  out.resize(std::min(n, out.size()));
+  Random random(seed);
+  while (out.size() < n) {
+    out.emplace_back(random.uniform(-kPi, kPi),
+                     proper ? random.uniform(0, kPi) : random.uniform(-kPi / 2, kPi / 2),
+                     random.uniform(-kPi, kPi));
+  }
+  for (glm::dvec3& t : out) t = glm::dvec3(glm::vec3(t));
+  return out;
+}
+
+Records matrix_inputs(std::size_t n, const RecordParams&, std::uint64_t seed) {
+  Records r;
+  r.count = n;
+  for (const glm::dquat& q : rotations(n, seed)) {
+    push(r.in0, glm::mat3_cast(q));
+    push_truth(r.truth, q);
+  }
+  return r;
+}
+
+Records euler_inputs(std::size_t n, const RecordParams& params, std::uint64_t seed) {
+  Records r;
+  r.count = n;
+  for (const glm::dvec3& t : euler_angles(n, axes_of(params), seed)) push(r.in0, {t.x, t.y, t.z});
+  return r;
+}
+
+// The rotations of Euler angles at and near gimbal lock, as a matrix or as a quaternion; the
+// truth is the exact rotation the rounded input was made from.
+template <bool Matrix>
+Records euler_rotation_inputs(std::size_t n, const RecordParams& params, std::uint64_t seed) {
+  Records r;
+  r.count = n;
+  for (const glm::dvec3& t : euler_angles(n, axes_of(params), seed)) {
+    const glm::dmat3 m = euler_matrix(axes_of(params), t);
+    const glm::dquat q = glm::quat_cast(m);
+    if constexpr (Matrix) {
+      push(r.in0, m);
+    } else {
+      push(r.in0, {q.x, q.y, q.z, q.w});
+    }
+    push_truth(r.truth, q);
+  }
+  return r;
+}
+
+Records axis_angle_inputs(std::size_t n, const RecordParams&, std::uint64_t seed) {
+  Records r;
+  r.count = n;
+  Random random(seed);
+  for (std::size_t i = 0; i < n; ++i) {
+    const glm::dvec3 k = random_axis(random);
+    const double t =
+        i < 4 ? std::array{0.0, kPi, -kPi, 2 * kPi}[i] : random.uniform(-2 * kPi, 2 * kPi);
+    push(r.in0, {k.x, k.y, k.z, t});
+    r.truth.insert(r.truth.end(), {k.x, k.y, k.z, t});
+  }
+  return r;
+}
+
+// --- oracles -----------------------------------------------------------------------------------
+
+double quat_to_mat3_error(const RecordParams&, const double*, const double*, const double* truth,
+                          const double* out) {
+  return max_abs_diff(mat3_at(out), glm::mat3_cast(quat_at(truth))) / kEps;
+}
+
+double mat3_to_quat_error(const RecordParams&, const double*, const double*, const double* truth,
+                          const double* out) {
+  return quat_distance_up_to_sign(quat_at(out), quat_at(truth)) / kEps;
+}
+
+double euler_to_mat3_error(const RecordParams& p, const double* in0, const double*, const double*,
+                           const double* out) {
+  return max_abs_diff(mat3_at(out), euler_matrix(axes_of(p), vec3_at(in0))) / kEps;
+}
+
+double euler_to_quat_error(const RecordParams& p, const double* in0, const double*, const double*,
+                           const double* out) {
+  return quat_distance_up_to_sign(quat_at(out),
+                                  glm::quat_cast(euler_matrix(axes_of(p), vec3_at(in0)))) /
+         kEps;
+}
+
+// Extracted angles are judged by their matrix (at gimbal lock they are not unique); the lock flag
+// must be 0 or 1 and the angles in their documented ranges.
+double euler_angles_error(const RecordParams& p, const double*, const double*, const double* truth,
+                          const double* out) {
+  const auto axes = axes_of(p);
+  const bool proper = axes[0] == axes[2];
+  const double slack = 1e-6;
+  const bool middle_ok =
+      proper ? (out[1] >= -slack && out[1] <= kPi + slack) : std::abs(out[1]) <= kPi / 2 + slack;
+  if ((out[3] != 0 && out[3] != 1) || !middle_ok || std::abs(out[0]) > kPi + slack ||
+      std::abs(out[2]) > kPi + slack) {
+    return kInf;
+  }
+  return max_abs_diff(euler_matrix(axes, vec3_at(out)), glm::mat3_cast(quat_at(truth))) / kEps;
+}
+
+double axis_angle_to_quat_error(const RecordParams&, const double*, const double*,
+                                const double* truth, const double* out) {
+  return quat_distance(quat_at(out), glm::angleAxis(truth[3], vec3_at(truth))) / kEps;
+}
+
+double quat_to_axis_angle_error(const RecordParams&, const double*, const double*,
+                                const double* truth, const double* out) {
+  const glm::dvec3 k = vec3_at(out);
+  if (std::abs(glm::length(k) - 1) > 1e-5 || out[3] < 0 || out[3] > kPi + 1e-6) return kInf;
+  return rotation_distance(glm::angleAxis(out[3], k), quat_at(truth)) / kEps;
+}
+
+// --- references --------------------------------------------------------------------------------
+
+void quat_to_mat3_ref(const RecordParams&, const double* in0, const double*, double* out) {
+  F::put(out, Lib{}.quat_to_mat3(F::v4(in0)));
+}
+void mat3_to_quat_ref(const RecordParams&, const double* in0, const double*, double* out) {
+  F::put(out, Lib{}.mat3_to_quat(F::m3(in0)));
+}
+void euler_to_mat3_ref(const RecordParams& p, const double* in0, const double*, double* out) {
+  F::put(out, Lib{}.euler_to_mat3(axis(p, 0), axis(p, 1), axis(p, 2), F::v3(in0)));
+}
+void euler_to_quat_ref(const RecordParams& p, const double* in0, const double*, double* out) {
+  F::put(out, Lib{}.euler_to_quat(axis(p, 0), axis(p, 1), axis(p, 2), F::v3(in0)));
+}
+void mat3_to_euler_ref(const RecordParams& p, const double* in0, const double*, double* out) {
+  F::put(out, Lib{}.mat3_to_euler(F::m3(in0), axis(p, 0), axis(p, 1), axis(p, 2)));
+}
+void axis_angle_to_quat_ref(const RecordParams&, const double* in0, const double*, double* out) {
+  F::put(out, Lib{}.axis_angle_to_quat(F::v4(in0)));
+}
+void quat_to_axis_angle_ref(const RecordParams&, const double* in0, const double*, double* out) {
+  F::put(out, Lib{}.quat_to_axis_angle(F::v4(in0)));
+}
+
+const RecordParams kXYZ = euler_params(*math::parse_euler_order("XYZ"));
+
+// Bounds, u = 2^-24: rounding a stored rotation to float moves its map by <= ~2u-4u (as in
+// kernels/point_kernels.cpp); sin/cos/atan2 of lavapipe and of the C library are not correctly
+// rounded, and GLSL leaves their accuracy to the device, so bounds with them are the measured
+// maximum over both lavapipes and the CPU with a margin, and say so.
+const std::array kKernels{
+    RecordKernel{.name = "quat_to_mat3",
+                 .group = kGroup,
+                 .formula = "R = I + 2w [u]x + 2 [u]x^2",
+                 .glsl = "quat_to_mat3",
+                 .shader = "quat_to_mat3.comp",
+                 .in0 = 4,
+                 .out = 9,
+                 .truth_size = 4,
+                 .flops = 30,
+                 .error_bound = 4.0,
+                 .error_unit = kEpsUnit,
+                 .error_bound_why = "each entry 1 - 2(y^2 + z^2) or 2(xy +- wz): <= 3u from the "
+                                    "products and sums, 4u from rounding q: 7u = 3.5 eps",
+                 .inputs = quat_inputs,
+                 .reference = quat_to_mat3_ref,
+                 .error = quat_to_mat3_error},
+    RecordKernel{.name = "mat3_to_quat",
+                 .group = kGroup,
+                 .formula = "Shepperd: largest of 4w^2 = 1 + tr R, 4x^2 = 1 + 2R_00 - tr R, ...",
+                 .glsl = "mat3_to_quat",
+                 .shader = "mat3_to_quat.comp",
+                 .in0 = 9,
+                 .out = 4,
+                 .truth_size = 4,
+                 .flops = 12,
+                 .error_bound = 4.0,
+                 .error_unit = kEpsUnit,
+                 .error_bound_why =
+                     "the largest component is >= 1/2: its square root errs by ~2u, each quotient "
+                     "by ~4u, plus the rounding of R (u per entry, halved by the square root): "
+                     "~7u = 3.5 eps",
+                 .inputs = matrix_inputs,
+                 .reference = mat3_to_quat_ref,
+                 .error = mat3_to_quat_error},
+    RecordKernel{.name = "euler_to_mat3",
+                 .group = kGroup,
+                 .formula = "R = R_a(t1) R_b(t2) R_c(t3)",
+                 .glsl = "euler_to_mat3",
+                 .shader = "euler_to_mat3.comp",
+                 .in0 = 3,
+                 .out = 9,
+                 .flops = 96,
+                 .error_bound = 6.0,
+                 .error_unit = kEpsUnit,
+                 .error_bound_why = "six sin/cos (1 ulp each) and two products of 3-term dot "
+                                    "products: ~10u, with margin for the trig functions",
+                 .default_params = kXYZ,
+                 .euler_order = true,
+                 .inputs = euler_inputs,
+                 .reference = euler_to_mat3_ref,
+                 .error = euler_to_mat3_error},
+    RecordKernel{.name = "euler_to_quat",
+                 .group = kGroup,
+                 .formula = "q = q_a(t1) q_b(t2) q_c(t3)",
+                 .glsl = "euler_to_quat",
+                 .shader = "euler_to_quat.comp",
+                 .in0 = 3,
+                 .out = 4,
+                 .flops = 68,
+                 .error_bound = 6.0,
+                 .error_unit = kEpsUnit,
+                 .error_bound_why = "six sin/cos of half angles (1 ulp each) and two Hamilton "
+                                    "products (4u each): ~12u",
+                 .default_params = kXYZ,
+                 .euler_order = true,
+                 .inputs = euler_inputs,
+                 .reference = euler_to_quat_ref,
+                 .error = euler_to_quat_error},
+    RecordKernel{.name = "mat3_to_euler",
+                 .group = kGroup,
+                 .formula = "Shepperd's q, then t2 = 2 atan2(|(c, d)|, |(a, b)|), t1, t3 = "
+                            "atan2(b, a) +- atan2(d, c)",
+                 .glsl = "mat3_to_euler",
+                 .shader = "mat3_to_euler.comp",
+                 .in0 = 9,
+                 .out = 4,
+                 .truth_size = 4,
+                 .flops = 37,
+                 .error_bound = 128.0,
+                 .error_unit = kEpsUnit,
+                 .error_bound_why =
+                     "judged as a matrix: Shepperd's 3.5 eps and three atan2 (the C library's to 2 "
+                     "eps, the device's measured to 28 eps each on lavapipe; Vulkan allows 4096 "
+                     "ulp); at a detected lock t3 := 0 drops a rotation of up to 2^-20 x 2 pi = 50 "
+                     "eps. Measured max: CPU 7, lavapipe 59",
+                 .default_params = kXYZ,
+                 .euler_order = true,
+                 .inputs = euler_rotation_inputs<true>,
+                 .reference = mat3_to_euler_ref,
+                 .error = euler_angles_error},
+    RecordKernel{.name = "axis_angle_to_quat",
+                 .group = kGroup,
+                 .formula = "q = (sin(t/2) k, cos(t/2))",
+                 .glsl = "axis_angle_to_quat",
+                 .shader = "axis_angle_to_quat.comp",
+                 .in0 = 4,
+                 .out = 4,
+                 .truth_size = 4,
+                 .flops = 6,
+                 .error_bound = 4.0,
+                 .error_unit = kEpsUnit,
+                 .error_bound_why = "rounding k and t (|t| <= 2 pi: 4u) and sin, cos (1 ulp each): "
+                                    "~6u = 3 eps",
+                 .inputs = axis_angle_inputs,
+                 .reference = axis_angle_to_quat_ref,
+                 .error = axis_angle_to_quat_error},
+    RecordKernel{.name = "quat_to_axis_angle",
+                 .group = kGroup,
+                 .formula = "t = 2 atan2(|u|, |w|), k = +-u / |u|",
+                 .glsl = "quat_to_axis_angle",
+                 .shader = "quat_to_axis_angle.comp",
+                 .in0 = 4,
+                 .out = 4,
+                 .truth_size = 4,
+                 .flops = 11,
+                 .error_bound = 32.0,
+                 .error_unit = kEpsRad,
+                 .error_bound_why = "judged as a rotation: rounding q, |u| and k (~6u) and atan2 "
+                                    "of t <= pi: " ROTBENCH_ATAN_ACCURACY,
+                 .inputs = quat_inputs,
+                 .reference = quat_to_axis_angle_ref,
+                 .error = quat_to_axis_angle_error},
+};
+
+}  // namespace
+
+std::span<const RecordKernel> conversion_kernels() { return kKernels; }
+
+}  // namespace rotbench::catalogue

@@ -1,0 +1,83 @@
+#include "catalogue/records.hpp"
+
+#include <algorithm>
+#include <array>
+
+#include "catalogue/catalogue.hpp"
+
+namespace rotbench::catalogue {
+
+void push(std::vector<double>& v, const glm::dmat3& m) {
+  push(v, {m[0][0], m[0][1], m[0][2], m[1][0], m[1][1], m[1][2], m[2][0], m[2][1], m[2][2]});
+}
+
+void push_truth(std::vector<double>& v, const glm::dquat& q) {
+  v.insert(v.end(), {q.x, q.y, q.z, q.w});
+}
+
+glm::dquat quat_at(const double* p) { return {p[3], p[0], p[1], p[2]}; }
+glm::dvec3 vec3_at(const double* p) { return {p[0], p[1], p[2]}; }
+glm::dmat3 mat3_at(const double* p) { return {vec3_at(p), vec3_at(p + 3), vec3_at(p + 6)}; }
+double to_float(double x) { return static_cast<double>(static_cast<float>(x)); }
+
+double max_abs_diff(const glm::dmat3& a, const glm::dmat3& b) {
+  double m = 0;
+  for (int c = 0; c < 3; ++c) {
+    for (int r = 0; r < 3; ++r) m = std::max(m, std::abs(a[c][r] - b[c][r]));
+  }
+  return m;
+}
+
+double quat_distance(const glm::dquat& q, const glm::dquat& p) {
+  return glm::length(glm::dvec4(q.x - p.x, q.y - p.y, q.z - p.z, q.w - p.w));
+}
+
+double quat_distance_up_to_sign(const glm::dquat& q, const glm::dquat& p) {
+  const glm::dvec4 a(q.x, q.y, q.z, q.w);
+  const glm::dvec4 b(p.x, p.y, p.z, p.w);
+  return std::min(glm::length(a - b), glm::length(a + b));
+}
+
+glm::dquat rotation_of_vector(const glm::dvec3& w) {
+  const double t = glm::length(w);
+  return t == 0 ? glm::dquat(1, 0, 0, 0) : glm::angleAxis(t, w / t);
+}
+
+glm::dvec3 random_axis(Random& random) {
+  const glm::dquat q = uniform_rotation(random);
+  return glm::normalize(glm::dvec3(q.x, q.y, q.z));
+}
+
+std::vector<glm::dquat> rotations(std::size_t n, std::uint64_t seed) {
+  const glm::dvec3 diagonal = glm::normalize(glm::dvec3(1, -2, 3));
+  std::vector<glm::dquat> out{glm::dquat(1, 0, 0, 0),         glm::dquat(0, 1, 0, 0),
+                              glm::dquat(0, 0, 1, 0),         glm::dquat(0, 0, 0, 1),
+                              glm::dquat(-0.0, 0.6, 0, 0.8),  glm::angleAxis(kPi, diagonal),
+                              glm::angleAxis(1e-6, diagonal), glm::angleAxis(kPi - 1e-6, diagonal),
+                              glm::dquat(-1, 0, 0, 0),        glm::angleAxis(2.0, diagonal) * -1.0};
+  out.resize(std::min(n, out.size()));
+  Random random(seed);
+  while (out.size() < n) out.push_back(uniform_rotation(random));
+  return out;
+}
+
+Records quat_inputs(std::size_t n, const RecordParams&, std::uint64_t seed) {
+  Records r;
+  r.count = n;
+  for (const glm::dquat& q : rotations(n, seed)) {
+    push(r.in0, {q.x, q.y, q.z, q.w});
+    push_truth(r.truth, q);
+  }
+  return r;
+}
+
+double rotation_distance(glm::dquat a, glm::dquat b) {
+  a = glm::normalize(a);
+  b = glm::normalize(b);
+  if (glm::dot(a, b) < 0) b = -b;
+  const glm::dvec4 u(a.x, a.y, a.z, a.w);
+  const glm::dvec4 v(b.x, b.y, b.z, b.w);
+  return 2 * std::atan2(glm::length(u - v), glm::length(u + v));
+}
+
+}  // namespace rotbench::catalogue

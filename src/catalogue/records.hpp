@@ -1,0 +1,93 @@
+// What the catalogue's group files share: moving records between double and the kernels' GLSL
+// types, writing inputs as the device reads them, the test rotations, and the distances the
+// oracles measure with. The oracles are written without the shaders/lib formula they check:
+// GLM's mat3_cast, quat_cast, angleAxis, rotate and orthonormalize in double, closed forms, or
+// long double where the kernel itself runs in double.
+#pragma once
+
+#include <cmath>
+#include <cstdint>
+#include <initializer_list>
+#include <limits>
+#include <numbers>
+#include <span>
+#include <string_view>
+#include <vector>
+
+#include <glm/glm.hpp>
+#include <glm/gtc/quaternion.hpp>
+
+#include "accuracy/inputs.hpp"
+#include "kernels/record_kernel.hpp"
+#include "math/glsl.hpp"
+
+namespace rotbench::catalogue {
+
+inline constexpr double kPi = std::numbers::pi;
+inline constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// The error units of the catalogue's bounds.
+inline constexpr std::string_view kEpsV = "eps |v|";
+inline constexpr std::string_view kEpsUnit = "eps";
+inline constexpr std::string_view kEpsRad = "eps rad";
+inline constexpr std::string_view kPerStep = "eps rad per step";
+inline constexpr std::string_view kMismatch = "fraction of pixels";
+
+// The accuracy of the device's atan, which several bounds inherit.
+#define ROTBENCH_ATAN_ACCURACY                                                                 \
+  "GLSL's atan is the device's: Vulkan allows 4096 ulp; lavapipe measured up to 29 eps (Mesa " \
+  "22.3.6 and 25.0.7 alike, 2^20 inputs), where the C library stays <= 2 eps"
+
+// How a rotation is stored (the per-point and chain kernels).
+enum class Storage : std::uint8_t { mat3, quat, axis_angle, euler_xyz, complex, mat2 };
+
+// Records in double -> the kernel's GLSL types in T, and back.
+template <typename T>
+struct Io {
+  using L = math::Glsl<T>;
+  static T s(const double* p) { return static_cast<T>(p[0]); }
+  static typename L::vec2 v2(const double* p) { return {s(p), s(p + 1)}; }
+  static typename L::vec3 v3(const double* p) { return {s(p), s(p + 1), s(p + 2)}; }
+  static typename L::vec4 v4(const double* p) { return {s(p), s(p + 1), s(p + 2), s(p + 3)}; }
+  static typename L::mat3 m3(const double* p) { return {v3(p), v3(p + 3), v3(p + 6)}; }
+  template <int N>
+  static void put(double* out, const glm::vec<N, T>& v) {
+    for (int k = 0; k < N; ++k) out[k] = static_cast<double>(v[k]);
+  }
+  static void put(double* out, const typename L::mat3& m) {
+    for (int c = 0; c < 3; ++c) put(out + std::ptrdiff_t{3} * c, m[c]);
+  }
+};
+using F = Io<float>;
+using Lib = math::Glsl<float>;
+
+// Appends values rounded to Real (a float kernel's input: the oracle sees what the device reads).
+template <typename Real = float>
+void push(std::vector<double>& v, std::initializer_list<double> values) {
+  for (double x : values) v.push_back(static_cast<double>(static_cast<Real>(x)));
+}
+void push(std::vector<double>& v, const glm::dmat3& m);  // column-major, rounded to float
+void push_truth(std::vector<double>& v, const glm::dquat& q);
+
+glm::dquat quat_at(const double* p);  // (x, y, z, w) -> GLM
+glm::dvec3 vec3_at(const double* p);
+glm::dmat3 mat3_at(const double* p);
+double to_float(double x);
+
+double max_abs_diff(const glm::dmat3& a, const glm::dmat3& b);
+// |q - p| for unit quaternions, and the same up to sign (q and -q are one rotation).
+double quat_distance(const glm::dquat& q, const glm::dquat& p);
+double quat_distance_up_to_sign(const glm::dquat& q, const glm::dquat& p);
+// GLM's angleAxis, with the identity for a zero angle (where the axis is arbitrary).
+glm::dquat rotation_of_vector(const glm::dvec3& w);
+
+// A uniformly random unit axis: the vector part of a uniform rotation, normalised.
+glm::dvec3 random_axis(Random& random);
+// n rotations: the hard cases (the identity, half turns about the axes with each of x, y, z the
+// largest component in turn, a half turn with w = -0.0, near-identity and near-half turns) first,
+// then uniformly random ones.
+std::vector<glm::dquat> rotations(std::size_t n, std::uint64_t seed);
+// Those rotations as unit quaternions (x, y, z, w) rounded to float, the truth in double.
+Records quat_inputs(std::size_t n, const RecordParams&, std::uint64_t seed);
+
+}  // namespace rotbench::catalogue

@@ -1,0 +1,269 @@
+// The point kernel table (kernel.hpp): each kernel's parameters (built in double, rounded once),
+// its float CPU reference (the shaders/lib formula through math/glsl.hpp) and its entry.
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "kernels/batch.hpp"
+#include "kernels/kernel.hpp"
+#include "kernels/spirv.hpp"
+#include "math/glsl.hpp"
+
+namespace rotbench {
+
+namespace {
+
+using Lib = math::Glsl<float>;
+
+glm::vec3 xyz(const glm::vec4& v) { return {v.x, v.y, v.z}; }
+glm::vec2 xy(const glm::vec3& v) { return {v.x, v.y}; }
+glm::vec3 from2(const glm::vec2& v) { return {v.x, v.y, 0.0F}; }
+
+// --- parameters: double -> float, rounded once -------------------------------------------
+
+PointParams no_params(const Transform&) { return {}; }
+
+PointParams matrix_params(const Transform& t) {
+  const glm::dmat3 m = glm::mat3_cast(t.rotation);
+  return {glm::vec4(glm::vec3(m[0]), 0), glm::vec4(glm::vec3(m[1]), 0),
+          glm::vec4(glm::vec3(m[2]), 0), glm::vec4(0)};
+}
+
+PointParams quaternion_params(const Transform& t) {
+  const glm::dquat& q = t.rotation;
+  return {glm::vec4(static_cast<float>(q.x), static_cast<float>(q.y), static_cast<float>(q.z),
+                    static_cast<float>(q.w)),
+          glm::vec4(0), glm::vec4(0), glm::vec4(0)};
+}
+
+// Axis k and angle t of q = cos(t/2) + sin(t/2) k, with cos t and sin t taken in double.
+PointParams axis_angle_params(const Transform& transform) {
+  const glm::dquat& q = transform.rotation;
+  const glm::dvec3 u{q.x, q.y, q.z};
+  const double s = glm::length(u);
+  const glm::dvec3 k = s > 0 ? u / s : glm::dvec3(1, 0, 0);
+  const double t = 2 * std::atan2(s, q.w);
+  return {glm::vec4(glm::vec3(k), static_cast<float>(std::cos(t))),
+          glm::vec4(static_cast<float>(std::sin(t)), 0, 0, 0), glm::vec4(0), glm::vec4(0)};
+}
+
+// The 2D kernels take rotations about z (math::rotation_about_z): t = 2 atan2(q.z, q.w).
+glm::dvec2 unit_complex(const glm::dquat& q) {
+  const double t = 2 * std::atan2(q.z, q.w);
+  return {std::cos(t), std::sin(t)};
+}
+
+PointParams matrix2_params(const Transform& t) {
+  const glm::dvec2 z = unit_complex(t.rotation);
+  return {glm::vec4(glm::dvec4(z.x, z.y, -z.y, z.x)), glm::vec4(0), glm::vec4(0), glm::vec4(0)};
+}
+
+PointParams complex_params(const Transform& t) {
+  const glm::dvec2 z = unit_complex(t.rotation);
+  return {glm::vec4(glm::dvec4(z.x, z.y, 0, 0)), glm::vec4(0), glm::vec4(0), glm::vec4(0)};
+}
+
+// --- float CPU references: the kernels' formulas ------------------------------------------
+
+glm::vec3 copy_reference(const PointParams&, const glm::vec3& v) { return v; }
+
+glm::vec3 matrix_reference(const PointParams& p, const glm::vec3& v) {
+  return glm::mat3(xyz(p[0]), xyz(p[1]), xyz(p[2])) * v;
+}
+
+glm::vec3 sandwich_reference(const PointParams& p, const glm::vec3& v) {
+  return Lib{}.quat_rotate_sandwich(p[0], v);
+}
+
+glm::vec3 fast_reference(const PointParams& p, const glm::vec3& v) {
+  return Lib{}.quat_rotate_fast(p[0], v);
+}
+
+glm::vec3 rodrigues_reference(const PointParams& p, const glm::vec3& v) {
+  return Lib{}.rodrigues_rotate(xyz(p[0]), p[0].w, p[1].x, v);
+}
+
+glm::vec3 matrix2_reference(const PointParams& p, const glm::vec3& v) {
+  return from2(glm::mat2(p[0].x, p[0].y, p[0].z, p[0].w) * xy(v));
+}
+
+glm::vec3 complex_reference(const PointParams& p, const glm::vec3& v) {
+  return from2(Lib{}.complex_multiply(glm::vec2(p[0].x, p[0].y), xy(v)));
+}
+
+constexpr std::string_view kNoArithmetic = "no arithmetic: the output is the input";
+constexpr std::string_view kFastBound =
+    "rounding q moves the map by <= 4u |v|; t errs by <= 4u |v|, w t and u x t add <= 6u |v|, "
+    "the two sums 2u |v|: 16u |v| = 8 eps |v|";
+
+// Error bounds, u = eps/2 = 2^-24 the unit roundoff. Rounding the parameters to float moves
+// each by at most u relatively; a length-n dot product in float errs by at most gamma_n ~ n u
+// times the sum of |terms| (Higham, Accuracy and Stability, 3.1). Bounds are first order in u.
+constexpr std::array kKernels{
+    Kernel{.name = "copy",
+           .formula = "v' = v",
+           .glsl = "-",
+           .shader = "copy.comp",
+           .defines = "POINT_DIM=3",
+           .error_bound_why = kNoArithmetic,
+           .params = no_params,
+           .reference = copy_reference,
+           .batch = apply_batch<copy_reference>},
+    Kernel{.name = "mat3",
+           .formula = "v' = R v",
+           .glsl = "mat3 * vec3",
+           .shader = "mat3.comp",
+           .flops_per_point = 15,
+           .error_bound_eps = 3.5,
+           .error_bound_why = "per row (gamma_3 + u) sum_j |R_ij||v_j| <= 4u |v|; over 3 rows "
+                              "4u || |R| ||_2 |v| <= 4u sqrt(3) |v| = 3.46 eps |v|",
+           .params = matrix_params,
+           .reference = matrix_reference,
+           .batch = apply_batch<matrix_reference>},
+    Kernel{.name = "quat_sandwich",
+           .formula = "v' = q (0, v) q*",
+           .glsl = "quat_rotate_sandwich",
+           .shader = "quat_sandwich.comp",
+           .flops_per_point = 56,
+           .error_bound_eps = 10.0,
+           .error_bound_why =
+               "each Hamilton product errs by <= (gamma_4 + ...) ~ 4u |p||q| per component, two "
+               "products and |q|^2 = 1 +- 2u from rounding q: ~20u |v| = 10 eps |v|",
+           .params = quaternion_params,
+           .reference = sandwich_reference,
+           .batch = apply_batch<sandwich_reference>},
+    Kernel{.name = "quat_fast",
+           .formula = "t = 2 u x v; v' = v + w t + u x t",
+           .glsl = "quat_rotate_fast",
+           .shader = "quat_fast.comp",
+           .flops_per_point = 30,
+           .error_bound_eps = 8.0,
+           .error_bound_why = kFastBound,
+           .params = quaternion_params,
+           .reference = fast_reference,
+           .batch = apply_batch<fast_reference>},
+    Kernel{.name = "quat_fast_precise",
+           .formula = "t = 2 u x v; v' = v + w t + u x t",
+           .glsl = "quat_rotate_fast",
+           .shader = "quat_fast.comp",
+           .defines = "ROTBENCH_PRECISE",
+           .flops_per_point = 30,
+           .error_bound_eps = 8.0,
+           .error_bound_why = "as quat_fast, evaluated as written (GLSL precise: no reassociation, "
+                              "no FMA)",
+           .params = quaternion_params,
+           .reference = fast_reference,
+           .batch = apply_batch<fast_reference>,
+           .diagnostic = true},
+    Kernel{.name = "axis_angle",
+           .formula = "v' = v cos t + (k x v) sin t + k (k.v)(1 - cos t)",
+           .glsl = "rodrigues_rotate",
+           .shader = "axis_angle.comp",
+           .flops_per_point = 31,
+           .error_bound_eps = 8.0,
+           .error_bound_why =
+               "rounding k, cos t, sin t moves the map by <= 5u |v|; the three terms err by <= "
+               "3u, 4u, 4u of |v| and their sums 2u |v|: 16u |v| = 8 eps |v|",
+           .params = axis_angle_params,
+           .reference = rodrigues_reference,
+           .batch = apply_batch<rodrigues_reference>},
+    Kernel{.name = "copy2",
+           .dim = 2,
+           .formula = "v' = v",
+           .glsl = "-",
+           .shader = "copy.comp",
+           .defines = "POINT_DIM=2",
+           .error_bound_why = kNoArithmetic,
+           .params = no_params,
+           .reference = copy_reference,
+           .batch = apply_batch<copy_reference>},
+    Kernel{.name = "mat2",
+           .dim = 2,
+           .formula = "v' = [c -s; s c] v",
+           .glsl = "mat2 * vec2",
+           .shader = "mat2.comp",
+           .flops_per_point = 6,
+           .error_bound_eps = 2.2,
+           .error_bound_why = "per row (gamma_2 + u)(|c||x| + |s||y|); over 2 rows 3u || |M| ||_2 "
+                              "|v| <= 3u sqrt(2) |v| = 2.12 eps |v|",
+           .params = matrix2_params,
+           .reference = matrix2_reference,
+           .batch = apply_batch<matrix2_reference>},
+    Kernel{.name = "complex",
+           .dim = 2,
+           .formula = "v' = (c + is)(x + iy) = (cx - sy) + (sx + cy)i",
+           .glsl = "complex_multiply",
+           .shader = "complex.comp",
+           .flops_per_point = 6,
+           .error_bound_eps = 2.2,
+           .error_bound_why = "the same products and sums as mat2: 2.12 eps |v|",
+           .params = complex_params,
+           .reference = complex_reference,
+           .batch = apply_batch<complex_reference>},
+};
+
+}  // namespace
+
+std::string_view to_string(Addressing addressing) {
+  switch (addressing) {
+    case Addressing::descriptors:
+      return "descriptors";
+    case Addressing::subgroup_uniform:
+      return "subgroup-uniform";
+    case Addressing::device_address:
+      break;
+  }
+  return "device-address";
+}
+
+std::optional<Addressing> parse_addressing(std::string_view name) {
+  for (Addressing a : kAddressings) {
+    if (to_string(a) == name) return a;
+  }
+  return std::nullopt;
+}
+
+bool is_built(Addressing addressing, StorageFormat storage) {
+  return std::ranges::any_of(kPointBuilds, [&](const PointBuild& b) {
+    return b.addressing == addressing && b.storage == storage;
+  });
+}
+
+// The build's SPIR-V is named after the kernel and, for the other builds, the addressing or the
+// storage format with '-' as '_' (cmake/Shaders.cmake: ROTBENCH_POINT_BUILDS).
+std::span<const std::uint32_t> Kernel::spirv(Addressing addressing, StorageFormat storage) const {
+  std::string build(name);
+  if (storage != StorageFormat::float32) {
+    build.append("_").append(to_string(storage));
+  } else if (addressing != Addressing::device_address) {
+    std::string a(to_string(addressing));
+    std::replace(a.begin(), a.end(), '-', '_');
+    build.append("_").append(a);
+  }
+  return spirv_named(build);
+}
+
+double Kernel::error_bound_for(StorageFormat format) const {
+  if (format == StorageFormat::float32 || is_copy()) return error_bound_eps;
+  constexpr double eps = 0x1p-23;
+  constexpr double ulp_over_value = 0x1p-10;  // a normal float16's ulp, relative
+  constexpr double subnormal_ulp = 0x1p-24;
+  const double b = error_bound_eps;
+  return b + ulp_over_value / eps * (1 + b * eps) +
+         std::sqrt(3.0) * subnormal_ulp / (eps * kFloat16MinLength);
+}
+
+std::span<const Kernel> kernels() { return kKernels; }
+
+const Kernel* find_kernel(std::string_view name) {
+  for (const Kernel& k : kKernels) {
+    if (k.name == name) return &k;
+  }
+  return nullptr;
+}
+
+const Kernel& ceiling_of(const Kernel& kernel) {
+  return *find_kernel(kernel.dim == 3 ? "copy" : "copy2");
+}
+
+}  // namespace rotbench
