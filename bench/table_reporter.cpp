@@ -139,7 +139,8 @@ void TableReporter::print_times() const {
   std::printf(
       "(median ms: device time from timestamp queries; e2e: host submit to fence; GB/s read + "
       "written; %% copy: of the copy kernel of the same family, layout and points in this run; "
-      "errors against the float64 oracle, in eps*|v|, or for record kernels in the unit "
+      "errors against the float64 oracle, in eps*(|v| + |t|), t the translation of mat4, or for "
+      "record kernels in the unit "
       "`rotbench kernels` gives)\n");
 }
 

@@ -18,6 +18,7 @@
 #define vec3 dvec3
 #define vec4 dvec4
 #define mat3 dmat3
+#define mat4 dmat4
 #else
 #define REAL_ALIGN 4
 #define real float

@@ -68,6 +68,14 @@ vec3 rodrigues_rotate(vec3 k, real c, real s, vec3 v) {
   return v * c + cross(k, v) * s + k * (dot(k, v) * (real(1) - c));
 }
 
+// The homogeneous transform graphics code applies to a point: v' = M (v, 1) for the 4x4 matrix
+// M = [R t; 0 1] of a rotation R and a translation t (column-major; its bottom row is not read).
+// 21 FLOPs as written: the three rows' 4-term dot products with (x, y, z, 1).
+vec3 mat4_transform_point(mat4 m, vec3 v) {
+  vec4 r = m * vec4(v, real(1));
+  return vec3(r.x, r.y, r.z);
+}
+
 // Complex product in rectangular form (lecture, "Complex Product—Rectangular Form"):
 //   (a + bi)(c + di) = (ac - bd) + (ad + bc)i.
 // 4 mul + 2 add; with a unit z = e^{it} it rotates w by t.

@@ -29,6 +29,13 @@ PointParams matrix_params(const Transform& t) {
           glm::vec4(glm::vec3(m[2]), 0), glm::vec4(0)};
 }
 
+// M = [R t; 0 1], column-major.
+PointParams affine_params(const Transform& t) {
+  PointParams p = matrix_params(t);
+  p[3] = glm::vec4(glm::vec3(t.translation), 1);
+  return p;
+}
+
 PointParams quaternion_params(const Transform& t) {
   const glm::dquat& q = t.rotation;
   return {glm::vec4(static_cast<float>(q.x), static_cast<float>(q.y), static_cast<float>(q.z),
@@ -69,6 +76,10 @@ glm::vec3 copy_reference(const PointParams&, const glm::vec3& v) { return v; }
 
 glm::vec3 matrix_reference(const PointParams& p, const glm::vec3& v) {
   return glm::mat3(xyz(p[0]), xyz(p[1]), xyz(p[2])) * v;
+}
+
+glm::vec3 affine_reference(const PointParams& p, const glm::vec3& v) {
+  return Lib{}.mat4_transform_point(glm::mat4(p[0], p[1], p[2], p[3]), v);
 }
 
 glm::vec3 sandwich_reference(const PointParams& p, const glm::vec3& v) {
@@ -120,6 +131,20 @@ constexpr std::array kKernels{
            .params = matrix_params,
            .reference = matrix_reference,
            .batch = apply_batch<matrix_reference>},
+    Kernel{.name = "mat4",
+           .formula = "v' = M (v, 1), M = [R t; 0 1]",
+           .glsl = "mat4_transform_point",
+           .shader = "mat4.comp",
+           .flops_per_point = 21,
+           .error_bound_eps = 4.5,
+           .error_bound_why =
+               "per row a 4-term dot product (gamma_4) of entries rounded to float (u): "
+               "5u (sum_j |R_ij||v_j| + |t_i|); over 3 rows 5u (sqrt(3) |v| + |t|) <= "
+               "5 sqrt(3) u (|v| + |t|) = 4.33 eps (|v| + |t|)",
+           .params = affine_params,
+           .reference = affine_reference,
+           .batch = apply_batch<affine_reference>,
+           .translates = true},
     Kernel{.name = "quat_sandwich",
            .formula = "v' = q (0, v) q*",
            .glsl = "quat_rotate_sandwich",

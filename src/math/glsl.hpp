@@ -21,6 +21,7 @@ struct Glsl {
   using vec4 = glm::vec<4, T>;
   using mat2 = glm::mat<2, 2, T>;
   using mat3 = glm::mat<3, 3, T>;
+  using mat4 = glm::mat<4, 4, T>;
 
   // GLSL's scalar built-ins. Members, so that they hide <cmath>'s double versions; the vector
   // built-ins (dot, cross, length, normalize) still resolve to GLM's by argument-dependent lookup.

@@ -1,6 +1,6 @@
 """`rotbench run --dump` end to end, with the validation layer on: every device case leaves its
 input, rotation, translation, output and float64 oracle as .npy files that agree with each other.
-The oracle is checked against the dumped rotation (and, for a translating kernel, translation)
+The oracle is checked against the dumped rotation (and, for the translating mat4, translation)
 applied here in numpy (an independent float64 transform), and the output against the oracle
 within the kernel's error bound from `rotbench kernels`, in eps (|v| + |t|).
 
@@ -18,7 +18,7 @@ import numpy as np
 BINARY = sys.argv.pop(1) if len(sys.argv) > 1 else "build/release/rotbench"
 EPS = 2.0**-23
 POINTS = 1000
-KERNELS = ("copy", "mat3", "quat_fast", "copy2", "complex")
+KERNELS = ("copy", "mat3", "mat4", "quat_fast", "copy2", "complex")
 LAYOUTS = ("padded", "soa")
 # The validation layer's own allocations outlive exit under LeakSanitizer (test_lecture.py).
 LAYER_ENV = dict(os.environ, ASAN_OPTIONS="detect_leaks=0")
@@ -139,6 +139,14 @@ class Dump(unittest.TestCase):
                     self.assertTrue((diff[zero] == 0).all())
                     worst = float((diff[~zero] / (EPS * norm[~zero])).max())
                     self.assertLessEqual(worst, self.table[kernel]["error_bound"])
+
+    def test_only_the_translating_kernel_translates(self):
+        # mat4's translation is nonzero (a seeded draw); its oracle moves the zero point there.
+        d = self.load("mat4", "padded")
+        self.assertGreater(float(np.linalg.norm(d["translation"])), 0.1)
+        zero = np.linalg.norm(d["input"].astype(np.float64), axis=1) == 0
+        self.assertTrue(zero.any())
+        np.testing.assert_allclose(d["oracle"][zero], np.tile(d["translation"], (zero.sum(), 1)))
 
 
 if __name__ == "__main__":
