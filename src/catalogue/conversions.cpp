@@ -182,6 +182,9 @@ void euler_to_quat_ref(const RecordParams& p, const double* in0, const double*, 
 void mat3_to_euler_ref(const RecordParams& p, const double* in0, const double*, double* out) {
   F::put(out, Lib{}.mat3_to_euler(F::m3(in0), axis(p, 0), axis(p, 1), axis(p, 2)));
 }
+void quat_to_euler_ref(const RecordParams& p, const double* in0, const double*, double* out) {
+  F::put(out, Lib{}.quat_to_euler(F::v4(in0), axis(p, 0), axis(p, 1), axis(p, 2)));
+}
 void axis_angle_to_quat_ref(const RecordParams&, const double* in0, const double*, double* out) {
   F::put(out, Lib{}.axis_angle_to_quat(F::v4(in0)));
 }
@@ -285,6 +288,28 @@ const std::array kKernels{
                  .euler_order = true,
                  .inputs = euler_rotation_inputs<true>,
                  .reference = mat3_to_euler_ref,
+                 .error = euler_angles_error},
+    RecordKernel{.name = "quat_to_euler",
+                 .group = kGroup,
+                 .formula = "t2 = 2 atan2(|(c, d)|, |(a, b)|), t1, t3 = atan2(b, a) +- atan2(d, c) "
+                            "of a permuted q (Bernardes and Viollet)",
+                 .glsl = "quat_to_euler",
+                 .shader = "quat_to_euler.comp",
+                 .in0 = 4,
+                 .out = 4,
+                 .truth_size = 4,
+                 .flops = 25,
+                 .error_bound = 128.0,
+                 .error_unit = kEpsUnit,
+                 .error_bound_why =
+                     "judged as a matrix: the rounding of q (2 eps) and three atan2 (the C "
+                     "library's to 2 eps, the device's measured to 28 eps each on lavapipe; "
+                     "Vulkan allows 4096 ulp); at a detected lock t3 := 0 drops a rotation of up "
+                     "to 2^-20 x 2 pi = 50 eps: mat3_to_euler's bound, without Shepperd's step",
+                 .default_params = kXYZ,
+                 .euler_order = true,
+                 .inputs = euler_rotation_inputs<false>,
+                 .reference = quat_to_euler_ref,
                  .error = euler_angles_error},
     RecordKernel{.name = "axis_angle_to_quat",
                  .group = kGroup,
