@@ -47,7 +47,12 @@ if ! git diff --quiet HEAD -- results/baseline/quick.json ||
 else
   base_src=$dir/baseline-${base_commit:0:12}
   # Where the baseline's build puts rotbench: the top of the build folder, or src/ in older trees.
-  base_binary() { ls "$base_src/build/rotbench" "$base_src/build/src/rotbench" 2>/dev/null | head -n 1; }
+  base_binary() {
+    local b
+    for b in "$base_src/build/rotbench" "$base_src/build/src/rotbench"; do
+      if [ -x "$b" ]; then echo "$b"; return; fi
+    done
+  }
   if [ -z "$(base_binary)" ]; then
     echo "ci-gate: building the baseline's commit ${base_commit:0:12} in $base_src" >&2
     rm -rf "$base_src" && mkdir -p "$base_src"
