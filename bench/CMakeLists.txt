@@ -12,3 +12,8 @@ add_executable(rotbench main.cpp)
 target_link_libraries(rotbench PRIVATE rotbench_suite CLI11::CLI11)
 # At the top of the build folder: build/release/rotbench.
 set_target_properties(rotbench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+
+# The worst cases of shaders/lib/trig.glsl over every float of its domain (docs/trig.md).
+add_executable(rotbench_trig_search trig_search.cpp)
+target_link_libraries(rotbench_trig_search PRIVATE rotbench_core CLI11::CLI11 Threads::Threads)
+set_target_properties(rotbench_trig_search PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

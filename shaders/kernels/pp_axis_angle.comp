@@ -6,7 +6,4 @@
 #include "records.glsl"
 
 // Rodrigues with k_i, t_i stored as (k, t) (16 bytes): cos and sin are evaluated per point.
-void process(uint i) {
-  vec4 aa = in1_vec4(i, 0u);
-  out3(i, rodrigues_rotate(vec3(aa.x, aa.y, aa.z), cos(aa.w), sin(aa.w), in0_vec3(i, 0u)));
-}
+void process(uint i) { out3(i, axis_angle_rotate(in1_vec4(i, 0u), in0_vec3(i, 0u))); }

@@ -57,11 +57,17 @@ vec4 mat3_to_quat(mat3 m) {
               (m[0][1] - m[1][0]) * s);
 }
 
+// v rotated by the angle t about the unit axis k, aa = vec4(k, t): Rodrigues (rotation.glsl)
+// with cos t and sin t evaluated here.
+vec3 axis_angle_rotate(vec4 aa, vec3 v) {
+  return rodrigues_rotate(vec3(aa.x, aa.y, aa.z), portable_cos(aa.w), portable_sin(aa.w), v);
+}
+
 // q = cos(t/2) + sin(t/2) k for the unit axis k and angle t: aa = vec4(k, t)
 // (lecture, "Rotation from Axis/Angle, Revisited").
 vec4 axis_angle_to_quat(vec4 aa) {
   real h = real(0.5) * aa.w;
-  return vec4(vec3(aa.x, aa.y, aa.z) * sin(h), cos(h));
+  return vec4(vec3(aa.x, aa.y, aa.z) * portable_sin(h), portable_cos(h));
 }
 
 // The inverse: vec4(k, t) with t in [0, pi] (q or -q, whichever has w >= 0), t = 2 atan2(|u|, w)
@@ -72,7 +78,7 @@ vec4 quat_to_axis_angle(vec4 q) {
   real w = p.w;
   real n = length(u);
   if (n == real(0)) return vec4(real(1), real(0), real(0), real(0));
-  return vec4(u / n, real(2) * atan(n, w));
+  return vec4(u / n, real(2) * portable_atan2(n, w));
 }
 
 // The rotation by t about coordinate axis `axis`, given c = cos t and s = sin t: the lecture's
@@ -90,14 +96,15 @@ mat3 axis_rotation(int axis, real c, real s) {
 
 // R = R_a(t1) R_b(t2) R_c(t3): 3 sin, 3 cos, two mat3 products (54 mul + 36 add).
 mat3 euler_to_mat3(int a, int b, int c, vec3 t) {
-  return axis_rotation(a, cos(t.x), sin(t.x)) * axis_rotation(b, cos(t.y), sin(t.y)) *
-         axis_rotation(c, cos(t.z), sin(t.z));
+  return axis_rotation(a, portable_cos(t.x), portable_sin(t.x)) *
+         axis_rotation(b, portable_cos(t.y), portable_sin(t.y)) *
+         axis_rotation(c, portable_cos(t.z), portable_sin(t.z));
 }
 
 // cos(t/2) + sin(t/2) e_axis.
 vec4 axis_quat(int axis, real t) {
-  vec4 q = vec4(real(0), real(0), real(0), cos(real(0.5) * t));
-  q[axis] = sin(real(0.5) * t);
+  vec4 q = vec4(real(0), real(0), real(0), portable_cos(real(0.5) * t));
+  q[axis] = portable_sin(real(0.5) * t);
   return q;
 }
 
@@ -143,9 +150,9 @@ vec4 quat_to_euler(vec4 q, int a, int b, int c) {
     qd = q[k] * sign - q[i];
   }
   real pi = real(3.14159265358979323846);
-  real middle = real(2) * atan(length(vec2(qc, qd)), length(vec2(qa, qb)));
-  real half_sum = atan(qb, qa);
-  real half_diff = atan(qd, qc);
+  real middle = real(2) * portable_atan2(length(vec2(qc, qd)), length(vec2(qa, qb)));
+  real half_sum = portable_atan2(qb, qa);
+  real half_diff = portable_atan2(qd, qc);
   real threshold = real(0.00000095367431640625);  // 2^-20
   real lock = real(0);
   real first = half_sum + half_diff;

@@ -2,7 +2,9 @@
 
 // The angle between unit 4-vectors p and q, 2 atan2(|p - q|, |p + q|): accurate to a few ulps at
 // every angle (Kahan), where acos(p.q) loses half the digits near 0 and pi.
-real quat_angle_between(vec4 p, vec4 q) { return real(2) * atan(length(p - q), length(p + q)); }
+real quat_angle_between(vec4 p, vec4 q) {
+  return real(2) * portable_atan2(length(p - q), length(p + q));
+}
 
 // The representative of q1 on q0's side of the sphere: q and -q are the same rotation, and the
 // shorter arc is the one with q0.q1 >= 0.
@@ -16,7 +18,7 @@ vec4 quat_slerp(vec4 q0, vec4 q1, real t) {
   vec4 q = quat_nearest(q0, q1);
   real p = quat_angle_between(q0, q);
   if (p < real(0.0009765625)) return normalize(q0 * (real(1) - t) + q * t);
-  return (q0 * sin((real(1) - t) * p) + q * sin(t * p)) / sin(p);
+  return (q0 * portable_sin((real(1) - t) * p) + q * portable_sin(t * p)) / portable_sin(p);
 }
 
 // NLERP: the chord between q0 and q1 (shorter arc), projected back onto the sphere. The path is

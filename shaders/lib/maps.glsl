@@ -16,8 +16,8 @@ vec4 so3_exp(vec3 w) {
     re = real(1) - tt * (real(1) / real(8) - tt / real(384));
     im = real(0.5) - tt * (real(1) / real(48) - tt / real(3840));
   } else {
-    re = cos(real(0.5) * t);
-    im = sin(real(0.5) * t) / t;
+    re = portable_cos(real(0.5) * t);
+    im = portable_sin(real(0.5) * t) / t;
   }
   return vec4(w * im, re);
 }
@@ -36,11 +36,11 @@ vec3 so3_log(vec4 q) {
     real xx = (n / w) * (n / w);
     f = (real(2) / w) * (real(1) - xx * (real(1) / real(3) - xx / real(5)));
   } else {
-    f = real(2) * atan(n, w) / n;
+    f = real(2) * portable_atan2(n, w) / n;
   }
   return u * f;
 }
 
 // SO(2): exp(i t) = cos t + i sin t; log z = atan2(im, re), in [-pi, pi].
-vec2 so2_exp(real t) { return vec2(cos(t), sin(t)); }
-real so2_log(vec2 z) { return atan(z.y, z.x); }
+vec2 so2_exp(real t) { return vec2(portable_cos(t), portable_sin(t)); }
+real so2_log(vec2 z) { return portable_atan2(z.y, z.x); }

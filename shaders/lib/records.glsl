@@ -29,8 +29,9 @@
 #endif
 #include "rotation.glsl"
 #include "composition.glsl"
-// GLSL has no double sin, cos or atan: the fp64 kernels are the ones that need none.
+// The fp64 kernels are the ones that need no sin, cos or atan2 (trig.glsl is float).
 #ifndef REAL_DOUBLE
+#include "trig.glsl"
 #include "conversions.glsl"
 #include "maps.glsl"
 #include "interpolation.glsl"

@@ -233,40 +233,44 @@ const std::array kKernels{
                  .inputs = matrix_inputs,
                  .reference = mat3_to_quat_ref,
                  .error = mat3_to_quat_error},
-    RecordKernel{.name = "euler_to_mat3",
-                 .group = kGroup,
-                 .formula = "R = R_a(t1) R_b(t2) R_c(t3)",
-                 .glsl = "euler_to_mat3",
-                 .shader = "euler_to_mat3.comp",
-                 .in0 = 3,
-                 .out = 9,
-                 .flops = 96,
-                 .error_bound = 6.0,
-                 .error_unit = kEpsUnit,
-                 .error_bound_why = "six sin/cos (1 ulp each) and two products of 3-term dot "
-                                    "products: ~10u, with margin for the trig functions",
-                 .default_params = kXYZ,
-                 .euler_order = true,
-                 .inputs = euler_inputs,
-                 .reference = euler_to_mat3_ref,
-                 .error = euler_to_mat3_error},
-    RecordKernel{.name = "euler_to_quat",
-                 .group = kGroup,
-                 .formula = "q = q_a(t1) q_b(t2) q_c(t3)",
-                 .glsl = "euler_to_quat",
-                 .shader = "euler_to_quat.comp",
-                 .in0 = 3,
-                 .out = 4,
-                 .flops = 68,
-                 .error_bound = 6.0,
-                 .error_unit = kEpsUnit,
-                 .error_bound_why = "six sin/cos of half angles (1 ulp each) and two Hamilton "
-                                    "products (4u each): ~12u",
-                 .default_params = kXYZ,
-                 .euler_order = true,
-                 .inputs = euler_inputs,
-                 .reference = euler_to_quat_ref,
-                 .error = euler_to_quat_error},
+    RecordKernel{
+        .name = "euler_to_mat3",
+        .group = kGroup,
+        .formula = "R = R_a(t1) R_b(t2) R_c(t3)",
+        .glsl = "euler_to_mat3",
+        .shader = "euler_to_mat3.comp",
+        .in0 = 3,
+        .out = 9,
+        .flops = 96,
+        .error_bound = 10.0,
+        .error_unit = kEpsUnit,
+        .error_bound_why =
+            "each entry a sum of products of three sin/cos (3 x 2.5u) and "
+            "two products of 3-term dot products (~10u): ~18u = 9 eps. " ROTBENCH_SINCOS_ACCURACY,
+        .default_params = kXYZ,
+        .euler_order = true,
+        .inputs = euler_inputs,
+        .reference = euler_to_mat3_ref,
+        .error = euler_to_mat3_error},
+    RecordKernel{
+        .name = "euler_to_quat",
+        .group = kGroup,
+        .formula = "q = q_a(t1) q_b(t2) q_c(t3)",
+        .glsl = "euler_to_quat",
+        .shader = "euler_to_quat.comp",
+        .in0 = 3,
+        .out = 4,
+        .flops = 68,
+        .error_bound = 10.0,
+        .error_unit = kEpsUnit,
+        .error_bound_why =
+            "three unit factors (cos, sin) of half angles (2.5u sqrt 2 each) "
+            "and two Hamilton products (4u each): ~19u = 9.5 eps. " ROTBENCH_SINCOS_ACCURACY,
+        .default_params = kXYZ,
+        .euler_order = true,
+        .inputs = euler_inputs,
+        .reference = euler_to_quat_ref,
+        .error = euler_to_quat_error},
     RecordKernel{.name = "mat3_to_euler",
                  .group = kGroup,
                  .formula = "Shepperd's q, then t2 = 2 atan2(|(c, d)|, |(a, b)|), t1, t3 = "
@@ -277,13 +281,12 @@ const std::array kKernels{
                  .out = 4,
                  .truth_size = 4,
                  .flops = 37,
-                 .error_bound = 128.0,
+                 .error_bound = 72.0,
                  .error_unit = kEpsUnit,
                  .error_bound_why =
-                     "judged as a matrix: Shepperd's 3.5 eps and three atan2 (the C library's to 2 "
-                     "eps, the device's measured to 28 eps each on lavapipe; Vulkan allows 4096 "
-                     "ulp); at a detected lock t3 := 0 drops a rotation of up to 2^-20 x 2 pi = 50 "
-                     "eps. Measured max: CPU 7, lavapipe 59",
+                     "judged as a matrix: Shepperd's 3.5 eps and three atan2 (4.25 eps each); at a "
+                     "detected lock t3 := 0 drops a rotation of up to 2^-20 x 2 pi = 50 eps: 66.25 "
+                     "eps. " ROTBENCH_ATAN_ACCURACY,
                  .default_params = kXYZ,
                  .euler_order = true,
                  .inputs = euler_rotation_inputs<true>,
@@ -299,13 +302,12 @@ const std::array kKernels{
                  .out = 4,
                  .truth_size = 4,
                  .flops = 25,
-                 .error_bound = 128.0,
+                 .error_bound = 72.0,
                  .error_unit = kEpsUnit,
                  .error_bound_why =
-                     "judged as a matrix: the rounding of q (2 eps) and three atan2 (the C "
-                     "library's to 2 eps, the device's measured to 28 eps each on lavapipe; "
-                     "Vulkan allows 4096 ulp); at a detected lock t3 := 0 drops a rotation of up "
-                     "to 2^-20 x 2 pi = 50 eps: mat3_to_euler's bound, without Shepperd's step",
+                     "judged as a matrix: the rounding of q (2 eps) and three atan2 (4.25 eps "
+                     "each); at a detected lock t3 := 0 drops a rotation of up to 2^-20 x 2 pi = "
+                     "50 eps: 64.75 eps, mat3_to_euler's bound. " ROTBENCH_ATAN_ACCURACY,
                  .default_params = kXYZ,
                  .euler_order = true,
                  .inputs = euler_rotation_inputs<false>,
@@ -322,8 +324,8 @@ const std::array kKernels{
                  .flops = 6,
                  .error_bound = 4.0,
                  .error_unit = kEpsUnit,
-                 .error_bound_why = "rounding k and t (|t| <= 2 pi: 4u) and sin, cos (1 ulp each): "
-                                    "~6u = 3 eps",
+                 .error_bound_why = "rounding k and t (|t| <= 2 pi: 4u) and sin, cos (2.5u each): "
+                                    "~7.5u = 3.75 eps. " ROTBENCH_SINCOS_ACCURACY,
                  .inputs = axis_angle_inputs,
                  .reference = axis_angle_to_quat_ref,
                  .error = axis_angle_to_quat_error},
@@ -336,10 +338,10 @@ const std::array kKernels{
                  .out = 4,
                  .truth_size = 4,
                  .flops = 11,
-                 .error_bound = 32.0,
+                 .error_bound = 12.0,
                  .error_unit = kEpsRad,
-                 .error_bound_why = "judged as a rotation: rounding q, |u| and k (~6u) and atan2 "
-                                    "of t <= pi: " ROTBENCH_ATAN_ACCURACY,
+                 .error_bound_why = "judged as a rotation: rounding q, |u| and k (~6u) and t = 2 "
+                                    "atan2 (<= 17u): ~23u = 11.5 eps. " ROTBENCH_ATAN_ACCURACY,
                  .inputs = quat_inputs,
                  .reference = quat_to_axis_angle_ref,
                  .error = quat_to_axis_angle_error},

@@ -140,24 +140,26 @@ void mat3_lerp_ref(const RecordParams&, const double* in0, const double* in1, do
 }
 
 const std::array kKernels{
-    RecordKernel{.name = "slerp",
-                 .group = kGroup,
-                 .formula = "(sin((1-t)p) q0 + sin(tp) q1) / sin p, p = angle(q0, +-q1)",
-                 .glsl = "quat_slerp",
-                 .shader = "slerp.comp",
-                 .in0 = 8,
-                 .in1 = 1,
-                 .out = 4,
-                 .flops = 55,
-                 .error_bound = 32.0,
-                 .error_unit = kEpsUnit,
-                 .error_bound_why =
-                     "three sines (1 ulp each), the weighted sum and division (~4u), the rounding "
-                     "of q0, q1 and t, and the angle p by Kahan's atan2 form, whose error moves "
-                     "the result by up to t times it: " ROTBENCH_ATAN_ACCURACY,
-                 .inputs = interpolation_inputs,
-                 .reference = slerp_ref,
-                 .error = slerp_error},
+    RecordKernel{
+        .name = "slerp",
+        .group = kGroup,
+        .formula = "(sin((1-t)p) q0 + sin(tp) q1) / sin p, p = angle(q0, +-q1)",
+        .glsl = "quat_slerp",
+        .shader = "slerp.comp",
+        .in0 = 8,
+        .in1 = 1,
+        .out = 4,
+        .flops = 55,
+        .error_bound = 16.0,
+        .error_unit = kEpsUnit,
+        .error_bound_why =
+            "three sines (1.4u relative each below pi/4, 2.5u above), the weighted sum and "
+            "division (~4u), the rounding of q0, q1 and t (~3u), and the angle p by "
+            "Kahan's atan2 form (2 x 8.5u), whose error moves the result by up to t times "
+            "it: ~32u = 16 eps. " ROTBENCH_ATAN_ACCURACY,
+        .inputs = interpolation_inputs,
+        .reference = slerp_ref,
+        .error = slerp_error},
     RecordKernel{.name = "nlerp",
                  .group = kGroup,
                  .formula = "normalize((1-t) q0 + t (+-q1))",
@@ -183,11 +185,11 @@ const std::array kKernels{
                  .in1 = 1,
                  .out = 4,
                  .flops = 77,
-                 .error_bound = 8.0,
+                 .error_bound = 12.0,
                  .error_unit = kEpsUnit,
                  .error_bound_why =
                      "against the same method in double: the lerp of angles (|e| <= pi: 3u "
-                     "relative to pi) and euler_to_quat (6 eps): ~8 eps. Its distance from the "
+                     "relative to pi) and euler_to_quat (10 eps): ~12 eps. Its distance from the "
                      "SLERP path is the method's, reported by `rotbench lecture`",
                  .inputs = euler_lerp_inputs,
                  .reference = euler_lerp_ref,

@@ -95,9 +95,7 @@ void pp_quat_ref(const RecordParams&, const double* in0, const double* in1, doub
   F::put(out, Lib{}.quat_rotate_fast(F::v4(in1), F::v3(in0)));
 }
 void pp_axis_angle_ref(const RecordParams&, const double* in0, const double* in1, double* out) {
-  const glm::vec4 aa = F::v4(in1);
-  F::put(out, Lib{}.rodrigues_rotate(glm::vec3(aa.x, aa.y, aa.z), std::cos(aa.w), std::sin(aa.w),
-                                     F::v3(in0)));
+  F::put(out, Lib{}.axis_angle_rotate(F::v4(in1), F::v3(in0)));
 }
 void pp_euler_ref(const RecordParams&, const double* in0, const double* in1, double* out) {
   F::put(out, Lib{}.euler_to_mat3(0, 1, 2, F::v3(in1)) * F::v3(in0));
@@ -144,23 +142,25 @@ const std::array kKernels{
                  .inputs = per_point_inputs<Storage::quat>,
                  .reference = pp_quat_ref,
                  .error = per_point_error},
-    RecordKernel{.name = "pp_axis_angle",
-                 .group = kGroup,
-                 .formula = "v'_i = Rodrigues(k_i, t_i) v_i",
-                 .glsl = "rodrigues_rotate",
-                 .shader = "pp_axis_angle.comp",
-                 .in0 = 3,
-                 .in1 = 4,
-                 .out = 3,
-                 .truth_size = 4,
-                 .flops = 33,
-                 .error_bound = 10.0,
-                 .error_unit = kEpsV,
-                 .error_bound_why = "axis_angle's 8 eps |v| with cos t, sin t evaluated per point "
-                                    "(measured <= 1 ulp each)",
-                 .inputs = per_point_inputs<Storage::axis_angle>,
-                 .reference = pp_axis_angle_ref,
-                 .error = per_point_error},
+    RecordKernel{
+        .name = "pp_axis_angle",
+        .group = kGroup,
+        .formula = "v'_i = Rodrigues(k_i, t_i) v_i",
+        .glsl = "rodrigues_rotate",
+        .shader = "pp_axis_angle.comp",
+        .in0 = 3,
+        .in1 = 4,
+        .out = 3,
+        .truth_size = 4,
+        .flops = 33,
+        .error_bound = 12.0,
+        .error_unit = kEpsV,
+        .error_bound_why =
+            "axis_angle's 8 eps |v| with cos t, sin t evaluated per point, "
+            "whose 2.5u each reach v through three terms: 11.75 eps |v|. " ROTBENCH_SINCOS_ACCURACY,
+        .inputs = per_point_inputs<Storage::axis_angle>,
+        .reference = pp_axis_angle_ref,
+        .error = per_point_error},
     RecordKernel{.name = "pp_euler",
                  .group = kGroup,
                  .formula = "v'_i = Rx(a_i) Ry(b_i) Rz(c_i) v_i",
@@ -171,12 +171,11 @@ const std::array kKernels{
                  .out = 3,
                  .truth_size = 4,
                  .flops = 111,
-                 .error_bound = 12.0,
+                 .error_bound = 15.0,
                  .error_unit = kEpsV,
                  .error_bound_why =
-                     "six sin/cos (1 ulp each), two matrix products (2 gamma_3 ~ 6u) "
-                     "and the product with v (4u sqrt 3): ~20u |v| with margin for "
-                     "the trig functions",
+                     "euler_to_mat3's entries (~18u) and the product with v (4u sqrt 3): "
+                     "~29u |v| = 14.5 eps |v|. " ROTBENCH_SINCOS_ACCURACY,
                  .inputs = per_point_inputs<Storage::euler_xyz>,
                  .reference = pp_euler_ref,
                  .error = per_point_error},

@@ -33,10 +33,13 @@ inline constexpr std::string_view kEpsRad = "eps rad";
 inline constexpr std::string_view kPerStep = "eps rad per step";
 inline constexpr std::string_view kMismatch = "fraction of pixels";
 
-// The accuracy of the device's atan, which several bounds inherit.
-#define ROTBENCH_ATAN_ACCURACY                                                                 \
-  "GLSL's atan is the device's: Vulkan allows 4096 ulp; lavapipe measured up to 29 eps (Mesa " \
-  "22.3.6 and 25.0.7 alike, 2^20 inputs), where the C library stays <= 2 eps"
+// The accuracy of shaders/lib/trig.glsl, which the bounds of every kernel with a sin, cos or
+// atan2 inherit (u = 2^-24 = eps/2; docs/trig.md): derived
+// from the Vulkan precision rules, so it holds on every conformant driver, contracted or not.
+#define ROTBENCH_SINCOS_ACCURACY "sin and cos <= 2.5u each (trig.glsl, on any conformant driver)"
+#define ROTBENCH_ATAN_ACCURACY                                                                \
+  "atan2 <= 4.5u + 1 ulp of its result, <= 8.5u = 4.25 eps for results <= pi (trig.glsl, on " \
+  "any conformant driver)"
 
 // How a rotation is stored (the per-point and chain kernels).
 enum class Storage : std::uint8_t { mat3, quat, axis_angle, euler_xyz, complex, mat2 };

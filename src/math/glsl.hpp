@@ -6,11 +6,27 @@
 // GLM's own mat3_cast in double (oracle.hpp).
 #pragma once
 
+#include <algorithm>
+#include <bit>
 #include <cmath>
+#include <type_traits>
 
 #include <glm/glm.hpp>
 
 namespace rotbench::math {
+
+// shaders/lib/trig.glsl, the float functions every kernel's sin, cos and atan2 are.
+struct PortableTrig {
+  using real = float;
+  static float floor(float x) { return std::floor(x); }
+  static float abs(float x) { return std::abs(x); }
+  static float min(float x, float y) { return std::min(x, y); }
+  static float max(float x, float y) { return std::max(x, y); }
+  static int floatBitsToInt(float x) { return std::bit_cast<int>(x); }
+  // NOLINTBEGIN: GLSL text, formatted and named as a shader.
+#include "trig.glsl"
+  // NOLINTEND
+};
 
 // GLSL built-ins (cross, dot, ...) resolve to GLM's by argument-dependent lookup.
 template <typename T>
@@ -25,11 +41,22 @@ struct Glsl {
 
   // GLSL's scalar built-ins. Members, so that they hide <cmath>'s double versions; the vector
   // built-ins (dot, cross, length, normalize) still resolve to GLM's by argument-dependent lookup.
-  static T sin(T x) { return std::sin(x); }
-  static T cos(T x) { return std::cos(x); }
   static T sqrt(T x) { return std::sqrt(x); }
   static T abs(T x) { return std::abs(x); }
-  static T atan(T y, T x) { return std::atan2(y, x); }
+  // The kernels' sin, cos and atan2: trig.glsl's in float; in double, the C library's, so that
+  // Glsl<double> is the formula with exact elementary functions.
+  static T portable_sin(T x) {
+    if constexpr (std::is_same_v<T, float>) return PortableTrig{}.portable_sin(x);
+    return std::sin(x);
+  }
+  static T portable_cos(T x) {
+    if constexpr (std::is_same_v<T, float>) return PortableTrig{}.portable_cos(x);
+    return std::cos(x);
+  }
+  static T portable_atan2(T y, T x) {
+    if constexpr (std::is_same_v<T, float>) return PortableTrig{}.portable_atan2(y, x);
+    return std::atan2(y, x);
+  }
 
   // NOLINTBEGIN: GLSL text, formatted and named as a shader.
 #include "composition.glsl"
