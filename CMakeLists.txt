@@ -28,10 +28,10 @@ if(ROTBENCH_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
-# The second lavapipe (Mesa from bookworm-backports), unpacked by scripts/setup.sh. Its ICD file
-# is added to the loader's driver list at start-up when present (src/vk/context.cpp).
-set(ROTBENCH_EXTRA_ICD "${CMAKE_SOURCE_DIR}/.deps/mesa-25.0.7/icd.json" CACHE FILEPATH
-    "Vulkan ICD manifest added beside the system drivers when it exists")
+# The other Vulkan implementations scripts/setup.sh unpacks, and how each runs
+# (src/vk/drivers.hpp); read at run time, so a build does not depend on them.
+set(ROTBENCH_DRIVERS "${CMAKE_SOURCE_DIR}/.deps/drivers.json" CACHE FILEPATH
+    "the list of unpacked Vulkan drivers (scripts/drivers.py)")
 
 # Every kernel's SPIR-V, from the kernel tables (cmake/Shaders.cmake reads their .name, .shader
 # and .defines fields): the point kernels in each of their builds, the lecture catalogue by group.

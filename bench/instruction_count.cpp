@@ -14,6 +14,7 @@
 #include <sstream>
 
 #include "common/error.hpp"
+#include "driver_process.hpp"
 
 namespace rotbench {
 
@@ -78,6 +79,26 @@ InstructionCount count_once(const std::string& name, const std::function<void()>
 // Whether the instrumentation was switched on since the last count.
 bool switched_on = false;
 
+// What ended a run under valgrind, from its log ("Process terminating with default action of
+// signal 4 (SIGILL)" and the line after it), or "" when it ended by itself.
+std::string termination(const std::filesystem::path& log) {
+  std::ifstream in(log);
+  std::string line, why;
+  bool next = false;
+  for (; std::getline(in, line);) {
+    const auto text = line.find("== ");
+    const std::string message = text == std::string::npos ? line : line.substr(text + 3);
+    if (message.starts_with("Process terminating")) {
+      why = message;
+      next = true;
+    } else if (next && !message.empty()) {
+      why += ": " + message;
+      next = false;
+    }
+  }
+  return why;
+}
+
 }  // namespace
 
 bool counting_instructions() {
@@ -130,12 +151,20 @@ int run_under_callgrind(const std::vector<std::string>& args) {
     throw Error(ExitCode::failure, "cannot create a directory for callgrind's dumps");
   }
   const std::filesystem::path dir = dir_template;
-  std::vector<std::string> command{
-      valgrind,           "-q",
-      "--tool=callgrind", "--instr-atstart=no",
-      "--cache-sim=yes",  "--callgrind-out-file=" + (dir / "callgrind.out").string()};
+  // valgrind's own messages go to a file: stderr stays the program's, and a failure under
+  // valgrind is told in one line (below).
+  const std::filesystem::path log = dir / "valgrind.log";
+  std::vector<std::string> command{valgrind,
+                                   "-q",
+                                   "--tool=callgrind",
+                                   "--instr-atstart=no",
+                                   "--cache-sim=yes",
+                                   "--log-file=" + log.string(),
+                                   "--callgrind-out-file=" + (dir / "callgrind.out").string()};
   command.insert(command.end(), kCacheModel.begin(), kCacheModel.end());
-  command.push_back(std::filesystem::read_symlink("/proc/self/exe"));
+  // In a driver's own process, valgrind runs that driver's loader, which runs this program.
+  const std::vector<std::string> self = self_command();
+  command.insert(command.end(), self.begin(), self.end());
   command.insert(command.end(), args.begin(), args.end());
   std::vector<char*> argv;
   argv.reserve(command.size() + 1);
@@ -159,10 +188,22 @@ int run_under_callgrind(const std::vector<std::string>& args) {
   int status = 0;
   while (spawned == 0 && waitpid(child, &status, 0) < 0 && errno == EINTR) {
   }
+  const std::string why = termination(log);
   std::error_code ignored;
   std::filesystem::remove_all(dir, ignored);
   if (spawned != 0) throw Error(ExitCode::failure, "cannot start '" + valgrind + "'");
-  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  if (WIFEXITED(status) && WEXITSTATUS(status) != 0 && why.empty()) return WEXITSTATUS(status);
+  if (!why.empty() || !WIFEXITED(status)) {
+    // A JIT that emits an instruction valgrind does not emulate (SwiftShader's Subzero) ends the
+    // process with SIGILL: the device's work cannot be counted on that driver.
+    throw Error(ExitCode::unsupported,
+                "--count-instructions: the run under valgrind ended: " +
+                    (why.empty() ? "signal " + std::to_string(WTERMSIG(status)) : why) +
+                    (why.find("SIGILL") != std::string::npos
+                         ? " (the driver's JIT code uses an instruction valgrind does not emulate)"
+                         : ""));
+  }
+  return 0;
 }
 
 }  // namespace rotbench

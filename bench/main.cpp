@@ -14,6 +14,7 @@
 #include "arguments.hpp"
 #include "catalogue/catalogue.hpp"
 #include "common/error.hpp"
+#include "driver_process.hpp"
 #include "instruction_count.hpp"
 #include "lecture/experiments.hpp"
 #include "math/rotation_input.hpp"
@@ -64,17 +65,53 @@ std::vector<std::string> kernel_names() {
   return names;
 }
 
-int list_devices_command() {
-  const auto devices = vk::list_devices();
-  if (devices.empty())
+// Every device of every driver, numbered as --device takes them; a driver that cannot be loaded
+// is named on stderr. --json: this process's devices, for the process that started it
+// (driver_process.cpp).
+int list_devices_command(bool json) {
+  const DeviceList list = all_devices();
+  if (json) {
+    std::vector<vk::DeviceInfo> infos;
+    for (const Device& d : list.devices) infos.push_back(d.info);
+    std::printf("%s\n", devices_json(infos).c_str());
+    return 0;
+  }
+  for (const std::string& line : list.unavailable)
+    std::fprintf(stderr, "rotbench: %s\n", line.c_str());
+  if (list.devices.empty())
     throw Error(ExitCode::unsupported, "no Vulkan device found (is an ICD installed?)");
-  std::printf("%-3s %-10s %-36s %-10s %-10s %s\n", "#", "type", "name", "api", "driver",
-              "driver info");
-  for (const vk::DeviceInfo& d : devices) {
-    std::printf("%-3u %-10s %-36s %-10s %-10s %s\n", d.index, d.type.c_str(), d.name.c_str(),
-                d.api_version.c_str(), d.driver_name.c_str(), d.driver_info.c_str());
+  std::printf("%-3s %-10s %-36s %-10s %-18s %-40s %s\n", "#", "type", "name", "api", "driver",
+              "driver info", "runs");
+  for (const Device& device : list.devices) {
+    const vk::DeviceInfo& d = device.info;
+    const std::string runs =
+        device.driver ? "under " + device.driver->name + "'s loader" : "in this process";
+    std::printf("%-3u %-10s %-36s %-10s %-18s %-40s %s\n", d.index, d.type.c_str(), d.name.c_str(),
+                d.api_version.c_str(), d.driver_name.c_str(),
+                d.driver_info.empty() ? "-" : d.driver_info.c_str(), runs.c_str());
   }
   return 0;
+}
+
+// The device a command runs on, chosen among every driver's: when its driver needs a process of
+// its own, the command goes on there and this does not return. Returns the device's index in this
+// process, for vk::ContextOptions; in a driver's own process, the device it was started for.
+std::string device_in_this_process(const std::string& wanted,
+                                   const std::vector<std::string>& argv) {
+  if (vk::this_process_driver()) return wanted;
+  const DeviceList list = all_devices();
+  const Device& device = [&]() -> const Device& {
+    try {
+      return choose(list, wanted);
+    } catch (const Error&) {
+      for (const std::string& line : list.unavailable) {
+        std::fprintf(stderr, "rotbench: %s\n", line.c_str());
+      }
+      throw;
+    }
+  }();
+  if (device.driver) exec_for_device(device, {argv.begin() + 1, argv.end()});
+  return std::to_string(device.local_index);
 }
 
 // Both tables as JSON: what docs/reference.md is generated from (bench/reference.py).
@@ -175,7 +212,9 @@ glm::dquat parse_rotation(const std::string& text) {
   const double norm = glm::length(q);
   if (!(norm > 1e-150))
     throw Error(ExitCode::usage, "--rotation '" + text + "': zero-length quaternion");
-  if (std::abs(norm - 1) > 1e-9) {
+  // A driver's own process (vk::this_process_driver) parses the same arguments again: the process
+  // that started it has warned.
+  if (std::abs(norm - 1) > 1e-9 && !vk::this_process_driver()) {
     std::fprintf(stderr, "rotbench: warning: --rotation has norm %.17g; normalised\n", norm);
   }
   return q / norm;
@@ -196,7 +235,6 @@ void check_writable(const std::filesystem::path& path) {
 int run_command(const RunFlags& f, const std::vector<std::string>& passthrough,
                 const std::vector<std::string>& argv) {
   SuiteOptions options;
-  options.context = {f.device, f.validation};
   // Each kernel brings its copy ceiling: every "% of copy" is measured in the same run.
   for (const std::string& name : match_names(f.kernels, kernel_names(), "kernel")) {
     if (const RecordKernel* r = find_record_kernel(name)) {
@@ -255,6 +293,7 @@ int run_command(const RunFlags& f, const std::vector<std::string>& passthrough,
     }
   }
   if (!f.json.empty()) check_writable(f.json);
+  options.context = {device_in_this_process(f.device, argv), f.validation};
   if (f.count_instructions && !counting_instructions()) {
     // The counts are of CPU instructions: only a CPU implementation's work is one.
     const vk::Context device(options.context);
@@ -267,8 +306,9 @@ int run_command(const RunFlags& f, const std::vector<std::string>& passthrough,
   }
 
   Suite suite(options);
-  std::printf("rotbench: device %u: %s (%s, Vulkan %s)%s\n", suite.device().index,
-              suite.device().name.c_str(), suite.device().driver_info.c_str(),
+  std::printf("rotbench: device %s (%s, Vulkan %s)%s\n", suite.device().name.c_str(),
+              suite.device().driver_info.empty() ? suite.device().driver_name.c_str()
+                                                 : suite.device().driver_info.c_str(),
               suite.device().api_version.c_str(), f.validation ? ", validation on" : "");
   suite.register_benchmarks();
   std::string command = argv[0];
@@ -336,7 +376,10 @@ std::vector<std::string> names_of(const Values& values) {
 int main_impl(int argc, char** argv) {
   CLI::App app{"rotbench: rotations on Vulkan compute, measured against native CPU references"};
   app.require_subcommand(1);
-  app.add_subcommand("devices", "list Vulkan devices");
+  CLI::App* devices_cmd = app.add_subcommand(
+      "devices", "list the Vulkan devices of every driver rotbench can run (.deps/drivers.json)");
+  bool devices_as_json = false;
+  devices_cmd->add_flag("--json", devices_as_json, "as JSON");
   CLI::App* kernels_cmd = app.add_subcommand("kernels", "list the kernel tables");
   bool kernels_json = false;
   std::string kernels_names;
@@ -461,14 +504,15 @@ int main_impl(int argc, char** argv) {
     return static_cast<int>(ExitCode::usage);
   }
   f.repetitions_given = run->count("--repetitions") > 0;
-  if (app.got_subcommand("devices")) return list_devices_command();
+  if (app.got_subcommand("devices")) return list_devices_command(devices_as_json);
   if (app.got_subcommand("kernels")) {
     if (!kernels_names.empty()) return list_kernel_names(kernels_names);
     return kernels_json ? list_kernels_json() : list_kernels_command();
   }
   if (app.got_subcommand("lecture")) {
-    const vk::Context context({lecture_device, lecture_validation});
-    std::printf("rotbench: device %u: %s (%s)\n", context.info().index, context.info().name.c_str(),
+    const vk::Context context(
+        {device_in_this_process(lecture_device, {argv, argv + argc}), lecture_validation});
+    std::printf("rotbench: device %s (%s)\n", context.info().name.c_str(),
                 context.info().driver_info.c_str());
     lecture::run_all(context, {lecture_out, lecture_quick, lecture_seed});
     std::printf("rotbench: wrote %s/lecture.json, mandelbrot.png, julia.png\n",

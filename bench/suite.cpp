@@ -177,7 +177,7 @@ Suite::Suite(SuiteOptions options) : options_(std::move(options)), context_(opti
   // The point kernels' build, refused before any case runs (record kernels ignore it).
   for (bool planar : {false, true}) {
     if (options_.kernels.empty()) break;
-    const RunOptions run = resolve_variant(options_.run, planar);
+    const RunOptions run = resolve_variant(options_.run, context_.info(), planar);
     check_build(context_.info(), run);
   }
 }

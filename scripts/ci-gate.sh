@@ -14,6 +14,7 @@
 # scripts/measure-gate.sh).
 #   GATE_ROUNDS  timed processes per side (default 4)
 #   GATE_DIR     where the runs and the baseline's build go (default build/gate)
+#   GATE_DEVICE  the device both sides run on (default Mesa 25.0.7)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 export XDG_RUNTIME_DIR=${XDG_RUNTIME_DIR:-/tmp}
@@ -60,6 +61,7 @@ else
     # The archive has no history: keep git from finding this clone's around it.
     GIT_CEILING_DIRECTORIES=$PWD/$dir cmake -S "$base_src" -B "$base_src/build" -G Ninja \
       -DCMAKE_BUILD_TYPE=Release -DROTBENCH_GIT_COMMIT="${base_commit:0:12}" \
+      -DROTBENCH_DRIVERS="$PWD/.deps/drivers.json" \
       -DROTBENCH_EXTRA_ICD="$PWD/.deps/mesa-25.0.7/icd.json" >/dev/null
     GIT_CEILING_DIRECTORIES=$PWD/$dir cmake --build "$base_src/build" --target rotbench >/dev/null
   fi

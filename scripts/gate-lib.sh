@@ -16,8 +16,12 @@ gate_kernels() {
   (IFS=,; echo "${kept[*]}")
 }
 
-# gate_suite KERNELS: the quick suite's arguments.
-gate_suite_of() { gate_suite=(run --quick --no-cpu --kernels "$1"); }
+# gate_suite KERNELS: the quick suite's arguments, on GATE_DEVICE (default Mesa 25.0.7: both
+# sides must run the same driver, and the newest lavapipes need a process of their own, which
+# valgrind follows but older baselines cannot start).
+gate_suite_of() {
+  gate_suite=(run --quick --no-cpu --device "${GATE_DEVICE:-Mesa 25.0.7}" --kernels "$1")
+}
 
 # gate_count NAME BINARY [rotbench flags]: callgrind's counts (<name>-counts.json) and the static
 # counts of the native JIT code (<name>-jit.json) of the quick suite. Neither depends on what

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Installs what rotbench needs on Debian 12, idempotently: Debian packages (skipped when
-# present), and Mesa 25.0.7's lavapipe from bookworm-backports unpacked into .deps/ beside the
-# system's Mesa 22.3.6, with its own ICD manifest (src/vk/context.cpp adds it to the loader).
+# present), and four more CPU Vulkan implementations unpacked into .deps/ beside the system's
+# Mesa 22.3.6 (Mesa 25.0.7, 26.1.6 and 26.2.6's lavapipe, and SwiftShader), listed in
+# .deps/drivers.json.
 # --lint also installs clang-format, clang-tidy, black and flake8 (scripts/lint.sh).
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -49,27 +50,55 @@ if [ -z "$uri" ]; then
   exit 1
 fi
 
-# The second lavapipe: downloaded as a .deb with a private apt state (the system's sources are
-# not changed), unpacked with dpkg -x into .deps/, never installed.
-mesa_version=25.0.7-2~bpo12+1
-mesa_dir=.deps/mesa-25.0.7
-if [ ! -f "$mesa_dir/icd.json" ]; then
+# The other Vulkan implementations, beside the system's Mesa 22.3.6: each unpacked into
+# .deps/<name>/root with its own ICD manifest, all listed in .deps/drivers.json, which rotbench reads
+# (src/vk/drivers.cpp). Nothing is installed: the .debs come from a private apt state whose sources
+# line reuses the system's URI, and are unpacked with dpkg-deb -x. A driver built against a newer C
+# library than bookworm's also brings its dependency closure, and runs in a process of its own
+# under the dynamic loader of that closure (ld-linux-x86-64.so.2 --library-path ...). One that
+# cannot be fetched is named in one line, and the others are still set up.
+fetched=()
+fetch() {  # DIR "SUITES" PACKAGE[=VERSION] CLOSURE(0|1); SUITES "system": the system's sources
+  local dir=$1 suites=$2 package=$3 closure=$4
+  [ -f "$dir/.complete" ] && return 0
+  local state
   state=$(mktemp -d)
-  trap 'rm -rf "$state"' EXIT
-  mkdir -p "$state/lists/partial" "$mesa_dir"
-  echo "deb $uri bookworm-backports main" > "$state/sources.list"
-  apt_opts=(-o "Dir::Etc::SourceList=$state/sources.list" -o Dir::Etc::SourceParts=/dev/null
-            -o "Dir::State::Lists=$state/lists" -o Debug::NoLocking=1)
-  if apt-get "${apt_opts[@]}" update -qq 2>/dev/null &&
-     (cd "$state" && apt-get "${apt_opts[@]}" download -qq "mesa-vulkan-drivers=$mesa_version" 2>/dev/null); then
-    dpkg -x "$state"/mesa-vulkan-drivers_*.deb "$mesa_dir/root"
-    lib="$PWD/$mesa_dir/root/usr/lib/x86_64-linux-gnu/libvulkan_lvp.so"
-    api=$(sed -n 's/.*"api_version": *"\([^"]*\)".*/\1/p' "$mesa_dir/root/usr/share/vulkan/icd.d/lvp_icd.json")
-    printf '{\n  "file_format_version": "1.0.0",\n  "ICD": {"library_path": "%s", "api_version": "%s"}\n}\n' \
-      "$lib" "$api" > "$mesa_dir/icd.json.tmp"
-    mv "$mesa_dir/icd.json.tmp" "$mesa_dir/icd.json"
-    echo "setup: Mesa $mesa_version lavapipe in $mesa_dir" >&2
-  else
-    echo "setup: bookworm-backports unreachable; only the system lavapipe (Mesa 22.3.6) is available" >&2
+  mkdir -p "$state/lists/partial" "$state/debs"
+  local opts=()
+  if [ "$suites" != system ]; then
+    for suite in $suites; do echo "deb $uri $suite main"; done > "$state/sources.list"
+    # The last suite is preferred (a backport over its release), for the closure too.
+    opts=(-o "Dir::Etc::SourceList=$state/sources.list" -o Dir::Etc::SourceParts=/dev/null
+          -o "Dir::State::Lists=$state/lists" -o Debug::NoLocking=1
+          -o "APT::Default-Release=${suites##* }")
+    if ! apt-get "${opts[@]}" update -qq 2>"$state/err"; then
+      echo "setup: $dir: cannot read the suites $suites: $(tail -n 1 "$state/err")" >&2
+      rm -rf "$state"; return 1
+    fi
   fi
-fi
+  local names=("$package")
+  if [ "$closure" = 1 ]; then
+    mapfile -t names < <(apt-cache "${opts[@]}" depends --recurse --no-recommends --no-suggests \
+      --no-conflicts --no-breaks --no-replaces --no-enhances "${package%%=*}" |
+      grep -v '^[ <]' | sort -u | sed "s/^${package%%=*}\$/$package/")
+  fi
+  if ! (cd "$state/debs" && apt-get "${opts[@]}" download -qq "${names[@]}") 2>"$state/err"; then
+    echo "setup: $dir: cannot download $package: $(tail -n 1 "$state/err")" >&2
+    rm -rf "$state"; return 1
+  fi
+  rm -rf "$dir" && mkdir -p "$dir/root"
+  for deb in "$state"/debs/*.deb; do dpkg-deb -x "$deb" "$dir/root"; done
+  dpkg-deb -f "$state/debs/${package%%=*}_"*.deb Version > "$dir/version"
+  rm -rf "$state"
+  touch "$dir/.complete"
+  fetched+=("$dir")
+}
+start=$SECONDS
+fetch .deps/mesa-25.0.7 "bookworm-backports" "mesa-vulkan-drivers=25.0.7-2~bpo12+1" 0 || true
+fetch .deps/mesa-26.1.6 "trixie trixie-backports" "mesa-vulkan-drivers=26.1.6-1~bpo13+1" 1 || true
+fetch .deps/mesa-26.2.6 "sid" "mesa-vulkan-drivers=26.2.6-1" 1 || true
+# SwiftShader, Google's CPU Vulkan implementation, as Debian's Chromium ships it.
+fetch .deps/swiftshader system chromium-common 0 || true
+/usr/bin/python3 scripts/drivers.py .deps
+[ ${#fetched[@]} -gt 0 ] && echo "setup: fetched ${fetched[*]} in $((SECONDS - start)) s" >&2
+exit 0

@@ -32,6 +32,7 @@ add_library(rotbench_core STATIC
   vk/buffer.cpp
   vk/context.cpp
   vk/device_array.cpp
+  vk/drivers.cpp
   vk/pipeline.cpp)
 add_dependencies(rotbench_core rotbench_shaders)
 target_include_directories(rotbench_core PUBLIC
@@ -40,5 +41,5 @@ target_include_directories(rotbench_core PUBLIC
   ${CMAKE_BINARY_DIR}/generated)
 target_compile_definitions(rotbench_core PUBLIC
   GLM_FORCE_XYZW_ONLY
-  ROTBENCH_EXTRA_ICD="${ROTBENCH_EXTRA_ICD}")
+  ROTBENCH_DRIVERS="${ROTBENCH_DRIVERS}")
 target_link_libraries(rotbench_core PUBLIC Vulkan::Vulkan glm::glm nlohmann_json::nlohmann_json)

@@ -12,8 +12,18 @@ if(ROTBENCH_SANITIZE)
   target_compile_definitions(rotbench_gpu_tests PRIVATE ROTBENCH_SANITIZED)
 endif()
 target_link_libraries(rotbench_gpu_tests PRIVATE rotbench_core GTest::gtest_main)
+include(DriverTests.cmake)
+rotbench_in_process_lavapipes(ROTBENCH_TEST_ICDS)
+# The binary sets VK_DRIVER_FILES to these unless its environment names drivers (a one-entry
+# ENVIRONMENT: gtest_discover_tests splits a longer one's entries into properties).
+target_compile_definitions(rotbench_gpu_tests PRIVATE
+                           ROTBENCH_TEST_DRIVER_FILES="${ROTBENCH_TEST_ICDS}")
 gtest_discover_tests(rotbench_gpu_tests DISCOVERY_TIMEOUT 120
-                     PROPERTIES ENVIRONMENT "ROTBENCH_VALIDATION=1;XDG_RUNTIME_DIR=/tmp" TIMEOUT 900)
+                     PROPERTIES ENVIRONMENT "ROTBENCH_VALIDATION=1" TIMEOUT 900)
+# Each unpacked driver of .deps/drivers.json, alone, in the process it runs in.
+if(NOT ROTBENCH_SANITIZE)
+  rotbench_driver_tests(rotbench_gpu_tests)
+endif()
 
 # The real binaries on bad input: every row of docs/bad-input.md.
 add_test(NAME cli_bad_input

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <map>
 #include <memory>
 #include <string>
@@ -23,6 +24,16 @@ std::map<std::uint32_t, std::unique_ptr<vk::Context>>& contexts() {
   static std::map<std::uint32_t, std::unique_ptr<vk::Context>> c;
   return c;
 }
+
+// The in-process lavapipes (tests/DriverTests.cmake), unless the environment names the drivers:
+// set before main(), so before the first Vulkan instance.
+const bool kDriversChosen = [] {
+  if (std::getenv("VK_DRIVER_FILES") == nullptr && std::getenv("VK_ICD_FILENAMES") == nullptr &&
+      *ROTBENCH_TEST_DRIVER_FILES != 0) {
+    setenv("VK_DRIVER_FILES", ROTBENCH_TEST_DRIVER_FILES, 0);
+  }
+  return true;
+}();
 
 class ContextEnvironment : public ::testing::Environment {
  public:

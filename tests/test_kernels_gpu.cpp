@@ -128,6 +128,25 @@ std::string case_name(const ::testing::TestParamInfo<Case>& info) {
 
 INSTANTIATE_TEST_SUITE_P(AllKernels, KernelOnDevice, ::testing::ValuesIn(all_cases()), case_name);
 
+// The smoke set of a driver that does not run the whole suite (tests/CMakeLists.txt runs this
+// binary once per such driver, with only its ICD): every point kernel in every layout, in the
+// default build, at 1000 points against the oracle within its bound, validation on.
+TEST(Smoke, EveryPointKernelInEveryLayout) {
+  const auto devices = test::cpu_devices();
+  ASSERT_FALSE(devices.empty()) << "no CPU Vulkan device";
+  for (std::uint32_t device : devices) {
+    vk::Context& context = context_for(device);
+    SCOPED_TRACE(context.info().name + " " + context.info().driver_info);
+    for (const Kernel& k : kernels()) {
+      for (Layout layout : layouts_for(k.dim)) {
+        SCOPED_TRACE(std::string(k.name) + " " + std::string(to_string(layout)));
+        check_kernel(context, k, layout, points_with_specials(1000, k.dim), {},
+                     transform_cases(k.dim, 17, k.translates));
+      }
+    }
+  }
+}
+
 TEST(KernelRun, DefaultDeviceIsTheNewestCpuDevice) {
   const auto devices = vk::list_devices();
   ASSERT_FALSE(devices.empty())

@@ -53,6 +53,40 @@ namespace {
 
 class RecordKernelOnDevice : public ::testing::TestWithParam<const RecordKernel*> {};
 
+// Runs the kernel at each size, with each parameter set, and checks the device's output and the
+// float CPU reference's against the oracle within the kernel's bound.
+void check_record_kernel(vk::Context& context, const RecordKernel& k,
+                         const std::vector<std::size_t>& sizes, bool every_convention) {
+  for (std::size_t n : sizes) {
+    SCOPED_TRACE("elements " + std::to_string(n));
+    RecordRun run(context, k, n);
+    for (const RecordParams& p :
+         every_convention ? params_for(k, n) : std::vector<RecordParams>{k.default_params}) {
+      SCOPED_TRACE("params " + std::to_string(p[0]) + " " + std::to_string(p[1]) + " " +
+                   std::to_string(p[2]));
+      const Records records = k.inputs(n, p, 7);
+      run.set_inputs(records);
+      run.set_params(p);
+      run.poison_output();
+      run.run();
+      const std::vector<double> out = run.output();
+      const RecordErrors gpu = measure_records(k, p, records, out);
+      EXPECT_EQ(gpu.unwritten, 0U);
+      // A mean over a handful of pixels says nothing: the fractal bound is checked on images.
+      const bool bounded = !k.bound_on_mean || n >= 1000;
+      if (bounded) {
+        EXPECT_LE(gpu.bounded(k), k.error_bound) << "max " << gpu.max << " mean " << gpu.mean;
+      }
+      const RecordErrors cpu = measure_records(k, p, records, cpu_output(k, p, records));
+      EXPECT_EQ(cpu.unwritten, 0U);
+      if (bounded) {
+        EXPECT_LE(cpu.bounded(k), k.error_bound) << "cpu max " << cpu.max << " mean " << cpu.mean;
+      }
+    }
+  }
+  EXPECT_EQ(context.validation_messages(), 0U);
+}
+
 TEST_P(RecordKernelOnDevice, MatchesOracleWithinBound) {
   const RecordKernel& k = *GetParam();
   const auto devices = test::cpu_devices();
@@ -62,33 +96,28 @@ TEST_P(RecordKernelOnDevice, MatchesOracleWithinBound) {
     SCOPED_TRACE(context.info().driver_info);
     ASSERT_TRUE(context.validation());
     if (const auto why = missing_feature(context.info(), k)) GTEST_SKIP() << *why;
-    for (std::size_t n : sizes_for(k)) {
-      SCOPED_TRACE("elements " + std::to_string(n));
-      RecordRun run(context, k, n);
-      for (const RecordParams& p : params_for(k, n)) {
-        SCOPED_TRACE("params " + std::to_string(p[0]) + " " + std::to_string(p[1]) + " " +
-                     std::to_string(p[2]));
-        const Records records = k.inputs(n, p, 7);
-        run.set_inputs(records);
-        run.set_params(p);
-        run.poison_output();
-        run.run();
-        const std::vector<double> out = run.output();
-        const RecordErrors gpu = measure_records(k, p, records, out);
-        EXPECT_EQ(gpu.unwritten, 0U);
-        // A mean over a handful of pixels says nothing: the fractal bound is checked on images.
-        const bool bounded = !k.bound_on_mean || n >= 1000;
-        if (bounded) {
-          EXPECT_LE(gpu.bounded(k), k.error_bound) << "max " << gpu.max << " mean " << gpu.mean;
-        }
-        const RecordErrors cpu = measure_records(k, p, records, cpu_output(k, p, records));
-        EXPECT_EQ(cpu.unwritten, 0U);
-        if (bounded) {
-          EXPECT_LE(cpu.bounded(k), k.error_bound) << "cpu max " << cpu.max << " mean " << cpu.mean;
-        }
+    check_record_kernel(context, k, sizes_for(k), true);
+  }
+}
+
+// The smoke set of a driver that does not run the whole suite (tests/CMakeLists.txt runs this
+// binary once per such driver, with only its ICD): every catalogue kernel at 1000 elements (a
+// chain 64) with its default parameters against its oracle within its bound, validation on. A
+// kernel the device cannot run is named and left out.
+TEST(Smoke, EveryCatalogueKernel) {
+  const auto devices = test::cpu_devices();
+  ASSERT_FALSE(devices.empty()) << "no CPU Vulkan device";
+  for (std::uint32_t device : devices) {
+    vk::Context& context = test::context_for(device);
+    SCOPED_TRACE(context.info().name + " " + context.info().driver_info);
+    for (const RecordKernel& k : record_kernels()) {
+      SCOPED_TRACE(std::string(k.name));
+      if (const auto why = missing_feature(context.info(), k)) {
+        std::printf("left out: %s\n", why->c_str());
+        continue;
       }
+      check_record_kernel(context, k, {k.group == "chain" ? 64U : 1000U}, false);
     }
-    EXPECT_EQ(context.validation_messages(), 0U);
   }
 }
 

@@ -88,7 +88,7 @@ KernelRun::KernelRun(const vk::Context& context, const Kernel& kernel, Layout la
       kernel_(kernel),
       layout_(layout),
       count_(count),
-      options_(resolve_variant(options, shape_of(layout, kernel.dim).planar)),
+      options_(resolve_variant(options, context.info(), shape_of(layout, kernel.dim).planar)),
       pipeline_(point_pipeline(context, kernel, layout, options_)),
       input_(context, array_shape(layout, kernel.dim, options.storage), count, options.memory,
              options.max_segment_bytes),
@@ -122,10 +122,13 @@ void KernelRun::poison_output() {
   poison(context_, fence_, output_, options_.fence_timeout, case_name(kernel_, layout_, count_));
 }
 
-Variant default_variant(bool planar) { return planar ? Variant{512, 16} : Variant{256, 4}; }
+Variant default_variant(const vk::DeviceInfo& device, bool planar) {
+  const Variant v = planar ? Variant{512, 16} : Variant{256, 4};
+  return {std::min(v.workgroup_size, device.max_workgroup_size_x), v.points_per_invocation};
+}
 
-RunOptions resolve_variant(RunOptions options, bool planar) {
-  const Variant d = default_variant(planar);
+RunOptions resolve_variant(RunOptions options, const vk::DeviceInfo& device, bool planar) {
+  const Variant d = default_variant(device, planar);
   Variant& v = options.variant;
   if (v.workgroup_size == 0) v.workgroup_size = d.workgroup_size;
   if (v.points_per_invocation == 0) v.points_per_invocation = d.points_per_invocation;

@@ -24,8 +24,8 @@ struct Variant {
 // The defaults are the fastest settings on lavapipe (results/levers/LEVERS.md, three rounds of
 // each, ranges apart): planar arrays (soa) run 512 invocations x 16 points per workgroup, 1.4x
 // the copy rate of 256 x 4; interleaved points and records 256 x 4, where 16 points per
-// invocation is slower.
-Variant default_variant(bool planar);
+// invocation is slower. A device with smaller workgroups (SwiftShader: 256) gets its largest.
+Variant default_variant(const vk::DeviceInfo& device, bool planar);
 
 struct RunOptions {
   Variant variant;
@@ -54,8 +54,8 @@ struct RunOptions {
   std::size_t max_segment_bytes = 0;
 };
 
-// options with each variant field left at 0 taken from default_variant(planar).
-RunOptions resolve_variant(RunOptions options, bool planar);
+// options with each variant field left at 0 taken from default_variant(device, planar).
+RunOptions resolve_variant(RunOptions options, const vk::DeviceInfo& device, bool planar);
 
 // Throws the usage or unsupported error that a run with these (resolved) options would meet on
 // the device: a workgroup no larger than the device's maximum; subgroup-uniform needs subgroup

@@ -49,7 +49,7 @@ RecordRun::RecordRun(const vk::Context& context, const RecordKernel& kernel, std
     : context_(context),
       kernel_(kernel),
       count_(count),
-      options_(resolve_variant(options, false)),
+      options_(resolve_variant(options, context.info(), false)),
       pipeline_(context, supported_spirv(context, kernel),
                 {options_.variant.workgroup_size, options_.variant.points_per_invocation, 1},
                 sizeof(vk::RecordPushConstants)),

@@ -1,6 +1,8 @@
 #include "vk/context.hpp"
 
 #include <algorithm>
+#include <array>
+#include <cstdio>
 #include <cctype>
 #include <cstdlib>
 #include <filesystem>
@@ -8,33 +10,13 @@
 #include <sstream>
 
 #include "common/error.hpp"
+#include "vk/drivers.hpp"
 
 namespace rotbench::vk {
 
 namespace {
 
 constexpr const char* kValidationLayer = "VK_LAYER_KHRONOS_validation";
-
-// The second lavapipe (scripts/setup.sh unpacks Mesa from bookworm-backports beside the build)
-// joins the system drivers through the loader's VK_ADD_DRIVER_FILES, unless the user already
-// chose drivers with VK_DRIVER_FILES / VK_ICD_FILENAMES. The loader reads these variables when
-// an instance is created, so this runs before the first one.
-void add_extra_driver() {
-  static const bool done = [] {
-    if (std::getenv("VK_DRIVER_FILES") != nullptr || std::getenv("VK_ICD_FILENAMES") != nullptr) {
-      return true;
-    }
-    const char* env = std::getenv("ROTBENCH_EXTRA_ICD");
-    const std::string icd = env != nullptr ? env : ROTBENCH_EXTRA_ICD;
-    std::error_code ec;
-    if (icd.empty() || !std::filesystem::exists(icd, ec)) return true;
-    std::string files = icd;
-    if (const char* add = std::getenv("VK_ADD_DRIVER_FILES")) files = std::string(add) + ":" + icd;
-    setenv("VK_ADD_DRIVER_FILES", files.c_str(), 1);
-    return true;
-  }();
-  (void)done;
-}
 
 bool env_flag(const char* name) {
   const char* v = std::getenv(name);
@@ -189,8 +171,8 @@ on_validation_message(VkDebugUtilsMessageSeverityFlagBitsEXT, VkDebugUtilsMessag
   return VK_FALSE;
 }
 
-// The default is the newest CPU device (the newer lavapipe when both are installed), then
-// device 0: rotbench measures lavapipe unless told otherwise.
+}  // namespace
+
 std::uint32_t choose_device(const std::vector<DeviceInfo>& devices, const std::string& wanted) {
   if (devices.empty()) {
     throw Error(
@@ -198,11 +180,17 @@ std::uint32_t choose_device(const std::vector<DeviceInfo>& devices, const std::s
         "no Vulkan device found (is an ICD installed? apt-get install mesa-vulkan-drivers)");
   }
   if (wanted.empty()) {
+    // Newest by API version, then by Mesa version (two lavapipes can report the same API).
+    const auto newness = [](const DeviceInfo& d) {
+      std::array<int, 3> mesa{};
+      if (const auto at = d.driver_info.find("Mesa "); at != std::string::npos) {
+        std::sscanf(d.driver_info.c_str() + at + 5, "%d.%d.%d", &mesa[0], &mesa[1], &mesa[2]);
+      }
+      return std::make_pair(d.api_version_raw, mesa);
+    };
     std::optional<std::uint32_t> best;
     for (const DeviceInfo& d : devices) {
-      if (d.type == "cpu" && (!best || d.api_version_raw > devices[*best].api_version_raw)) {
-        best = d.index;
-      }
+      if (d.type == "cpu" && (!best || newness(d) > newness(devices[*best]))) best = d.index;
     }
     return best.value_or(0);
   }
@@ -225,10 +213,8 @@ std::uint32_t choose_device(const std::vector<DeviceInfo>& devices, const std::s
                                    "; see 'rotbench devices')");
 }
 
-}  // namespace
-
 std::vector<DeviceInfo> list_devices() {
-  add_extra_driver();
+  add_in_process_drivers();
   const ::vk::raii::Context context;
   const ::vk::raii::Instance instance = make_instance(context, false);
   std::vector<DeviceInfo> out;
@@ -238,7 +224,7 @@ std::vector<DeviceInfo> list_devices() {
 }
 
 Context::Context(const ContextOptions& options)
-    : context_((add_extra_driver(), ::vk::raii::Context())),
+    : context_((add_in_process_drivers(), ::vk::raii::Context())),
       instance_(make_instance(context_, options.validation || env_flag("ROTBENCH_VALIDATION"))),
       messages_(std::make_unique<std::atomic<std::uint32_t>>(0)),
       physical_device_(nullptr),
@@ -256,7 +242,9 @@ Context::Context(const ContextOptions& options)
   ::vk::raii::PhysicalDevices devices(instance_);
   std::vector<DeviceInfo> infos;
   for (std::uint32_t i = 0; i < devices.size(); ++i) infos.push_back(describe(devices[i], i));
-  const std::uint32_t chosen = choose_device(infos, options.device);
+  // A process started for one driver (bench/driver_process.cpp) is told which of its devices.
+  const char* local = std::getenv("ROTBENCH_DEVICE");
+  const std::uint32_t chosen = choose_device(infos, local != nullptr ? local : options.device);
   physical_device_ = std::move(devices[chosen]);
   info_ = infos[chosen];
   if (info_.api_version_raw < VK_API_VERSION_1_2) {

@@ -43,8 +43,13 @@ struct ContextOptions {
   bool validation = false;  // also on with ROTBENCH_VALIDATION=1
 };
 
-// Every device the loader reports; no device is opened.
+// Every device the loader reports in this process; no device is opened.
 std::vector<DeviceInfo> list_devices();
+
+// The device `wanted` names: an index, or a case-insensitive substring of "name driver_info";
+// empty: the newest CPU device (the newest lavapipe), else device 0, so that rotbench measures
+// lavapipe unless told otherwise. Throws Error naming the devices there are when none matches.
+std::uint32_t choose_device(const std::vector<DeviceInfo>& devices, const std::string& wanted);
 
 class Context {
  public:

@@ -1,0 +1,72 @@
+#include "vk/drivers.hpp"
+
+#include <cstdlib>
+#include <fstream>
+
+#include <nlohmann/json.hpp>
+
+#include "common/error.hpp"
+
+namespace rotbench::vk {
+
+namespace {
+
+std::filesystem::path drivers_file() {
+  const char* env = std::getenv("ROTBENCH_DRIVERS");
+  return env != nullptr ? env : ROTBENCH_DRIVERS;
+}
+
+std::vector<Driver> read_drivers() {
+  const std::filesystem::path path = drivers_file();
+  std::error_code ec;
+  if (path.empty() || !std::filesystem::exists(path, ec)) return {};
+  std::ifstream in(path);
+  std::vector<Driver> out;
+  try {
+    for (const auto& d : nlohmann::json::parse(in)) {
+      out.push_back({d.at("name"), d.at("package"), d.at("icd").get<std::string>(),
+                     d.at("loader").get<std::string>(), d.at("library_path")});
+    }
+  } catch (const nlohmann::json::exception& e) {
+    throw Error(ExitCode::usage, "cannot read the driver list '" + path.string() +
+                                     "' (run scripts/setup.sh again): " + e.what());
+  }
+  return out;
+}
+
+}  // namespace
+
+const std::vector<Driver>& installed_drivers() {
+  static const std::vector<Driver> drivers = read_drivers();
+  return drivers;
+}
+
+std::optional<Driver> this_process_driver() {
+  const char* name = std::getenv("ROTBENCH_DRIVER");
+  if (name == nullptr) return std::nullopt;
+  for (const Driver& d : installed_drivers()) {
+    if (d.name == name) return d;
+  }
+  return std::nullopt;
+}
+
+bool user_chose_drivers() {
+  return std::getenv("VK_DRIVER_FILES") != nullptr || std::getenv("VK_ICD_FILENAMES") != nullptr;
+}
+
+void add_in_process_drivers() {
+  static const bool done = [] {
+    if (user_chose_drivers()) return true;
+    std::string files;
+    if (const char* add = std::getenv("VK_ADD_DRIVER_FILES")) files = add;
+    for (const Driver& d : installed_drivers()) {
+      if (d.own_process()) continue;
+      files += (files.empty() ? "" : ":") + d.icd.string();
+    }
+    if (!files.empty()) setenv("VK_ADD_DRIVER_FILES", files.c_str(), 1);
+    return true;
+  }();
+  (void)done;
+}
+
+}  // namespace rotbench::vk

@@ -1,0 +1,39 @@
+// The Vulkan implementations rotbench runs beside the system's, as scripts/setup.sh unpacked them
+// and listed them in .deps/drivers.json (scripts/drivers.py). One built against this system's C
+// library joins the loader's drivers in this process (add_in_process_drivers). One built against
+// a newer C library cannot be loaded here: a process of its own runs it, started under the dynamic
+// loader it brings (bench/driver_process.hpp).
+#pragma once
+
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace rotbench::vk {
+
+struct Driver {
+  std::string name;     // "Mesa 26.2.6", "SwiftShader"
+  std::string package;  // the Debian package version it was unpacked from
+  std::filesystem::path icd;
+  std::filesystem::path loader;  // empty: this process can load it
+  std::string library_path;      // the loader's --library-path
+  bool own_process() const { return !loader.empty(); }
+};
+
+// What .deps/drivers.json lists (ROTBENCH_DRIVERS names another file): nothing when there is
+// none. A file that cannot be read is an Error.
+const std::vector<Driver>& installed_drivers();
+
+// Inside a process started for one driver (ROTBENCH_DRIVER names it), that driver.
+std::optional<Driver> this_process_driver();
+
+// Whether the user chose the loader's drivers (VK_DRIVER_FILES, VK_ICD_FILENAMES): then rotbench
+// adds none and starts no driver process of its own.
+bool user_chose_drivers();
+
+// Adds the ICD manifest of every in-process driver to the loader's (VK_ADD_DRIVER_FILES) before
+// the first instance, unless the user chose the drivers.
+void add_in_process_drivers();
+
+}  // namespace rotbench::vk
