@@ -31,6 +31,7 @@ struct RunFlags {
   std::string points;
   int repetitions = 5;
   bool repetitions_given = false;
+  bool points_given = false;
   std::string json;
   std::string dump;
   std::string memory = "auto";
@@ -222,13 +223,47 @@ glm::dquat parse_rotation(const std::string& text) {
 
 // The JSON goes to FILE.tmp and is renamed over FILE only after a complete run: an interrupted
 // run leaves an existing results file as it was.
+// --json: a file that can be written (through its .tmp beside it), not a folder.
 void check_writable(const std::filesystem::path& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) {
+    throw Error(ExitCode::usage, "--json '" + path.string() + "' is a folder, not a file");
+  }
   std::filesystem::path tmp = path;
   tmp += ".tmp";
   std::ofstream probe(tmp);
   if (!probe) throw Error(ExitCode::usage, "cannot write --json '" + path.string() + "'");
   probe.close();
   std::filesystem::remove(tmp);
+}
+
+// --dump: a folder that exists or can be made, and can be written in.
+void check_dump_folder(const std::filesystem::path& path) {
+  std::error_code ec;
+  if (std::filesystem::exists(path, ec) && !std::filesystem::is_directory(path, ec)) {
+    throw Error(ExitCode::usage, "--dump '" + path.string() + "' is a file, not a folder");
+  }
+  std::filesystem::create_directories(path, ec);
+  const std::filesystem::path probe_path = path / ".rotbench-probe";
+  std::ofstream probe(probe_path);
+  if (ec || !probe) throw Error(ExitCode::usage, "cannot write in --dump '" + path.string() + "'");
+  probe.close();
+  std::filesystem::remove(probe_path);
+}
+
+// Google Benchmark flags that would leave the run with nothing to measure.
+void check_passthrough(const std::vector<std::string>& passthrough) {
+  for (const std::string& a : passthrough) {
+    const std::string key = "--benchmark_repetitions=";
+    if (a.starts_with(key)) {
+      const std::string value = a.substr(key.size());
+      if (value.empty() || value.find_first_not_of("0123456789") != std::string::npos ||
+          std::stol(value) < 1) {
+        throw Error(ExitCode::usage, a + ": must be a whole number of at least 1 (it would run "
+                                         "nothing)");
+      }
+    }
+  }
 }
 
 // argv: the command line as given, the program's name first.
@@ -254,12 +289,30 @@ int run_command(const RunFlags& f, const std::vector<std::string>& passthrough,
       options.layouts.push_back(*parse_layout(name));
     }
   }
+  // A --layouts that leaves no case of the selected kernels (copy2 has no packed layout).
+  if (!options.layouts.empty() && options.record_kernels.empty()) {
+    std::string have;
+    bool any = false;
+    for (const Kernel* k : options.kernels) {
+      have += std::string(have.empty() ? "" : "; ") + std::string(k->name) + ":";
+      for (Layout layout : layouts_for(k->dim)) {
+        have += " " + std::string(to_string(layout));
+        any = any || std::find(options.layouts.begin(), options.layouts.end(), layout) !=
+                         options.layouts.end();
+      }
+    }
+    if (!any) {
+      throw Error(ExitCode::usage, "--layouts '" + f.layouts + "' leaves no case of --kernels '" +
+                                       f.kernels + "' (" + have + ")");
+    }
+  }
   if (f.quick) {
     options.points = {1U << 20};
     options.submission_points = 1U << 10;
   } else if (f.sweep) {
     for (std::size_t n = 1U << 12; n <= (1U << 26); n *= 4) options.points.push_back(n);
   } else {
+    if (f.points_given && f.points.empty()) throw Error(ExitCode::usage, "--points '': empty");
     options.points = parse_point_list(f.points.empty() ? "16Mi" : f.points);
   }
   options.cpu = !f.no_cpu;
@@ -293,6 +346,14 @@ int run_command(const RunFlags& f, const std::vector<std::string>& passthrough,
     }
   }
   if (!f.json.empty()) check_writable(f.json);
+  if (!f.dump.empty()) {
+    if (options.kernels.empty()) {
+      throw Error(ExitCode::usage, "--dump writes point kernels' cases, and --kernels '" +
+                                       f.kernels + "' selects only catalogue kernels");
+    }
+    check_dump_folder(f.dump);
+  }
+  check_passthrough(passthrough);
   options.context = {device_in_this_process(f.device, argv), f.validation};
   if (f.count_instructions && !counting_instructions()) {
     // The counts are of CPU instructions: only a CPU implementation's work is one.
@@ -504,6 +565,7 @@ int main_impl(int argc, char** argv) {
     return static_cast<int>(ExitCode::usage);
   }
   f.repetitions_given = run->count("--repetitions") > 0;
+  f.points_given = run->count("--points") > 0;
   if (app.got_subcommand("devices")) return list_devices_command(devices_as_json);
   if (app.got_subcommand("kernels")) {
     if (!kernels_names.empty()) return list_kernel_names(kernels_names);
