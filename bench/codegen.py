@@ -2,7 +2,7 @@
 """What llvmpipe generates for rotbench's point kernels: x86 instruction counts per kernel.
 
 Usage:
-    codegen.py --rotbench build/release/rotbench --device "Mesa 25.0.7" \
+    codegen.py --rotbench build/release/rotbench --device "Mesa 25.0.7[,Mesa 26.2.6...]" \
         --kernels copy,mat3,quat_fast --layouts padded,soa \
         [--addressing device-address,descriptors,subgroup-uniform] [--storage float32,float16] \
         --out results/levers/CODEGEN.md
@@ -42,6 +42,9 @@ PROG = "codegen.py"
 WORKGROUP_SIZE = 256
 POINTS_PER_INVOCATION = 1
 FUNCTION = "cs_co_variant"
+# Mesa 26 compiles a compute shader without barriers as one function, with no coroutine: its
+# step is this one's body.
+PLAIN_FUNCTION = "cs_variant"
 POINTS = 4096
 
 # Instruction classes, tested in order on (mnemonic, operands) in AT&T syntax.
@@ -65,12 +68,11 @@ CLASSES = (
         "vector load/store",
         lambda m, ops: re.match(r"^vmov(?:aps|ups|dqa|dqu)\w*$", m) is not None and "(" in ops,
     ),
+    # a * b + c in one rounding: what contraction makes of a product and a sum
+    ("FMA", lambda m, ops: re.match(r"^vfn?m(?:add|sub)\d*[ps][sd]$", m) is not None),
     (
         "FP arithmetic",
-        lambda m, ops: re.match(
-            r"^v(?:f?n?m(?:add|sub)\d*|add|sub|mul|div|sqrt|max|min)[ps][sd]$", m
-        )
-        is not None,
+        lambda m, ops: re.match(r"^v(?:add|sub|mul|div|sqrt|max|min)[ps][sd]$", m) is not None,
     ),
 )
 
@@ -90,18 +92,19 @@ PIPELINE_LINE = re.compile(r"^rotbench: pipeline (\S+)$")
 
 
 def compute_functions(dump: str) -> list:
-    """(case, body) of every FUNCTION in a GALLIVM_DEBUG=asm dump, the body as (mnemonic,
-    operands) pairs and the case the last `rotbench: pipeline <case>` line before it named
-    (None before any)."""
+    """(case, name, body) of every FUNCTION and PLAIN_FUNCTION in a GALLIVM_DEBUG=asm dump, the
+    body as (mnemonic, operands) pairs and the case the last `rotbench: pipeline <case>` line
+    before it named (None before any)."""
     out, case, current = [], None, None
     for line in dump.splitlines():
         named = PIPELINE_LINE.match(line)
         if named:
             case, current = named.group(1), None
         elif LABEL.match(line):
-            current = [] if line[:-1] == FUNCTION else None
+            name = line[:-1]
+            current = [] if name in (FUNCTION, PLAIN_FUNCTION) else None
             if current is not None:
-                out.append((case, current))
+                out.append((case, name, current))
         elif current is not None:
             match = INSTRUCTION.match(line)
             if match:
@@ -111,14 +114,19 @@ def compute_functions(dump: str) -> list:
 
 def functions(dump: str) -> list:
     """The bodies of every FUNCTION in a dump."""
-    return [body for _, body in compute_functions(dump)]
+    return [body for _, name, body in compute_functions(dump) if name == FUNCTION]
 
 
 def functions_by_case(dump: str) -> dict:
-    """case -> body of the first FUNCTION after each `rotbench: pipeline <case>` line."""
+    """case -> body of the first FUNCTION after each `rotbench: pipeline <case>` line, or of
+    its first PLAIN_FUNCTION where the case has no FUNCTION (Mesa 26)."""
+    found = [(case, name, body) for case, name, body in compute_functions(dump) if case]
     out = {}
-    for case, body in compute_functions(dump):
-        if case is not None:
+    for case, name, body in found:
+        if name == FUNCTION:
+            out.setdefault(case, body)
+    for case, name, body in found:
+        if name == PLAIN_FUNCTION:
             out.setdefault(case, body)
     return out
 
@@ -190,20 +198,22 @@ def kernel_counts(rotbench: str, device: str, build: tuple, kernel: str, layout:
     return count(body)
 
 
-def render(rows: list, device: str, command: str) -> str:
+def render(rows: list, devices: list, command: str) -> str:
+    """One row per (device, build, kernel, layout); a device column when there are several."""
     columns = [name for name, _ in CLASSES] + ["other", "total", "backward jumps"]
+    first = ["device"] if len(devices) > 1 else []
+    head = first + ["addressing", "storage", "kernel", "layout"]
     lines = [
-        "| addressing | storage | kernel | layout | " + " | ".join(columns) + " |",
-        "|" + " --- |" * (len(columns) + 4),
+        "| " + " | ".join(head + columns) + " |",
+        "|" + " --- |" * (len(columns) + len(head)),
     ]
-    for (addressing, storage), kernel, layout, counts in rows:
-        cells = [str(counts[c]) for c in columns]
-        lines.append(
-            f"| {addressing} | {storage} | {kernel} | {layout} | " + " | ".join(cells) + " |"
-        )
+    for device, (addressing, storage), kernel, layout, counts in rows:
+        cells = ([device] if first else []) + [addressing, storage, kernel, layout]
+        cells += [str(counts[c]) for c in columns]
+        lines.append("| " + " | ".join(cells) + " |")
     return "\n".join(
         [
-            f"# What llvmpipe generates: {device}",
+            f"# What llvmpipe generates: {', '.join(devices)}",
             "",
             "x86 instructions in each kernel's compute function per 8 points, counted from the "
             "`GALLIVM_DEBUG=asm` disassembly by `bench/codegen.py`. The function (`cs_co_variant`) "
@@ -289,23 +299,19 @@ def main(argv) -> int:
     points = [k for k in json.loads(table) if k.get("table") == "points"]
     dims = {k["name"]: k["dim"] for k in points}
     rows = []
-    for build in builds([tuple(b) for b in points[0]["builds"]], args.addressing, args.storage):
-        for kernel in args.kernels.split(","):
-            if kernel not in dims:
-                raise rj.BadInput(args.rotbench, f"'{kernel}' is not a point kernel")
-            for layout in args.layouts.split(","):
-                if layout == "packed" and dims[kernel] == 2:
-                    continue  # 2D points have no packed layout distinct from padded
-                rows.append(
-                    (
-                        build,
-                        kernel,
-                        layout,
-                        kernel_counts(args.rotbench, args.device, build, kernel, layout),
-                    )
-                )
+    devices = args.device.split(",")
+    for device in devices:
+        for build in builds([tuple(b) for b in points[0]["builds"]], args.addressing, args.storage):
+            for kernel in args.kernels.split(","):
+                if kernel not in dims:
+                    raise rj.BadInput(args.rotbench, f"'{kernel}' is not a point kernel")
+                for layout in args.layouts.split(","):
+                    if layout == "packed" and dims[kernel] == 2:
+                        continue  # 2D points have no packed layout distinct from padded
+                    counts = kernel_counts(args.rotbench, device, build, kernel, layout)
+                    rows.append((device, build, kernel, layout, counts))
     command = args.command or " ".join([PROG] + argv)
-    rj.write_atomic(args.out, render(rows, args.device, command).encode())
+    rj.write_atomic(args.out, render(rows, devices, command).encode())
     print(args.out)
     return 0
 

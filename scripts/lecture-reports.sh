@@ -2,7 +2,8 @@
 # The committed lecture results and the GPU math reference: on both lavapipes of this machine,
 # `rotbench lecture` (drift, interpolation, gimbal lock, fractals) and the lecture catalogue's
 # benchmarks, rendered as results/lecture/<driver>/LECTURE.md; then docs/reference.md from the
-# kernel tables, these runs and the reference runs of scripts/reference-reports.sh.
+# kernel tables, these runs, the reference runs of scripts/reference-reports.sh and the catalogue
+# runs of scripts/driver-reports.sh (every kernel's error on each of the five drivers).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 export XDG_RUNTIME_DIR=${XDG_RUNTIME_DIR:-/tmp}
@@ -24,4 +25,5 @@ for driver in "Mesa 22.3.6" "Mesa 25.0.7"; do
   suites+=("$out/catalogue.json")
 done
 /usr/bin/python3 bench/reference.py results/lecture/kernels.json results/runs/lavapipe-Mesa-*.json \
-  "${suites[@]}" --out docs/reference.md --command "$command"
+  "${suites[@]}" results/drivers/*-catalogue.json --out docs/reference.md \
+  --command "bash scripts/driver-reports.sh; $command"

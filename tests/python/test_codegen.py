@@ -47,7 +47,7 @@ class Functions(unittest.TestCase):
             [
                 "gather",
                 "FP arithmetic",
-                "FP arithmetic",
+                "FMA",
                 "scalar load/store",
                 "other",  # a stack spill is not data
                 "vector load/store",
@@ -94,6 +94,27 @@ class FunctionsByCase(unittest.TestCase):
         self.assertEqual([m for m, _ in bodies["gpu/copy/soa/64"]], ["vpgatherqd", "vpscatterqd"])
         counts = codegen.count(bodies["gpu/mat3/soa/64"])
         self.assertEqual((counts["total"], counts["FP arithmetic"], counts["scatter"]), (3, 2, 1))
+
+
+# Mesa 26: a compute shader without barriers is one function, cs_variant, with no coroutine.
+PLAIN_DUMP = """\
+rotbench: pipeline gpu/copy/soa/64
+cs_variant:
+     0:\tvpgatherqd\t(%r10,%zmm3), %ymm4 {%k2}
+     9:\tvpscatterqd\t%ymm4, (%r11,%zmm3) {%k2}
+    12:\tjb\t-18
+"""
+
+
+class PlainFunction(unittest.TestCase):
+    def test_a_case_without_a_coroutine_is_counted_from_its_cs_variant(self):
+        bodies = codegen.functions_by_case(PLAIN_DUMP)
+        counts = codegen.count(bodies["gpu/copy/soa/64"])
+        self.assertEqual((counts["gather"], counts["scatter"], counts["backward jumps"]), (1, 1, 1))
+
+    def test_the_coroutine_is_preferred_where_both_are_compiled(self):
+        bodies = codegen.functions_by_case(RUN_DUMP)
+        self.assertEqual([m for m, _ in bodies["gpu/copy/soa/64"]], ["vpgatherqd", "vpscatterqd"])
 
 
 class Float16(unittest.TestCase):

@@ -1,0 +1,182 @@
+#!/usr/bin/python3
+"""The Vulkan implementations side by side: results/drivers/DRIVERS.md.
+
+Usage:
+    drivers_report.py RUN.json [RUN.json ...] [--catalogue CAT.json ...] --out DIR
+                      [--command "..."]
+
+Each RUN.json is one driver's runs merged by bench/merge_runs.py from interleaved rounds (one
+process per driver per round), so that a drift of the shared machine falls on every driver
+alike. Per layout and kernel, the table gives each driver's throughput as the median of its
+process medians with their range, and its fraction of the copy kernel in the same process; the
+accuracy table gives each driver's max error against the kernel's bound: the point kernels
+from the RUN files, the lecture catalogue from the CAT files (one per driver, in the same
+order). Written atomically; bad input: one stderr line, exit status 2.
+"""
+from __future__ import annotations
+
+import math
+import os
+import sys
+
+import numpy as np
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import report  # noqa: E402
+import rotbench_json as rj  # noqa: E402
+
+PROG = "drivers_report.py"
+
+
+def parse_args(argv):
+    parser = rj.OneLineArgumentParser(prog=PROG, description="Compare Vulkan implementations.")
+    parser.add_argument("runs", nargs="+", metavar="RUN.json")
+    parser.add_argument("--catalogue", nargs="+", default=[], metavar="CAT.json")
+    parser.add_argument("--out", required=True)
+    parser.add_argument("--command", default=None)
+    return parser.parse_args(argv)
+
+
+def driver_label(run: rj.Run) -> str:
+    info = report.driver_of(run)
+    return info.split(" (")[0] if info.startswith("Mesa") else run.context_str("rotbench_device")
+
+
+def throughput_cell(bench: rj.Benchmark, ceiling) -> str:
+    medians = bench.process_medians("points_per_second") / 1e9
+    text = f"{np.median(medians):.3g}"
+    if medians.size > 1:
+        text += f" [{medians.min():.3g}-{medians.max():.3g}]"
+    if ceiling is not None and ceiling is not bench:
+        fraction = np.median(rj.fraction_of_ceiling(bench, ceiling)) * 100
+        text += f" ({fraction:.0f}%)"
+    return text
+
+
+def points_of(runs: list, layout: str) -> int:
+    """The largest point count every run measured in this layout."""
+    common = None
+    for run in runs:
+        have = {b.points for b in run.benchmarks.values() if b.layout == layout}
+        common = have if common is None else common & have
+    return max(common) if common else 0
+
+
+def throughput_section(runs: list, labels: list) -> str:
+    out = []
+    layouts = [
+        lay
+        for lay in report.LAYOUT_ORDER
+        if any(b.layout == lay for run in runs for b in run.benchmarks.values())
+    ]
+    for layout in layouts:
+        points = points_of(runs, layout)
+        if not points:
+            continue
+        kernels = sorted(
+            {
+                (b.dim, b.kernel)
+                for run in runs
+                for b in run.benchmarks.values()
+                if b.layout == layout and b.points == points and b.family == "gpu"
+            },
+            key=lambda dk: (-dk[0], dk[1] not in ("copy", "copy2"), report.natural_key(dk[1])),
+        )
+        rows = []
+        for dim, kernel in kernels:
+            row = [kernel]
+            for run in runs:
+                bench = run.find("gpu", kernel, layout, points, dim=dim)
+                row.append(throughput_cell(bench, run.ceiling_of(bench)) if bench else "")
+            rows.append(row)
+        out.append(f"### {layout}, {report.points_text(points)} points")
+        out.append(report.md_table(["kernel"] + labels, rows))
+    return "\n\n".join(out)
+
+
+def gpu_benchmarks(run: rj.Run, catalogue) -> list:
+    benches = list(run.benchmarks.values())
+    if catalogue is not None:
+        benches += list(catalogue.records.values())
+    return [b for b in benches if b.family == "gpu"]
+
+
+def accuracy_section(runs: list, catalogues: list, labels: list) -> str:
+    names = {}
+    for run, catalogue in zip(runs, catalogues):
+        for bench in gpu_benchmarks(run, catalogue):
+            names.setdefault(bench.kernel, bench.median("error_bound_eps"))
+    rows = []
+    for kernel, bound in names.items():
+        row = [kernel, f"{bound:.3g}"]
+        for run, catalogue in zip(runs, catalogues):
+            # A record kernel's bounded statistic (its mean for the fractals' pixel fraction).
+            errors = [
+                b.worst("bounded_err" if b.layout == rj.RECORD_LAYOUT else "max_err_eps")
+                for b in gpu_benchmarks(run, catalogue)
+                if b.kernel == kernel
+            ]
+            errors = [e for e in errors if math.isfinite(e)]
+            row.append(report.fmt_err(max(errors), bound) if errors else "")
+        rows.append(row)
+    return report.md_table(["kernel", "bound"] + labels, rows)
+
+
+def driver_rows(runs: list, labels: list) -> list:
+    rows = []
+    for label, run in zip(labels, runs):
+        processes = max(
+            (b.process_medians("points_per_second").size for b in run.benchmarks.values()),
+            default=0,
+        )
+        rows.append(
+            [
+                label,
+                run.context_str("rotbench_device"),
+                report.driver_of(run) or "-",
+                run.context_str("rotbench_api_version") or "-",
+                str(processes),
+            ]
+        )
+    return rows
+
+
+def render(runs: list, catalogues: list, command) -> str:
+    labels = [driver_label(run) for run in runs]
+    parts = [
+        "# rotbench: the Vulkan implementations side by side",
+        "Each driver ran the same suite in interleaved rounds, one process per driver per "
+        "round. Throughput is the median of the process medians in Gpoint/s, [their range], "
+        "(the median fraction of the copy kernel in the same process). Errors are the largest "
+        "measured over every layout, in the kernel's unit (docs/reference.md); for the fractals, "
+        "the fraction of pixels whose escape count differs from float64.",
+        report.md_table(
+            ["driver", "device", "driver info", "Vulkan", "processes"], driver_rows(runs, labels)
+        ),
+        "## Throughput",
+        throughput_section(runs, labels),
+        "## Accuracy",
+        accuracy_section(runs, catalogues, labels),
+    ]
+    if command:
+        parts.append("Made by:\n\n" + report.code_block(command))
+    return "\n\n".join(parts) + "\n"
+
+
+def main(argv) -> int:
+    args = parse_args(argv)
+    runs = rj.load_runs(args.runs)
+    if args.catalogue and len(args.catalogue) != len(runs):
+        raise rj.BadInput(
+            args.catalogue[0], f"{len(args.catalogue)} catalogue runs for {len(runs)} drivers"
+        )
+    catalogues = rj.load_runs(args.catalogue) if args.catalogue else [None] * len(runs)
+    text = render(runs, catalogues, args.command)
+    os.makedirs(args.out, exist_ok=True)
+    rj.write_atomic(os.path.join(args.out, "DRIVERS.md"), text.encode())
+    print(f"{PROG}: wrote {os.path.join(args.out, 'DRIVERS.md')}")
+    return 0
+
+
+if __name__ == "__main__":
+    rj.run_main(PROG, main)

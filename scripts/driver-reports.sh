@@ -1,0 +1,59 @@
+#!/usr/bin/env bash
+# The Vulkan implementations side by side (results/drivers/DRIVERS.md): every point kernel on
+# each CPU driver of this machine in interleaved rounds (one process per driver per round, the
+# order rotated each round, so that the shared machine's drift falls on every driver alike),
+# then the lecture catalogue once per driver for its accuracy; merged per driver by
+# bench/merge_runs.py and tabled by bench/drivers_report.py. A driver this machine lacks is named
+# and left out.
+#   DRIVER_ROUNDS  processes per driver (default 4)
+#   DRIVER_POINTS  the point kernels' point count (default 1Mi)
+set -euo pipefail
+cd "$(dirname "$0")/.."
+export XDG_RUNTIME_DIR=${XDG_RUNTIME_DIR:-/tmp}
+rotbench=build/release/rotbench
+rounds=${DRIVER_ROUNDS:-4}
+points=${DRIVER_POINTS:-1Mi}
+out=results/drivers
+work=build/drivers
+rm -rf "$work" && mkdir -p "$work" "$out"
+present=()
+for driver in "Mesa 22.3.6" "Mesa 25.0.7" "Mesa 26.1.6" "Mesa 26.2.6" "SwiftShader"; do
+  if "$rotbench" devices 2>/dev/null | grep -q "$driver"; then
+    present+=("$driver")
+  else
+    echo "driver-reports: no device of '$driver' here (scripts/setup.sh); left out" >&2
+  fi
+done
+point_kernels=$("$rotbench" kernels --names points)
+catalogue="copy,$("$rotbench" kernels --names records)"
+slug() { echo "${1// /-}"; }
+for round in $(seq 1 "$rounds"); do
+  n=${#present[@]}
+  for k in $(seq 0 $((n - 1))); do
+    driver=${present[$(((k + round - 1) % n))]}
+    echo "driver-reports: round $round/$rounds: $driver" >&2
+    "$rotbench" run --device "$driver" --kernels "$point_kernels" --points "$points" --no-cpu \
+      --repetitions 3 --benchmark_min_time=0.1 --json "$work/$(slug "$driver")-$round.json" >/dev/null
+  done
+done
+merged=()
+catalogues=()
+for driver in "${present[@]}"; do
+  s=$(slug "$driver")
+  /usr/bin/python3 bench/merge_runs.py $(seq -f "$work/$s-%g.json" 1 "$rounds") \
+    --out "$out/$s.json" >/dev/null
+  "$rotbench" run --device "$driver" --kernels "$catalogue" --layouts packed --no-cpu \
+    --points 1Mi --repetitions 1 --json "$out/$s-catalogue.json" >/dev/null
+  merged+=("$out/$s.json")
+  catalogues+=("$out/$s-catalogue.json")
+done
+/usr/bin/python3 bench/drivers_report.py "${merged[@]}" --catalogue "${catalogues[@]}" \
+  --out "$out" --command "bash scripts/driver-reports.sh"
+# What each lavapipe compiles: x86 instructions per 8 points of every point kernel
+# (GALLIVM_DEBUG=asm: not in Mesa 22.3.6's build, results/levers/MESA22-JIT.md; SwiftShader is
+# no llvmpipe).
+lavapipes=()
+for driver in "${present[@]}"; do [[ $driver == Mesa* && $driver != "Mesa 22.3.6" ]] && lavapipes+=("$driver"); done
+/usr/bin/python3 bench/codegen.py --rotbench "$rotbench" --device "$(IFS=,; echo "${lavapipes[*]}")" \
+  --kernels "$point_kernels" --layouts padded,packed,soa --addressing device-address \
+  --out "$out/CODEGEN.md" --command "bash scripts/driver-reports.sh"
