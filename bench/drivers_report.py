@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import math
 import os
+import re
 import sys
 
 import numpy as np
@@ -38,8 +39,9 @@ def parse_args(argv):
 
 
 def driver_label(run: rj.Run) -> str:
-    info = report.driver_of(run)
-    return info.split(" (")[0] if info.startswith("Mesa") else run.context_str("rotbench_device")
+    """`Mesa 25.0.7` (without the Debian revision), else the device's first word."""
+    mesa = re.match(r"Mesa \d+\.\d+\.\d+", report.driver_of(run))
+    return mesa.group(0) if mesa else run.context_str("rotbench_device").split(" ")[0]
 
 
 def throughput_cell(bench: rj.Benchmark, ceiling) -> str:
@@ -50,6 +52,17 @@ def throughput_cell(bench: rj.Benchmark, ceiling) -> str:
     if ceiling is not None and ceiling is not bench:
         fraction = np.median(rj.fraction_of_ceiling(bench, ceiling)) * 100
         text += f" ({fraction:.0f}%)"
+    return text
+
+
+def clear_of_the_rest(ranges: dict) -> str:
+    """Which drivers' process ranges do not overlap: the drivers in order of their medians,
+    `>` where every process of the left one beat every process of the right one, `~` where
+    their ranges overlap."""
+    order = sorted(ranges, key=lambda label: -np.median(ranges[label]))
+    text = order[0] if order else ""
+    for faster, slower in zip(order, order[1:]):
+        text += (" > " if ranges[faster].min() > ranges[slower].max() else " ~ ") + slower
     return text
 
 
@@ -85,12 +98,15 @@ def throughput_section(runs: list, labels: list) -> str:
         rows = []
         for dim, kernel in kernels:
             row = [kernel]
-            for run in runs:
+            ranges = {}
+            for label, run in zip(labels, runs):
                 bench = run.find("gpu", kernel, layout, points, dim=dim)
                 row.append(throughput_cell(bench, run.ceiling_of(bench)) if bench else "")
-            rows.append(row)
+                if bench:
+                    ranges[label] = bench.process_medians("points_per_second")
+            rows.append(row + [clear_of_the_rest(ranges)])
         out.append(f"### {layout}, {report.points_text(points)} points")
-        out.append(report.md_table(["kernel"] + labels, rows))
+        out.append(report.md_table(["kernel"] + labels + ["clear of the spread"], rows))
     return "\n\n".join(out)
 
 
@@ -147,7 +163,9 @@ def render(runs: list, catalogues: list, command) -> str:
         "# rotbench: the Vulkan implementations side by side",
         "Each driver ran the same suite in interleaved rounds, one process per driver per "
         "round. Throughput is the median of the process medians in Gpoint/s, [their range], "
-        "(the median fraction of the copy kernel in the same process). Errors are the largest "
+        "(the median fraction of the copy kernel in the same process). The last column orders the "
+        "drivers by median: `>` where every process of one beat every process of the next, `~` "
+        "where their ranges overlap. Errors are the largest "
         "measured over every layout, in the kernel's unit (docs/reference.md); for the fractals, "
         "the fraction of pixels whose escape count differs from float64.",
         report.md_table(

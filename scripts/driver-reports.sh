@@ -3,7 +3,8 @@
 # each CPU driver of this machine in interleaved rounds (one process per driver per round, the
 # order rotated each round, so that the shared machine's drift falls on every driver alike),
 # then the lecture catalogue once per driver for its accuracy; merged per driver by
-# bench/merge_runs.py and tabled by bench/drivers_report.py. A driver this machine lacks is named
+# bench/merge_runs.py, tabled by bench/drivers_report.py (DRIVERS.md) and reported per driver by
+# bench/report.py (<driver>/REPORT.md, comparison/REPORT.md). A driver this machine lacks is named
 # and left out.
 #   DRIVER_ROUNDS  processes per driver (default 4)
 #   DRIVER_POINTS  the point kernels' point count (default 1Mi)
@@ -49,6 +50,8 @@ for driver in "${present[@]}"; do
 done
 /usr/bin/python3 bench/drivers_report.py "${merged[@]}" --catalogue "${catalogues[@]}" \
   --out "$out" --command "bash scripts/driver-reports.sh"
+# One report per implementation, with plots, and the lavapipes' comparison (bench/report.py).
+/usr/bin/python3 bench/report.py "${merged[@]}" --out "$out" --command "bash scripts/driver-reports.sh"
 # What each lavapipe compiles: x86 instructions per 8 points of every point kernel
 # (GALLIVM_DEBUG=asm: not in Mesa 22.3.6's build, results/levers/MESA22-JIT.md; SwiftShader is
 # no llvmpipe).

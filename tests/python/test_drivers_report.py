@@ -40,7 +40,7 @@ class DriversReport(unittest.TestCase):
         self.assertEqual(result.returncode, 0, result.stderr)
         text = self.report()
         header = next(line for line in text.splitlines() if line.startswith("| kernel | Mesa"))
-        self.assertEqual(header, "| kernel | Mesa 22.3.6 | Mesa 25.0.7 |")
+        self.assertEqual(header, "| kernel | Mesa 22.3.6 | Mesa 25.0.7 | clear of the spread |")
         row = next(line for line in text.splitlines() if line.startswith("| mat3 |"))
         # points/s = bytes/s / bytes per point; the report's median is over process medians.
         bps = slow_samples["gpu/mat3/soa/1048576/manual_time"]
@@ -49,6 +49,8 @@ class DriversReport(unittest.TestCase):
         expected = f"{np.median(points_per_second):.3g} [{min(points_per_second):.3g}-"
         self.assertIn(expected, row.split("|")[2])
         self.assertRegex(row.split("|")[2], r"\(\d+%\)")
+        # Half the throughput with 10% drift: every process of one beats every process of the other.
+        self.assertEqual(row.split("|")[4].strip(), "Mesa 25.0.7 > Mesa 22.3.6")
 
     def test_an_error_over_its_bound_is_bold(self):
         specs = fx.modify(SPECS, "mat3", max_err=9.0, bound=4.0)
