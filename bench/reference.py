@@ -45,8 +45,20 @@ def parse_args(argv):
     return parser.parse_args(argv)
 
 
+def function_text(lines: list, start: int) -> str:
+    """The definition that starts at lines[start], through the brace that closes it."""
+    depth, out = 0, []
+    for line in lines[start:]:
+        out.append(line)
+        depth += line.count("{") - line.count("}")
+        if depth == 0 and "}" in line:
+            break
+    return "\n".join(out)
+
+
 def glsl_definitions() -> dict:
-    """function name -> (relative path, line, the comment block above it) in shaders/lib."""
+    """function name -> (relative path, line, the comment block above it, its text) in
+    shaders/lib."""
     out = {}
     for name in sorted(os.listdir(LIB)):
         path = os.path.join(LIB, name)
@@ -61,7 +73,10 @@ def glsl_definitions() -> dict:
             while j >= 0 and lines[j].startswith("//"):
                 comment.insert(0, lines[j][2:].strip())
                 j -= 1
-            out.setdefault(m.group(1), (f"shaders/lib/{name}", i + 1, " ".join(comment)))
+            out.setdefault(
+                m.group(1),
+                (f"shaders/lib/{name}", i + 1, " ".join(comment), function_text(lines, i)),
+            )
     return out
 
 
@@ -80,7 +95,9 @@ def measured(runs: list, kernel: str) -> list:
         for b in sorted((b for b in candidates if b.points == top), key=lambda b: b.layout):
             rows.append(
                 [
-                    run.context_str("rotbench_driver_info") or run.path,
+                    run.context_str("rotbench_driver_info")
+                    or run.context_str("rotbench_device")
+                    or run.path,
                     b.layout,
                     f"{b.points:,}",
                     report.fmt(b.median("points_per_second") * 1e-9, ".3f"),
@@ -99,10 +116,14 @@ def kernel_entry(k: dict, defs: dict, runs: list) -> str:
     lines = [f"### `{k['name']}`", "", f"**Formula:** {k['formula']}", ""]
     fn = k["glsl"]
     if fn in defs:
-        path, line, comment = defs[fn]
+        path, line, comment, text = defs[fn]
         lines += [
             f"**GLSL:** [`{fn}`](../{path}#L{line}) in `{path}`, line {line}."
             + (f" {comment}" if comment else ""),
+            "",
+            "```glsl",
+            text,
+            "```",
             "",
         ]
     elif fn not in ("-", ""):
@@ -165,7 +186,10 @@ def render(kernels: list, runs: list, command: str | None) -> str:
         "per group) by `bench/reference.py`. Each GLSL function is written once in "
         "`shaders/lib/` in the common subset of GLSL and C++, so the same text is the shader "
         "and the float CPU reference; the float64 oracles are independent "
-        "(`src/math/oracle.hpp`, and each group's file in `src/catalogue/`). eps = 2^-23.",
+        "(`src/math/oracle.hpp`, and each group's file in `src/catalogue/`). eps = 2^-23. "
+        "Every sin, cos and atan2 is `shaders/lib/trig.glsl`'s, never a GLSL built-in, so the "
+        "bounds that inherit theirs hold on any conformant Vulkan driver "
+        "([trig.md](trig.md)). The measured errors below come from each device named.",
         "",
     ]
     if command:
