@@ -1,6 +1,7 @@
 #include "table_reporter.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <sstream>
@@ -21,6 +22,13 @@ Name split(const std::string& s) {
   std::getline(in, n.layout, '/');
   std::getline(in, n.points, '/');
   return n;
+}
+
+// 75 -> "1m15s", 9 -> "9s".
+std::string clock_text(double seconds) {
+  const long s = std::lround(seconds);
+  return s >= 60 ? std::to_string(s / 60) + "m" + std::to_string(s % 60) + "s"
+                 : std::to_string(s) + "s";
 }
 
 double seconds_of(const benchmark::BenchmarkReporter::Run& run) {
@@ -61,13 +69,25 @@ void TableReporter::ReportRuns(const std::vector<Run>& runs) {
         row.counters.contains("e2e_seconds") ? row.counters["e2e_seconds"] : row.seconds;
     ++done_;
     if (counts_) {
-      std::fprintf(stderr, "[%zu/%zu] %s: %.1f instructions per point\n", done_, cases_,
-                   name.c_str(), row.counters["instructions_per_point"]);
+      std::fprintf(stderr, "[%zu/%zu] %s: %.1f instructions per point%s\n", done_, cases_,
+                   name.c_str(), row.counters["instructions_per_point"], progress().c_str());
     } else {
-      std::fprintf(stderr, "[%zu/%zu] %s: %.3f ms\n", done_, cases_, name.c_str(),
-                   row.seconds * 1e3);
+      std::fprintf(stderr, "[%zu/%zu] %s: %.3f ms%s\n", done_, cases_, name.c_str(),
+                   row.seconds * 1e3, progress().c_str());
     }
   }
+}
+
+// "  (1m15s elapsed, about 3m40s left)": the time left at the mean pace of the cases done.
+std::string TableReporter::progress() const {
+  const double elapsed =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  std::string text = "  (" + clock_text(elapsed) + " elapsed";
+  if (done_ > 0 && done_ < cases_) {
+    const double left = elapsed / static_cast<double>(done_) * static_cast<double>(cases_ - done_);
+    text += ", about " + clock_text(left) + " left";
+  }
+  return text + ")";
 }
 
 void TableReporter::print_counts() const {
