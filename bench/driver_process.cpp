@@ -21,6 +21,15 @@ namespace rotbench {
 
 namespace {
 
+// AddressSanitizer's runtime must be the first library the system's loader maps: under another
+// driver's ld-linux-x86-64.so.2 the process dies before main. So a sanitized build lists only
+// the drivers of its own process.
+#ifdef __SANITIZE_ADDRESS__
+constexpr bool kSanitized = true;
+#else
+constexpr bool kSanitized = false;
+#endif
+
 // This program's own path: a process started under a driver's loader sees the loader as its
 // executable, so the process that started it says (ROTBENCH_SELF).
 std::string self_path() {
@@ -154,6 +163,7 @@ DeviceList all_devices() {
   if (vk::this_process_driver() || vk::user_chose_drivers()) return list;
   for (const vk::Driver& driver : vk::installed_drivers()) {
     if (!driver.own_process()) continue;
+    if (kSanitized) continue;
     const Captured c =
         run_captured(driver_command(driver, {"devices", "--json"}), driver_environment(driver));
     try {

@@ -358,6 +358,12 @@ int run_command(const RunFlags& f, const std::vector<std::string>& passthrough,
   if (f.count_instructions && !counting_instructions()) {
     // The counts are of CPU instructions: only a CPU implementation's work is one.
     const vk::Context device(options.context);
+    // Measured: SwiftShader's JIT code stops valgrind 3.19 with SIGILL at its first shader.
+    if (device.info().driver_name.find("SwiftShader") != std::string::npos) {
+      throw Error(ExitCode::unsupported,
+                  "--count-instructions: SwiftShader's JIT code uses an instruction valgrind does "
+                  "not emulate (it stops with SIGILL); count on a lavapipe");
+    }
     if (device.info().type != "cpu") {
       throw Error(ExitCode::usage, "--count-instructions counts a CPU driver's work, and device '" +
                                        device.info().name + "' is a " + device.info().type +
