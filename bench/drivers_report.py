@@ -161,6 +161,7 @@ def render(runs: list, catalogues: list, command) -> str:
     labels = [driver_label(run) for run in runs]
     parts = [
         "# rotbench: the Vulkan implementations side by side",
+        rj.partial_notes(runs + catalogues),
         "Each driver ran the same suite in interleaved rounds, one process per driver per "
         "round. Throughput is the median of the process medians in Gpoint/s, [their range], "
         "(the median fraction of the copy kernel in the same process). The last column orders the "
@@ -178,17 +179,19 @@ def render(runs: list, catalogues: list, command) -> str:
     ]
     if command:
         parts.append("Made by:\n\n" + report.code_block(command))
-    return "\n\n".join(parts) + "\n"
+    return "\n\n".join(part for part in parts if part) + "\n"
 
 
 def main(argv) -> int:
     args = parse_args(argv)
-    runs = rj.load_runs(args.runs)
+    runs = rj.load_runs(args.runs, journal_ok=True)
     if args.catalogue and len(args.catalogue) != len(runs):
         raise rj.BadInput(
             args.catalogue[0], f"{len(args.catalogue)} catalogue runs for {len(runs)} drivers"
         )
-    catalogues = rj.load_runs(args.catalogue) if args.catalogue else [None] * len(runs)
+    catalogues = (
+        rj.load_runs(args.catalogue, journal_ok=True) if args.catalogue else [None] * len(runs)
+    )
     text = render(runs, catalogues, args.command)
     os.makedirs(args.out, exist_ok=True)
     rj.write_atomic(os.path.join(args.out, "DRIVERS.md"), text.encode())

@@ -4,9 +4,12 @@
 #include <algorithm>
 #include <csignal>
 #include <cstdio>
+#include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <optional>
+#include <set>
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
@@ -16,10 +19,13 @@
 #include "common/error.hpp"
 #include "driver_process.hpp"
 #include "instruction_count.hpp"
+#include "journal.hpp"
 #include "lecture/experiments.hpp"
 #include "math/rotation_input.hpp"
+#include "progress.hpp"
+#include "results_table.hpp"
+#include "run_reporter.hpp"
 #include "suite.hpp"
-#include "table_reporter.hpp"
 
 namespace rotbench {
 namespace {
@@ -33,6 +39,7 @@ struct RunFlags {
   bool repetitions_given = false;
   bool points_given = false;
   std::string json;
+  bool resume = false;
   std::string dump;
   std::string memory = "auto";
   std::string addressing = "device-address";
@@ -222,7 +229,7 @@ glm::dquat parse_rotation(const std::string& text) {
 }
 
 // The JSON goes to FILE.tmp and is renamed over FILE only after a complete run: an interrupted
-// run leaves an existing results file as it was.
+// run leaves an existing results file as it was, and its finished cases in FILE.partial.
 // --json: a file that can be written (through its .tmp beside it), not a folder.
 void check_writable(const std::filesystem::path& path) {
   std::error_code ec;
@@ -264,6 +271,61 @@ void check_passthrough(const std::vector<std::string>& passthrough) {
       }
     }
   }
+}
+
+// The command line as the journal keeps it: after `rotbench`, without --resume.
+std::vector<std::string> journal_arguments(const std::vector<std::string>& argv) {
+  std::vector<std::string> args;
+  for (std::size_t i = 1; i < argv.size(); ++i) {
+    if (argv[i] != "--resume") args.push_back(argv[i]);
+  }
+  return args;
+}
+
+// --json FILE and --resume: the journal to go on with, or none; one line and exit 2 for a
+// --resume without one, or a journal that a run without --resume would overwrite.
+std::optional<JsonOutput> json_output(const RunFlags& f, const std::vector<std::string>& argv) {
+  if (f.json.empty()) {
+    if (f.resume) {
+      throw Error(ExitCode::usage,
+                  "--resume goes on with the run that --json FILE names: give the same --json");
+    }
+    return std::nullopt;
+  }
+  JsonOutput out;
+  out.path = f.json;
+  out.identity.arguments = journal_arguments(argv);
+  out.identity.build = this_build();
+  const std::time_t now = std::time(nullptr);
+  char started[32];
+  std::strftime(started, sizeof started, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&now));
+  out.identity.started = started;
+  if (const char* k = std::getenv("ROTBENCH_TEST_KILL_DURING_JOURNAL")) {
+    out.kill_during_append = std::stoul(k);  // test hook: tests/cli/test_interrupt.py
+  }
+  const std::filesystem::path journal = journal_path(f.json);
+  std::error_code ec;
+  const bool exists = std::filesystem::exists(journal, ec);
+  if (f.resume) {
+    if (!exists) {
+      throw Error(ExitCode::usage, "--resume: there is no journal '" + journal.string() +
+                                       "' (no run with this --json was interrupted)");
+    }
+    out.resumed = read_journal(journal);
+    check_same_run(journal, out.resumed->identity, out.identity, false);
+  } else if (exists) {
+    throw Error(ExitCode::usage,
+                "'" + journal.string() + "' keeps the finished cases of an " +
+                    "interrupted run: add --resume to go on with it, or remove it");
+  }
+  return out;
+}
+
+// A run's identity once its device is open: the device's name and driver.
+RunIdentity identity_of(const JsonOutput& json, const vk::DeviceInfo& device) {
+  RunIdentity id = json.identity;
+  id.device = device.name + " (" + device.driver_info + ")";
+  return id;
 }
 
 // argv: the command line as given, the program's name first.
@@ -346,6 +408,7 @@ int run_command(const RunFlags& f, const std::vector<std::string>& passthrough,
     }
   }
   if (!f.json.empty()) check_writable(f.json);
+  const std::optional<JsonOutput> json = json_output(f, argv);
   if (!f.dump.empty()) {
     if (options.kernels.empty()) {
       throw Error(ExitCode::usage, "--dump writes point kernels' cases, and --kernels '" +
@@ -373,11 +436,19 @@ int run_command(const RunFlags& f, const std::vector<std::string>& passthrough,
   }
 
   Suite suite(options);
+  if (json && json->resumed) {
+    check_same_run(journal_path(f.json), json->resumed->identity,
+                   identity_of(*json, suite.device()), true);
+  }
   std::printf("rotbench: device %s (%s, Vulkan %s)%s\n", suite.device().name.c_str(),
               suite.device().driver_info.empty() ? suite.device().driver_name.c_str()
                                                  : suite.device().driver_info.c_str(),
               suite.device().api_version.c_str(), f.validation ? ", validation on" : "");
-  suite.register_benchmarks();
+  std::set<std::string> finished;
+  if (json && json->resumed) {
+    for (const JournalCase& c : json->resumed->cases) finished.insert(c.name);
+  }
+  suite.register_benchmarks(finished);
   std::string command = argv[0];
   for (std::size_t i = 1; i < argv.size(); ++i) command += " " + argv[i];
   benchmark::AddCustomContext("rotbench_command", command);
@@ -387,8 +458,7 @@ int run_command(const RunFlags& f, const std::vector<std::string>& passthrough,
                           : f.quick && !f.repetitions_given ? 10
                                                             : f.repetitions;
   std::vector<std::string> gb_args{"rotbench",
-                                   "--benchmark_repetitions=" + std::to_string(repetitions),
-                                   "--benchmark_display_aggregates_only=true"};
+                                   "--benchmark_repetitions=" + std::to_string(repetitions)};
   if (f.quick && !counting_instructions()) {
     gb_args.emplace_back("--benchmark_enable_random_interleaving=true");
   }
@@ -401,11 +471,6 @@ int run_command(const RunFlags& f, const std::vector<std::string>& passthrough,
     const double min_time = (f.quick ? 0.05 : 0.5) / f.runs_per_submit;
     gb_args.push_back("--benchmark_min_time=" + std::to_string(min_time));
   }
-  const std::string tmp = f.json + ".tmp";
-  if (!f.json.empty()) {
-    gb_args.push_back("--benchmark_out=" + tmp);
-    gb_args.emplace_back("--benchmark_out_format=json");
-  }
   gb_args.insert(gb_args.end(), passthrough.begin(), passthrough.end());
   std::vector<char*> gb_argv;
   gb_argv.reserve(gb_args.size());
@@ -415,17 +480,34 @@ int run_command(const RunFlags& f, const std::vector<std::string>& passthrough,
   if (gb_argc > 1) {
     throw Error(ExitCode::usage, std::string("unrecognized benchmark flag '") + gb_argv[1] + "'");
   }
-  TableReporter table(suite.cases(), counting_instructions());
-  const std::size_t ran = benchmark::RunSpecifiedBenchmarks(&table);
+  ResultsTable table(counting_instructions());
+  const std::size_t total = suite.case_names().size();
+  Progress progress(total, total - suite.cases());
+  suite.on_case_start([&progress](const std::string& name) { progress.started(name); });
+  std::optional<JsonOutput> output = json;
+  if (output) {
+    output->identity = identity_of(*output, suite.device());
+    output->identity.cases = total;
+    output->case_order = suite.case_names();
+  }
+  RunReporter reporter(table, progress, std::move(output));
+  std::size_t ran = 0;
+  if (suite.cases() == 0) {
+    // A resumed run whose journal holds every case: only the file is left to write.
+    std::fprintf(stderr, "rotbench: the journal holds every case of the run\n");
+    reporter.Finalize();
+  } else {
+    ran = benchmark::RunSpecifiedBenchmarks(&reporter);
+    if (ran == 0) return static_cast<int>(ExitCode::usage);  // Google Benchmark said which filter
+  }
   benchmark::Shutdown();
-  if (!f.json.empty()) std::filesystem::rename(tmp, f.json);
-  if (ran == 0) return static_cast<int>(ExitCode::usage);  // Google Benchmark said which filter
+  reporter.write_json();
   // Skipped cases were each reported on one line; a run that could run none of them failed.
-  if (!suite.unsupported().empty() && suite.unsupported().size() == suite.cases()) {
+  if (!table.skipped().empty() && table.skipped().size() == total) {
     return static_cast<int>(ExitCode::unsupported);
   }
-  if (!suite.failures().empty()) {
-    std::fprintf(stderr, "rotbench: %zu case(s) failed\n", suite.failures().size());
+  if (!table.failed().empty()) {
+    std::fprintf(stderr, "rotbench: %zu case(s) failed\n", table.failed().size());
     return static_cast<int>(ExitCode::failure);
   }
   return 0;
@@ -486,7 +568,12 @@ int main_impl(int argc, char** argv) {
   run->add_option("--repetitions", f.repetitions,
                   "repetitions per case (median and spread reported)")
       ->check(CLI::Range(1, 1000));
-  run->add_option("--json", f.json, "write Google Benchmark JSON here (atomically)");
+  run->add_option("--json", f.json,
+                  "write Google Benchmark JSON here (atomically; each finished case is kept in "
+                  "FILE.partial until the run completes)");
+  run->add_flag("--resume", f.resume,
+                "go on with the interrupted run of the same command and --json FILE: run only "
+                "the cases its FILE.partial does not hold");
   run->add_option("--dump", f.dump,
                   "write each device case's input, rotation, output and oracle as .npy here");
   run->add_option("--memory", f.memory,

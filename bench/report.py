@@ -527,6 +527,7 @@ def render_report(group: Group, plots: list, command: Optional[str], comparison_
     parts = [
         f"# rotbench: {group.device} \u2014 {group.driver}",
         "Inputs: " + ", ".join(f"`{run.path}`" for run in group.runs),
+        rj.partial_notes(group.runs),
         "## Command\n\n" + (code_block(cmd) if cmd else f"{DASH} (not recorded)"),
         "## Context\n\n" + md_table(["", ""], context_rows(group)),
         "## How to read the tables\n\n" + legend(group),
@@ -550,7 +551,7 @@ def render_report(group: Group, plots: list, command: Optional[str], comparison_
     failed = failed_lines(group)
     if failed:
         parts.append("## Failed benchmarks\n\n" + failed)
-    return "\n\n".join(parts) + "\n"
+    return "\n\n".join(part for part in parts if part) + "\n"
 
 
 def failed_lines(group: Group) -> str:
@@ -1001,7 +1002,7 @@ def parse_args(argv):
 
 def main(argv) -> int:
     args = parse_args(argv)
-    runs = rj.load_runs(args.runs)
+    runs = rj.load_runs(args.runs, journal_ok=True)
     for run in runs:
         run.require_ceilings(run.benchmarks.values())
     groups = group_runs(runs)

@@ -195,6 +195,8 @@ class Run:
     failed: dict  # Key -> (run_name, error_message), benchmarks that called SkipWithError
     records: dict = field(default_factory=dict)  # run_name -> Benchmark, the lecture catalogue
     ceilings: dict = field(default_factory=dict)  # dim -> the copy kernel of that dimension
+    # A journal (FILE.partial) of a run that did not complete: what it holds, in words.
+    partial: Optional[str] = None
 
     def find(
         self,
@@ -318,9 +320,57 @@ def _describe_json_error(text: str, err: json.JSONDecodeError) -> str:
     return f"not valid JSON: {err.msg} at line {err.lineno} column {err.colno}"
 
 
-def load_run(path: str) -> Run:
-    """Read and validate one rotbench output file (benchmark shape, names, counters)."""
-    doc = read_json(path)
+def read_journal(path: str, text: str) -> Optional[tuple]:
+    """A `rotbench run --json FILE` journal (FILE.partial, bench/journal.hpp) as (document,
+    description), or None when the text is not one. Its last line may be cut by a kill."""
+    first, _, rest = text.partition("\n")
+    try:
+        identity = json.loads(first)
+    except ValueError:
+        return None
+    if not isinstance(identity, dict) or "rotbench_journal" not in identity:
+        return None
+    try:
+        context = json.loads(identity["context"] + "]}")["context"]
+    except (KeyError, TypeError, ValueError):
+        raise BadInput(path, "journal without the context of its run") from None
+    entries, cases = [], 0
+    for line in rest.split("\n"):
+        try:
+            case = json.loads(line)
+            entries += json.loads("[" + case["runs"] + "]")
+            cases += 1
+        except (KeyError, TypeError, ValueError):
+            continue  # the line a kill cut, or an empty one
+    total = identity.get("cases", "?")
+    description = (
+        f"`{path}` is the journal of a run that did not complete: {cases} of {total} cases, "
+        f"started {identity.get('started', '?')}"
+    )
+    return {"context": context, "benchmarks": entries}, description
+
+
+def partial_notes(runs: Iterable[Optional[Run]]) -> str:
+    """A report's warning that some of its inputs are journals of unfinished runs ('' if none)."""
+    notes = [f"- {run.partial}" for run in runs if run is not None and run.partial]
+    return "**Partial results.**\n\n" + "\n".join(notes) if notes else ""
+
+
+def load_run(path: str, journal_ok: bool = False) -> Run:
+    """Read and validate one rotbench output file (benchmark shape, names, counters); with
+    journal_ok, the journal of an unfinished run too (Run.partial says so)."""
+    partial = None
+    try:
+        with open(path, "rb") as handle:
+            journal = read_journal(path, handle.read().decode("utf-8", "replace"))
+    except OSError:
+        journal = None  # read_json says why
+    if journal and not journal_ok:
+        raise BadInput(path, "is the journal of a run that did not complete, not its results")
+    if journal:
+        doc, partial = journal
+    else:
+        doc = read_json(path)
     if not isinstance(doc, dict):
         raise BadInput(
             path,
@@ -360,6 +410,7 @@ def load_run(path: str) -> Run:
         failed=failed,
         records=records,
         ceilings=ceilings,
+        partial=partial,
     )
 
 
@@ -376,8 +427,8 @@ def _ceilings(path: str, context: dict) -> dict:
         ) from None
 
 
-def load_runs(paths: Sequence[str]) -> list:
-    return [load_run(path) for path in paths]
+def load_runs(paths: Sequence[str], journal_ok: bool = False) -> list:
+    return [load_run(path, journal_ok) for path in paths]
 
 
 def load_counts(path: str) -> Run:

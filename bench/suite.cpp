@@ -451,8 +451,13 @@ void Suite::prepare_counts(std::size_t n) {
   counted_points_ = n;
 }
 
+void Suite::started(const std::string& name) {
+  if (case_started_ && started_.insert(name).second) case_started_(name);
+}
+
 void Suite::gpu_case(benchmark::State& state, const std::string& name, const Kernel& kernel,
                      Layout layout, std::size_t n) {
+  started(name);
   guard_device_case(state, name, [&] {
     if (counting_instructions()) {
       prepare_counts(n);
@@ -476,6 +481,7 @@ void Suite::gpu_case(benchmark::State& state, const std::string& name, const Ker
 
 void Suite::cpu_case(benchmark::State& state, const std::string& name, const std::string& family,
                      const Kernel& kernel, Layout layout, std::size_t n) {
+  started(name);
   release_all_but(n);
   Inputs& in = inputs(kernel.dim, n);
   const PointParams params =
@@ -615,6 +621,7 @@ Suite::RecordCase& Suite::record_setup(const RecordKernel& kernel, std::size_t n
 // timed loop. A kernel the device cannot run is skipped with the reason, not failed.
 void Suite::record_case(benchmark::State& state, const std::string& name,
                         const RecordKernel& kernel, std::size_t n) {
+  started(name);
   guard_device_case(state, name, [&] {
     if (counting_instructions()) {
       prepare_counts(n);
@@ -674,7 +681,7 @@ void Suite::record_case(benchmark::State& state, const std::string& name,
   });
 }
 
-void Suite::register_benchmarks() {
+void Suite::register_benchmarks(const std::set<std::string>& finished) {
   const vk::DeviceInfo& d = context_.info();
   benchmark::AddCustomContext("rotbench_device", d.name);
   benchmark::AddCustomContext("rotbench_device_type", d.type);
@@ -721,7 +728,20 @@ void Suite::register_benchmarks() {
   const auto counted = [](benchmark::internal::Benchmark* b) {
     if (counting_instructions()) b->Iterations(1);
   };
-
+  // A case's ceilings (set_ceiling_fractions): its family's copy case and cpu_copy's, of its
+  // layout, points and dim; a record case's is the gpu copy on packed points.
+  const auto ceiling = [](const std::string& family, Layout layout, std::size_t n, int dim) {
+    return family + "/" + std::string(to_string(layout)) + "/" + std::to_string(n) + "/" +
+           std::to_string(dim);
+  };
+  // Every case first, in the order they run; then those still to run are registered.
+  struct Planned {
+    std::string name;
+    std::string ceiling;                 // a copy kernel's case: the ceiling it measures
+    std::vector<std::string> judged_by;  // the ceilings of the others
+    std::function<void()> add;
+  };
+  std::vector<Planned> plan;
   std::vector<std::size_t> point_counts = options_.points;
   if (options_.submission_points > 0) point_counts.push_back(options_.submission_points);
   for (std::size_t n : point_counts) {
@@ -730,18 +750,29 @@ void Suite::register_benchmarks() {
       if (submission_bound && !k->is_copy()) continue;
       for (Layout layout : case_layouts(*k)) {
         const std::string gpu_name = case_name(kGpu, k->name, to_string(layout), n);
-        auto* b = benchmark::RegisterBenchmark(gpu_name.c_str(),
-                                               [this, gpu_name, k, layout, n](benchmark::State& s) {
-                                                 gpu_case(s, gpu_name, *k, layout, n);
-                                               })
-                      ->UseManualTime()
-                      ->Unit(benchmark::kMillisecond)
-                      ->Apply(counted);
-        // Their device time is about a third of their submit-to-fence time: a third of the quick
-        // suite's minimum keeps their wall time that of the other cases.
-        if (submission_bound && !counting_instructions()) b->MinTime(0.015);
-        ++cases_;
-        registered_points_.emplace_back(k, layout, n);
+        const auto judged = [&](const std::string& family) {
+          return k->is_copy() ? std::vector<std::string>{}
+                              : std::vector<std::string>{ceiling(family, layout, n, k->dim),
+                                                         ceiling(kCpuCopy, layout, n, k->dim)};
+        };
+        const auto measures = [&](const std::string& family) {
+          return k->is_copy() ? ceiling(family, layout, n, k->dim) : std::string();
+        };
+        plan.push_back({gpu_name, measures(kGpu), judged(kGpu), [=, this] {
+                          auto* b = benchmark::RegisterBenchmark(
+                                        gpu_name.c_str(),
+                                        [this, gpu_name, k, layout, n](benchmark::State& s) {
+                                          gpu_case(s, gpu_name, *k, layout, n);
+                                        })
+                                        ->UseManualTime()
+                                        ->Unit(benchmark::kMillisecond)
+                                        ->Apply(counted);
+                          // Their device time is about a third of their submit-to-fence time:
+                          // a third of the quick suite's minimum keeps their wall time that of
+                          // the other cases.
+                          if (submission_bound && !counting_instructions()) b->MinTime(0.015);
+                          registered_points_.emplace_back(k, layout, n);
+                        }});
         if (!options_.cpu || submission_bound) continue;
         // The CPU families run where their layout is natural: the reference loop on packed
         // points, the vectorised loop on soa; the copy passes over the bytes of every layout
@@ -755,30 +786,48 @@ void Suite::register_benchmarks() {
         for (const auto& [family, wanted] : cpu_families) {
           if (!wanted) continue;
           const std::string cpu_name = case_name(*family, k->name, to_string(layout), n);
-          benchmark::RegisterBenchmark(
-              cpu_name.c_str(),
-              [this, cpu_name, family = *family, k, layout, n](benchmark::State& s) {
-                cpu_case(s, cpu_name, family, *k, layout, n);
-              })
-              ->Unit(benchmark::kMillisecond)
-              ->UseRealTime()
-              ->Apply(counted);
-          ++cases_;
+          plan.push_back(
+              {cpu_name, measures(*family), judged(*family), [=, this, family = *family] {
+                 benchmark::RegisterBenchmark(
+                     cpu_name.c_str(),
+                     [this, cpu_name, family, k, layout, n](benchmark::State& s) {
+                       cpu_case(s, cpu_name, family, *k, layout, n);
+                     })
+                     ->Unit(benchmark::kMillisecond)
+                     ->UseRealTime()
+                     ->Apply(counted);
+               }});
         }
       }
     }
     for (const RecordKernel* k :
          submission_bound ? std::vector<const RecordKernel*>{} : options_.record_kernels) {
       const std::string record_name = case_name(kGpu, k->name, "record", n);
-      benchmark::RegisterBenchmark(
-          record_name.c_str(),
-          [this, record_name, k, n](benchmark::State& s) { record_case(s, record_name, *k, n); })
-          ->UseManualTime()
-          ->Unit(benchmark::kMillisecond)
-          ->Apply(counted);
-      ++cases_;
-      registered_records_.emplace_back(k, n);
+      plan.push_back({record_name, "", {ceiling(kGpu, Layout::packed, n, 3)}, [=, this] {
+                        benchmark::RegisterBenchmark(
+                            record_name.c_str(),
+                            [this, record_name, k, n](benchmark::State& s) {
+                              record_case(s, record_name, *k, n);
+                            })
+                            ->UseManualTime()
+                            ->Unit(benchmark::kMillisecond)
+                            ->Apply(counted);
+                        registered_records_.emplace_back(k, n);
+                      }});
     }
+  }
+  // A resumed run: the cases its journal holds are done, but a copy kernel's case runs again
+  // where a case still to run is judged by it, so that every fraction of copy stays a ratio
+  // measured in one process.
+  std::set<std::string> needed;
+  for (const Planned& c : plan) {
+    if (!finished.contains(c.name)) needed.insert(c.judged_by.begin(), c.judged_by.end());
+  }
+  for (const Planned& c : plan) {
+    case_names_.push_back(c.name);
+    if (finished.contains(c.name) && !needed.contains(c.ceiling)) continue;
+    c.add();
+    ++cases_;
   }
 }
 

@@ -6,9 +6,11 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <map>
 #include <memory>
 #include <optional>
+#include <set>
 #include <string>
 #include <tuple>
 #include <vector>
@@ -52,9 +54,15 @@ class Suite {
   ~Suite();
 
   const vk::DeviceInfo& device() const { return context_.info(); }
-  // Registers the cases and adds the device and build facts to the JSON context.
-  void register_benchmarks();
+  // Registers the cases, but those in `finished` (a resumed run's journal), and adds the device
+  // and build facts to the JSON context.
+  void register_benchmarks(const std::set<std::string>& finished = {});
+  // The cases registered to run.
   std::size_t cases() const { return cases_; }
+  // Every case of the run, in the order they run, those in `finished` too.
+  const std::vector<std::string>& case_names() const { return case_names_; }
+  // Called with a case's name when it first starts (a progress line).
+  void on_case_start(std::function<void(const std::string&)> f) { case_started_ = std::move(f); }
   // Cases that failed (their benchmark was skipped with the error), with the reason.
   const std::vector<std::string>& failures() const { return failures_; }
   // Cases the device cannot run (a feature it lacks), with the reason: skipped, not failed.
@@ -81,6 +89,7 @@ class Suite {
   void cpu_case(benchmark::State& state, const std::string& name, const std::string& family,
                 const Kernel& kernel, Layout layout, std::size_t n);
   void release_all_but(std::size_t n);
+  void started(const std::string& name);
   void set_ceiling_fractions(benchmark::State& state, const std::string& family,
                              const Kernel& kernel, Layout layout, StorageFormat format,
                              std::size_t n, double seconds);
@@ -101,6 +110,9 @@ class Suite {
   // Bytes/s of the latest copy-kernel repetition per (family, layout, points, dim).
   std::map<std::tuple<std::string, Layout, std::size_t, int>, double> ceilings_;
   std::size_t cases_ = 0;
+  std::vector<std::string> case_names_;
+  std::function<void(const std::string&)> case_started_;
+  std::set<std::string> started_;
   // The device cases registered, for prepare_counts().
   std::vector<std::tuple<const Kernel*, Layout, std::size_t>> registered_points_;
   std::vector<std::pair<const RecordKernel*, std::size_t>> registered_records_;

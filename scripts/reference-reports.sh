@@ -11,8 +11,10 @@ runs=()
 point_kernels=$(build/release/rotbench kernels --names points)  # all but the diagnostic builds
 for driver in "Mesa 22.3.6" "Mesa 25.0.7"; do
   json="results/runs/lavapipe-${driver// /-}.json"
+  resume=()  # an interrupted run kept its finished cases in $json.partial: go on with it
+  [[ -e "$json.partial" ]] && resume=(--resume)
   build/release/rotbench run --device "$driver" --kernels "$point_kernels" --points 64Ki,1Mi,16Mi --repetitions 5 \
-    --json "$json" "$@"
+    --json "$json" "$@" "${resume[@]}"
   runs+=("$json")
 done
 /usr/bin/python3 bench/report.py "${runs[@]}" --out results \

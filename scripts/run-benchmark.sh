@@ -10,6 +10,9 @@ cmake --build --preset release
 export XDG_RUNTIME_DIR=${XDG_RUNTIME_DIR:-/tmp}
 mkdir -p results/latest
 cmd=(build/release/rotbench run --json results/latest/run.json "$@")
-"${cmd[@]}"
+# An interrupted run kept its finished cases in run.json.partial: go on with it.
+resume=()
+[[ -e results/latest/run.json.partial ]] && resume=(--resume) && echo "resuming the interrupted run"
+"${cmd[@]}" "${resume[@]}"
 /usr/bin/python3 bench/report.py results/latest/run.json --out results/latest --command "${cmd[*]}"
 echo "report: results/latest/ (REPORT.md per device and driver)"

@@ -31,10 +31,17 @@ add_test(NAME cli_bad_input
                  $<TARGET_FILE:rotbench> ${CMAKE_SOURCE_DIR}/docs/bad-input.md)
 set_tests_properties(cli_bad_input PROPERTIES TIMEOUT 600 ENVIRONMENT "XDG_RUNTIME_DIR=/tmp")
 
-# kill -9 during a run leaves an existing results file intact.
+# kill -9 during a run leaves an existing results file intact and its finished cases in the
+# journal, and --resume completes the run into the file an uninterrupted one would write.
 add_test(NAME cli_interrupt
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_interrupt.py $<TARGET_FILE:rotbench>)
-set_tests_properties(cli_interrupt PROPERTIES TIMEOUT 600 ENVIRONMENT "XDG_RUNTIME_DIR=/tmp")
+set_tests_properties(cli_interrupt PROPERTIES TIMEOUT 900 ENVIRONMENT "XDG_RUNTIME_DIR=/tmp")
+
+# Output paths with spaces, through symlinks, on a disk that fills, in a read-only folder.
+add_test(NAME cli_disk
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_disk.py $<TARGET_FILE:rotbench>)
+set_tests_properties(cli_disk PROPERTIES TIMEOUT 600 SKIP_RETURN_CODE 77
+                                         ENVIRONMENT "XDG_RUNTIME_DIR=/tmp")
 
 # `rotbench run --dump`: the dumped input, rotation, output and oracle agree with each other.
 add_test(NAME cli_dump

@@ -18,7 +18,7 @@ sys.path.insert(0, os.path.join(REPO, "tests", "python"))
 import fixtures  # noqa: E402
 
 ROW = re.compile(r"^\|\s*(\d+)\s*\|\s*`(.+)`\s*\|\s*(\d+)\s*\|\s*(.+?)\s*\|\s*$")
-PROGRESS = re.compile(r"^\[\d+/\d+\] ")
+PROGRESS = re.compile(r"^\[\d+/\d+( done)?\] ")
 FORBIDDEN = ("Sanitizer", "Traceback", "terminate called", "Segmentation", "core dumped")
 
 
@@ -57,6 +57,14 @@ def write_files(tmp):
         f.write("median 12.5 ms\n")
     with open(files["schema"], "w") as f:
         f.write('{"context": {}, "runs": []}\n')
+    # A journal (FILE.partial) of an unfinished run of another command, and a file in its place
+    # that is not one.
+    files["journaled"] = os.path.join(tmp, "journaled.json")
+    files["journal"] = files["journaled"] + ".partial"
+    fixtures.write_journal(files["journal"], good)
+    files["notjournal"] = os.path.join(tmp, "notjournal.json")
+    with open(files["notjournal"] + ".partial", "w") as f:
+        f.write("median 12.5 ms\n")
     files["missing"] = os.path.join(tmp, "missing.json")
     files["notdir"] = os.path.join(tmp, "notdir")
     open(files["notdir"], "w").close()

@@ -323,6 +323,29 @@ def write(path, doc):
     return path
 
 
+def write_journal(path, doc, arguments=("run",), cut=False):
+    """Write `doc` as the journal of an unfinished `rotbench run --json` (bench/journal.hpp):
+    the identity line, then one line per case; with `cut`, the last case's line is cut halfway,
+    as a kill during its write leaves it."""
+    head = json.dumps({"context": doc["context"]})[:-1] + ', "benchmarks": [\n'
+    cases = {}
+    for entry in doc["benchmarks"]:
+        cases.setdefault(entry["run_name"].split("/manual_time")[0], []).append(entry)
+    identity = {"rotbench_journal": 1, "arguments": list(arguments), "build": "0 0"}
+    identity.update(device="none", cases=len(cases) + 1, started="2026-01-01T00:00:00Z")
+    identity["context"] = head
+    lines = [json.dumps(identity)]
+    for name, entries in cases.items():
+        runs = ",\n".join(json.dumps(e, indent=2, allow_nan=True) for e in entries)
+        lines.append(json.dumps({"case": name, "runs": runs}))
+    text = "\n".join(lines) + "\n"
+    if cut:
+        text = text[: len(text) - len(lines[-1]) // 2 - 1]
+    with open(path, "w", encoding="utf-8") as handle:
+        handle.write(text)
+    return path
+
+
 def run_script(script, *args, timeout=60):
     """Run bench/<script> as a subprocess, as CI does; returns CompletedProcess."""
     return subprocess.run(

@@ -327,6 +327,35 @@ class Behaviour(ReportCase):
         self.assertIn("VK_ERROR_DEVICE_LOST", text)
 
 
+class JournalReport(unittest.TestCase):
+    """A report made from the journal of an unfinished run (FILE.partial): the cases it holds,
+    the one a kill cut left out, and a note at the top that says so."""
+
+    def test_a_journal_is_reported_as_partial(self):
+        specs = fx.suite(kernels=("mat3", "quat_fast"), families=("gpu",), layouts=("soa",))
+        doc, _ = fx.build(specs)
+        with tempfile.TemporaryDirectory() as tmp:
+            journal = fx.write_journal(os.path.join(tmp, "run.json.partial"), doc, cut=True)
+            result = fx.run_script("report.py", journal, "--out", tmp)
+            self.assertEqual(result.returncode, 0, result.stderr)
+            text = open(glob.glob(os.path.join(tmp, "*", "REPORT.md"))[0]).read()
+        cases = len({e["run_name"] for e in doc["benchmarks"]})
+        self.assertIn("**Partial results.**", text)
+        self.assertIn(f"{cases - 1} of {cases + 1} cases", text)
+        # The journal holds copy and mat3; quat_fast's line is the one the kill cut.
+        self.assertEqual([s.kernel for s in specs], ["copy", "mat3", "quat_fast"])
+        self.assertIn("| mat3 | 3 |", text)
+        self.assertNotIn("| quat_fast |", text)
+
+    def test_compare_refuses_a_journal(self):
+        doc, _ = fx.build(fx.suite(kernels=("mat3",), families=("gpu",), layouts=("soa",)))
+        with tempfile.TemporaryDirectory() as tmp:
+            journal = fx.write_journal(os.path.join(tmp, "run.json.partial"), doc)
+            good = fx.write(os.path.join(tmp, "run.json"), doc)
+            result = fx.run_script("compare.py", journal, good)
+        fx.assert_bad_input(self, result, journal)
+
+
 class Slugs(unittest.TestCase):
     def test_slug_drops_parenthesised_detail_and_odd_characters(self):
         group = report.Group("llvmpipe (LLVM 15.0.6, 256 bits)", "Mesa 25.0.7 (LLVM 15.0.6)")

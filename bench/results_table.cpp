@@ -1,10 +1,13 @@
-#include "table_reporter.hpp"
+#include "results_table.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <iostream>
+#include <limits>
 #include <sstream>
+
+#include "gb_json.hpp"
 
 namespace rotbench {
 
@@ -24,30 +27,24 @@ Name split(const std::string& s) {
   return n;
 }
 
-// 75 -> "1m15s", 9 -> "9s".
-std::string clock_text(double seconds) {
-  const long s = std::lround(seconds);
-  return s >= 60 ? std::to_string(s / 60) + "m" + std::to_string(s % 60) + "s"
-                 : std::to_string(s) + "s";
-}
-
-double seconds_of(const benchmark::BenchmarkReporter::Run& run) {
-  return run.GetAdjustedRealTime() / benchmark::GetTimeUnitMultiplier(run.time_unit);
+double seconds_of(const nlohmann::json& entry) {
+  const std::string unit = entry.value("time_unit", "ns");
+  const double per_second = unit == "s" ? 1 : unit == "ms" ? 1e3 : unit == "us" ? 1e6 : 1e9;
+  return entry.value("real_time", 0.0) / per_second;
 }
 
 }  // namespace
 
-bool TableReporter::ReportContext(const Context&) { return true; }
-
-void TableReporter::ReportRuns(const std::vector<Run>& runs) {
-  for (const Run& run : runs) {
-    // function_name drops Google Benchmark's /manual_time and /real_time suffixes.
-    const std::string name = run.run_name.function_name;
-    if (run.error_occurred) {
+std::string ResultsTable::add(const nlohmann::json& runs) {
+  std::string summary;
+  for (const nlohmann::json& entry : runs) {
+    const std::string name = case_of(entry);
+    if (entry.value("error_occurred", false)) {
       // Reported once per case, not per repetition; a case the device cannot run is skipped.
+      const std::string message = entry.value("error_message", "");
       const std::string_view prefix = "skipped: ";
-      const bool skipped = run.error_message.starts_with(prefix);
-      const std::string why = skipped ? run.error_message.substr(prefix.size()) : run.error_message;
+      const bool skipped = message.starts_with(prefix);
+      const std::string why = skipped ? message.substr(prefix.size()) : message;
       auto& list = skipped ? skipped_ : errors_;
       std::string line = name;
       line.append(": ").append(why);
@@ -56,41 +53,34 @@ void TableReporter::ReportRuns(const std::vector<Run>& runs) {
       std::cerr << "rotbench: " << name << (skipped ? " skipped: " : " failed: ") << why << "\n";
       continue;
     }
-    const bool single = run.run_type == Run::RT_Iteration && run.repetitions <= 1;
-    const bool median = run.run_type == Run::RT_Aggregate && run.aggregate_name == "median";
-    const bool cv = run.run_type == Run::RT_Aggregate && run.aggregate_name == "cv";
+    const std::string type = entry.value("run_type", "");
+    const bool single = type == "iteration" && entry.value("repetitions", 1) <= 1;
+    const bool median = type == "aggregate" && entry.value("aggregate_name", "") == "median";
+    if (!single && !median) continue;
     if (!rows_.contains(name)) order_.push_back(name);
     Row& row = rows_[name];
-    if (cv) row.cv = run.GetAdjustedRealTime();
-    if (!single && !median) continue;
-    row.seconds = seconds_of(run);
-    for (const auto& [key, counter] : run.counters) row.counters[key] = counter.value;
+    row.seconds = seconds_of(entry);
+    // Every number of the entry, its counters among them (the table reads counters by name).
+    for (const auto& [key, value] : entry.items()) {
+      // A bare NaN or Infinity was read as null.
+      if (value.is_number()) row.counters[key] = value.get<double>();
+      if (value.is_null()) row.counters[key] = std::numeric_limits<double>::quiet_NaN();
+    }
     row.e2e_seconds =
         row.counters.contains("e2e_seconds") ? row.counters["e2e_seconds"] : row.seconds;
-    ++done_;
+    char text[64];
     if (counts_) {
-      std::fprintf(stderr, "[%zu/%zu] %s: %.1f instructions per point%s\n", done_, cases_,
-                   name.c_str(), row.counters["instructions_per_point"], progress().c_str());
+      std::snprintf(text, sizeof text, "%.1f instructions per point",
+                    row.counters["instructions_per_point"]);
     } else {
-      std::fprintf(stderr, "[%zu/%zu] %s: %.3f ms%s\n", done_, cases_, name.c_str(),
-                   row.seconds * 1e3, progress().c_str());
+      std::snprintf(text, sizeof text, "%.3f ms", row.seconds * 1e3);
     }
+    summary = text;
   }
+  return summary;
 }
 
-// "  (1m15s elapsed, about 3m40s left)": the time left at the mean pace of the cases done.
-std::string TableReporter::progress() const {
-  const double elapsed =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
-  std::string text = "  (" + clock_text(elapsed) + " elapsed";
-  if (done_ > 0 && done_ < cases_) {
-    const double left = elapsed / static_cast<double>(done_) * static_cast<double>(cases_ - done_);
-    text += ", about " + clock_text(left) + " left";
-  }
-  return text + ")";
-}
-
-void TableReporter::print_counts() const {
+void ResultsTable::print_counts() const {
   std::printf("%-24s %-7s %10s %14s %14s %10s %7s\n", "case", "layout", "points", "instr/point",
               "est. cycles/pt", "max err", "bound");
   for (const std::string& name : order_) {
@@ -111,7 +101,7 @@ void TableReporter::print_counts() const {
       "run)\n");
 }
 
-void TableReporter::Finalize() {
+void ResultsTable::print() const {
   if (counts_) {
     print_counts();
   } else {
@@ -122,7 +112,7 @@ void TableReporter::Finalize() {
   std::fflush(stdout);
 }
 
-void TableReporter::print_times() const {
+void ResultsTable::print_times() const {
   std::printf("%-24s %-7s %10s %10s %10s %9s %8s %8s %10s %7s\n", "kernel", "layout", "points",
               "median ms", "e2e ms", "Gpoint/s", "GB/s", "% copy", "max err", "bound");
   for (const std::string& name : order_) {
