@@ -94,11 +94,26 @@ mat3 axis_rotation(int axis, real c, real s) {
   return m;
 }
 
-// R = R_a(t1) R_b(t2) R_c(t3): 3 sin, 3 cos, two mat3 products (54 mul + 36 add).
+// m R_axis(t), given c = cos t and s = sin t: right-multiplying by an axis rotation mixes only
+// columns i and j of m, col_i' = c col_i + s col_j and col_j' = c col_j - s col_i. 12 mul + 6 add
+// where a full mat3 product takes 27 + 18, with the same roundings: the product's other terms
+// are exact zeros and ones.
+mat3 times_axis_rotation(mat3 m, int axis, real c, real s) {
+  int i = (axis + 1) % 3;
+  int j = (axis + 2) % 3;
+  vec3 mi = m[i];
+  vec3 mj = m[j];
+  m[i] = mi * c + mj * s;
+  m[j] = mj * c - mi * s;
+  return m;
+}
+
+// R = R_a(t1) R_b(t2) R_c(t3): 3 sin, 3 cos, R_a as it is and two column rotations (24 mul +
+// 12 add).
 mat3 euler_to_mat3(int a, int b, int c, vec3 t) {
-  return axis_rotation(a, portable_cos(t.x), portable_sin(t.x)) *
-         axis_rotation(b, portable_cos(t.y), portable_sin(t.y)) *
-         axis_rotation(c, portable_cos(t.z), portable_sin(t.z));
+  mat3 m = axis_rotation(a, portable_cos(t.x), portable_sin(t.x));
+  m = times_axis_rotation(m, b, portable_cos(t.y), portable_sin(t.y));
+  return times_axis_rotation(m, c, portable_cos(t.z), portable_sin(t.z));
 }
 
 // cos(t/2) + sin(t/2) e_axis.

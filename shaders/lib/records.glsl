@@ -87,8 +87,14 @@ void out_mat3(uint i, mat3 m) {
   }
 }
 
-// The Euler axis order (a, b, c) of the conversion kernels: params 0, 1, 2.
-int euler_axis(uint n) { return int(pc.params[n]); }
+// The Euler axis order (a, b, c) of the conversion kernels, as specialization constants (one
+// pipeline per convention, runner/record_run.cpp): with the axes known, the compiler indexes the
+// axis rotations' matrices and vectors by constants. Read from the push constants, a run-time
+// order made llvmpipe index a mat3 through memory (docs/performance.md, "The Euler axis order").
+layout(constant_id = 5) const int EULER_A = 0;
+layout(constant_id = 6) const int EULER_B = 1;
+layout(constant_id = 7) const int EULER_C = 2;
+int euler_axis(uint n) { return n == 0u ? EULER_A : (n == 1u ? EULER_B : EULER_C); }
 
 void process(uint i);
 

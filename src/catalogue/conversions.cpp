@@ -241,12 +241,14 @@ const std::array kKernels{
         .shader = "euler_to_mat3.comp",
         .in0 = 3,
         .out = 9,
-        .flops = 96,
+        .flops = 42,
         .error_bound = 10.0,
         .error_unit = kEpsUnit,
         .error_bound_why =
-            "each entry a sum of products of three sin/cos (3 x 2.5u) and "
-            "two products of 3-term dot products (~10u): ~18u = 9 eps. " ROTBENCH_SINCOS_ACCURACY,
+            "R_a holds its sin and cos as they are; each of the two column rotations forms "
+            "c col_i + s col_j with |c| + |s| <= sqrt 2, so the three sin/cos errors (2.5u each) "
+            "and the products' and sums' roundings compound to ~18u = 9 "
+            "eps. " ROTBENCH_SINCOS_ACCURACY,
         .default_params = kXYZ,
         .euler_order = true,
         .inputs = euler_inputs,

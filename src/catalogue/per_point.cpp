@@ -170,7 +170,7 @@ const std::array kKernels{
                  .in1 = 3,
                  .out = 3,
                  .truth_size = 4,
-                 .flops = 111,
+                 .flops = 57,
                  .error_bound = 15.0,
                  .error_unit = kEpsV,
                  .error_bound_why =

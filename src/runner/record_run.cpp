@@ -50,9 +50,7 @@ RecordRun::RecordRun(const vk::Context& context, const RecordKernel& kernel, std
       kernel_(kernel),
       count_(count),
       options_(resolve_variant(options, context.info(), false)),
-      pipeline_(context, supported_spirv(context, kernel),
-                {options_.variant.workgroup_size, options_.variant.points_per_invocation, 1},
-                sizeof(vk::RecordPushConstants)),
+      spirv_(supported_spirv(context, kernel)),
       in0_(context, {1, words(kernel, kernel.in0)}, count, options.memory,
            options.max_segment_bytes),
       out_(context, {1, words(kernel, kernel.out)}, count, options.memory,
@@ -79,8 +77,25 @@ void RecordRun::set_inputs(const Records& records) {
 }
 
 void RecordRun::set_params(const RecordParams& params) {
+  // A kernel's Euler order is its pipeline's specialization (records.glsl): another order is
+  // another pipeline.
+  if (kernel_.euler_order && !std::equal(params.begin(), params.begin() + 3, params_.begin())) {
+    pipeline_.reset();
+  }
   params_ = params;
   recorded_ = false;
+}
+
+const vk::ComputePipeline& RecordRun::pipeline() {
+  if (!pipeline_) {
+    vk::Specialization s{options_.variant.workgroup_size, options_.variant.points_per_invocation,
+                         1};
+    if (kernel_.euler_order) {
+      for (std::size_t k = 0; k < 3; ++k) s.euler_axes[k] = static_cast<std::uint32_t>(params_[k]);
+    }
+    pipeline_.emplace(context_, spirv_, s, sizeof(vk::RecordPushConstants));
+  }
+  return *pipeline_;
 }
 
 void RecordRun::poison_output() {
@@ -95,7 +110,8 @@ void RecordRun::record() {
   std::vector<const vk::DeviceArray*> inputs{&in0_};
   if (in1_) inputs.push_back(&*in1_);
   record_run_start(cmd, inputs, queries_);
-  cmd.bindPipeline(::vk::PipelineBindPoint::eCompute, *pipeline_.pipeline());
+  const vk::ComputePipeline& pipeline = this->pipeline();
+  cmd.bindPipeline(::vk::PipelineBindPoint::eCompute, *pipeline.pipeline());
   const std::size_t per_group = points_per_workgroup(options_.variant);
   const std::size_t max_points = max_dispatch_points(context_, options_);
   std::vector<const vk::DeviceArray*> streams = inputs;
@@ -110,7 +126,7 @@ void RecordRun::record() {
         params_, {}, out_.address(0, first), static_cast<std::uint32_t>(n), 0};
     push.src[0] = in0_.address(0, first);
     push.src[1] = in1_ ? in1_->address(0, first) : push.src[0];
-    cmd.pushConstants<vk::RecordPushConstants>(*pipeline_.layout(),
+    cmd.pushConstants<vk::RecordPushConstants>(*pipeline.layout(),
                                                ::vk::ShaderStageFlagBits::eCompute, 0, push);
     cmd.dispatch(static_cast<std::uint32_t>((n + per_group - 1) / per_group), 1, 1);
     first += n;

@@ -30,13 +30,16 @@ class RecordRun {
 
  private:
   void record();
+  // Made when first recorded, and again after set_params changes a kernel's Euler order.
+  const vk::ComputePipeline& pipeline();
   std::string case_name() const;
 
   const vk::Context& context_;
   const RecordKernel& kernel_;
   std::size_t count_;
   RunOptions options_;
-  vk::ComputePipeline pipeline_;
+  std::span<const std::uint32_t> spirv_;
+  std::optional<vk::ComputePipeline> pipeline_;
   vk::DeviceArray in0_;
   std::optional<vk::DeviceArray> in1_;
   vk::DeviceArray out_;

@@ -41,6 +41,11 @@ namespace {
                                    sizeof(std::uint32_t)),
       ::vk::SpecializationMapEntry(4, offsetof(Specialization, frame_repeat_every),
                                    sizeof(std::uint32_t)),
+      ::vk::SpecializationMapEntry(5, offsetof(Specialization, euler_axes), sizeof(std::uint32_t)),
+      ::vk::SpecializationMapEntry(6, offsetof(Specialization, euler_axes) + 4,
+                                   sizeof(std::uint32_t)),
+      ::vk::SpecializationMapEntry(7, offsetof(Specialization, euler_axes) + 8,
+                                   sizeof(std::uint32_t)),
   };
   const ::vk::SpecializationInfo info(static_cast<std::uint32_t>(entries.size()), entries.data(),
                                       sizeof(Specialization), &specialization);
