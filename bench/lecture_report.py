@@ -68,11 +68,14 @@ def load_lecture(folder: str) -> dict:
     return doc
 
 
-def records_of(runs: list) -> dict:
-    """kernel -> (benchmark, run) for the largest point count per kernel over all files."""
+def records_of(runs: list, family: str = "gpu") -> dict:
+    """kernel -> (benchmark, run) for the largest point count per kernel over all files, of the
+    kernels themselves or (family gpu_compute) of their compute-only builds."""
     out = {}
     for run in runs:
         for bench in run.records.values():
+            if bench.family != family:
+                continue
             if bench.kernel not in out or bench.points > out[bench.kernel][0].points:
                 out[bench.kernel] = (bench, run)
     return out
@@ -156,6 +159,66 @@ def catalogue_section(records: dict) -> str:
         report.md_table(["kernel", "elements", "Melem/s", "GFLOP/s", "error", "bound"], rows)
         + "\n\nErrors are in each kernel's unit (`rotbench kernels`): eps = 2^-23; chains per "
         "step; fractals the fraction of pixels whose escape count differs from float64.\n"
+    )
+
+
+def roofline_section(records: dict, compute: dict) -> str:
+    """Each catalogue kernel against the two rates that bound it on this device: the bytes it
+    moves at the copy kernel's bandwidth, and its arithmetic, timed by its compute-only build."""
+    rows = []
+    for kernel, (bench, _) in sorted(records.items()):
+        if kernel not in compute:
+            continue
+        rate = bench.median("points_per_second")
+        fraction = bench.median("fraction_of_copy")
+        copy_rate = rate / fraction if math.isfinite(fraction) and fraction > 0 else math.nan
+        arithmetic_rate = compute[kernel][0].median("points_per_second")
+        bound = min(copy_rate, arithmetic_rate)
+        serial = 1.0 / (1.0 / copy_rate + 1.0 / arithmetic_rate)
+        rows.append(
+            [
+                f"`{kernel}`",
+                int(bench.median("bytes_per_point")),
+                report.fmt(bench.median("flops_per_point"), ".0f"),
+                report.fmt(rate * 1e-6, ".1f"),
+                report.fmt(copy_rate * 1e-6, ".1f"),
+                report.fmt(arithmetic_rate * 1e-6, ".1f"),
+                "bytes" if copy_rate <= arithmetic_rate else "arithmetic",
+                report.fmt(rate / bound * 100, ".0f", "%"),
+                report.fmt(serial * 1e-6, ".1f"),
+                report.fmt(rate / serial * 100, ".0f", "%"),
+            ]
+        )
+    if not rows:
+        return "No compute-only builds in the --suite files (`rotbench run --rooflines`).\n"
+    return (
+        report.md_table(
+            [
+                "kernel",
+                "bytes/elem",
+                "FLOPs/elem",
+                "Melem/s",
+                "copy bound",
+                "arithmetic bound",
+                "bound by",
+                "% of it",
+                "serial bound",
+                "% of serial",
+            ],
+            rows,
+        )
+        + "\n\nRates in M elements/s at each kernel's largest element count. The copy bound is the "
+        "copy kernel's bandwidth (packed points, the same run and point count) over the kernel's "
+        "bytes per element; the arithmetic bound is the rate of its compute-only build "
+        "(`shaders/lib/records.glsl`, `ROTBENCH_COMPUTE_ONLY`: the same arithmetic, one record "
+        "loaded and one sum stored per invocation, family `gpu_compute`). A roofline takes the "
+        "lower of the two, which a device reaches when memory traffic and arithmetic overlap; "
+        "the serial bound, 1 / (1/copy + 1/arithmetic), is the rate when they take turns, as "
+        "llvmpipe's threads do (each runs its lanes' loads, arithmetic and stores in order). "
+        "A kernel above 100% of its copy bound moves wider records than the copy kernel's three "
+        "floats, whose per-element cost the copy bound charges to every byte. FLOPs count each "
+        "sin, cos, atan2 and sqrt as one. The fractals have no compute-only build: their work "
+        "depends on each pixel.\n"
     )
 
 
@@ -377,6 +440,7 @@ def render(lecture: dict, runs: list, command: str | None, table: dict) -> str:
     sections = [
         ("Per-point rotations: storage and bandwidth", storage_section(records, table)),
         ("The catalogue", catalogue_section(records) if records else "No --suite file given.\n"),
+        ("Rooflines", roofline_section(records, records_of(runs, rj.COMPUTE_ONLY_FAMILY))),
         ("Composition drift", drift_section(lecture, records, table) + "\n![drift](drift.png)\n"),
         (
             "Interpolation",

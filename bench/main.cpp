@@ -57,6 +57,7 @@ struct RunFlags {
   std::string matrix;
   std::string angle;
   bool count_instructions = false;
+  bool rooflines = false;
   // Test hooks (README, "CI regression gate"); hidden from --help.
   std::string slow_kernel;
   double slow_extra_work = 0;
@@ -378,6 +379,16 @@ int run_command(const RunFlags& f, const std::vector<std::string>& passthrough,
     options.points = parse_point_list(f.points.empty() ? "16Mi" : f.points);
   }
   options.cpu = !f.no_cpu;
+  options.rooflines = f.rooflines;
+  if (f.rooflines && options.record_kernels.empty()) {
+    throw Error(ExitCode::usage,
+                "--rooflines times catalogue kernels' compute-only builds, and "
+                "--kernels '" +
+                    f.kernels + "' selects none");
+  }
+  if (f.rooflines && f.count_instructions) {
+    throw Error(ExitCode::usage, "--rooflines times the compute-only builds; count without it");
+  }
   if (f.memory == "mapped") {
     options.run.memory = vk::MemoryMode::mapped;
   } else if (f.memory == "staged") {
@@ -620,6 +631,9 @@ int main_impl(int argc, char** argv) {
                       "rotation matrix of the 3D cases, 9 numbers row by row (must be a rotation)");
   matrix->excludes(run->get_option("--rotation"));
   run->add_option("--angle", f.angle, "angle in radians of the 2D cases");
+  run->add_flag("--rooflines", f.rooflines,
+                "also time each catalogue kernel's compute-only build (family gpu_compute), the "
+                "arithmetic bound of its roofline (docs/reference.md)");
   run->add_flag("--count-instructions", f.count_instructions,
                 "count each case's work in CPU instructions and estimated cycles under valgrind's "
                 "callgrind instead of timing it (CPU drivers only; README, \"CI regression "

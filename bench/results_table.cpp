@@ -27,6 +27,22 @@ Name split(const std::string& s) {
   return n;
 }
 
+// "max err" and "bound": the figure the bound bounds; "-" for a case without them (a
+// compute-only build, whose output is a sum).
+std::string error_columns(const std::map<std::string, double>& counters) {
+  const auto bounded = counters.find("bounded_err");
+  const auto max = counters.find("max_err_eps");
+  const auto bound = counters.find("error_bound_eps");
+  char text[32];
+  if (bound == counters.end()) {
+    std::snprintf(text, sizeof text, "%10s %7s", "-", "-");
+  } else {
+    const double err = bounded != counters.end() ? bounded->second : max->second;
+    std::snprintf(text, sizeof text, "%10.3g %7.3g", err, bound->second);
+  }
+  return text;
+}
+
 double seconds_of(const nlohmann::json& entry) {
   const std::string unit = entry.value("time_unit", "ns");
   const double per_second = unit == "s" ? 1 : unit == "ms" ? 1e3 : unit == "us" ? 1e6 : 1e9;
@@ -88,12 +104,9 @@ void ResultsTable::print_counts() const {
     const Row& row = rows_.at(name);
     if (row.counters.empty()) continue;
     const std::string label = n.family == "gpu" ? n.kernel : n.family + "/" + n.kernel;
-    const double err = row.counters.contains("bounded_err") ? row.counters.at("bounded_err")
-                                                            : row.counters.at("max_err_eps");
-    std::printf("%-24s %-7s %10s %14.2f %14.2f %10.3g %7.3g\n", label.c_str(), n.layout.c_str(),
+    std::printf("%-24s %-7s %10s %14.2f %14.2f %s\n", label.c_str(), n.layout.c_str(),
                 n.points.c_str(), row.counters.at("instructions_per_point"),
-                row.counters.at("estimated_cycles_per_point"), err,
-                row.counters.at("error_bound_eps"));
+                row.counters.at("estimated_cycles_per_point"), error_columns(row.counters).c_str());
   }
   std::printf(
       "(instructions and estimated cycles per point of one run, counted by callgrind: the host's "
@@ -138,13 +151,11 @@ void ResultsTable::print_times() const {
             ? n.points
             : std::to_string(static_cast<long long>(row.counters.at("points")));
     const std::string label = n.family == "gpu" ? n.kernel : n.family + "/" + n.kernel;
-    const double err = row.counters.contains("bounded_err") ? row.counters.at("bounded_err")
-                                                            : row.counters.at("max_err_eps");
-    std::printf("%-24s %-7s %10s %10.3f %10.3f %9.3f %8.2f %8s %10.3g %7.3g\n", label.c_str(),
+    std::printf("%-24s %-7s %10s %10.3f %10.3f %9.3f %8.2f %8s %s\n", label.c_str(),
                 n.layout.c_str(), points.c_str(), row.seconds * 1e3, row.e2e_seconds * 1e3,
                 row.counters.at("points_per_second") * 1e-9,
-                row.counters.at("bytes_per_second") * 1e-9, pct, err,
-                row.counters.at("error_bound_eps"));
+                row.counters.at("bytes_per_second") * 1e-9, pct,
+                error_columns(row.counters).c_str());
   }
   std::printf(
       "(median ms: device time from timestamp queries; e2e: host submit to fence; GB/s read + "

@@ -48,6 +48,11 @@ RECORD_REQUIRED_COUNTERS = (
     "error_bound_eps",
 )
 
+#: A catalogue kernel's compute-only build (`rotbench run --rooflines`): its output is a sum per
+#: invocation, so it has a rate but no error.
+COMPUTE_ONLY_FAMILY = "gpu_compute"
+COMPUTE_ONLY_REQUIRED_COUNTERS = ("bytes_per_second", "points_per_second", "points")
+
 #: Rates that divide other rates: zero, negative or non-finite values would make every
 #: derived ratio meaningless, so they are rejected up front.
 POSITIVE_COUNTERS = ("bytes_per_second", "points_per_second")
@@ -540,11 +545,17 @@ def _add_repetition(path: str, bench: Benchmark, entry: dict) -> None:
         )
     if index in bench.reps:
         raise BadInput(path, f"{bench.run_name}: repetition_index {index} appears twice")
-    bench.reps[index] = _counters(path, bench.run_name, entry, bench.layout == RECORD_LAYOUT)
+    if bench.family == COMPUTE_ONLY_FAMILY:
+        required = COMPUTE_ONLY_REQUIRED_COUNTERS
+    elif bench.layout == RECORD_LAYOUT:
+        required = RECORD_REQUIRED_COUNTERS
+    else:
+        required = REQUIRED_COUNTERS
+    bench.reps[index] = _counters(path, bench.run_name, entry, required)
 
 
-def _counters(path: str, run_name: str, entry: dict, record: bool = False) -> dict:
-    """The numeric top-level keys of an entry, checked against REQUIRED_COUNTERS."""
+def _counters(path: str, run_name: str, entry: dict, required: Sequence[str]) -> dict:
+    """The numeric top-level keys of an entry, checked against `required`."""
     counters = {}
     for name, value in entry.items():
         if name in _STANDARD_KEYS:
@@ -552,7 +563,6 @@ def _counters(path: str, run_name: str, entry: dict, record: bool = False) -> di
         if isinstance(value, bool) or not isinstance(value, (int, float)):
             raise BadInput(path, f"{run_name}: counter {name!r} is not a number")
         counters[name] = float(value)
-    required = RECORD_REQUIRED_COUNTERS if record else REQUIRED_COUNTERS
     missing = [name for name in required if name not in counters]
     if missing:
         raise BadInput(
@@ -566,7 +576,7 @@ def _counters(path: str, run_name: str, entry: dict, record: bool = False) -> di
                 path,
                 f"{run_name}: {name} is {counters[name]!r}, expected a " "positive finite rate",
             )
-    if not record and counters["dim"] not in (2.0, 3.0):
+    if required is REQUIRED_COUNTERS and counters["dim"] not in (2.0, 3.0):
         raise BadInput(path, f"{run_name}: dim is {counters['dim']!r}, expected 2 or 3")
     return counters
 

@@ -117,6 +117,7 @@ const std::string kCpuGlm = "cpu_glm";
 const std::string kCpuSimd = "cpu_simd";
 const std::string kCpuCopy = "cpu_copy";
 const std::string kCpuGather = "cpu_gather";
+const std::string kGpuComputeOnly = "gpu_compute";
 
 }  // namespace
 
@@ -571,7 +572,8 @@ struct Suite::RecordCase {
   Records records;
   RecordRun run;
   RecordErrors errors;
-  double work;  // FLOPs per run
+  double work;                              // FLOPs per run
+  std::unique_ptr<RecordRun> compute_only;  // its compute-only build, once a case timed it
 };
 
 Suite::RecordCase& Suite::record_setup(const RecordKernel& kernel, std::size_t n) {
@@ -597,7 +599,8 @@ Suite::RecordCase& Suite::record_setup(const RecordKernel& kernel, std::size_t n
                                               kernel.inputs(elements, params, options_.seed),
                                               RecordRun(context_, kernel, elements, options_.run),
                                               {},
-                                              0});
+                                              0,
+                                              nullptr});
   c->run.set_inputs(c->records);
   c->run.set_params(params);
   // The first run compiles the shader on lavapipe; it is also the checked one.
@@ -678,6 +681,58 @@ void Suite::record_case(benchmark::State& state, const std::string& name,
       state.counters["fraction_of_copy"] = bps / copy->second;
     }
     state.SetLabel(std::string(kernel.group) + "; error in " + std::string(kernel.error_unit));
+  });
+}
+
+// A record kernel's compute-only build (shaders/lib/records.glsl) on the inputs of its case: the
+// rate its arithmetic allows, with one record loaded and one sum stored per invocation. Its one
+// checked run verifies that every invocation stored its sum.
+void Suite::compute_only_case(benchmark::State& state, const std::string& name,
+                              const RecordKernel& kernel, std::size_t n) {
+  started(name);
+  guard_device_case(state, name, [&] {
+    release_all_but(n);
+    if (const auto why = missing_feature(context_.info(), kernel)) {
+      state.SkipWithError(("skipped: " + *why).c_str());
+      return;
+    }
+    RecordCase& c = record_setup(kernel, n);
+    const Variant v = resolve_variant(options_.run, context_.info(), false).variant;
+    const bool checked_before = c.compute_only != nullptr;
+    if (!checked_before) {
+      announce_pipeline(name);
+      c.compute_only =
+          std::make_unique<RecordRun>(context_, kernel, c.elements, options_.run, true);
+      c.compute_only->set_inputs(c.records);
+      c.compute_only->set_params(kernel.default_params);
+      c.compute_only->poison_output();
+      c.compute_only->run();
+      const std::vector<double> out = c.compute_only->output();
+      std::size_t unwritten = 0;
+      for (std::size_t first = 0; first < c.elements; ++first) {
+        // The first element of an invocation: j = 0 of its workgroup's traversal.
+        const std::size_t in_group =
+            first % (std::size_t{v.workgroup_size} * v.points_per_invocation);
+        if (in_group < v.workgroup_size && std::isnan(out[first])) ++unwritten;
+      }
+      if (unwritten > 0) {
+        return fail(state, name, std::to_string(unwritten) + " invocations stored no sum");
+      }
+    }
+    time_device_runs(state, *c.compute_only, checked_before);
+    using benchmark::Counter;
+    const auto count = static_cast<double>(c.elements);
+    // What it moves: one record in and one value out per invocation.
+    const double invocations = std::ceil(count / v.points_per_invocation);
+    const double word = kernel.precision == Precision::f64 ? 8 : 4;
+    state.SetBytesProcessed(
+        static_cast<std::int64_t>(static_cast<double>(state.iterations()) * invocations * word *
+                                  (kernel.in0 + kernel.in1 + 1)));
+    state.counters["points_per_second"] = Counter(count, Counter::kIsIterationInvariantRate);
+    state.counters["flops_per_second"] = Counter(c.work, Counter::kIsIterationInvariantRate);
+    state.counters["points"] = count;
+    state.counters["flops_per_point"] = c.work / count;
+    state.SetLabel(std::string(kernel.group) + "; compute-only build");
   });
 }
 
@@ -813,6 +868,19 @@ void Suite::register_benchmarks(const std::set<std::string>& finished) {
                             ->Unit(benchmark::kMillisecond)
                             ->Apply(counted);
                         registered_records_.emplace_back(k, n);
+                      }});
+      // A fractal's work depends on each pixel, and the compute-only build would iterate its
+      // invocation's first pixel for all of them: no arithmetic bound for it.
+      if (!options_.rooflines || k->group == std::string_view("fractal")) continue;
+      const std::string compute_name = case_name(kGpuComputeOnly, k->name, "record", n);
+      plan.push_back({compute_name, "", {}, [=, this] {
+                        benchmark::RegisterBenchmark(
+                            compute_name.c_str(),
+                            [this, compute_name, k, n](benchmark::State& s) {
+                              compute_only_case(s, compute_name, *k, n);
+                            })
+                            ->UseManualTime()
+                            ->Unit(benchmark::kMillisecond);
                       }});
     }
   }

@@ -34,6 +34,9 @@ struct SuiteOptions {
   // submission costs, so that the host's part of a run is measured too (the quick suite: 2^10).
   std::size_t submission_points = 0;
   bool cpu = true;  // register the cpu_glm, cpu_simd and cpu_copy families
+  // Also time each catalogue kernel's compute-only build (family gpu_compute): the arithmetic
+  // bound of its roofline.
+  bool rooflines = false;
   RunOptions run;
   std::uint64_t seed = 1;
   // The rotation of the 3D cases and the angle of the 2D ones; seeded random when absent (and
@@ -98,6 +101,8 @@ class Suite {
   void guard_device_case(benchmark::State& state, const std::string& name, Body&& body);
   void record_case(benchmark::State& state, const std::string& name, const RecordKernel& kernel,
                    std::size_t n);
+  void compute_only_case(benchmark::State& state, const std::string& name,
+                         const RecordKernel& kernel, std::size_t n);
 
   SuiteOptions options_;
   vk::Context context_;

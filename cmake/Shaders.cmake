@@ -11,7 +11,8 @@
 # A variant that needs different code is another entry with other defines, as uVkCompute's
 # shader permutations, never a copied shader file. A point kernel is also built with each of
 # its other buffer accesses (shaders/lib/points.glsl: ROTBENCH_DESCRIPTORS, ..._SUBGROUP_UNIFORM,
-# ..._FLOAT16), as <name>_descriptors, <name>_subgroup_uniform and <name>_float16.
+# ..._FLOAT16), as <name>_descriptors, <name>_subgroup_uniform and <name>_float16, and a record
+# kernel with ROTBENCH_COMPUTE_ONLY (shaders/lib/records.glsl) as <name>_compute_only.
 # rotbench_spirv_registry() then writes rotbench/spirv/registry.h: every SPIR-V by name, which
 # src/kernels/spirv.cpp serves to the tables.
 
@@ -95,6 +96,8 @@ macro(rotbench_kernel_table)
           string(TOUPPER ${build} define)
           rotbench_shader(${name}_${build} ${shader} "${defines};ROTBENCH_${define}")
         endforeach()
+      else()
+        rotbench_shader(${name}_compute_only ${shader} "${defines};ROTBENCH_COMPUTE_ONLY")
       endif()
     endforeach()
   endforeach()

@@ -21,7 +21,7 @@ for driver in "Mesa 22.3.6" "Mesa 25.0.7"; do
   resume=()  # an interrupted run kept its finished cases in catalogue.json.partial
   [[ -e "$out/catalogue.json.partial" ]] && resume=(--resume)
   "$rotbench" run --device "$driver" --kernels "$catalogue" --layouts packed --no-cpu \
-    --points 1Mi,4Mi --repetitions 5 --json "$out/catalogue.json" "${resume[@]}"
+    --points 1Mi,4Mi --repetitions 5 --rooflines --json "$out/catalogue.json" "${resume[@]}"
   /usr/bin/python3 bench/lecture_report.py "$out" --suite "$out/catalogue.json" \
     --kernels results/lecture/kernels.json --command "$command"
   suites+=("$out/catalogue.json")

@@ -54,21 +54,44 @@ layout(push_constant, std430) uniform PushConstants {
   uint count;      // elements in this dispatch
 } pc;
 
+#ifdef ROTBENCH_COMPUTE_ONLY
+// The compute-only build (a roofline's arithmetic bound, docs/reference.md): the same process()
+// on each point, but the records are loaded once per invocation, from its first element, and
+// each point's inputs are those times 1 + j 2^-20 (j its place in the invocation), so that no
+// point's arithmetic is another's; the outputs are summed, and the sum is the one store of the
+// invocation. That costs one multiply per input and one add per output scalar beyond the kernel.
+real in0_record[IN0];
+#if IN1 > 0
+real in1_record[IN1];
+#endif
+real nudge;
+real sum;
+real in0(uint i, uint k) { return in0_record[k] * nudge; }
+#else
 real in0(uint i, uint k) { return pc.src[0].r[i * uint(IN0) + k]; }
+#endif
 vec2 in0_vec2(uint i, uint k) { return vec2(in0(i, k), in0(i, k + 1u)); }
 vec3 in0_vec3(uint i, uint k) { return vec3(in0(i, k), in0(i, k + 1u), in0(i, k + 2u)); }
 vec4 in0_vec4(uint i, uint k) { return vec4(in0_vec3(i, k), in0(i, k + 3u)); }
 mat3 in0_mat3(uint i, uint k) { return mat3(in0_vec3(i, k), in0_vec3(i, k + 3u), in0_vec3(i, k + 6u)); }
 
 #if IN1 > 0
+#ifdef ROTBENCH_COMPUTE_ONLY
+real in1(uint i, uint k) { return in1_record[k] * nudge; }
+#else
 real in1(uint i, uint k) { return pc.src[1].r[i * uint(IN1) + k]; }
+#endif
 vec2 in1_vec2(uint i, uint k) { return vec2(in1(i, k), in1(i, k + 1u)); }
 vec3 in1_vec3(uint i, uint k) { return vec3(in1(i, k), in1(i, k + 1u), in1(i, k + 2u)); }
 vec4 in1_vec4(uint i, uint k) { return vec4(in1_vec3(i, k), in1(i, k + 3u)); }
 mat3 in1_mat3(uint i, uint k) { return mat3(in1_vec3(i, k), in1_vec3(i, k + 3u), in1_vec3(i, k + 6u)); }
 #endif
 
+#ifdef ROTBENCH_COMPUTE_ONLY
+void out1(uint i, uint k, real v) { sum += v; }
+#else
 void out1(uint i, uint k, real v) { pc.dst.r[i * uint(OUT) + k] = v; }
+#endif
 void out2(uint i, vec2 v) {
   out1(i, 0u, v.x);
   out1(i, 1u, v.y);
@@ -101,8 +124,22 @@ void process(uint i);
 // The same traversal as points.glsl: consecutive invocations take consecutive elements.
 void main() {
   uint first = gl_WorkGroupID.x * gl_WorkGroupSize.x * POINTS_PER_INVOCATION + gl_LocalInvocationID.x;
+#ifdef ROTBENCH_COMPUTE_ONLY
+  if (first >= pc.count) return;
+  for (uint k = 0u; k < uint(IN0); ++k) in0_record[k] = pc.src[0].r[first * uint(IN0) + k];
+#if IN1 > 0
+  for (uint k = 0u; k < uint(IN1); ++k) in1_record[k] = pc.src[1].r[first * uint(IN1) + k];
+#endif
+  sum = real(0);
+#endif
   for (uint j = 0u; j < POINTS_PER_INVOCATION; ++j) {
     uint i = first + j * gl_WorkGroupSize.x;
+#ifdef ROTBENCH_COMPUTE_ONLY
+    nudge = real(1) + real(j) * real(0.00000095367431640625);  // 1 + j 2^-20
+#endif
     if (i < pc.count) process(i);
   }
+#ifdef ROTBENCH_COMPUTE_ONLY
+  pc.dst.r[first] = sum;
+#endif
 }

@@ -88,6 +88,9 @@ struct RecordKernel {
     return static_cast<std::size_t>(in0 + in1 + out) * scalar_bytes();
   }
   std::span<const std::uint32_t> spirv() const;  // kernels/spirv.hpp
+  // The compute-only build (shaders/lib/records.glsl, ROTBENCH_COMPUTE_ONLY): the roofline's
+  // arithmetic bound.
+  std::span<const std::uint32_t> compute_only_spirv() const;
 };
 
 }  // namespace rotbench

@@ -21,4 +21,8 @@ std::span<const std::uint32_t> spirv_named(std::string_view name) {
 
 std::span<const std::uint32_t> RecordKernel::spirv() const { return spirv_named(name); }
 
+std::span<const std::uint32_t> RecordKernel::compute_only_spirv() const {
+  return spirv_named(std::string(name) + "_compute_only");
+}
+
 }  // namespace rotbench

@@ -28,9 +28,10 @@ std::vector<float> encode(const RecordKernel& k, const std::vector<double>& valu
 
 // The kernel's SPIR-V, once the device is known to run it: a module using Float64 on a device
 // without shaderFloat64 is invalid usage, so the check comes before the pipeline.
-std::span<const std::uint32_t> supported_spirv(const vk::Context& context, const RecordKernel& k) {
+std::span<const std::uint32_t> supported_spirv(const vk::Context& context, const RecordKernel& k,
+                                               bool compute_only) {
   if (const auto why = missing_feature(context.info(), k)) throw Error(ExitCode::unsupported, *why);
-  return k.spirv();
+  return compute_only ? k.compute_only_spirv() : k.spirv();
 }
 
 }  // namespace
@@ -45,12 +46,12 @@ std::optional<std::string> missing_feature(const vk::DeviceInfo& device,
 }
 
 RecordRun::RecordRun(const vk::Context& context, const RecordKernel& kernel, std::size_t count,
-                     const RunOptions& options)
+                     const RunOptions& options, bool compute_only)
     : context_(context),
       kernel_(kernel),
       count_(count),
       options_(resolve_variant(options, context.info(), false)),
-      spirv_(supported_spirv(context, kernel)),
+      spirv_(supported_spirv(context, kernel, compute_only)),
       in0_(context, {1, words(kernel, kernel.in0)}, count, options.memory,
            options.max_segment_bytes),
       out_(context, {1, words(kernel, kernel.out)}, count, options.memory,

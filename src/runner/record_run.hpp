@@ -14,8 +14,10 @@ class RecordRun {
  public:
   // Throws Error(ExitCode::unsupported) naming the feature when the device cannot run the kernel
   // (an f64 kernel without shaderFloat64).
+  // compute_only: the kernel's compute-only build, whose output is one sum per invocation at
+  // the index of the invocation's first element (shaders/lib/records.glsl).
   RecordRun(const vk::Context& context, const RecordKernel& kernel, std::size_t count,
-            const RunOptions& options = {});
+            const RunOptions& options = {}, bool compute_only = false);
 
   const RecordKernel& kernel() const { return kernel_; }
   std::size_t count() const { return count_; }

@@ -48,6 +48,7 @@ class Lecture(unittest.TestCase):
             "65536",
             "--repetitions",
             "2",
+            "--rooflines",
             "--validation",
             "--json",
             cls.suite,
@@ -118,6 +119,18 @@ class Lecture(unittest.TestCase):
                 self.assertEqual(png.read(8), PNG_MAGIC)
             self.assertLess(f["pixels_differing_from_float64"], 0.05)
             self.assertGreater(f["iterations_total"], f["width"] * f["height"])
+
+    def test_rooflines_hold_every_timed_kernel_and_their_serial_bound(self):
+        section = self.md.split("## Rooflines\n", 1)[1].split("\n## ", 1)[0]
+        rows = [line.split("|")[1:-1] for line in section.splitlines() if line.startswith("| `")]
+        kernels = {r[0].strip().strip("`") for r in rows}
+        self.assertEqual(
+            kernels, {"pp_mat3", "pp_quat", "pp_axis_angle", "pp_euler", "pp_complex", "pp_mat2"}
+        )
+        for r in rows:
+            copy, arithmetic, serial = (float(r[i]) for i in (4, 5, 8))
+            self.assertAlmostEqual(serial, 1 / (1 / copy + 1 / arithmetic), delta=0.15)
+            self.assertEqual(r[6].strip(), "bytes" if copy <= arithmetic else "arithmetic")
 
     def test_report_has_every_section_and_the_storage_verdict(self):
         for heading in (
