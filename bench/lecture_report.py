@@ -81,7 +81,21 @@ def records_of(runs: list, family: str = "gpu") -> dict:
     return out
 
 
-def storage_section(records: dict, table: dict) -> str:
+def roofline(bench, compute) -> dict:
+    """A catalogue kernel's measured rate and the rates that bound it (roofline_section)."""
+    rate = bench.median("points_per_second")
+    fraction = bench.median("fraction_of_copy")
+    copy = rate / fraction if math.isfinite(fraction) and fraction > 0 else math.nan
+    arithmetic = compute.median("points_per_second")
+    return {
+        "measured": rate,
+        "copy": copy,
+        "arithmetic": arithmetic,
+        "serial": 1.0 / (1.0 / copy + 1.0 / arithmetic),
+    }
+
+
+def storage_section(records: dict, table: dict, compute: dict) -> str:
     rows, rate = [], {}
     for kernel, label in STORED_AS.items():
         stored = report.fmt(stored_bytes(table, kernel), ".0f")
@@ -130,6 +144,14 @@ def storage_section(records: dict, table: dict) -> str:
                 "bytes per rotation): the "
                 f"claim {'holds' if ratio > 1.05 else 'does not hold'} on this device."
             )
+            if small in compute and large in compute:
+                a = roofline(records[small][0], compute[small][0])
+                b = roofline(records[large][0], compute[large][0])
+                verdicts.append(
+                    f"At their rooflines (below) it would run at {a['copy'] / b['copy']:.2f}x "
+                    f"by bytes alone, {a['arithmetic'] / b['arithmetic']:.2f}x by arithmetic "
+                    f"alone and {a['serial'] / b['serial']:.2f}x with the two in turn."
+                )
     text.append(
         "The lecture: complex numbers and quaternions give a *moderate reduction in "
         "computational cost/bandwidth/storage*. " + " ".join(verdicts)
@@ -169,12 +191,14 @@ def roofline_section(records: dict, compute: dict) -> str:
     for kernel, (bench, _) in sorted(records.items()):
         if kernel not in compute:
             continue
-        rate = bench.median("points_per_second")
-        fraction = bench.median("fraction_of_copy")
-        copy_rate = rate / fraction if math.isfinite(fraction) and fraction > 0 else math.nan
-        arithmetic_rate = compute[kernel][0].median("points_per_second")
+        r = roofline(bench, compute[kernel][0])
+        rate, copy_rate, arithmetic_rate, serial = (
+            r["measured"],
+            r["copy"],
+            r["arithmetic"],
+            r["serial"],
+        )
         bound = min(copy_rate, arithmetic_rate)
-        serial = 1.0 / (1.0 / copy_rate + 1.0 / arithmetic_rate)
         rows.append(
             [
                 f"`{kernel}`",
@@ -427,6 +451,7 @@ def fractal_section(lecture: dict, records: dict) -> str:
 
 def render(lecture: dict, runs: list, command: str | None, table: dict) -> str:
     records = records_of(runs)
+    compute = records_of(runs, rj.COMPUTE_ONLY_FAMILY)
     device = lecture["device"]
     head = [
         f"# The lecture, measured: {device['name']} ({device['driver_info']})",
@@ -438,9 +463,9 @@ def render(lecture: dict, runs: list, command: str | None, table: dict) -> str:
     if command:
         head.append("Reproduce with:\n\n" + report.code_block(command))
     sections = [
-        ("Per-point rotations: storage and bandwidth", storage_section(records, table)),
+        ("Per-point rotations: storage and bandwidth", storage_section(records, table, compute)),
         ("The catalogue", catalogue_section(records) if records else "No --suite file given.\n"),
-        ("Rooflines", roofline_section(records, records_of(runs, rj.COMPUTE_ONLY_FAMILY))),
+        ("Rooflines", roofline_section(records, compute)),
         ("Composition drift", drift_section(lecture, records, table) + "\n![drift](drift.png)\n"),
         (
             "Interpolation",

@@ -142,6 +142,7 @@ class Lecture(unittest.TestCase):
         ):
             self.assertIn("## " + heading, self.md)
         self.assertIn("`pp_quat` runs at", self.md)
+        self.assertRegex(self.md, r"At their rooflines \(below\) it would run at [0-9.]+x by bytes")
         self.assertIn("rotbench lecture --quick", self.md)
         for png in ("drift.png", "interpolation.png"):
             with open(os.path.join(self.out, png), "rb") as f:
