@@ -314,11 +314,11 @@ std::optional<JsonOutput> json_output(const RunFlags& f, const std::vector<std::
     }
     out.resumed = read_journal(journal);
     check_same_run(journal, out.resumed->identity, out.identity, false);
-  } else if (exists) {
+  } else if (exists && !read_journal(journal).cases.empty()) {
     throw Error(ExitCode::usage,
                 "'" + journal.string() + "' keeps the finished cases of an " +
                     "interrupted run: add --resume to go on with it, or remove it");
-  }
+  }  // a journal of a run killed before its first case finished keeps nothing: overwritten
   return out;
 }
 

@@ -7,10 +7,11 @@ rotbench writes --json FILE.tmp and renames it over FILE only when the run compl
 each finished case in FILE.partial as it finishes (bench/journal.hpp). So a kill must leave FILE
 byte for byte as it was and FILE.partial readable, and `run ... --resume` must then write FILE
 with the same entries, in the same order, with the same accuracy, as an uninterrupted run; only
-the timings may differ. The kill lands while the device is being opened, while cases run, and in
-the middle of a journal line (the test hook ROTBENCH_TEST_KILL_DURING_JOURNAL=K writes half of
-the K-th case's line and kills the process). A journal is refused, in one line, by a run without
---resume, and by a --resume of another command, build or device.
+the timings may differ. The kill lands while the device is being opened, while a case runs
+(once the journal holds one case, and three), and in the middle of a journal line (the test hook
+ROTBENCH_TEST_KILL_DURING_JOURNAL=K writes half of the K-th case's line and kills the process).
+A journal that keeps a case is refused, in one line, by a run without --resume, and by a
+--resume of another command, build or device.
 """
 import json
 import os
@@ -66,11 +67,24 @@ def same_as_uninterrupted(path, reference):
     return ""
 
 
-def kill_after(binary, path, delay):
+def kill_after(binary, path, delay=None, cases=None):
+    """Start a run and kill it with SIGKILL after `delay` seconds, or once its journal holds
+    `cases` finished cases (the kill then lands while the next case runs, whatever the speed
+    of the build: an ASan build on a loaded machine is many times slower)."""
     p = subprocess.Popen(
         [binary] + ARGS + ["--json", path], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL
     )
-    time.sleep(delay)
+    if delay is not None:
+        time.sleep(delay)
+    else:
+        deadline = time.monotonic() + 300
+        while p.poll() is None and time.monotonic() < deadline:
+            try:
+                if open(path + ".partial", "rb").read().count(b"\n") >= 1 + cases:
+                    break
+            except FileNotFoundError:
+                pass
+            time.sleep(0.01)
     p.send_signal(signal.SIGKILL)
     p.wait(timeout=60)
 
@@ -94,19 +108,18 @@ def main():
         reference = json.load(open(path))
         before = open(path, "rb").read()
 
-        resumed_after_delay = False
-        for delay in (0.05, 4.0, 8.0):
-            kill_after(binary, path, delay)
+        for when in ({"delay": 0.05}, {"cases": 1}, {"cases": 3}):
+            what = f"after {when['delay']} s" if "delay" in when else f"after case {when['cases']}"
+            kill_after(binary, path, **when)
             intact = open(path, "rb").read() == before
-            check(
-                results,
-                f"kill -9 after {delay} s: results file intact",
-                "" if intact else "changed",
-            )
-            if not os.path.exists(path + ".partial"):
-                print("    killed before its first case finished: no journal, nothing to resume")
+            check(results, f"kill -9 {what}: results file intact", "" if intact else "changed")
+            if "delay" in when:
+                # Killed while the device was being opened: no case finished, and a fresh run
+                # may overwrite a journal that holds none.
+                journal = path + ".partial"
+                empty = not os.path.exists(journal) or journal_cases(journal) == 0
+                check(results, f"kill -9 {what}: no case kept", "" if empty else "a case kept")
                 continue
-            resumed_after_delay = True
             print(f"    the journal holds {journal_cases(path + '.partial')} finished case(s)")
             r = run(binary, [], path, check=False)
             refused = r.returncode == 2 and "add --resume" in r.stderr
@@ -114,18 +127,8 @@ def main():
                 results, "a run without --resume refuses the journal", "" if refused else r.stderr
             )
             run(binary, ["--resume"], path)
-            check(
-                results,
-                f"kill -9 after {delay} s, --resume",
-                same_as_uninterrupted(path, reference),
-            )
+            check(results, f"kill -9 {what}, --resume", same_as_uninterrupted(path, reference))
             before = open(path, "rb").read()  # the file the next kill must leave as it is
-
-        check(
-            results,
-            "a timed kill left a journal to resume",
-            "" if resumed_after_delay else "every kill landed before the first case finished",
-        )
 
         for k in (1, 3):
             run(binary, [], path, env={"ROTBENCH_TEST_KILL_DURING_JOURNAL": str(k)}, check=False)
