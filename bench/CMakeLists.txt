@@ -19,3 +19,8 @@ set_target_properties(rotbench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINAR
 add_executable(rotbench_trig_search trig_search.cpp)
 target_link_libraries(rotbench_trig_search PRIVATE rotbench_core CLI11::CLI11 Threads::Threads)
 set_target_properties(rotbench_trig_search PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+
+# The worst error of each kernel's CPU reference, found by search (docs/reference.md).
+add_executable(rotbench_worst_case worst_case.cpp)
+target_link_libraries(rotbench_worst_case PRIVATE rotbench_core CLI11::CLI11 Threads::Threads)
+set_target_properties(rotbench_worst_case PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

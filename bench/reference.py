@@ -3,18 +3,21 @@
 
 Usage:
     reference.py KERNELS.json [RUN.json ...] [--out docs/reference.md] [--command "..."]
+                 [--worst-cases results/reference/worst-cases.json]
 
 KERNELS.json is `rotbench kernels --json`; each RUN.json is `rotbench run --json` output from one
 device. For every kernel the reference gives its formula, the shaders/lib function to read and
 copy (with file and line, found by scanning shaders/lib), the bytes it moves and FLOPs it costs,
 its declared error bound and why, and per device the measured error and throughput at the
-largest point count in the runs. Written atomically; bad input: one stderr line, exit 2.
+largest point count in the runs, and the worst case that `rotbench_worst_case` found for it.
+Written atomically; bad input: one stderr line, exit 2.
 """
 from __future__ import annotations
 
 import math
 import os
 import re
+import struct
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
@@ -42,6 +45,11 @@ def parse_args(argv):
     parser.add_argument("runs", nargs="*", metavar="RUN.json")
     parser.add_argument("--out", default=os.path.join(REPO, "docs", "reference.md"))
     parser.add_argument("--command", default=None)
+    parser.add_argument(
+        "--worst-cases",
+        default=os.path.join(REPO, "results", "reference", "worst-cases.json"),
+        help="rotbench_worst_case --json output",
+    )
     return parser.parse_args(argv)
 
 
@@ -112,7 +120,62 @@ def measured(runs: list, kernel: str) -> list:
     return rows
 
 
-def kernel_entry(k: dict, defs: dict, runs: list) -> str:
+def numbers(values) -> str:
+    """Input scalars as text that reads back as the same value: 9 digits for a float, 17 for a
+    double that is not one."""
+
+    def exact(v: float) -> str:
+        is_float = struct.unpack("f", struct.pack("f", v))[0] == v if abs(v) < 3e38 else False
+        return f"{v:.9g}" if is_float else f"{v:.17g}"
+
+    return "(" + ", ".join(exact(v) for v in values) + ")"
+
+
+def worst_case_table(kernels: list, found: dict) -> list:
+    """Every searched kernel's bound beside the largest error found, with their ratio."""
+    rows = [
+        [
+            f"`{k['name']}`",
+            f"{k['error_bound']:g} {k['error_unit']}",
+            f"{found[k['name']]['error']:.4g}",
+            f"{found[k['name']]['bound_over_worst']:.2f}x",
+        ]
+        for k in kernels
+        if k["name"] in found
+    ]
+    within = sum(1 for r in rows if float(r[3][:-1]) <= 2)
+    return [
+        "## Bounds and the worst cases found",
+        "",
+        f"{within} of {len(rows)} bounds are within 2x of the largest error found. A bound is "
+        "the sum of each operation's worst case, on any conformant driver, with and without "
+        "contraction into FMA; the worst cases of the terms rarely meet in one input, so a "
+        "search finds less. The wider gaps have causes of their own: a chain's bound grows "
+        "linearly with its steps while its rounding errors, of random sign, grow as their "
+        "square root; an Euler extraction's bound holds 50 eps for the rotation dropped at a "
+        "detected gimbal lock, which no searched input came close to; a bound that inherits "
+        "trig.glsl's sin, cos or atan2 allows their derived bound where their measured "
+        "worst is below it ([trig.md](trig.md)).",
+        "",
+        report.md_table(["kernel", "bound", "worst found", "bound / worst"], rows),
+        "",
+    ]
+
+
+def worst_case_line(k: dict, worst: dict | None) -> list:
+    """The largest error the search found, its input, and the bound's distance from it."""
+    if worst is None:
+        return []
+    inputs = "; ".join(f"{name} = {numbers(v)}" for name, v in worst["input"].items())
+    return [
+        f"**Worst case found:** {worst['error']:.4g} {worst['error_unit']} on the CPU "
+        f"reference, at {inputs}; the bound is {worst['bound_over_worst']:.2f}x it "
+        f"({worst['searched']:,} inputs searched; local steps: {worst['steps']}).",
+        "",
+    ]
+
+
+def kernel_entry(k: dict, defs: dict, runs: list, worst: dict | None = None) -> str:
     lines = [f"### `{k['name']}`", "", f"**Formula:** {k['formula']}", ""]
     fn = k["glsl"]
     if fn in defs:
@@ -164,6 +227,7 @@ def kernel_entry(k: dict, defs: dict, runs: list) -> str:
             ),
             "",
         ]
+    lines += worst_case_line(k, worst)
     rows = measured(runs, k["name"])
     if rows:
         lines += [
@@ -176,8 +240,10 @@ def kernel_entry(k: dict, defs: dict, runs: list) -> str:
     return "\n".join(lines)
 
 
-def render(kernels: list, runs: list, command: str | None) -> str:
+def render(kernels: list, runs: list, command: str | None, worst: dict | None = None) -> str:
+    """worst: the rotbench_worst_case --json document, or None."""
     defs = glsl_definitions()
+    found = {w["kernel"]: w for w in worst["kernels"]} if worst else {}
     parts = [
         "# rotbench GPU math reference",
         "",
@@ -189,16 +255,38 @@ def render(kernels: list, runs: list, command: str | None) -> str:
         "(`src/math/oracle.hpp`, and each group's file in `src/catalogue/`). eps = 2^-23. "
         "Every sin, cos and atan2 is `shaders/lib/trig.glsl`'s, never a GLSL built-in, so the "
         "bounds that inherit theirs hold on any conformant Vulkan driver "
-        "([trig.md](trig.md)). The measured errors below come from each device named.",
+        "([trig.md](trig.md)). The measured errors below come from each device named. "
+        "`rotbench run --kernels NAME --dump DIR` writes any kernel's case as NumPy files to "
+        "check with your own tools: a point kernel's input, rotation, output and float64 "
+        "oracle; a catalogue kernel's input streams, the exact values they were rounded from, "
+        "the device's output, the CPU reference's, each element's error against the oracle, "
+        "and its declaration, parameters and Euler convention in `kernel.json`.",
         "",
     ]
+    if worst:
+        parts += [
+            "Each worst case was found on the float CPU reference, which compiles the same "
+            "shaders/lib text, by random restarts of the kernel's own inputs and local steps of "
+            "a few ulps on the inputs the oracle reads as they are (`bench/worst_case.cpp`); "
+            "`tests/test_worst_cases_gpu.cpp` reproduces each one and runs it on every CPU "
+            "Vulkan device against the bound. Found with:",
+            "",
+            report.code_block(
+                "build/release/" + worst["command"] + " --json results/reference/worst-cases.json"
+            ),
+            "",
+        ]
     if command:
         parts += ["Regenerate with:", "", report.code_block(command), ""]
+    if found:
+        parts += worst_case_table(kernels, found)
     for group, title in GROUP_TITLES.items():
         members = [k for k in kernels if k["group"] == group]
         if not members:
             continue
-        parts += [f"## {title}", ""] + [kernel_entry(k, defs, runs) for k in members]
+        parts += [f"## {title}", ""] + [
+            kernel_entry(k, defs, runs, found.get(k["name"])) for k in members
+        ]
     return "\n".join(parts)
 
 
@@ -208,7 +296,8 @@ def main(argv) -> int:
     if not isinstance(doc, list) or not all(isinstance(k, dict) and "name" in k for k in doc):
         raise rj.BadInput(args.kernels, "not `rotbench kernels --json` output")
     runs = rj.load_runs(args.runs)
-    rj.write_atomic(args.out, render(doc, runs, args.command).encode())
+    worst = rj.read_json(args.worst_cases) if os.path.exists(args.worst_cases) else None
+    rj.write_atomic(args.out, render(doc, runs, args.command, worst).encode())
     print(f"{PROG}: wrote {args.out}")
     return 0
 

@@ -7,7 +7,8 @@ target_link_libraries(rotbench_math_tests PRIVATE rotbench_suite GTest::gtest_ma
 gtest_discover_tests(rotbench_math_tests DISCOVERY_TIMEOUT 60)
 
 # Every kernel on lavapipe (every CPU Vulkan device present), with the validation layer on.
-add_executable(rotbench_gpu_tests gpu_test_devices.cpp test_kernels_gpu.cpp test_records_gpu.cpp)
+add_executable(rotbench_gpu_tests gpu_test_devices.cpp test_kernels_gpu.cpp test_records_gpu.cpp
+                                 test_worst_cases_gpu.cpp)
 if(ROTBENCH_SANITIZE)
   target_compile_definitions(rotbench_gpu_tests PRIVATE ROTBENCH_SANITIZED)
 endif()
@@ -17,7 +18,8 @@ rotbench_in_process_lavapipes(ROTBENCH_TEST_ICDS)
 # The binary sets VK_DRIVER_FILES to these unless its environment names drivers (a one-entry
 # ENVIRONMENT: gtest_discover_tests splits a longer one's entries into properties).
 target_compile_definitions(rotbench_gpu_tests PRIVATE
-                           ROTBENCH_TEST_DRIVER_FILES="${ROTBENCH_TEST_ICDS}")
+                           ROTBENCH_TEST_DRIVER_FILES="${ROTBENCH_TEST_ICDS}"
+                           ROTBENCH_WORST_CASES="${CMAKE_SOURCE_DIR}/results/reference/worst-cases.json")
 gtest_discover_tests(rotbench_gpu_tests DISCOVERY_TIMEOUT 120
                      PROPERTIES ENVIRONMENT "ROTBENCH_VALIDATION=1" TIMEOUT 900)
 # Each unpacked driver of .deps/drivers.json, alone, in the process it runs in.

@@ -2,8 +2,8 @@
 # (ROTBENCH_DRIVERS, src/vk/drivers.hpp):
 # - the discovered gtest cases run in this process on every lavapipe it can load: the system's
 #   and the unpacked ones built for this C library;
-# - every unpacked driver runs the Smoke cases alone (VK_DRIVER_FILES names only it), started
-#   under its own dynamic loader where it needs a newer C library;
+# - every unpacked driver runs the Smoke cases and the worst cases found alone (VK_DRIVER_FILES
+#   names only it), started under its own dynamic loader where it needs a newer C library;
 # - the newest Mesa, the default device, runs the whole per-kernel suite the same way.
 
 if(EXISTS "${ROTBENCH_DRIVERS}")
@@ -58,7 +58,7 @@ function(rotbench_driver_tests TARGET)
       set(command "${LOADER}" --library-path "${LIBRARY_PATH}" ${command})
     endif()
     string(REGEX REPLACE "[^A-Za-z0-9.]+" "_" slug "${NAME}")
-    set(filters "Smoke.*")
+    set(filters "Smoke.*:WorstCases.*")
     if(NAME STREQUAL "Mesa ${newest_mesa}")
       list(APPEND filters "AllKernels/*:Catalogue/*")
     endif()

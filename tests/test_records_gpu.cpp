@@ -15,16 +15,6 @@
 namespace rotbench {
 namespace {
 
-std::vector<double> cpu_output(const RecordKernel& k, const RecordParams& p, const Records& r) {
-  std::vector<double> out(r.count * static_cast<std::size_t>(k.out));
-  for (std::size_t i = 0; i < r.count; ++i) {
-    k.reference(p, r.in0.data() + i * static_cast<std::size_t>(k.in0),
-                k.in1 > 0 ? r.in1.data() + i * static_cast<std::size_t>(k.in1) : nullptr,
-                out.data() + i * static_cast<std::size_t>(k.out));
-  }
-  return out;
-}
-
 // Elements per case: the chains run K = 1000 steps per element, the fractals up to 256
 // iterations per pixel.
 std::vector<std::size_t> sizes_for(const RecordKernel& k) {
@@ -77,7 +67,7 @@ void check_record_kernel(vk::Context& context, const RecordKernel& k,
       if (bounded) {
         EXPECT_LE(gpu.bounded(k), k.error_bound) << "max " << gpu.max << " mean " << gpu.mean;
       }
-      const RecordErrors cpu = measure_records(k, p, records, cpu_output(k, p, records));
+      const RecordErrors cpu = measure_records(k, p, records, reference_output(k, p, records));
       EXPECT_EQ(cpu.unwritten, 0U);
       if (bounded) {
         EXPECT_LE(cpu.bounded(k), k.error_bound) << "cpu max " << cpu.max << " mean " << cpu.mean;

@@ -2,37 +2,59 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace rotbench {
+
+double element_error(const RecordKernel& kernel, const RecordParams& params, const Records& records,
+                     std::span<const double> output, std::size_t i) {
+  const auto stride = [](int scalars) { return static_cast<std::size_t>(scalars); };
+  const double* o = output.data() + i * stride(kernel.out);
+  if (!std::all_of(o, o + kernel.out, [](double v) { return std::isfinite(v); })) {
+    return std::numeric_limits<double>::quiet_NaN();
+  }
+  return kernel.error(
+      params, records.in0.data() + i * stride(kernel.in0),
+      kernel.in1 > 0 ? records.in1.data() + i * stride(kernel.in1) : nullptr,
+      kernel.truth_size > 0 ? records.truth.data() + i * stride(kernel.truth_size) : nullptr, o);
+}
 
 RecordErrors measure_records(const RecordKernel& kernel, const RecordParams& params,
                              const Records& records, std::span<const double> output) {
   RecordErrors e;
   e.elements = records.count;
-  const auto in0 = static_cast<std::size_t>(kernel.in0);
-  const auto in1 = static_cast<std::size_t>(kernel.in1);
-  const auto out = static_cast<std::size_t>(kernel.out);
-  const auto truth = static_cast<std::size_t>(kernel.truth_size);
   double sum = 0;
   double sum_sq = 0;
   for (std::size_t i = 0; i < records.count; ++i) {
-    const double* o = output.data() + i * out;
-    if (!std::all_of(o, o + out, [](double v) { return std::isfinite(v); })) {
+    const double err = element_error(kernel, params, records, output, i);
+    if (std::isnan(err)) {
       ++e.unwritten;
       continue;
     }
-    const double err = kernel.error(params, records.in0.data() + i * in0,
-                                    in1 > 0 ? records.in1.data() + i * in1 : nullptr,
-                                    truth > 0 ? records.truth.data() + i * truth : nullptr, o);
     e.max = std::max(e.max, err);
     sum += err;
     sum_sq += err * err;
-    if (kernel.drift != nullptr) e.max_drift.include(kernel.drift(o));
+    if (kernel.drift != nullptr) {
+      e.max_drift.include(kernel.drift(output.data() + i * static_cast<std::size_t>(kernel.out)));
+    }
   }
   const auto n = static_cast<double>(std::max<std::size_t>(1, records.count - e.unwritten));
   e.mean = sum / n;
   e.rms = std::sqrt(sum_sq / n);
   return e;
+}
+
+std::vector<double> reference_output(const RecordKernel& kernel, const RecordParams& params,
+                                     const Records& records) {
+  const auto in0 = static_cast<std::size_t>(kernel.in0);
+  const auto in1 = static_cast<std::size_t>(kernel.in1);
+  const auto out = static_cast<std::size_t>(kernel.out);
+  std::vector<double> output(records.count * out);
+  for (std::size_t i = 0; i < records.count; ++i) {
+    kernel.reference(params, records.in0.data() + i * in0,
+                     in1 > 0 ? records.in1.data() + i * in1 : nullptr, output.data() + i * out);
+  }
+  return output;
 }
 
 }  // namespace rotbench

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <span>
+#include <vector>
 
 #include "kernels/record_kernel.hpp"
 
@@ -21,5 +22,14 @@ struct RecordErrors {
 
 RecordErrors measure_records(const RecordKernel& kernel, const RecordParams& params,
                              const Records& records, std::span<const double> output);
+
+// Element i's error against the oracle, in the kernel's error unit; NaN when an output value is
+// still poisoned or not finite (an unwritten record).
+double element_error(const RecordKernel& kernel, const RecordParams& params, const Records& records,
+                     std::span<const double> output, std::size_t i);
+
+// The float (or double) CPU reference's output for every element: the same shaders/lib text.
+std::vector<double> reference_output(const RecordKernel& kernel, const RecordParams& params,
+                                     const Records& records);
 
 }  // namespace rotbench

@@ -48,7 +48,7 @@ std::vector<glm::dvec3> euler_angles(std::size_t n, const std::array<int, 3>& ax
   const bool proper = axes[0] == axes[2];
   const double lock = proper ? 0 : kPi / 2;
   std::vector<glm::dvec3> out;
-  for (double offset : {0.0, 1e-8, -1e-6, 1e-4, -1e-2}) {
+  for (double offset : {0.0, 1e-8, 0.99 * 0x1p-20, -1e-6, 1e-4, -1e-2}) {
     out.emplace_back(0.3, lock + std::abs(offset), -1.1);
     out.emplace_back(-2.0, (proper ? kPi : -kPi / 2) - std::abs(offset), 0.7);
   }
@@ -251,6 +251,7 @@ const std::array kKernels{
             "eps. " ROTBENCH_SINCOS_ACCURACY,
         .default_params = kXYZ,
         .euler_order = true,
+        .steppable_in0 = true,
         .inputs = euler_inputs,
         .reference = euler_to_mat3_ref,
         .error = euler_to_mat3_error},
@@ -270,6 +271,7 @@ const std::array kKernels{
             "and two Hamilton products (4u each): ~19u = 9.5 eps. " ROTBENCH_SINCOS_ACCURACY,
         .default_params = kXYZ,
         .euler_order = true,
+        .steppable_in0 = true,
         .inputs = euler_inputs,
         .reference = euler_to_quat_ref,
         .error = euler_to_quat_error},

@@ -118,6 +118,7 @@ const std::array kKernels{
                  .error_unit = kEpsUnit,
                  .error_bound_why = "sqrt (u), the quotient sin(t/2)/t (2u), or the Taylor series "
                                     "(3u), and " ROTBENCH_SINCOS_ACCURACY ": ~6u = 3 eps",
+                 .steppable_in0 = true,
                  .inputs = rotation_vector_inputs,
                  .reference = so3_exp_ref,
                  .error = so3_exp_error},
@@ -150,6 +151,7 @@ const std::array kKernels{
         .error_bound = 2.0,
         .error_unit = kEpsUnit,
         .error_bound_why = "|error| <= sqrt 2 x 2.5u = 1.77 eps: " ROTBENCH_SINCOS_ACCURACY,
+        .steppable_in0 = true,
         .inputs = angle_inputs,
         .reference = so2_exp_ref,
         .error = so2_exp_error},
@@ -164,6 +166,7 @@ const std::array kKernels{
                  .error_bound = 5.0,
                  .error_unit = kEpsRad,
                  .error_bound_why = "atan2 alone: " ROTBENCH_ATAN_ACCURACY,
+                 .steppable_in0 = true,
                  .inputs = unit_complex_inputs,
                  .reference = so2_log_ref,
                  .error = so2_log_error},

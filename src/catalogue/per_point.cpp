@@ -123,6 +123,7 @@ const std::array kKernels{
                  .error_bound = 4.0,
                  .error_unit = kEpsV,
                  .error_bound_why = "as mat3 (3.46 eps |v|) plus the rounding of R_i to float",
+                 .steppable_in0 = true,
                  .inputs = per_point_inputs<Storage::mat3>,
                  .reference = pp_mat3_ref,
                  .error = per_point_error},
@@ -139,6 +140,7 @@ const std::array kKernels{
                  .error_bound = 8.0,
                  .error_unit = kEpsV,
                  .error_bound_why = "as quat_fast: 16u |v| = 8 eps |v|",
+                 .steppable_in0 = true,
                  .inputs = per_point_inputs<Storage::quat>,
                  .reference = pp_quat_ref,
                  .error = per_point_error},
@@ -158,6 +160,7 @@ const std::array kKernels{
         .error_bound_why =
             "axis_angle's 8 eps |v| with cos t, sin t evaluated per point, "
             "whose 2.5u each reach v through three terms: 11.75 eps |v|. " ROTBENCH_SINCOS_ACCURACY,
+        .steppable_in0 = true,
         .inputs = per_point_inputs<Storage::axis_angle>,
         .reference = pp_axis_angle_ref,
         .error = per_point_error},
@@ -176,6 +179,7 @@ const std::array kKernels{
                  .error_bound_why =
                      "euler_to_mat3's entries (~18u) and the product with v (4u sqrt 3): "
                      "~29u |v| = 14.5 eps |v|. " ROTBENCH_SINCOS_ACCURACY,
+                 .steppable_in0 = true,
                  .inputs = per_point_inputs<Storage::euler_xyz>,
                  .reference = pp_euler_ref,
                  .error = per_point_error},
@@ -192,6 +196,7 @@ const std::array kKernels{
                  .error_bound = 3.0,
                  .error_unit = kEpsV,
                  .error_bound_why = "as complex (2.12 eps |v|) plus the rounding of z_i",
+                 .steppable_in0 = true,
                  .inputs = per_point_inputs<Storage::complex>,
                  .reference = pp_complex_ref,
                  .error = per_point_error_2d},
@@ -208,6 +213,7 @@ const std::array kKernels{
                  .error_bound = 3.0,
                  .error_unit = kEpsV,
                  .error_bound_why = "as mat2 (2.12 eps |v|) plus the rounding of M_i",
+                 .steppable_in0 = true,
                  .inputs = per_point_inputs<Storage::mat2>,
                  .reference = pp_mat2_ref,
                  .error = per_point_error_2d},

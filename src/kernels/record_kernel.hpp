@@ -72,6 +72,9 @@ struct RecordKernel {
   RecordParams default_params{};
   // Its params 0-2 are an Euler axis order (XYZ by default): the tests run all 24 conventions.
   bool euler_order = false;
+  // The worst-case search (bench/worst_case.cpp) may step in0 by ulps: any float there is an
+  // input of the kernel's domain, which the oracle reads as it is (a point, angles, a vector).
+  bool steppable_in0 = false;
   // n elements of seeded inputs, the hard cases first.
   Records (*inputs)(std::size_t n, const RecordParams& params, std::uint64_t seed) = nullptr;
   // Element by element, the float (or double) CPU reference: in0, in1 -> out.

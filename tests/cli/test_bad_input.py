@@ -92,6 +92,7 @@ def main():
                 "rotbench": [binary],
                 "compare": ["/usr/bin/python3", os.path.join(REPO, "bench", "compare.py")],
                 "report": ["/usr/bin/python3", os.path.join(REPO, "bench", "report.py")],
+                "worst_case": [os.path.join(os.path.dirname(binary), "rotbench_worst_case")],
             }[words[0]]
             try:
                 r = subprocess.run(
