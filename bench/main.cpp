@@ -420,13 +420,7 @@ int run_command(const RunFlags& f, const std::vector<std::string>& passthrough,
   }
   if (!f.json.empty()) check_writable(f.json);
   const std::optional<JsonOutput> json = json_output(f, argv);
-  if (!f.dump.empty()) {
-    if (options.kernels.empty()) {
-      throw Error(ExitCode::usage, "--dump writes point kernels' cases, and --kernels '" +
-                                       f.kernels + "' selects only catalogue kernels");
-    }
-    check_dump_folder(f.dump);
-  }
+  if (!f.dump.empty()) check_dump_folder(f.dump);
   check_passthrough(passthrough);
   options.context = {device_in_this_process(f.device, argv), f.validation};
   if (f.count_instructions && !counting_instructions()) {
@@ -586,7 +580,7 @@ int main_impl(int argc, char** argv) {
                 "go on with the interrupted run of the same command and --json FILE: run only "
                 "the cases its FILE.partial does not hold");
   run->add_option("--dump", f.dump,
-                  "write each device case's input, rotation, output and oracle as .npy here");
+                  "write each device case's inputs, output and float64 oracle as .npy here");
   run->add_option("--memory", f.memory,
                   "auto, mapped (host-visible) or staged (device-local + staging)")
       ->check(CLI::IsMember({"auto", "mapped", "staged"}));

@@ -18,6 +18,7 @@
 #include "accuracy/inputs.hpp"
 #include "accuracy/record_errors.hpp"
 #include "common/error.hpp"
+#include "dump.hpp"
 #include "instruction_count.hpp"
 #include "kernels/batch.hpp"
 #include "kernels/gather_copy.hpp"
@@ -273,41 +274,6 @@ std::string check_errors(const ErrorStats& e) {
   return {};
 }
 
-void dump_case(const std::filesystem::path& dir, const std::string& name, const Kernel& kernel,
-               Layout layout, std::span<const glm::vec3> points, const Transform& transform,
-               const PointParams& params, std::span<const float> output) {
-  std::string folder = name;
-  std::replace(folder.begin(), folder.end(), '/', '_');
-  const std::filesystem::path d = dir / folder;
-  std::error_code ec;
-  std::filesystem::create_directories(d, ec);
-  if (ec) throw Error(ExitCode::usage, "cannot create '" + d.string() + "': " + ec.message());
-  const std::size_t n = points.size();
-  const auto dim = static_cast<std::size_t>(kernel.dim);
-  std::vector<float> in(n * dim), out(n * dim);
-  std::vector<double> oracle(n * dim);
-  for (std::size_t i = 0; i < n; ++i) {
-    const glm::vec3 o = decode_point(layout, kernel.dim, output, n, i);
-    const glm::dvec3 r =
-        math::oracle_rotate(transform.rotation, glm::dvec3(points[i])) + transform.translation;
-    for (std::size_t c = 0; c < dim; ++c) {
-      in[i * dim + c] = points[i][static_cast<int>(c)];
-      out[i * dim + c] = o[static_cast<int>(c)];
-      oracle[i * dim + c] = r[static_cast<int>(c)];
-    }
-  }
-  const glm::dquat& rotation = transform.rotation;
-  const std::array<double, 4> q{rotation.x, rotation.y, rotation.z, rotation.w};
-  const std::array<double, 3> t{transform.translation.x, transform.translation.y,
-                                transform.translation.z};
-  write_npy(d / "input.npy", in, {n, dim});
-  write_npy(d / "output.npy", out, {n, dim});
-  write_npy(d / "oracle.npy", oracle, {n, dim});
-  write_npy(d / "rotation_xyzw.npy", q, {4});
-  write_npy(d / "translation.npy", t, {3});
-  write_npy(d / "params.npy", std::span<const float>(&params[0].x, 16), {4, 4});
-}
-
 // The timed loop of a device case, after a warm-up run when another case ran since this one's
 // checked run: each iteration's device time (timestamps, else the host clock). Sets
 // e2e_seconds and returns the seconds timed.
@@ -408,9 +374,9 @@ Suite::CheckedRun Suite::checked_run(const Kernel& kernel, Layout layout, std::s
   const ErrorStats e =
       measure_output(layout, kernel.dim, in.points, kernel.oracle_transform(in.transform), out);
   if (options_.dump) {
-    dump_case(*options_.dump, case_name(kGpu, kernel.name, to_string(layout), n), kernel, layout,
-              in.points, kernel.oracle_transform(in.transform),
-              case_params(kernel, in.transform, kernel.name == options_.inexact_kernel), out);
+    dump_point_case(*options_.dump, case_name(kGpu, kernel.name, to_string(layout), n), kernel,
+                    layout, in.points, kernel.oracle_transform(in.transform),
+                    case_params(kernel, in.transform, kernel.name == options_.inexact_kernel), out);
   }
   return {run, errors_.emplace(key, e).first->second, true};
 }
@@ -608,6 +574,10 @@ Suite::RecordCase& Suite::record_setup(const RecordKernel& kernel, std::size_t n
   c->run.run();
   const std::vector<double> out = c->run.output();
   c->errors = measure_records(kernel, params, c->records, out);
+  if (options_.dump) {
+    dump_record_case(*options_.dump, case_name(kGpu, kernel.name, "record", n), kernel, params,
+                     c->records, out, options_.seed);
+  }
   c->work = static_cast<double>(elements) * kernel.flops;
   if (kernel.group == "chain") c->work *= params[0];
   if (kernel.group == "fractal") {
