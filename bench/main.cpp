@@ -586,8 +586,9 @@ int main_impl(int argc, char** argv) {
       ->check(CLI::IsMember({"auto", "mapped", "staged"}));
   run->add_option(
          "--addressing", f.addressing,
-         "how the point kernels reach their buffers: device-address (default), descriptors or "
-         "subgroup-uniform (device addresses the same in every lane of a subgroup)")
+         "how the point kernels reach their buffers: device-address (default), descriptors, "
+         "subgroup-uniform (device addresses the same in every lane of a subgroup) or "
+         "vector-descriptors (descriptors typed as one vector per point)")
       ->check(CLI::IsMember(names_of(kAddressings)));
   run->add_option("--storage", f.storage,
                   "how the point kernels store coordinates: float32 (default) or float16 (16-bit "

@@ -11,7 +11,8 @@
 # A variant that needs different code is another entry with other defines, as uVkCompute's
 # shader permutations, never a copied shader file. A point kernel is also built with each of
 # its other buffer accesses (shaders/lib/points.glsl: ROTBENCH_DESCRIPTORS, ..._SUBGROUP_UNIFORM,
-# ..._FLOAT16), as <name>_descriptors, <name>_subgroup_uniform and <name>_float16, and a record
+# ..._VECTOR_DESCRIPTORS, ..._FLOAT16), as <name>_descriptors, <name>_subgroup_uniform,
+# <name>_vector_descriptors and <name>_float16, and a record
 # kernel with ROTBENCH_COMPUTE_ONLY (shaders/lib/records.glsl) as <name>_compute_only.
 # rotbench_spirv_registry() then writes rotbench/spirv/registry.h: every SPIR-V by name, which
 # src/kernels/spirv.cpp serves to the tables.
@@ -22,7 +23,7 @@ find_program(SPIRV_VAL spirv-val REQUIRED)
 set(ROTBENCH_SPIRV_DIR ${CMAKE_BINARY_DIR}/generated/rotbench/spirv)
 set(ROTBENCH_SPIRV_HEADERS "")
 set(ROTBENCH_SPIRV_NAMES "")
-set(ROTBENCH_POINT_BUILDS descriptors subgroup_uniform float16)
+set(ROTBENCH_POINT_BUILDS descriptors subgroup_uniform vector_descriptors float16)
 
 function(rotbench_shader NAME SOURCE DEFINES)
   set(src ${CMAKE_SOURCE_DIR}/shaders/kernels/${SOURCE})
@@ -37,12 +38,18 @@ function(rotbench_shader NAME SOURCE DEFINES)
       list(APPEND defines -D${d})
     endif()
   endforeach()
+  # The vector-descriptors build reads packed points as vec3 arrays of a 12-byte stride, which
+  # scalar block layout allows (the device enables scalarBlockLayout: src/vk/context.cpp).
+  set(val_flags --target-env vulkan1.2)
+  if("ROTBENCH_VECTOR_DESCRIPTORS" IN_LIST DEFINES)
+    list(APPEND val_flags --scalar-block-layout)
+  endif()
   set(glslang ${GLSLANG_VALIDATOR} --quiet --target-env vulkan1.2 -I${CMAKE_SOURCE_DIR}/shaders/lib ${defines})
   add_custom_command(
     OUTPUT ${hdr}
     BYPRODUCTS ${spv}
     COMMAND ${glslang} -o ${spv} ${src}
-    COMMAND ${SPIRV_VAL} --target-env vulkan1.2 ${spv}
+    COMMAND ${SPIRV_VAL} ${val_flags} ${spv}
     # The depfile comes from the command that writes the output, so that it names ${hdr}:
     # naming the .spv left every header dirty and every build rebuilt all.
     COMMAND ${glslang} --vn spirv_${NAME} --depfile ${hdr}.d -o ${hdr} ${src}

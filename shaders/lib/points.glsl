@@ -22,12 +22,21 @@
 //   addresses, which a backend can merge into vector loads and stores; one that does not pays
 //   SUBGROUP_SIZE times the gathers, as gallivm does (it loads once only addresses built from
 //   constants and push constants: docs/performance.md).
+// - with ROTBENCH_VECTOR_DESCRIPTORS through the same descriptors, typed as one vector per point
+//   in the interleaved layouts: a vec4 load and store per padded point, a vec3 per packed point
+//   (scalar block layout: a 12-byte stride), a vec2 per 2D point; soa keeps its scalar planes.
+//   llvmpipe loads a typed vector from a descriptor as one contiguous access per lane where it
+//   gathers the scalars of the other builds (docs/performance.md).
 // ROTBENCH_FLOAT16, with device addresses, stores every coordinate as float16_t
 // (GL_EXT_shader_16bit_storage, storageBuffer16BitAccess): half the bytes per point of every
 // layout. Each coordinate is widened to float on load, the rotation runs in float, and its result
 // is narrowed once at the store (src/kernels/kernel.hpp: error_bound_for).
 
 #extension GL_EXT_buffer_reference : require
+#ifdef ROTBENCH_VECTOR_DESCRIPTORS
+#define ROTBENCH_DESCRIPTORS
+#extension GL_EXT_scalar_block_layout : require
+#endif
 #ifdef ROTBENCH_FLOAT16
 #if defined(ROTBENCH_DESCRIPTORS) || defined(ROTBENCH_SUBGROUP_UNIFORM)
 #error "float16 storage is built with device addresses only"
@@ -78,6 +87,18 @@ layout(buffer_reference, std430, buffer_reference_align = ELEMENT_ALIGN) writeon
 layout(set = 0, binding = 0, std430) readonly buffer SourceBinding { float f[]; } src_binding[3];
 layout(set = 0, binding = 1, std430) writeonly buffer DestinationBinding { float f[]; } dst_binding[3];
 #endif
+#ifdef ROTBENCH_VECTOR_DESCRIPTORS
+// The interleaved layouts' first binding again, as vectors: element k is point k of the dispatch.
+#if POINT_DIM == 3
+layout(set = 0, binding = 0, std430) readonly buffer SourceVec4 { vec4 v[]; } src_vec4;
+layout(set = 0, binding = 1, std430) writeonly buffer DestinationVec4 { vec4 v[]; } dst_vec4;
+layout(set = 0, binding = 0, scalar) readonly buffer SourceVec3 { vec3 v[]; } src_vec3;
+layout(set = 0, binding = 1, scalar) writeonly buffer DestinationVec3 { vec3 v[]; } dst_vec3;
+#else
+layout(set = 0, binding = 0, std430) readonly buffer SourceVec2 { vec2 v[]; } src_vec2;
+layout(set = 0, binding = 1, std430) writeonly buffer DestinationVec2 { vec2 v[]; } dst_vec2;
+#endif
+#endif
 
 // Mirrors rotbench::vk::PushConstants (src/vk/pipeline.hpp); 120 bytes, within the 128 that
 // every Vulkan device offers.
@@ -106,6 +127,14 @@ point_t rotate_point(point_t v);
 // and checked.
 point_t load_point(uint i) {
   uint a = i * POINT_STRIDE;
+#ifdef ROTBENCH_VECTOR_DESCRIPTORS
+#if POINT_DIM == 3
+  if (POINT_STRIDE == 4u) return src_vec4.v[i].xyz;
+  if (POINT_STRIDE == 3u) return src_vec3.v[i];
+#else
+  if (POINT_STRIDE == 2u) return src_vec2.v[i];
+#endif
+#endif
 #if POINT_DIM == 3
   return vec3(SRC(0, a), SRC(1, a), SRC(2, a));
 #else
@@ -115,6 +144,23 @@ point_t load_point(uint i) {
 
 void store_point(uint i, point_t v) {
   uint a = i * POINT_STRIDE;
+#ifdef ROTBENCH_VECTOR_DESCRIPTORS
+#if POINT_DIM == 3
+  if (POINT_STRIDE == 4u) {
+    dst_vec4.v[i] = vec4(v, src_vec4.v[i].w);
+    return;
+  }
+  if (POINT_STRIDE == 3u) {
+    dst_vec3.v[i] = v;
+    return;
+  }
+#else
+  if (POINT_STRIDE == 2u) {
+    dst_vec2.v[i] = v;
+    return;
+  }
+#endif
+#endif
   STORE(0, a, v.x);
   STORE(1, a, v.y);
 #if POINT_DIM == 3

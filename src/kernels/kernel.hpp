@@ -34,9 +34,21 @@ struct StridedArrays;  // kernels/batch.hpp
 
 // How a point kernel's shader reaches its buffers (shaders/lib/points.glsl): one build each.
 // subgroup_uniform: device addresses, each one the same in every lane of a subgroup.
-enum class Addressing : std::uint8_t { device_address, descriptors, subgroup_uniform };
+// vector_descriptors: the descriptors' buffers typed as one vector per point (vec4 padded, vec3
+// packed, vec2 in 2D; soa keeps its scalar planes).
+enum class Addressing : std::uint8_t {
+  device_address,
+  descriptors,
+  subgroup_uniform,
+  vector_descriptors
+};
 inline constexpr std::array kAddressings{Addressing::device_address, Addressing::descriptors,
-                                         Addressing::subgroup_uniform};
+                                         Addressing::subgroup_uniform,
+                                         Addressing::vector_descriptors};
+// Whether the build's buffers are bound as storage-buffer descriptors, per dispatch.
+constexpr bool uses_descriptors(Addressing a) {
+  return a == Addressing::descriptors || a == Addressing::vector_descriptors;
+}
 
 // One build of a point kernel's shader: how it reaches its buffers and how it stores coordinates.
 struct PointBuild {
@@ -49,6 +61,7 @@ inline constexpr std::array kPointBuilds{
     PointBuild{Addressing::device_address, StorageFormat::float32},
     PointBuild{Addressing::descriptors, StorageFormat::float32},
     PointBuild{Addressing::subgroup_uniform, StorageFormat::float32},
+    PointBuild{Addressing::vector_descriptors, StorageFormat::float32},
     PointBuild{Addressing::device_address, StorageFormat::float16}};
 bool is_built(Addressing addressing, StorageFormat storage);
 

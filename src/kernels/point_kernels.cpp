@@ -235,6 +235,8 @@ std::string_view to_string(Addressing addressing) {
       return "descriptors";
     case Addressing::subgroup_uniform:
       return "subgroup-uniform";
+    case Addressing::vector_descriptors:
+      return "vector-descriptors";
     case Addressing::device_address:
       break;
   }

@@ -30,9 +30,8 @@ vk::ComputePipeline point_pipeline(const vk::Context& context, const Kernel& ker
           kernel.spirv(options.addressing, options.storage),
           specialization,
           sizeof(vk::PushConstants),
-          options.addressing == Addressing::descriptors
-              ? std::span<const std::uint32_t>(vk::kPointBindings)
-              : std::span<const std::uint32_t>(),
+          uses_descriptors(options.addressing) ? std::span<const std::uint32_t>(vk::kPointBindings)
+                                               : std::span<const std::uint32_t>(),
           options.addressing == Addressing::subgroup_uniform};
 }
 
@@ -64,6 +63,11 @@ void check_build(const vk::DeviceInfo& info, const RunOptions& options) {
                   "only, not " +
                       std::string(to_string(options.addressing)));
     }
+  }
+  if (options.addressing == Addressing::vector_descriptors && !info.scalar_block_layout) {
+    throw Error(ExitCode::unsupported, "device '" + info.name +
+                                           "' lacks scalarBlockLayout, which --addressing "
+                                           "vector-descriptors needs for packed vec3 arrays");
   }
   if (options.addressing != Addressing::subgroup_uniform) return;
   const Variant& variant = options.variant;
@@ -156,7 +160,7 @@ std::size_t max_descriptor_points(const vk::Context& context, std::size_t point_
 // maxComputeWorkGroupCount[0] workgroups (nor, in the descriptor build, maxStorageBufferRange).
 void KernelRun::record() {
   const std::size_t per_group = points_per_workgroup(options_.variant);
-  const bool descriptors = options_.addressing == Addressing::descriptors;
+  const bool descriptors = uses_descriptors(options_.addressing);
   std::size_t max_points =
       std::min(input_.segment_points(), max_dispatch_points(context_, options_));
   if (descriptors) {

@@ -103,6 +103,11 @@ DeviceInfo describe(const ::vk::raii::PhysicalDevice& pd, std::uint32_t index) {
               .get<::vk::PhysicalDeviceVulkan11Features>()
               .storageBuffer16BitAccess == VK_TRUE &&
       !hidden("storageBuffer16BitAccess");
+  info.scalar_block_layout =
+      pd.getFeatures2<::vk::PhysicalDeviceFeatures2, ::vk::PhysicalDeviceVulkan12Features>()
+              .get<::vk::PhysicalDeviceVulkan12Features>()
+              .scalarBlockLayout == VK_TRUE &&
+      !hidden("scalarBlockLayout");
   if (const auto family = compute_queue_family(pd)) {
     info.timestamp_valid_bits = pd.getQueueFamilyProperties()[*family].timestampValidBits;
   }
@@ -272,6 +277,9 @@ Context::Context(const ContextOptions& options)
   enabled.get<::vk::PhysicalDeviceVulkan11Features>().storageBuffer16BitAccess =
       info_.storage_float16 ? VK_TRUE : VK_FALSE;
   enabled.get<::vk::PhysicalDeviceVulkan12Features>().bufferDeviceAddress = VK_TRUE;
+  // For --addressing vector-descriptors: packed points as vec3 arrays.
+  enabled.get<::vk::PhysicalDeviceVulkan12Features>().scalarBlockLayout =
+      info_.scalar_block_layout ? VK_TRUE : VK_FALSE;
   // For --addressing subgroup-uniform, whose pipelines require full subgroups.
   enabled.get<::vk::PhysicalDeviceVulkan13Features>().computeFullSubgroups = VK_TRUE;
   if (!info_.full_subgroups) enabled.unlink<::vk::PhysicalDeviceVulkan13Features>();

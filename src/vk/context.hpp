@@ -25,7 +25,8 @@ struct DeviceInfo {
   bool full_subgroups = false;    // computeFullSubgroups (Vulkan 1.3): enabled when present
   std::string float_controls;     // denormal and rounding-mode support for fp32
   bool shader_float64 = false;
-  bool storage_float16 = false;  // storageBuffer16BitAccess: float16 point arrays
+  bool storage_float16 = false;      // storageBuffer16BitAccess: float16 point arrays
+  bool scalar_block_layout = false;  // scalarBlockLayout: packed vec3 arrays (12-byte stride)
   bool timestamps = false;
   float timestamp_period_ns = 0;
   std::uint32_t timestamp_valid_bits = 0;
