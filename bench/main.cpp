@@ -158,6 +158,7 @@ int list_kernels_json() {
                    {"glsl", k.glsl},
                    {"shader", k.shader},
                    {"defines", k.defines},
+                   {"variant_of", k.variant_of},
                    {"euler_order", k.euler_order},
                    {"flops", k.flops},
                    {"error_bound", k.error_bound},

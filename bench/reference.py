@@ -191,6 +191,13 @@ def kernel_entry(k: dict, defs: dict, runs: list, worst: dict | None = None) -> 
         ]
     elif fn not in ("-", ""):
         lines += [f"**GLSL:** `{fn}` (a GLSL built-in operation).", ""]
+    if k.get("variant_of"):
+        lines += [
+            f"**Build:** `{k['variant_of']}` with `{k['defines']}`: the driver's own "
+            "`atan(y, x)` in place of `portable_atan2` (`shaders/lib/trig.glsl`), so that the "
+            "driver's atan error is measured beside trig.glsl's.",
+            "",
+        ]
     cost = [
         f"{k['flops']:g} FLOPs"
         + (

@@ -247,14 +247,15 @@ nlohmann::ordered_json point_json(const Kernel& k, const Found& f) {
 }
 
 // The kernels searched: every point kernel but the copies and diagnostic builds, and every record
-// kernel whose bound is on the largest error (not the fractals', on the mean).
+// kernel whose bound is on the largest error (not the fractals', on the mean) but the *_builtin
+// builds, whose CPU reference is their base kernel's.
 std::vector<std::string> default_kernels() {
   std::vector<std::string> out;
   for (const Kernel& k : kernels()) {
     if (!k.is_copy() && !k.diagnostic) out.emplace_back(k.name);
   }
   for (const RecordKernel& k : record_kernels()) {
-    if (!k.bound_on_mean) out.emplace_back(k.name);
+    if (!k.bound_on_mean && k.variant_of.empty()) out.emplace_back(k.name);
   }
   return out;
 }

@@ -1,10 +1,14 @@
 // Every record kernel (the lecture catalogue) on every CPU Vulkan device, with the validation
 // layer on: the output poisoned first and every value checked written, the error against the
-// float64 oracle within the kernel's declared bound, the float CPU reference within the same
-// bound, and the Euler kernels in all 24 conventions.
+// float64 oracle within the kernel's declared bound (but where a known driver defect applies,
+// which must still show), the float CPU reference within the same bound, and the Euler kernels
+// in all 24 conventions.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
 #include <cstdlib>
+#include <string_view>
 
 #include "accuracy/record_errors.hpp"
 #include "catalogue/catalogue.hpp"
@@ -43,6 +47,43 @@ namespace {
 
 class RecordKernelOnDevice : public ::testing::TestWithParam<const RecordKernel*> {};
 
+// Driver defects that the *_builtin kernels measure: on the elements a defect applies to, the
+// device errs above the kernel's bound, and the other elements are held to it. Each is checked
+// to be there still, so that a driver that mends one fails here and its entry goes.
+struct KnownDeviation {
+  std::string_view driver_name;  // VkPhysicalDeviceDriverProperties::driverName
+  std::string_view kernel;
+  std::string_view what;
+  bool (*applies)(const double* in0);
+};
+constexpr std::array kKnownDeviations{
+    KnownDeviation{"SwiftShader driver", "so2_log_builtin",
+                   "atan(-0, x < 0) is 0, not -pi: GLSL.std.450 Atan2's quadrant rule broken",
+                   [](const double* in0) { return in0[1] == 0 && in0[0] < 0; }}};
+
+const KnownDeviation* deviation_of(const vk::Context& context, const RecordKernel& k) {
+  for (const KnownDeviation& d : kKnownDeviations) {
+    if (d.driver_name == context.info().driver_name && d.kernel == k.name) return &d;
+  }
+  return nullptr;
+}
+
+// The device's largest error over the elements a deviation leaves alone, after checking that
+// every element it applies to does err above the bound.
+double max_outside(const KnownDeviation& d, const RecordKernel& k, const RecordParams& p,
+                   const Records& records, const std::vector<double>& out) {
+  double worst = 0;
+  for (std::size_t i = 0; i < records.count; ++i) {
+    const double e = element_error(k, p, records, out, i);
+    if (d.applies(records.in0.data() + i * static_cast<std::size_t>(k.in0))) {
+      EXPECT_GT(e, k.error_bound) << "mended: " << d.what << " (element " << i << ")";
+    } else {
+      worst = std::max(worst, e);
+    }
+  }
+  return worst;
+}
+
 // Runs the kernel at each size, with each parameter set, and checks the device's output and the
 // float CPU reference's against the oracle within the kernel's bound.
 void check_record_kernel(vk::Context& context, const RecordKernel& k,
@@ -64,7 +105,9 @@ void check_record_kernel(vk::Context& context, const RecordKernel& k,
       EXPECT_EQ(gpu.unwritten, 0U);
       // A mean over a handful of pixels says nothing: the fractal bound is checked on images.
       const bool bounded = !k.bound_on_mean || n >= 1000;
-      if (bounded) {
+      if (const KnownDeviation* d = deviation_of(context, k)) {
+        EXPECT_LE(max_outside(*d, k, p, records, out), k.error_bound) << d->what;
+      } else if (bounded) {
         EXPECT_LE(gpu.bounded(k), k.error_bound) << "max " << gpu.max << " mean " << gpu.mean;
       }
       const RecordErrors cpu = measure_records(k, p, records, reference_output(k, p, records));

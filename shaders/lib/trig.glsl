@@ -84,6 +84,13 @@ real unit_quotient(real lo, real hi) {
 // pi - . when x < 0, each constant as a float pair (hi + lo). Inputs scaled by 2^+-64 first,
 // which is exact, keep the quotient clear of the division's range limits (2^-126, 2^126).
 // |error| <= 4.5u + 1 ulp of the result.
+//
+// ROTBENCH_BUILTIN_ATAN (the catalogue's *_builtin kernels) puts the driver's own atan(y, x) in
+// its place, which the precision rules allow 4096 ulp: so that each driver's atan error is
+// measured beside this one's.
+#ifdef ROTBENCH_BUILTIN_ATAN
+real portable_atan2(real y, real x) { return atan(y, x); }
+#else
 real portable_atan2(real y, real x) {
   real ax = abs(x);
   real ay = abs(y);
@@ -97,3 +104,4 @@ real portable_atan2(real y, real x) {
   if (x < real(0)) r = (real(3.1415927) - r) + real(-8.742278e-08);
   return floatBitsToInt(y) < 0 ? -r : r;  // y's sign bit: atan2(-0, -1) = -pi
 }
+#endif

@@ -351,8 +351,25 @@ const std::array kKernels{
                  .error = quat_to_axis_angle_error},
 };
 
+// quat_to_axis_angle with the driver's own atan: t = 2 atan2 of a result <= pi/2. The Euler
+// extractions get none: they compare their atan2 results with a 2^-20 gimbal-lock window, which
+// a 4096-ulp atan (up to 1e-3 rad) would widen a thousandfold.
+const std::array kBuiltinAtan{
+    with_builtin_atan(
+        kKernels, "quat_to_axis_angle",
+        {.name = "quat_to_axis_angle_builtin",
+         .shader = "quat_to_axis_angle.comp",
+         .defines = "ROTBENCH_BUILTIN_ATAN",
+         .error_bound = 8200.0,
+         .error_bound_why = "judged as a rotation: rounding q, |u| and k (~6u) and t "
+                            "= 2 atan2 (<= 8192 eps): ~8195 eps. " ROTBENCH_BUILTIN_ATAN_ACCURACY}),
+};
+
 }  // namespace
 
-std::span<const RecordKernel> conversion_kernels() { return kKernels; }
+std::span<const RecordKernel> conversion_kernels() {
+  static const std::vector<RecordKernel> all = joined(kKernels, kBuiltinAtan);
+  return all;
+}
 
 }  // namespace rotbench::catalogue

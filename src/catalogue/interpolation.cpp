@@ -215,8 +215,25 @@ const std::array kKernels{
                  .error = mat3_lerp_error},
 };
 
+// SLERP with the driver's own atan: p = 2 atan2 of a result <= pi/2, whose error moves the result
+// by up to t times it.
+const std::array kBuiltinAtan{
+    with_builtin_atan(
+        kKernels, "slerp",
+        {.name = "slerp_builtin",
+         .shader = "slerp.comp",
+         .defines = "ROTBENCH_BUILTIN_ATAN",
+         .error_bound = 8200.0,
+         .error_bound_why =
+             "slerp's budget without its atan2 (~15u) and p = 2 "
+             "atan2 (<= 8192 eps), times t <= 1: ~8200 eps. " ROTBENCH_BUILTIN_ATAN_ACCURACY}),
+};
+
 }  // namespace
 
-std::span<const RecordKernel> interpolation_kernels() { return kKernels; }
+std::span<const RecordKernel> interpolation_kernels() {
+  static const std::vector<RecordKernel> all = joined(kKernels, kBuiltinAtan);
+  return all;
+}
 
 }  // namespace rotbench::catalogue

@@ -172,8 +172,30 @@ const std::array kKernels{
                  .error = so2_log_error},
 };
 
+// The logarithms with the driver's own atan: t = 2 atan2 of a result <= pi/2, and so2_log's of one
+// <= pi.
+const std::array kBuiltinAtan{
+    with_builtin_atan(
+        kKernels, "so3_log",
+        {.name = "so3_log_builtin",
+         .shader = "so3_log.comp",
+         .defines = "ROTBENCH_BUILTIN_ATAN",
+         .error_bound = 8200.0,
+         .error_bound_why = "judged as a rotation: rounding q and |u| (~4u) and t = "
+                            "2 atan2 (<= 8192 eps): ~8194 eps. " ROTBENCH_BUILTIN_ATAN_ACCURACY}),
+    with_builtin_atan(kKernels, "so2_log",
+                      {.name = "so2_log_builtin",
+                       .shader = "so2_log.comp",
+                       .defines = "ROTBENCH_BUILTIN_ATAN",
+                       .error_bound = 8192.0,
+                       .error_bound_why = "atan2 alone: " ROTBENCH_BUILTIN_ATAN_ACCURACY}),
+};
+
 }  // namespace
 
-std::span<const RecordKernel> map_kernels() { return kKernels; }
+std::span<const RecordKernel> map_kernels() {
+  static const std::vector<RecordKernel> all = joined(kKernels, kBuiltinAtan);
+  return all;
+}
 
 }  // namespace rotbench::catalogue

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <array>
+#include <stdexcept>
+#include <string>
 
 #include "catalogue/catalogue.hpp"
 
@@ -78,6 +80,28 @@ double rotation_distance(glm::dquat a, glm::dquat b) {
   const glm::dvec4 u(a.x, a.y, a.z, a.w);
   const glm::dvec4 v(b.x, b.y, b.z, b.w);
   return 2 * std::atan2(glm::length(u - v), glm::length(u + v));
+}
+
+RecordKernel with_builtin_atan(std::span<const RecordKernel> group, std::string_view base,
+                               const BuiltinAtan& build) {
+  const auto found = std::ranges::find(group, base, &RecordKernel::name);
+  if (found == group.end()) throw std::logic_error("no catalogue kernel " + std::string(base));
+  RecordKernel k = *found;
+  k.name = build.name;
+  k.shader = build.shader;
+  k.defines = build.defines;
+  k.error_bound = build.error_bound;
+  k.error_bound_why = build.error_bound_why;
+  k.variant_of = found->name;
+  k.steppable_in0 = false;  // no worst-case search: its CPU reference is the base kernel's
+  return k;
+}
+
+std::vector<RecordKernel> joined(std::span<const RecordKernel> kernels,
+                                 std::span<const RecordKernel> builds) {
+  std::vector<RecordKernel> out(kernels.begin(), kernels.end());
+  out.insert(out.end(), builds.begin(), builds.end());
+  return out;
 }
 
 }  // namespace rotbench::catalogue

@@ -41,6 +41,28 @@ inline constexpr std::string_view kMismatch = "fraction of pixels";
   "atan2 <= 4.5u + 1 ulp of its result, <= 8.5u = 4.25 eps for results <= pi (trig.glsl, on " \
   "any conformant driver)"
 
+// The atan accuracy of a *_builtin kernel: the driver's own atan(y, x), which the Vulkan precision
+// rules allow 4096 ulp. With results in [0, pi/2] an ulp is at most eps, in [0, pi] 2 eps.
+#define ROTBENCH_BUILTIN_ATAN_ACCURACY                                                         \
+  "atan2 is the driver's atan(y, x), <= 4096 ulp of its result (the Vulkan precision rules): " \
+  "<= 4096 eps for results <= pi/2, 8192 eps for results <= pi"
+
+// The *_builtin build of a kernel that takes an atan2: the same declaration with the driver's atan
+// (ROTBENCH_BUILTIN_ATAN, shaders/lib/trig.glsl) and the bound that rule gives. Its .name,
+// .shader and .defines are written out, as cmake/Shaders.cmake reads them.
+struct BuiltinAtan {
+  std::string_view name{};
+  std::string_view shader{};
+  std::string_view defines{};
+  double error_bound = 0;
+  std::string_view error_bound_why{};
+};
+RecordKernel with_builtin_atan(std::span<const RecordKernel> group, std::string_view base,
+                               const BuiltinAtan& build);
+// A group's kernels, then its *_builtin builds.
+std::vector<RecordKernel> joined(std::span<const RecordKernel> kernels,
+                                 std::span<const RecordKernel> builds);
+
 // How a rotation is stored (the per-point and chain kernels).
 enum class Storage : std::uint8_t { mat3, quat, axis_angle, euler_xyz, complex, mat2 };
 

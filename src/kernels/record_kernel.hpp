@@ -70,6 +70,9 @@ struct RecordKernel {
   std::string_view error_bound_why{};
   bool bound_on_mean = false;
   RecordParams default_params{};
+  // The kernel this one is another build of (a *_builtin kernel: the driver's own atan in place
+  // of trig.glsl's), or empty; its CPU reference is that kernel's.
+  std::string_view variant_of{};
   // Its params 0-2 are an Euler axis order (XYZ by default): the tests run all 24 conventions.
   bool euler_order = false;
   // The worst-case search (bench/worst_case.cpp) may step in0 by ulps: any float there is an
