@@ -4,8 +4,9 @@
 Usage: gate_matrix.py TRIALS_FOLDER --out DETECTION.md
 
 TRIALS_FOLDER is what scripts/measure-gate.sh writes: configs.json (each new side's name, the
-kernel its injection affects, `*` for every kernel, and its flags) and one `compare.py --json`
-file per round and new side, r<round>-<name>.json. A trial catches an injection when the gate
+kernel its injection affects, `*` for every kernel, and its flags), one `compare.py --json`
+file per round and new side, r<round>-<name>.json, and rounds.json, the commit each round
+measured. A trial catches an injection when the gate
 fails with a regression on a case the injection affects; a regression on any other case is a
 false alarm (every case, for the unchanged side). Writes the Markdown atomically; bad input: one
 stderr line, exit status 2.
@@ -44,6 +45,9 @@ def load(folder: str):
         if not match or not isinstance(doc, dict) or not isinstance(doc.get("rows"), list):
             raise rj.BadInput(path, "not a compare.py --json file of a round")
         trials.setdefault(match.group(2), []).append(doc)
+    rounds_file = os.path.join(folder, "rounds.json")
+    if os.path.exists(rounds_file):
+        configs["rounds"] = rj.read_json(rounds_file)
     missing = [c["name"] for c in configs["configs"] if c["name"] not in trials]
     if missing:
         raise rj.BadInput(folder, f"no trials of {', '.join(missing)}")
@@ -131,6 +135,16 @@ def render(configs: dict, trials: dict) -> str:
         *lines,
         "",
     ]
+    rounds = configs.get("rounds")
+    if rounds:
+        text += [
+            "The commit each round measured: "
+            + ", ".join(
+                f"{r} `{c}`" for r, c in sorted(rounds.items(), key=lambda x: int(x[0][1:]))
+            )
+            + ".",
+            "",
+        ]
     if spread is not None:
         text += [
             "Largest change of an exact count between two sides running the same code, over "

@@ -29,7 +29,24 @@ if [ -x "$bin" ] && [ "$(cat "$matrix/commit")" != "$commit" ]; then
   echo "measure-gate: $matrix holds rounds of $(cat "$matrix/commit"), not of this build ($commit): remove it to start over" >&2
   exit 2
 fi
-[ -x "$bin" ] || { cp build/release/rotbench "$bin"; echo "$commit" > "$matrix/commit"; }
+if [ ! -x "$bin" ]; then
+  cp build/release/rotbench "$bin"
+  echo "$commit" > "$matrix/commit"
+  # The committed trials of earlier commits stay in the matrix as its first rounds, each with
+  # the commit it measured (results/gate/trials/rounds.json).
+  if [ -f results/gate/trials/rounds.json ]; then
+    /usr/bin/python3 - "$matrix" <<'PY'
+import json, os, shutil, sys
+matrix, trials = sys.argv[1], "results/gate/trials"
+for r, commit in json.load(open(os.path.join(trials, "rounds.json"))).items():
+    os.makedirs(os.path.join(matrix, r), exist_ok=True)
+    open(os.path.join(matrix, r, "commit"), "w").write(commit + "\n")
+    for f in os.listdir(trials):
+        if f.startswith(r + "-"):
+            shutil.copy(os.path.join(trials, f), os.path.join(matrix, r, "verdicts-" + f[len(r) + 1:]))
+PY
+  fi
+fi
 gate_suite_of "$("$bin" kernels --names points)"
 
 # name|the kernel its injection affects (* every kernel, - none)|the new side's flags
@@ -88,12 +105,17 @@ for r in $(seq "$first" $((first + rounds - 1))); do
   for name in "${names[@]}"; do
     gate_compare base "$name" 4 --json "$GATE_DIR/verdicts-$name.json" >/dev/null || true
   done
+  echo "$commit" > "$GATE_DIR/commit"
   mv "$GATE_DIR" "$matrix/r$r"
 done
 rm -rf results/gate/trials && mkdir -p results/gate/trials
 cp "$matrix/configs.json" results/gate/trials/
-for d in $(find "$matrix" -maxdepth 1 -type d -regex '.*/r[0-9]+'); do
+rounds="{"
+for d in $(find "$matrix" -maxdepth 1 -type d -regex '.*/r[0-9]+' | sort -V); do
   r=$(basename "$d")
   for f in "$d"/verdicts-*.json; do cp "$f" "results/gate/trials/$r-$(basename "$f" .json | sed 's/^verdicts-//').json"; done
+  [ "$rounds" = "{" ] || rounds+=", "
+  rounds+="\"$r\": \"$(cat "$d/commit" 2>/dev/null || cat "$matrix/commit")\""
 done
+echo "$rounds}" > results/gate/trials/rounds.json
 /usr/bin/python3 bench/gate_matrix.py results/gate/trials --out results/gate/DETECTION.md
