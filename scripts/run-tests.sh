@@ -15,6 +15,11 @@ if [ "${ROTBENCH_SKIP_SANITIZERS:-0}" != 1 ]; then
   cmake --preset debug >/dev/null
   cmake --build --preset debug
   # The 20M/64M-point cases are the release run's: under ASan they only repeat it, slower;
-  # valgrind (cli_count) cannot run an ASan binary.
-  ctest --preset debug -j"$(nproc)" -E 'TwentyMillion|SixtyFourMillion|python_tools|cli_count'
+  # valgrind (cli_count) cannot run an ASan binary. The sanitizers check host code, which each
+  # build (addressing, storage) shares between its kernels: every kernel runs in the default
+  # build, and copy, copy2 and quat_fast in the others.
+  others='(mat2|mat3|mat4|quat_sandwich|quat_fast_precise|axis_angle|complex)_[a-z]+_'
+  builds='(descriptors|subgroup_uniform|vector_descriptors|float16)'
+  ctest --preset debug -j"$(nproc)" \
+    -E "TwentyMillion|SixtyFourMillion|python_tools|cli_count|MatchesOracleWithinBound/$others$builds"
 fi
