@@ -161,6 +161,7 @@ int list_kernels_json() {
                    {"variant_of", k.variant_of},
                    {"euler_order", k.euler_order},
                    {"flops", k.flops},
+                   {"transcendentals", k.transcendentals},
                    {"error_bound", k.error_bound},
                    {"error_unit", k.error_unit},
                    {"error_bound_why", k.error_bound_why},
@@ -201,15 +202,18 @@ int list_kernels_command() {
     std::printf("%-18s %-3d %-6d %-9.2f %s\n", std::string(k.name).c_str(), k.dim,
                 k.flops_per_point, k.error_bound_eps, std::string(k.formula).c_str());
   }
-  std::printf("\nThe lecture catalogue (per element; chains per step, fractals per iteration):\n");
-  std::printf("%-19s %-13s %-5s %-6s %-6s %-26s %s\n", "kernel", "group", "prec", "bytes", "FLOPs",
-              "bound", "formula");
+  std::printf(
+      "\nThe lecture catalogue (per element; chains per step, fractals per iteration; trig: sin, "
+      "cos and atan2 calls, apart from the FLOPs):\n");
+  std::printf("%-19s %-13s %-5s %-6s %-6s %-5s %-26s %s\n", "kernel", "group", "prec", "bytes",
+              "FLOPs", "trig", "bound", "formula");
   for (const RecordKernel& k : record_kernels()) {
     char bound[64];
     std::snprintf(bound, sizeof bound, "%g %s", k.error_bound, std::string(k.error_unit).c_str());
-    std::printf("%-19s %-13s %-5s %-6zu %-6g %-26s %s\n", std::string(k.name).c_str(),
+    std::printf("%-19s %-13s %-5s %-6zu %-6g %-5d %-26s %s\n", std::string(k.name).c_str(),
                 std::string(k.group).c_str(), std::string(to_string(k.precision)).c_str(),
-                k.bytes_per_element(), k.flops, bound, std::string(k.formula).c_str());
+                k.bytes_per_element(), k.flops, k.transcendentals, bound,
+                std::string(k.formula).c_str());
   }
   return 0;
 }

@@ -208,6 +208,9 @@ def kernel_entry(k: dict, defs: dict, runs: list, worst: dict | None = None) -> 
             else " per element"
         )
     ]
+    if k.get("transcendentals"):
+        calls = k["transcendentals"]
+        cost[0] += f" and {calls} call{'s' if calls > 1 else ''} of sin, cos or atan2 apart"
     if "bytes_per_element" in k:
         cost.append(
             f"{k['bytes_per_element']} bytes read + written per element "

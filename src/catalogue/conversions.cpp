@@ -241,7 +241,8 @@ const std::array kKernels{
         .shader = "euler_to_mat3.comp",
         .in0 = 3,
         .out = 9,
-        .flops = 42,
+        .flops = 36,
+        .transcendentals = 6,
         .error_bound = 10.0,
         .error_unit = kEpsUnit,
         .error_bound_why =
@@ -263,7 +264,8 @@ const std::array kKernels{
         .shader = "euler_to_quat.comp",
         .in0 = 3,
         .out = 4,
-        .flops = 68,
+        .flops = 62,
+        .transcendentals = 6,
         .error_bound = 10.0,
         .error_unit = kEpsUnit,
         .error_bound_why =
@@ -284,7 +286,8 @@ const std::array kKernels{
                  .in0 = 9,
                  .out = 4,
                  .truth_size = 4,
-                 .flops = 37,
+                 .flops = 34,
+                 .transcendentals = 3,
                  .error_bound = 72.0,
                  .error_unit = kEpsUnit,
                  .error_bound_why =
@@ -305,7 +308,8 @@ const std::array kKernels{
                  .in0 = 4,
                  .out = 4,
                  .truth_size = 4,
-                 .flops = 25,
+                 .flops = 22,
+                 .transcendentals = 3,
                  .error_bound = 72.0,
                  .error_unit = kEpsUnit,
                  .error_bound_why =
@@ -325,7 +329,8 @@ const std::array kKernels{
                  .in0 = 4,
                  .out = 4,
                  .truth_size = 4,
-                 .flops = 6,
+                 .flops = 4,
+                 .transcendentals = 2,
                  .error_bound = 4.0,
                  .error_unit = kEpsUnit,
                  .error_bound_why = "rounding k and t (|t| <= 2 pi: 4u) and sin, cos (2.5u each): "
@@ -341,7 +346,8 @@ const std::array kKernels{
                  .in0 = 4,
                  .out = 4,
                  .truth_size = 4,
-                 .flops = 11,
+                 .flops = 10,
+                 .transcendentals = 1,
                  .error_bound = 12.0,
                  .error_unit = kEpsRad,
                  .error_bound_why = "judged as a rotation: rounding q, |u| and k (~6u) and t = 2 "

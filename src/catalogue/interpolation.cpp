@@ -149,7 +149,8 @@ const std::array kKernels{
         .in0 = 8,
         .in1 = 1,
         .out = 4,
-        .flops = 55,
+        .flops = 51,
+        .transcendentals = 4,
         .error_bound = 16.0,
         .error_unit = kEpsUnit,
         .error_bound_why =
@@ -184,7 +185,8 @@ const std::array kKernels{
                  .in0 = 6,
                  .in1 = 1,
                  .out = 4,
-                 .flops = 77,
+                 .flops = 71,
+                 .transcendentals = 6,
                  .error_bound = 12.0,
                  .error_unit = kEpsUnit,
                  .error_bound_why =

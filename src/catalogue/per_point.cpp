@@ -154,7 +154,8 @@ const std::array kKernels{
         .in1 = 4,
         .out = 3,
         .truth_size = 4,
-        .flops = 33,
+        .flops = 31,
+        .transcendentals = 2,
         .error_bound = 12.0,
         .error_unit = kEpsV,
         .error_bound_why =
@@ -173,7 +174,8 @@ const std::array kKernels{
                  .in1 = 3,
                  .out = 3,
                  .truth_size = 4,
-                 .flops = 57,
+                 .flops = 51,
+                 .transcendentals = 6,
                  .error_bound = 15.0,
                  .error_unit = kEpsV,
                  .error_bound_why =

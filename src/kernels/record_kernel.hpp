@@ -60,8 +60,13 @@ struct RecordKernel {
   Precision precision = Precision::f32;
   int in0 = 0, in1 = 0, out = 0;  // scalars per element in each stream (in1 = 0: no second input)
   int truth_size = 0;
-  double flops = 0;  // per element, as the formula is written (chains: per step;
-                     // fractals: per iteration; sin, cos, atan2 and sqrt count one each)
+  // Per element, as the formula is written (chains: per step; fractals: per iteration), on its
+  // general path (the small-angle and gimbal-lock branches do less): flops counts +, -, *, /
+  // and sqrt, each one correctly rounded or nearly so in the precision rules; transcendentals
+  // counts the calls of sin, cos and atan2 apart, each a polynomial of 12-25 flops of its own
+  // (shaders/lib/trig.glsl). tests/test_declarations.cpp counts the calls in the SPIR-V.
+  double flops = 0;
+  int transcendentals = 0;
   // Bound on the error against the float64 oracle, in error_unit, for the default parameters:
   // on the largest element error, or on the mean when bound_on_mean (the fractals, where an
   // escape count either matches or does not).
