@@ -139,6 +139,9 @@ def count(body: list) -> dict:
         counts[classify(mnemonic, operands)] += 1
     counts["total"] = len(body)
     counts["backward jumps"] = sum(is_backward_jump(m, ops) for m, ops in body)
+    # Instructions that read or write the stack frame: spills and reloads of values the
+    # registers could not hold, and arrays kept in memory (a dynamically indexed vector).
+    counts["stack"] = sum(("(%rsp" in ops or "(%rbp" in ops) for _, ops in body)
     return counts
 
 
@@ -251,7 +254,7 @@ def dump_counts(dump_path: str, run_path: str) -> dict:
     cases = {}
     for name in sorted(list(run.benchmarks) + list(run.records)):
         case = rj.case_name(name)
-        if not case.startswith("gpu/"):
+        if not case.startswith(("gpu/", "gpu_compute/")):
             continue
         if case not in bodies:
             raise rj.BadInput(

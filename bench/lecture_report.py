@@ -3,11 +3,12 @@
 
 Usage:
     lecture_report.py LECTURE_DIR [--suite RUN.json ...] [--kernels KERNELS.json]
-                      [--command "the commands"]
+                      [--jit JIT.json] [--command "the commands"]
 
 LECTURE_DIR holds lecture.json, mandelbrot.png and julia.png from `rotbench lecture --out
 LECTURE_DIR`. Each --suite file is `rotbench run --json` output; its `gpu/<kernel>/record/<n>`
-benchmarks (the lecture catalogue) give the storage table and the catalogue table. Writes
+benchmarks (the lecture catalogue) give the storage table, the comparisons, the catalogue table
+and the rooflines; --jit (bench/codegen.py --dump of a run of the catalogue) its JIT code. Writes
 LECTURE_DIR/LECTURE.md, drift.png and interpolation.png, each atomically. Bad input: one
 stderr line, exit status 2.
 """
@@ -56,6 +57,12 @@ def parse_args(argv):
         metavar="KERNELS.json",
         help="`rotbench kernels --json`: bytes per stored rotation, FLOPs per " "composition",
     )
+    parser.add_argument(
+        "--jit",
+        default=None,
+        metavar="JIT.json",
+        help="bench/codegen.py --dump counts of the catalogue's JIT code",
+    )
     return parser.parse_args(argv)
 
 
@@ -93,6 +100,21 @@ def roofline(bench, compute) -> dict:
         "arithmetic": arithmetic,
         "serial": 1.0 / (1.0 / copy + 1.0 / arithmetic),
     }
+
+
+def pair_ratios(records: dict, compute: dict, a: str, b: str) -> dict | None:
+    """Kernel a's rate over kernel b's, as measured and at their rooflines: by bytes alone
+    (copy bounds), by arithmetic alone (compute-only builds) and with the two in turn (serial
+    bounds); with each kernel's fraction of its serial bound. None unless both were measured
+    with their compute-only builds."""
+    if not all(k in records and k in compute for k in (a, b)):
+        return None
+    ra = roofline(records[a][0], compute[a][0])
+    rb = roofline(records[b][0], compute[b][0])
+    out = {key: ra[key] / rb[key] for key in ("measured", "copy", "arithmetic", "serial")}
+    out["a_of_serial"] = ra["measured"] / ra["serial"]
+    out["b_of_serial"] = rb["measured"] / rb["serial"]
+    return out
 
 
 def storage_section(records: dict, table: dict, compute: dict) -> str:
@@ -144,13 +166,12 @@ def storage_section(records: dict, table: dict, compute: dict) -> str:
                 "bytes per rotation): the "
                 f"claim {'holds' if ratio > 1.05 else 'does not hold'} on this device."
             )
-            if small in compute and large in compute:
-                a = roofline(records[small][0], compute[small][0])
-                b = roofline(records[large][0], compute[large][0])
+            r = pair_ratios(records, compute, small, large)
+            if r is not None:
                 verdicts.append(
-                    f"At their rooflines (below) it would run at {a['copy'] / b['copy']:.2f}x "
-                    f"by bytes alone, {a['arithmetic'] / b['arithmetic']:.2f}x by arithmetic "
-                    f"alone and {a['serial'] / b['serial']:.2f}x with the two in turn."
+                    f"At their rooflines (below) it would run at {r['copy']:.2f}x "
+                    f"by bytes alone, {r['arithmetic']:.2f}x by arithmetic "
+                    f"alone and {r['serial']:.2f}x with the two in turn."
                 )
     text.append(
         "The lecture: complex numbers and quaternions give a *moderate reduction in "
@@ -184,7 +205,7 @@ def catalogue_section(records: dict) -> str:
     )
 
 
-def roofline_section(records: dict, compute: dict) -> str:
+def roofline_section(records: dict, compute: dict, table: dict) -> str:
     """Each catalogue kernel against the two rates that bound it on this device: the bytes it
     moves at the copy kernel's bandwidth, and its arithmetic, timed by its compute-only build."""
     rows = []
@@ -204,6 +225,7 @@ def roofline_section(records: dict, compute: dict) -> str:
                 f"`{kernel}`",
                 int(bench.median("bytes_per_point")),
                 report.fmt(bench.median("flops_per_point"), ".0f"),
+                str(table.get(kernel, {}).get("transcendentals", "-")),
                 report.fmt(rate * 1e-6, ".1f"),
                 report.fmt(copy_rate * 1e-6, ".1f"),
                 report.fmt(arithmetic_rate * 1e-6, ".1f"),
@@ -221,6 +243,7 @@ def roofline_section(records: dict, compute: dict) -> str:
                 "kernel",
                 "bytes/elem",
                 "FLOPs/elem",
+                "trig calls/elem",
                 "Melem/s",
                 "copy bound",
                 "arithmetic bound",
@@ -240,9 +263,190 @@ def roofline_section(records: dict, compute: dict) -> str:
         "the serial bound, 1 / (1/copy + 1/arithmetic), is the rate when they take turns, as "
         "llvmpipe's threads do (each runs its lanes' loads, arithmetic and stores in order). "
         "A kernel above 100% of its copy bound moves wider records than the copy kernel's three "
-        "floats, whose per-element cost the copy bound charges to every byte. FLOPs count each "
-        "sin, cos, atan2 and sqrt as one. The fractals have no compute-only build: their work "
-        "depends on each pixel.\n"
+        "floats, whose per-element cost the copy bound charges to every byte. FLOPs count +, "
+        "-, *, / and sqrt as the formula is written; the calls of sin, cos and atan2 are counted "
+        "apart, each a polynomial of about 20 FLOPs in `shaders/lib/trig.glsl` (the declared "
+        "count is the compiled shader's: `tests/test_declarations.cpp`). The fractals have no "
+        "compute-only build: their work depends on each pixel.\n"
+    )
+
+
+def jit_section(records: dict, compute: dict, jit: dict | None) -> str:
+    """Each catalogue kernel's JIT code beside its compute-only build's (bench/codegen.py
+    --dump): what a kernel below its serial bound runs that its arithmetic does not."""
+    if not jit:
+        return "No JIT counts given (`lecture_report.py --jit`, from `bench/codegen.py --dump`).\n"
+    frame = jit.get("gpu/copy/packed/4096", {}).get("stack")
+    rows, below, unlike, widest = [], [], [], (0.0, "")
+    for kernel, (bench, _) in sorted(records.items()):
+        code = next((c for name, c in jit.items() if name.startswith(f"gpu/{kernel}/")), None)
+        alone = next(
+            (c for name, c in jit.items() if name.startswith(f"gpu_compute/{kernel}/")), None
+        )
+        if code is None:
+            continue
+        of_serial = (
+            roofline(bench, compute[kernel][0])["measured"]
+            / roofline(bench, compute[kernel][0])["serial"]
+            if kernel in compute
+            else math.nan
+        )
+        rows.append(
+            [
+                f"`{kernel}`",
+                code["total"],
+                code["FP arithmetic"] + code["FMA"],
+                code["gather"],
+                code["scatter"],
+                code.get("stack", "-"),
+                code["backward jumps"],
+                alone["total"] if alone else "-",
+                report.fmt(of_serial * 100, ".0f", "%"),
+            ]
+        )
+        if alone:
+            extra = code["total"] / alone["total"] - 1
+            if abs(extra) > abs(widest[0]):
+                widest = (extra, kernel)
+            if of_serial < 0.9:
+                # Spills or lane loops that its arithmetic alone does not have.
+                if code.get("stack", 0) > max(frame or 0, alone.get("stack", 0)) + 4 or (
+                    code["backward jumps"] > alone["backward jumps"]
+                ):
+                    unlike.append(kernel)
+                below.append(
+                    f"`{kernel}` ({of_serial * 100:.0f}%: {code['total']} instructions against "
+                    f"{alone['total']}, {code.get('stack', '-')} stack accesses, "
+                    f"{code['backward jumps']} backward jump"
+                    f"{'s' if code['backward jumps'] != 1 else ''})"
+                )
+    if not rows:
+        return "The JIT counts name none of the --suite files' catalogue kernels.\n"
+    text = [
+        report.md_table(
+            [
+                "kernel",
+                "instructions / 8 elem",
+                "FP arithmetic + FMA",
+                "gathers",
+                "scatters",
+                "stack accesses",
+                "backward jumps",
+                "compute-only instructions",
+                "% of serial bound",
+            ],
+            rows,
+        ),
+        "x86 instructions of each kernel's compute function on this driver, counted from the "
+        "`GALLIVM_DEBUG=asm` disassembly by `bench/codegen.py --dump`, compiled at 256 "
+        "invocations and one element per lane, so that a function is one 8-lane step and its "
+        "static counts are per 8 elements (the timed runs take 4 elements per lane, the same "
+        "step in a loop). Stack accesses are the spills and reloads, and the frame every "
+        f"function keeps (the copy kernel's: {frame}); a backward jump is a loop (the "
+        "invocation's own, and a chain's or a fractal's steps).",
+        f"Each kernel's code is its compute-only build's plus its stores: the largest "
+        f"difference in instructions is {widest[0] * 100:+.0f}% (`{widest[1]}`). "
+        + (
+            "Below 90% of the serial bound: "
+            + "; ".join(below)
+            + ". "
+            + (
+                "Their code is their compute-only builds' with no spill and no loop over the "
+                "lanes added: the shortfall is not in the arithmetic compiled but in the serial "
+                "model itself, which charges their loads and stores at the copy kernel's "
+                "bandwidth and their arithmetic at the compute-only build's, in turn."
+                if not unlike
+                else "Spills or loops that their compute-only builds lack: "
+                + ", ".join(f"`{k}`" for k in unlike)
+                + "."
+            )
+            if below
+            else "Every kernel runs at 90% or more of its serial bound."
+        ),
+    ]
+    return "\n\n".join(text) + "\n"
+
+
+#: The lecture's comparisons between representations: (a, b, what is compared), each read as
+#: a's rate over b's.
+COMPARISONS = (
+    ("pp_quat", "pp_mat3", "a point rotated by its own quaternion or matrix"),
+    ("pp_quat", "pp_axis_angle", "... by its own quaternion or axis-angle"),
+    ("pp_quat", "pp_euler", "... by its own quaternion or Euler angles"),
+    ("pp_complex", "pp_mat2", "a 2D point by its own unit complex number or 2x2 matrix"),
+    ("euler_to_quat", "euler_to_mat3", "Euler angles to a quaternion or to a matrix"),
+    ("quat_to_mat3", "mat3_to_quat", "quaternion to matrix or back"),
+    ("quat_to_euler", "mat3_to_euler", "Euler angles from a quaternion or from a matrix"),
+    ("nlerp", "slerp", "interpolation: NLERP or SLERP"),
+    ("slerp", "mat3_lerp", "... SLERP or lerped, orthonormalised matrices"),
+    ("slerp", "euler_lerp", "... SLERP or lerped Euler angles"),
+)
+
+
+def comparisons_section(records: dict, compute: dict, table: dict) -> str:
+    """Each comparison as measured and at the two kernels' rooflines, with its basis: whether
+    both kernels run at their serial bounds, and whether bytes or arithmetic decide it."""
+    rows = []
+    for a, b, what in COMPARISONS:
+        r = pair_ratios(records, compute, a, b)
+        if r is None:
+            continue
+
+        def cost(k: str) -> str:
+            entry = table.get(k, {})
+            trig = entry.get("transcendentals", 0)
+            flops = report.fmt(records[k][0].median("flops_per_point"), ".0f")
+            return f"{int(records[k][0].median('bytes_per_point'))} B, {flops} + {trig}"
+
+        slow = [
+            f"`{k}` at {f * 100:.0f}%"
+            for k, f in ((a, r["a_of_serial"]), (b, r["b_of_serial"]))
+            if f < 0.9
+        ]
+        decided = (
+            "bytes"
+            if abs(math.log(r["serial"] / r["copy"]))
+            <= abs(math.log(r["serial"] / r["arithmetic"]))
+            else "arithmetic"
+        )
+        rows.append(
+            [
+                what,
+                f"`{a}` / `{b}`",
+                f"{cost(a)} / {cost(b)}",
+                f"{r['measured']:.2f}x",
+                f"{r['copy']:.2f}x",
+                f"{r['arithmetic']:.2f}x",
+                f"{r['serial']:.2f}x",
+                decided,
+                "both at their serial bounds" if not slow else ", ".join(slow) + " of serial",
+            ]
+        )
+    if not rows:
+        return "No pair of compared kernels with compute-only builds in the --suite files.\n"
+    return (
+        report.md_table(
+            [
+                "comparison",
+                "a / b",
+                "bytes, FLOPs + trig calls per element",
+                "measured",
+                "by bytes alone",
+                "by arithmetic alone",
+                "in turn",
+                "decided by",
+                "basis",
+            ],
+            rows,
+        )
+        + "\n\nEach ratio is a's elements per second over b's. Measured is what ran (the "
+        "catalogue table); the next three are the ratios of their rooflines' rates (below): the "
+        "copy bounds (bytes alone), the compute-only builds (arithmetic alone) and the serial "
+        "bounds (both in turn, as llvmpipe runs them). *Decided by* names the part whose ratio "
+        "the serial one is nearer. Where both kernels run at 90% or more of their serial bounds, "
+        "the measured ratio is the representations'; where one runs below, part of the gap is "
+        "that kernel's code (*What llvmpipe compiled*, below) and the ratio in turn is the "
+        "representations' own.\n"
     )
 
 
@@ -449,7 +653,7 @@ def fractal_section(lecture: dict, records: dict) -> str:
     return "\n\n".join(parts) + "\n"
 
 
-def render(lecture: dict, runs: list, command: str | None, table: dict) -> str:
+def render(lecture: dict, runs: list, command: str | None, table: dict, jit: dict | None) -> str:
     records = records_of(runs)
     compute = records_of(runs, rj.COMPUTE_ONLY_FAMILY)
     device = lecture["device"]
@@ -465,7 +669,9 @@ def render(lecture: dict, runs: list, command: str | None, table: dict) -> str:
     sections = [
         ("Per-point rotations: storage and bandwidth", storage_section(records, table, compute)),
         ("The catalogue", catalogue_section(records) if records else "No --suite file given.\n"),
-        ("Rooflines", roofline_section(records, compute)),
+        ("Comparisons and their basis", comparisons_section(records, compute, table)),
+        ("Rooflines", roofline_section(records, compute, table)),
+        ("What llvmpipe compiled", jit_section(records, compute, jit)),
         ("Composition drift", drift_section(lecture, records, table) + "\n![drift](drift.png)\n"),
         (
             "Interpolation",
@@ -489,7 +695,8 @@ def main(argv) -> int:
         if not isinstance(kernels, list):
             raise rj.BadInput(args.kernels, "not `rotbench kernels --json` output")
         table = {k["name"]: k for k in kernels if isinstance(k, dict) and "name" in k}
-    text = render(lecture, runs, args.command, table)
+    jit = rj.load_jit_counts(args.jit).cases if args.jit else None
+    text = render(lecture, runs, args.command, table, jit)
     rj.write_atomic(os.path.join(args.folder, "drift.png"), plot_drift(lecture))
     rj.write_atomic(os.path.join(args.folder, "interpolation.png"), plot_interpolation(lecture))
     rj.write_atomic(os.path.join(args.folder, "LECTURE.md"), text.encode())

@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
 # The committed lecture results and the GPU math reference: on both lavapipes of this machine,
 # `rotbench lecture` (drift, interpolation, gimbal lock, fractals) and the lecture catalogue's
-# benchmarks, rendered as results/lecture/<driver>/LECTURE.md; then docs/reference.md from the
-# kernel tables, these runs, the reference runs of scripts/reference-reports.sh and the catalogue
-# runs of scripts/driver-reports.sh (every kernel's error on each of the five drivers).
+# benchmarks and their JIT code, rendered as results/lecture/<driver>/LECTURE.md; then
+# docs/reference.md from the kernel tables, these runs, the reference runs of
+# scripts/reference-reports.sh and the catalogue runs of scripts/driver-reports.sh (every
+# kernel's error on each of the five drivers).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 export XDG_RUNTIME_DIR=${XDG_RUNTIME_DIR:-/tmp}
@@ -22,8 +23,16 @@ for driver in "Mesa 22.3.6" "Mesa 25.0.7"; do
   [[ -e "$out/catalogue.json.partial" ]] && resume=(--resume)
   "$rotbench" run --device "$driver" --kernels "$catalogue" --layouts packed --no-cpu \
     --points 1Mi,4Mi --repetitions 5 --rooflines --json "$out/catalogue.json" "${resume[@]}"
+  # The JIT code of each kernel and its compute-only build, at one element per lane so that a
+  # function is one 8-lane step (bench/codegen.py --dump); its run's timings are not kept.
+  jit_run=$(mktemp --suffix=.json) jit_dump=$(mktemp)
+  GALLIVM_DEBUG=asm MESA_SHADER_CACHE_DISABLE=true "$rotbench" run --device "$driver" \
+    --kernels "$catalogue" --layouts packed --no-cpu --points 4Ki --repetitions 1 --rooflines \
+    --workgroup-size 256 --points-per-invocation 1 --json "$jit_run" 2> "$jit_dump" > /dev/null
+  /usr/bin/python3 bench/codegen.py --dump "$jit_dump" --run "$jit_run" --json "$out/jit.json"
+  rm -f "$jit_run" "$jit_dump"
   /usr/bin/python3 bench/lecture_report.py "$out" --suite "$out/catalogue.json" \
-    --kernels results/lecture/kernels.json --command "$command"
+    --kernels results/lecture/kernels.json --jit "$out/jit.json" --command "$command"
   suites+=("$out/catalogue.json")
 done
 /usr/bin/python3 bench/reference.py results/lecture/kernels.json results/runs/lavapipe-Mesa-*.json \

@@ -54,12 +54,57 @@ class Lecture(unittest.TestCase):
             cls.suite,
             env=LAYER_ENV,
         )
+        # The JIT code of two of them and their compute-only builds, as lecture-reports.sh
+        # counts it (one element per lane, the shader cache off so that each is printed).
+        jit_run = os.path.join(cls.out, "jit-run.json")
+        dump = run(
+            BINARY,
+            "run",
+            "--kernels",
+            "copy,pp_quat,pp_mat3",
+            "--layouts",
+            "packed",
+            "--no-cpu",
+            "--points",
+            "4096",
+            "--repetitions",
+            "1",
+            "--rooflines",
+            "--workgroup-size",
+            "256",
+            "--points-per-invocation",
+            "1",
+            "--json",
+            jit_run,
+            env=dict(os.environ, GALLIVM_DEBUG="asm", MESA_SHADER_CACHE_DISABLE="true"),
+        )
+        dump_file = os.path.join(cls.out, "jit-dump.txt")
+        with open(dump_file, "w") as f:
+            f.write(dump.stderr)
+        cls.jit = os.path.join(cls.out, "jit.json")
+        run(
+            "/usr/bin/python3",
+            os.path.join(REPO, "bench", "codegen.py"),
+            "--dump",
+            dump_file,
+            "--run",
+            jit_run,
+            "--json",
+            cls.jit,
+        )
+        kernels = os.path.join(cls.out, "kernels.json")
+        with open(kernels, "w") as f:
+            f.write(run(BINARY, "kernels", "--json").stdout)
         run(
             "/usr/bin/python3",
             os.path.join(REPO, "bench", "lecture_report.py"),
             cls.out,
             "--suite",
             cls.suite,
+            "--kernels",
+            kernels,
+            "--jit",
+            cls.jit,
             "--command",
             "rotbench lecture --quick",
         )
@@ -120,21 +165,64 @@ class Lecture(unittest.TestCase):
             self.assertLess(f["pixels_differing_from_float64"], 0.05)
             self.assertGreater(f["iterations_total"], f["width"] * f["height"])
 
+    def table(self, heading):
+        """The rows of the first table under a heading, by the kernel in its first cell."""
+        section = self.md.split(f"## {heading}\n", 1)[1].split("\n## ", 1)[0]
+        rows = [line.split("|")[1:-1] for line in section.splitlines() if line.startswith("| ")]
+        return {r[0].strip().strip("`"): [c.strip() for c in r] for r in rows[2:]}
+
     def test_rooflines_hold_every_timed_kernel_and_their_serial_bound(self):
-        section = self.md.split("## Rooflines\n", 1)[1].split("\n## ", 1)[0]
-        rows = [line.split("|")[1:-1] for line in section.splitlines() if line.startswith("| `")]
-        kernels = {r[0].strip().strip("`") for r in rows}
+        rows = self.table("Rooflines")
         self.assertEqual(
-            kernels, {"pp_mat3", "pp_quat", "pp_axis_angle", "pp_euler", "pp_complex", "pp_mat2"}
+            set(rows), {"pp_mat3", "pp_quat", "pp_axis_angle", "pp_euler", "pp_complex", "pp_mat2"}
         )
-        for r in rows:
-            copy, arithmetic, serial = (float(r[i]) for i in (4, 5, 8))
+        for r in rows.values():
+            copy, arithmetic, serial = (float(r[i]) for i in (5, 6, 9))
             self.assertAlmostEqual(serial, 1 / (1 / copy + 1 / arithmetic), delta=0.15)
-            self.assertEqual(r[6].strip(), "bytes" if copy <= arithmetic else "arithmetic")
+            self.assertEqual(r[7], "bytes" if copy <= arithmetic else "arithmetic")
+        # Transcendental calls apart from the FLOPs: Rodrigues' cos and sin, six for Euler.
+        self.assertEqual(
+            (rows["pp_axis_angle"][3], rows["pp_euler"][3], rows["pp_quat"][3]), ("2", "6", "0")
+        )
+
+    def test_comparisons_are_the_catalogue_and_roofline_ratios(self):
+        catalogue, roofline = self.table("The catalogue"), self.table("Rooflines")
+        section = self.md.split("## Comparisons and their basis\n", 1)[1].split("\n## ", 1)[0]
+        row = next(
+            [c.strip() for c in line.split("|")[1:-1]]
+            for line in section.splitlines()
+            if "`pp_quat` / `pp_mat3`" in line
+        )
+        rate = {k: float(catalogue[k][2]) for k in ("pp_quat", "pp_mat3")}
+        serial = {k: float(roofline[k][9]) for k in ("pp_quat", "pp_mat3")}
+        # Ratios of the rounded table cells: within their rounding of the report's own.
+        self.assertAlmostEqual(
+            float(row[3].rstrip("x")), rate["pp_quat"] / rate["pp_mat3"], delta=0.02
+        )
+        self.assertAlmostEqual(
+            float(row[6].rstrip("x")), serial["pp_quat"] / serial["pp_mat3"], delta=0.02
+        )
+
+    def test_jit_section_counts_the_kernels_and_their_compute_only_builds(self):
+        with open(self.jit) as f:
+            cases = json.load(f)["cases"]
+        rows = self.table("What llvmpipe compiled")
+        self.assertEqual(set(rows), {"pp_quat", "pp_mat3"})
+        for kernel, r in rows.items():
+            code = cases[f"gpu/{kernel}/record/4096"]
+            alone = cases[f"gpu_compute/{kernel}/record/4096"]
+            self.assertEqual(int(r[1]), code["total"])
+            self.assertEqual(int(r[7]), alone["total"])
+            # The kernel stores every output scalar of 8 lanes; its compute-only build one sum.
+            self.assertGreater(code["scatter"], alone["scatter"])
+        # pp_quat: 30 FLOPs per element, each an 8-lane instruction or part of an FMA.
+        self.assertGreaterEqual(int(rows["pp_quat"][2]), 15)
 
     def test_report_has_every_section_and_the_storage_verdict(self):
         for heading in (
             "Per-point rotations",
+            "Comparisons and their basis",
+            "What llvmpipe compiled",
             "Composition drift",
             "Interpolation",
             "Gimbal lock",
