@@ -31,7 +31,6 @@
 #include "catalogue/catalogue.hpp"
 #include "common/error.hpp"
 #include "kernels/kernel.hpp"
-#include "math/oracle.hpp"
 #include "report/npy.hpp"
 
 namespace rotbench {
@@ -164,14 +163,6 @@ Found search_record(const RecordKernel& k, const Options& o) {
 
 // A point kernel's error at one point and rotation: its params built from the rotation as a case
 // builds them, its reference against the oracle, in eps |v|.
-double point_error(const Kernel& k, const glm::dquat& q, const glm::vec3& v) {
-  const Transform t{q, glm::dvec3(0)};
-  ErrorAccumulator acc;
-  const glm::dvec3 out(k.reference(k.params(t), v));
-  acc.add(glm::dvec3(v), glm::dvec3(0), math::oracle_rotate(q, glm::dvec3(v)), out);
-  return acc.result().max_err_eps;
-}
-
 // A rotation moved by k ulps (2^-24 rad each) about axis s: about z only for a 2D kernel.
 glm::dquat turn(const glm::dquat& q, std::size_t s, int k) {
   glm::dvec3 axis(0);
@@ -189,7 +180,7 @@ Found search_point(const Kernel& k, const Options& o) {
     points.insert(points.end(), special.begin(), special.end());
     for (const TransformCase& c : transform_cases(k.dim, seed)) {
       for (const glm::vec3& v : points) {
-        best.offer({point_error(k, c.transform.rotation, v), {}, c.transform.rotation, v});
+        best.offer({reference_error(k, c.transform.rotation, v), {}, c.transform.rotation, v});
       }
       f.searched += points.size();
     }
@@ -207,7 +198,7 @@ Found search_point(const Kernel& k, const Options& o) {
         next.rotation = turn(next.rotation, k.dim == 3 ? s - coordinates : 2, u);
       }
       ++f.searched;
-      return point_error(k, next.rotation, next.point);
+      return reference_error(k, next.rotation, next.point);
     });
   }
   f.worst =

@@ -13,7 +13,6 @@
 #include "accuracy/record_errors.hpp"
 #include "catalogue/catalogue.hpp"
 #include "gpu_test_devices.hpp"
-#include "math/oracle.hpp"
 #include "runner/kernel_run.hpp"
 #include "runner/record_run.hpp"
 
@@ -71,11 +70,7 @@ void check_point(const Kernel& k, const nlohmann::json& c) {
   const auto v = c["input"]["point"].get<std::vector<float>>();
   const Transform t{glm::dquat(q[3], q[0], q[1], q[2]), glm::dvec3(0)};
   const std::vector<glm::vec3> points{{v[0], v[1], v[2]}};
-  ErrorAccumulator acc;
-  acc.add(glm::dvec3(points[0]), glm::dvec3(0),
-          math::oracle_rotate(t.rotation, glm::dvec3(points[0])),
-          glm::dvec3(k.reference(k.params(t), points[0])));
-  const double cpu = acc.result().max_err_eps;
+  const double cpu = reference_error(k, t.rotation, points[0]);
   expect_reproduced(cpu, c["error"].get<double>());
   for (std::uint32_t device : test::cpu_devices()) {
     vk::Context& context = test::context_for(device);

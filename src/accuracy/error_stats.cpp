@@ -47,4 +47,12 @@ ErrorStats measure_output(Layout layout, int dim, std::span<const glm::vec3> inp
   return acc.result();
 }
 
+double reference_error(const Kernel& k, const glm::dquat& q, const glm::vec3& v) {
+  const Transform t{q, glm::dvec3(0)};
+  ErrorAccumulator acc;
+  acc.add(glm::dvec3(v), glm::dvec3(0), math::oracle_rotate(q, glm::dvec3(v)),
+          glm::dvec3(k.reference(k.params(t), v)));
+  return acc.result().max_err_eps;
+}
+
 }  // namespace rotbench
