@@ -155,7 +155,25 @@ def worst_case_table(kernels: list, found: dict) -> list:
         "square root; an Euler extraction's bound holds 50 eps for the rotation dropped at a "
         "detected gimbal lock, which no searched input came close to; a bound that inherits "
         "trig.glsl's sin, cos or atan2 allows their derived bound where their measured "
-        "worst is below it ([trig.md](trig.md)).",
+        "worst is below it ([trig.md](trig.md)); and a kernel with a division, a square root, "
+        "a length or a normalize is bounded by what the precision rules allow them (below), "
+        "several times what the correctly rounded operations of the CPU reference, which the "
+        "search runs, and of every driver measured here commit. Those derivations give the "
+        "correctly rounded figure too.",
+        "",
+        "**The precision rules each bound relies on** (the Vulkan specification, appendix "
+        '"Precision and Operation of SPIR-V Instructions"), with u = 2^-24 = eps/2 and an ulp of '
+        "a result at most 2u of it: +, -, * and conversions correctly rounded (u each); x / y "
+        "2.5 ulp (5u); inversesqrt 2 ulp (4u); sqrt inherited from 1 / inversesqrt (9u); a dot "
+        "product and a matrix product inherited from their sums of products; length(x) from "
+        "sqrt(dot(x, x)) ((9 + n/2)u for n components); normalize(x) from x inversesqrt(dot(x, "
+        "x)) ((5 + n/2)u); sin, cos and atan only to 2^-11 absolute and 4096 ulp, which is why "
+        "the kernels take trig.glsl's; and contraction of a * b + c into one FMA wherever a "
+        "result is not `precise`, which every derivation allows (a contraction removes a "
+        "rounding). The rules leave the rounding direction of a correctly rounded operation to "
+        "the driver unless the shader declares `RoundingModeRTE`; the bounds take "
+        "round-to-nearest (lavapipe's `quat_fast_precise` reproduces the CPU reference bit for "
+        "bit); with directed rounding each u doubles.",
         "",
         report.md_table(["kernel", "bound", "worst found", "bound / worst"], rows),
         "",

@@ -224,12 +224,14 @@ const std::array kKernels{
                  .out = 4,
                  .truth_size = 4,
                  .flops = 12,
-                 .error_bound = 4.0,
+                 .error_bound = 10.0,
                  .error_unit = kEpsUnit,
                  .error_bound_why =
-                     "the largest component is >= 1/2: its square root errs by ~2u, each quotient "
-                     "by ~4u, plus the rounding of R (u per entry, halved by the square root): "
-                     "~7u = 3.5 eps",
+                     "the largest component is >= 1/2: its square root r errs by 10u (9u and "
+                     "the rounding of 1 + t, halved), the quotient s = 1/2r by 15u, each other "
+                     "component by 16u relative; with the rounding of R (u per entry, through "
+                     "s <= 1/2: <= 2.6u over the vector) ~19u = 9.3 eps. Correctly rounded "
+                     "sqrt and division give ~6.6u = 3.3 eps. " ROTBENCH_SQRT_DIV_ACCURACY,
                  .inputs = matrix_inputs,
                  .reference = mat3_to_quat_ref,
                  .error = mat3_to_quat_error},
@@ -288,12 +290,14 @@ const std::array kKernels{
                  .truth_size = 4,
                  .flops = 34,
                  .transcendentals = 3,
-                 .error_bound = 72.0,
+                 .error_bound = 84.0,
                  .error_unit = kEpsUnit,
                  .error_bound_why =
-                     "judged as a matrix: Shepperd's 3.5 eps and three atan2 (4.25 eps each); at a "
-                     "detected lock t3 := 0 drops a rotation of up to 2^-20 x 2 pi = 50 eps: 66.25 "
-                     "eps. " ROTBENCH_ATAN_ACCURACY,
+                     "judged as a matrix: Shepperd's 9.3 eps (mat3_to_quat), three atan2 (4.25 eps "
+                     "each) and, in t2 = 2 atan2(|(c, d)|, |(a, b)|), the two lengths' 10u each "
+                     "(10 eps); at a detected lock t3 := 0 drops a rotation of up to 2^-20 x 2 pi "
+                     "= 50 eps: 82 eps (74 with correctly rounded sqrt and "
+                     "division). " ROTBENCH_ATAN_ACCURACY ". " ROTBENCH_SQRT_DIV_ACCURACY,
                  .default_params = kXYZ,
                  .euler_order = true,
                  .inputs = euler_rotation_inputs<true>,
@@ -310,12 +314,13 @@ const std::array kKernels{
                  .truth_size = 4,
                  .flops = 22,
                  .transcendentals = 3,
-                 .error_bound = 72.0,
+                 .error_bound = 76.0,
                  .error_unit = kEpsUnit,
                  .error_bound_why =
-                     "judged as a matrix: the rounding of q (2 eps) and three atan2 (4.25 eps "
-                     "each); at a detected lock t3 := 0 drops a rotation of up to 2^-20 x 2 pi = "
-                     "50 eps: 64.75 eps, mat3_to_euler's bound. " ROTBENCH_ATAN_ACCURACY,
+                     "judged as a matrix: the rounding of q (2 eps), three atan2 (4.25 eps each) "
+                     "and the two lengths of t2 (10 eps); at a detected lock t3 := 0 drops a "
+                     "rotation of up to 2^-20 x 2 pi = 50 eps: 74.75 eps (66.75 with correctly "
+                     "rounded sqrt). " ROTBENCH_ATAN_ACCURACY ". " ROTBENCH_SQRT_DIV_ACCURACY,
                  .default_params = kXYZ,
                  .euler_order = true,
                  .inputs = euler_rotation_inputs<false>,
@@ -348,10 +353,13 @@ const std::array kKernels{
                  .truth_size = 4,
                  .flops = 10,
                  .transcendentals = 1,
-                 .error_bound = 12.0,
+                 .error_bound = 26.0,
                  .error_unit = kEpsRad,
-                 .error_bound_why = "judged as a rotation: rounding q, |u| and k (~6u) and t = 2 "
-                                    "atan2 (<= 17u): ~23u = 11.5 eps. " ROTBENCH_ATAN_ACCURACY,
+                 .error_bound_why =
+                     "judged as a rotation: rounding q (2u); n = |u| errs by 10.5u, so k = u / n "
+                     "by 15.5u in length and 5u in direction, and t = 2 atan2(n, w) by 17u and "
+                     "n's 10.5u: ~50u = 25 eps (~26u = 13 eps with correctly rounded sqrt and "
+                     "division). " ROTBENCH_ATAN_ACCURACY ". " ROTBENCH_SQRT_DIV_ACCURACY,
                  .inputs = quat_inputs,
                  .reference = quat_to_axis_angle_ref,
                  .error = quat_to_axis_angle_error},
@@ -366,9 +374,11 @@ const std::array kBuiltinAtan{
         {.name = "quat_to_axis_angle_builtin",
          .shader = "quat_to_axis_angle.comp",
          .defines = "ROTBENCH_BUILTIN_ATAN",
-         .error_bound = 8200.0,
-         .error_bound_why = "judged as a rotation: rounding q, |u| and k (~6u) and t "
-                            "= 2 atan2 (<= 8192 eps): ~8195 eps. " ROTBENCH_BUILTIN_ATAN_ACCURACY}),
+         .error_bound = 8210.0,
+         .error_bound_why =
+             "judged as a rotation: quat_to_axis_angle's budget without its atan2 "
+             "(33u) and t = 2 atan2 (<= 8192 eps): ~8209 eps. " ROTBENCH_BUILTIN_ATAN_ACCURACY
+             ". " ROTBENCH_SQRT_DIV_ACCURACY}),
 };
 
 }  // namespace

@@ -151,13 +151,15 @@ const std::array kKernels{
         .out = 4,
         .flops = 51,
         .transcendentals = 4,
-        .error_bound = 16.0,
+        .error_bound = 29.0,
         .error_unit = kEpsUnit,
         .error_bound_why =
-            "three sines (1.4u relative each below pi/4, 2.5u above), the weighted sum and "
-            "division (~4u), the rounding of q0, q1 and t (~3u), and the angle p by "
-            "Kahan's atan2 form (2 x 8.5u), whose error moves the result by up to t times "
-            "it: ~32u = 16 eps. " ROTBENCH_ATAN_ACCURACY,
+            "three sines (1.4u relative each below pi/4, 2.5u above), the weighted sum (2u) "
+            "and division (5u), the rounding of q0, q1 and t (~3u), and the angle p by "
+            "Kahan's atan2 form, 2 atan2(|q0 - q1|, |q0 + q1|): the atan2 (2 x 8.5u) and the "
+            "lengths' 11u each (2 x 11u), whose error moves the result by up to t times it: "
+            "~56.5u = 28.3 eps (~36.5u = 18.3 eps with correctly rounded sqrt and "
+            "division). " ROTBENCH_ATAN_ACCURACY ". " ROTBENCH_SQRT_DIV_ACCURACY,
         .inputs = interpolation_inputs,
         .reference = slerp_ref,
         .error = slerp_error},
@@ -170,10 +172,12 @@ const std::array kKernels{
                  .in1 = 1,
                  .out = 4,
                  .flops = 32,
-                 .error_bound = 4.0,
+                 .error_bound = 5.0,
                  .error_unit = kEpsUnit,
-                 .error_bound_why = "the sum (3u) and normalisation (3u) of a vector of length >= "
-                                    "1/sqrt 2: ~6u = 3 eps",
+                 .error_bound_why =
+                     "the sum (3u) and normalisation (7u) of a vector of length >= 1/sqrt 2: "
+                     "~10u = 5 eps (~7u = 3.5 eps with a correctly rounded 1 / "
+                     "sqrt). " ROTBENCH_SQRT_DIV_ACCURACY,
                  .inputs = interpolation_inputs,
                  .reference = nlerp_ref,
                  .error = nlerp_error},
@@ -196,25 +200,29 @@ const std::array kKernels{
                  .inputs = euler_lerp_inputs,
                  .reference = euler_lerp_ref,
                  .error = euler_lerp_error},
-    RecordKernel{.name = "mat3_lerp",
-                 .group = kGroup,
-                 .formula = "q(GramSchmidt((1-t) R0 + t R1))",
-                 .glsl = "mat3_lerp",
-                 .shader = "mat3_lerp.comp",
-                 .in0 = 18,
-                 .in1 = 1,
-                 .out = 4,
-                 .flops = 73,
-                 .error_bound = 16.0,
-                 .error_unit = kEpsUnit,
-                 .error_bound_why =
-                     "against the same method in double: the lerp (2u), Gram-Schmidt of columns "
-                     "no shorter than cos(75 deg) for pairs up to 150 degrees apart (~8u / 0.26) "
-                     "and Shepperd (3.5 eps): measured with margin; a half turn apart the average "
-                     "is singular and no input is that far",
-                 .inputs = mat3_lerp_inputs,
-                 .reference = mat3_lerp_ref,
-                 .error = mat3_lerp_error},
+    RecordKernel{
+        .name = "mat3_lerp",
+        .group = kGroup,
+        .formula = "q(GramSchmidt((1-t) R0 + t R1))",
+        .glsl = "mat3_lerp",
+        .shader = "mat3_lerp.comp",
+        .in0 = 18,
+        .in1 = 1,
+        .out = 4,
+        .flops = 73,
+        .error_bound = 24.0,
+        .error_unit = kEpsUnit,
+        .error_bound_why =
+            "against the same method in double, for pairs up to 150 degrees apart, whose "
+            "lerped columns are no shorter than cos(75 deg) = 0.26: the lerp errs by 2u "
+            "per entry, 13u relative to a column; x = normalize(c0) adds 6.5u, y = "
+            "normalize(c1 - x (x.c1)) follows x and adds its own 8.5u / 0.26 = 33u; the "
+            "quaternion of those columns errs by half their 54u, and Shepperd by 9.3 eps: "
+            "~46u = 23 eps (~32u = 16 eps with correctly rounded sqrt and division). A half "
+            "turn apart the average is singular; no input is that far. " ROTBENCH_SQRT_DIV_ACCURACY,
+        .inputs = mat3_lerp_inputs,
+        .reference = mat3_lerp_ref,
+        .error = mat3_lerp_error},
 };
 
 // SLERP with the driver's own atan: p = 2 atan2 of a result <= pi/2, whose error moves the result
@@ -225,10 +233,10 @@ const std::array kBuiltinAtan{
         {.name = "slerp_builtin",
          .shader = "slerp.comp",
          .defines = "ROTBENCH_BUILTIN_ATAN",
-         .error_bound = 8200.0,
-         .error_bound_why =
-             "slerp's budget without its atan2 (~15u) and p = 2 "
-             "atan2 (<= 8192 eps), times t <= 1: ~8200 eps. " ROTBENCH_BUILTIN_ATAN_ACCURACY}),
+         .error_bound = 8215.0,
+         .error_bound_why = "slerp's budget without its atan2 (39.5u) and p = 2 atan2 (<= 8192 "
+                            "eps), times t <= 1: ~8212 eps. " ROTBENCH_BUILTIN_ATAN_ACCURACY
+                            ". " ROTBENCH_SQRT_DIV_ACCURACY}),
 };
 
 }  // namespace

@@ -115,10 +115,15 @@ const std::array kKernels{
                  .out = 4,
                  .flops = 12,
                  .transcendentals = 2,
-                 .error_bound = 4.0,
+                 .error_bound = 27.0,
                  .error_unit = kEpsUnit,
-                 .error_bound_why = "sqrt (u), the quotient sin(t/2)/t (2u), or the Taylor series "
-                                    "(3u), and " ROTBENCH_SINCOS_ACCURACY ": ~6u = 3 eps",
+                 .error_bound_why =
+                     "t = sqrt(w.w) errs by 10.5u, which moves the half angle by 10.5u t/2 <= "
+                     "33u (|w| < 2 pi) and scales the vector part by 10.5u; the quotient "
+                     "sin(t/2)/t 5u, " ROTBENCH_SINCOS_ACCURACY " (3.5u over the pair), the "
+                     "product w im u: ~53u = 26.5 eps (~16u = 8 eps with correctly rounded sqrt "
+                     "and division); the Taylor series below |w| = 2^-7 errs by "
+                     "3u. " ROTBENCH_SQRT_DIV_ACCURACY,
                  .steppable_in0 = true,
                  .inputs = rotation_vector_inputs,
                  .reference = so3_exp_ref,
@@ -133,11 +138,14 @@ const std::array kKernels{
                  .truth_size = 4,
                  .flops = 11,
                  .transcendentals = 1,
-                 .error_bound = 12.0,
+                 .error_bound = 36.0,
                  .error_unit = kEpsRad,
                  .error_bound_why =
-                     "judged as a rotation: rounding q and |u| (~4u) and t = 2 atan2 "
-                     "(<= 17u): ~21u = 10.5 eps. " ROTBENCH_ATAN_ACCURACY,
+                     "judged as a rotation, t = |u f|: rounding q (2u); n = |u| errs by 10.5u, "
+                     "which moves t by 10.5u |t - sin t| <= 33u; f = 2 atan2(n, w) / n by its "
+                     "atan2 (17u) and quotient (5u t <= 16u); the product u f (u t): ~71u = "
+                     "35.5 eps rad (~33u = 16.5 eps rad with correctly rounded sqrt and "
+                     "division). " ROTBENCH_ATAN_ACCURACY ". " ROTBENCH_SQRT_DIV_ACCURACY,
                  .inputs = quat_inputs,
                  .reference = so3_log_ref,
                  .error = so3_log_error},
@@ -184,9 +192,10 @@ const std::array kBuiltinAtan{
         {.name = "so3_log_builtin",
          .shader = "so3_log.comp",
          .defines = "ROTBENCH_BUILTIN_ATAN",
-         .error_bound = 8200.0,
-         .error_bound_why = "judged as a rotation: rounding q and |u| (~4u) and t = "
-                            "2 atan2 (<= 8192 eps): ~8194 eps. " ROTBENCH_BUILTIN_ATAN_ACCURACY}),
+         .error_bound = 8220.0,
+         .error_bound_why = "judged as a rotation: so3_log's budget without its atan2 (54u) and t "
+                            "= 2 atan2 (<= 8192 eps): ~8219 eps. " ROTBENCH_BUILTIN_ATAN_ACCURACY
+                            ". " ROTBENCH_SQRT_DIV_ACCURACY}),
     with_builtin_atan(kKernels, "so2_log",
                       {.name = "so2_log_builtin",
                        .shader = "so2_log.comp",

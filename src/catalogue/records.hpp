@@ -41,6 +41,16 @@ inline constexpr std::string_view kMismatch = "fraction of pixels";
   "atan2 <= 4.5u + 1 ulp of its result, <= 8.5u = 4.25 eps for results <= pi (trig.glsl, on " \
   "any conformant driver)"
 
+// Division, square root, length and normalize as the Vulkan precision rules bound them, which a
+// kernel that uses them inherits: x / y 2.5 ulp, inversesqrt 2 ulp, sqrt as 1 / inversesqrt,
+// length as sqrt(dot(x, x)) and normalize as x inversesqrt(dot(x, x)). An ulp of a result is at
+// most 2u of it, so relative to the result: a quotient 5u, a square root 9u, the length of an
+// n-vector (9 + n/2)u, a normalized n-vector (5 + n/2)u. Correctly rounded (the CPU reference,
+// and every driver measured here: docs/reference.md) they are u, u, (1 + n/2)u and (2 + n/2)u.
+#define ROTBENCH_SQRT_DIV_ACCURACY                                                         \
+  "x / y <= 5u, sqrt <= 9u, length of an n-vector <= (9 + n/2)u, normalize <= (5 + n/2)u " \
+  "(the Vulkan precision rules: 2.5 ulp, 1 / inversesqrt, sqrt(dot), x inversesqrt(dot))"
+
 // The atan accuracy of a *_builtin kernel: the driver's own atan(y, x), which the Vulkan precision
 // rules allow 4096 ulp. With results in [0, pi/2] an ulp is at most eps, in [0, pi] 2 eps.
 #define ROTBENCH_BUILTIN_ATAN_ACCURACY                                                         \
