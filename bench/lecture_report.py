@@ -63,6 +63,9 @@ def parse_args(argv):
         metavar="JIT.json",
         help="bench/codegen.py --dump counts of the catalogue's JIT code",
     )
+    parser.add_argument(
+        "--jit-missing", default=None, metavar="WHY", help="why there are no JIT counts"
+    )
     return parser.parse_args(argv)
 
 
@@ -271,11 +274,15 @@ def roofline_section(records: dict, compute: dict, table: dict) -> str:
     )
 
 
-def jit_section(records: dict, compute: dict, jit: dict | None) -> str:
+def jit_section(records: dict, compute: dict, jit: dict | None, missing: str | None) -> str:
     """Each catalogue kernel's JIT code beside its compute-only build's (bench/codegen.py
     --dump): what a kernel below its serial bound runs that its arithmetic does not."""
     if not jit:
-        return "No JIT counts given (`lecture_report.py --jit`, from `bench/codegen.py --dump`).\n"
+        return (
+            "No JIT counts given (`lecture_report.py --jit`, from `bench/codegen.py --dump`)"
+            + (f": {missing}" if missing else "")
+            + ".\n"
+        )
     frame = jit.get("gpu/copy/packed/4096", {}).get("stack")
     rows, below, unlike, widest = [], [], [], (0.0, "")
     for kernel, (bench, _) in sorted(records.items()):
@@ -653,7 +660,14 @@ def fractal_section(lecture: dict, records: dict) -> str:
     return "\n\n".join(parts) + "\n"
 
 
-def render(lecture: dict, runs: list, command: str | None, table: dict, jit: dict | None) -> str:
+def render(
+    lecture: dict,
+    runs: list,
+    command: str | None,
+    table: dict,
+    jit: dict | None,
+    jit_missing: str | None = None,
+) -> str:
     records = records_of(runs)
     compute = records_of(runs, rj.COMPUTE_ONLY_FAMILY)
     device = lecture["device"]
@@ -671,7 +685,7 @@ def render(lecture: dict, runs: list, command: str | None, table: dict, jit: dic
         ("The catalogue", catalogue_section(records) if records else "No --suite file given.\n"),
         ("Comparisons and their basis", comparisons_section(records, compute, table)),
         ("Rooflines", roofline_section(records, compute, table)),
-        ("What llvmpipe compiled", jit_section(records, compute, jit)),
+        ("What llvmpipe compiled", jit_section(records, compute, jit, jit_missing)),
         ("Composition drift", drift_section(lecture, records, table) + "\n![drift](drift.png)\n"),
         (
             "Interpolation",
@@ -696,7 +710,7 @@ def main(argv) -> int:
             raise rj.BadInput(args.kernels, "not `rotbench kernels --json` output")
         table = {k["name"]: k for k in kernels if isinstance(k, dict) and "name" in k}
     jit = rj.load_jit_counts(args.jit).cases if args.jit else None
-    text = render(lecture, runs, args.command, table, jit)
+    text = render(lecture, runs, args.command, table, jit, args.jit_missing)
     rj.write_atomic(os.path.join(args.folder, "drift.png"), plot_drift(lecture))
     rj.write_atomic(os.path.join(args.folder, "interpolation.png"), plot_interpolation(lecture))
     rj.write_atomic(os.path.join(args.folder, "LECTURE.md"), text.encode())

@@ -29,10 +29,18 @@ for driver in "Mesa 22.3.6" "Mesa 25.0.7"; do
   GALLIVM_DEBUG=asm MESA_SHADER_CACHE_DISABLE=true "$rotbench" run --device "$driver" \
     --kernels "$catalogue" --layouts packed --no-cpu --points 4Ki --repetitions 1 --rooflines \
     --workgroup-size 256 --points-per-invocation 1 --json "$jit_run" 2> "$jit_dump" > /dev/null
-  /usr/bin/python3 bench/codegen.py --dump "$jit_dump" --run "$jit_run" --json "$out/jit.json"
+  # A release llvmpipe built without GALLIVM_DEBUG support (Mesa 22.3.6) prints no code.
+  if grep -q '^cs_co_variant:\|^cs_variant:' "$jit_dump"; then
+    /usr/bin/python3 bench/codegen.py --dump "$jit_dump" --run "$jit_run" --json "$out/jit.json"
+    jit=(--jit "$out/jit.json")
+  else
+    rm -f "$out/jit.json"
+    jit=(--jit-missing "this build of $driver prints no JIT code under GALLIVM_DEBUG=asm \
+(results/levers/MESA22-JIT.md reads it from memory instead)")
+  fi
   rm -f "$jit_run" "$jit_dump"
   /usr/bin/python3 bench/lecture_report.py "$out" --suite "$out/catalogue.json" \
-    --kernels results/lecture/kernels.json --jit "$out/jit.json" --command "$command"
+    --kernels results/lecture/kernels.json "${jit[@]}" --command "$command"
   suites+=("$out/catalogue.json")
 done
 /usr/bin/python3 bench/reference.py results/lecture/kernels.json results/runs/lavapipe-Mesa-*.json \
