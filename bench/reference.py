@@ -138,7 +138,7 @@ def worst_case_table(kernels: list, found: dict) -> list:
             f"`{k['name']}`",
             f"{k['error_bound']:g} {k['error_unit']}",
             f"{found[k['name']]['error']:.4g}",
-            f"{found[k['name']]['bound_over_worst']:.2f}x",
+            f"{k['error_bound'] / found[k['name']]['error']:.2f}x",
         ]
         for k in kernels
         if k["name"] in found

@@ -12,10 +12,11 @@ rotbench=build/release/rotbench
 # The catalogue, and the copy kernel its bandwidth is measured against.
 catalogue="copy,$("$rotbench" kernels --names records)"
 command="bash scripts/lecture-reports.sh"
-suites=()
+# LECTURE_DRIVERS="Mesa 22.3.6" measures one again; docs/reference.md reads every driver's.
+IFS=, read -r -a drivers <<< "${LECTURE_DRIVERS:-Mesa 22.3.6,Mesa 25.0.7}"
 mkdir -p results/lecture
 "$rotbench" kernels --json > results/lecture/kernels.json
-for driver in "Mesa 22.3.6" "Mesa 25.0.7"; do
+for driver in "${drivers[@]}"; do
   out="results/lecture/lavapipe-${driver// /-}"
   mkdir -p "$out"
   "$rotbench" lecture --device "$driver" --out "$out"
@@ -41,8 +42,7 @@ for driver in "Mesa 22.3.6" "Mesa 25.0.7"; do
   rm -f "$jit_run" "$jit_dump"
   /usr/bin/python3 bench/lecture_report.py "$out" --suite "$out/catalogue.json" \
     --kernels results/lecture/kernels.json "${jit[@]}" --command "$command"
-  suites+=("$out/catalogue.json")
 done
 /usr/bin/python3 bench/reference.py results/lecture/kernels.json results/runs/lavapipe-Mesa-*.json \
-  "${suites[@]}" results/drivers/*-catalogue.json --out docs/reference.md \
+  results/lecture/lavapipe-*/catalogue.json results/drivers/*-catalogue.json --out docs/reference.md \
   --command "bash scripts/driver-reports.sh; $command"
