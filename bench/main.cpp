@@ -58,6 +58,7 @@ struct RunFlags {
   std::string angle;
   bool count_instructions = false;
   bool rooflines = false;
+  bool plain = false;
   // Test hooks (README, "CI regression gate"); hidden from --help.
   std::string slow_kernel;
   double slow_extra_work = 0;
@@ -394,6 +395,21 @@ int run_command(const RunFlags& f, const std::vector<std::string>& passthrough,
   if (f.rooflines && f.count_instructions) {
     throw Error(ExitCode::usage, "--rooflines times the compute-only builds; count without it");
   }
+  options.plain = f.plain;
+  // The copy kernels come with any selection, as the ceilings: the rotations asked for decide.
+  const auto rotation = [](const Kernel* k) { return !k->is_copy(); };
+  const bool rotations = std::any_of(options.kernels.begin(), options.kernels.end(), rotation);
+  if (f.plain && std::none_of(options.kernels.begin(), options.kernels.end(), [&](const Kernel* k) {
+        return !k->plain_shader.empty() && (rotation(k) || !rotations);
+      })) {
+    std::string have;
+    for (const Kernel& k : kernels()) {
+      if (!k.plain_shader.empty())
+        have += std::string(have.empty() ? "" : ", ") + std::string(k.name);
+    }
+    throw Error(ExitCode::usage, "--plain runs the plain shaders of " + have + ", and --kernels '" +
+                                     f.kernels + "' selects none");
+  }
   if (f.memory == "mapped") {
     options.run.memory = vk::MemoryMode::mapped;
   } else if (f.memory == "staged") {
@@ -402,6 +418,10 @@ int run_command(const RunFlags& f, const std::vector<std::string>& passthrough,
   options.run.variant = {f.workgroup_size, f.points_per_invocation};
   options.run.addressing = *parse_addressing(f.addressing);
   options.run.storage = *parse_storage_format(f.storage);
+  if (f.plain && options.run.storage != StorageFormat::float32) {
+    throw Error(ExitCode::usage,
+                "--plain runs float32 plain shaders; --storage '" + f.storage + "' has none");
+  }
   options.run.runs_per_submit = f.runs_per_submit;
   options.run.fence_timeout = std::chrono::milliseconds(f.fence_timeout_ms);
   options.seed = f.seed;
@@ -634,6 +654,10 @@ int main_impl(int argc, char** argv) {
   run->add_flag("--rooflines", f.rooflines,
                 "also time each catalogue kernel's compute-only build (family gpu_compute), the "
                 "arithmetic bound of its roofline (docs/reference.md)");
+  run->add_flag("--plain", f.plain,
+                "also run the plain shader of each point kernel that has one (family gpu_plain: "
+                "descriptor-bound, 256 x 4 points; docs/performance.md), the reference rotbench's "
+                "own build is compared with");
   run->add_flag("--count-instructions", f.count_instructions,
                 "count each case's work in CPU instructions and estimated cycles under valgrind's "
                 "callgrind instead of timing it (CPU drivers only; README, \"CI regression "

@@ -434,6 +434,60 @@ def best_variant_section(group: Group) -> str:
     )
 
 
+PLAIN_FAMILY = "gpu_plain"  # `rotbench run --plain`: each kernel's plain shader
+
+
+def plain_section(group: Group) -> str:
+    """rotbench's own build of each kernel against its plain shader (family gpu_plain) in the
+    same layout, from the same process: the claim that no simpler shader does the work faster."""
+    plain = sorted(
+        (pair for pair in group.entries() if pair[0].family == PLAIN_FAMILY),
+        key=lambda pair: (kernel_order(pair[0]), LAYOUT_ORDER.index(pair[0].layout)),
+    )
+    rows = []
+    for bench, run in plain:
+        mine = group.find("gpu", bench.kernel, bench.layout, bench.points, bench.dim, prefer=run)
+        if mine is None:
+            continue
+        ratio = ratio_of_medians(mine, bench, "points_per_second")
+        rows.append(
+            [
+                bench.kernel,
+                bench.layout,
+                f"{bench.points:,}",
+                fmt(_gpts(mine), ".3g"),
+                fmt(mine.cv_percent(), ".1f", "%"),
+                fmt(_gpts(bench), ".3g"),
+                fmt(bench.cv_percent(), ".1f", "%"),
+                fmt(ratio, ".2f", "\u00d7"),
+            ]
+        )
+    if not rows:
+        return ""
+    return "\n\n".join(
+        [
+            "Each kernel's own build (the run's addressing and variant) against its plain "
+            "shader (`shaders/kernels/plain/`: descriptor-bound arrays typed as the layout's "
+            "points, 256 invocations x 4 points, the same formula), timed in the same process. "
+            "A ratio below 1 is a simpler shader doing the same work faster; the spread (CV of "
+            "the repetitions) says how far below 1 is noise.",
+            md_table(
+                [
+                    "kernel",
+                    "layout",
+                    "points",
+                    "rotbench Gpoints/s",
+                    "rotbench CV",
+                    "plain Gpoints/s",
+                    "plain CV",
+                    "rotbench / plain",
+                ],
+                rows,
+            ),
+        ]
+    )
+
+
 def access_rate_text(group: Group) -> str:
     """Copy throughput as 32-bit elements moved per second: on llvmpipe every element is one
     lane of a gather or scatter (docs/performance.md), so this rate, not bytes, is its limit."""
@@ -537,6 +591,7 @@ def render_report(group: Group, plots: list, command: Optional[str], comparison_
         + "\n\n".join(sweep_section(group, layout) for layout in group.layouts()),
         "## Best variant per kernel against the ceilings\n\n"
         + (best_variant_section(group) or f"{DASH} (no device runs)"),
+        ("## Against a plain shader\n\n" + plain_section(group)) if plain_section(group) else "",
         "## Plots\n\n"
         + (
             "\n\n".join(f"![{title}]({name})" for name, _, title in plots)

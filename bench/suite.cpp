@@ -119,6 +119,7 @@ const std::string kCpuSimd = "cpu_simd";
 const std::string kCpuCopy = "cpu_copy";
 const std::string kCpuGather = "cpu_gather";
 const std::string kGpuComputeOnly = "gpu_compute";
+const std::string kGpuPlain = "gpu_plain";
 
 }  // namespace
 
@@ -217,13 +218,14 @@ constexpr std::size_t kKeptPoints = std::size_t{1} << 16;
 void Suite::release_all_but(std::size_t n) {
   if (n <= kKeptPoints) return;
   const auto released = [n](std::size_t m) { return m != n && m > kKeptPoints; };
-  std::erase_if(runs_, [&](const auto& r) { return released(std::get<2>(r.first)); });
+  std::erase_if(runs_, [&](const auto& r) { return released(std::get<3>(r.first)); });
   std::erase_if(record_cases_, [&](const auto& c) { return released(c.first.second); });
   std::erase_if(inputs_, [&](const auto& i) { return released(i.first.second); });
 }
 
-KernelRun& Suite::kernel_run(const Kernel& kernel, Layout layout, std::size_t n) {
-  auto& slot = runs_[{kernel.name, layout, n}];
+KernelRun& Suite::kernel_run(const std::string& family, const Kernel& kernel, Layout layout,
+                             std::size_t n) {
+  auto& slot = runs_[{family, kernel.name, layout, n}];
   if (slot) return *slot;
   std::size_t cached = 0;
   for (const auto& [key, run] : runs_) {
@@ -235,12 +237,19 @@ KernelRun& Suite::kernel_run(const Kernel& kernel, Layout layout, std::size_t n)
   }
   RunOptions run_options = options_.run;
   if (kernel.name == options_.slow_kernel) run_options.extra_work = options_.slow_extra_work;
-  announce_pipeline(case_name(kGpu, kernel.name, to_string(layout), n));
+  if (family == kGpuPlain) {
+    // The plain shader's obvious shape: 256 invocations of 4 points (the device's largest
+    // workgroup where that is smaller), its buffers bound by descriptor.
+    run_options.plain = true;
+    run_options.addressing = Addressing::descriptors;
+    run_options.variant = {std::min(256U, context_.info().max_workgroup_size_x), 4};
+  }
+  announce_pipeline(case_name(family, kernel.name, to_string(layout), n));
   auto run = std::make_unique<KernelRun>(context_, kernel, layout, n, run_options);
   const Inputs& in = inputs(kernel.dim, n);
   run->set_points(in.points);
   run->set_params(case_params(kernel, in.transform, kernel.name == options_.inexact_kernel));
-  auto& fresh = runs_[{kernel.name, layout, n}];
+  auto& fresh = runs_[{family, kernel.name, layout, n}];
   fresh = std::move(run);
   return *fresh;
 }
@@ -360,9 +369,10 @@ void Suite::fail(benchmark::State& state, const std::string& name, const std::st
   state.SkipWithError(why.c_str());
 }
 
-Suite::CheckedRun Suite::checked_run(const Kernel& kernel, Layout layout, std::size_t n) {
-  KernelRun& run = kernel_run(kernel, layout, n);
-  const auto key = std::make_tuple(kGpu, kernel.name, layout, n);
+Suite::CheckedRun Suite::checked_run(const std::string& family, const Kernel& kernel, Layout layout,
+                                     std::size_t n) {
+  KernelRun& run = kernel_run(family, kernel, layout, n);
+  const auto key = std::make_tuple(family, kernel.name, layout, n);
   if (const auto found = errors_.find(key); found != errors_.end()) {
     return {run, found->second, false};
   }
@@ -374,7 +384,7 @@ Suite::CheckedRun Suite::checked_run(const Kernel& kernel, Layout layout, std::s
   const ErrorStats e =
       measure_output(layout, kernel.dim, in.points, kernel.oracle_transform(in.transform), out);
   if (options_.dump) {
-    dump_point_case(*options_.dump, case_name(kGpu, kernel.name, to_string(layout), n), kernel,
+    dump_point_case(*options_.dump, case_name(family, kernel.name, to_string(layout), n), kernel,
                     layout, in.points, kernel.oracle_transform(in.transform),
                     case_params(kernel, in.transform, kernel.name == options_.inexact_kernel), out);
   }
@@ -400,10 +410,10 @@ void Suite::prepare_counts(std::size_t n) {
   if (counted_points_ == n) return;
   set_instrumentation(false);
   release_all_but(n);
-  for (const auto& [kernel, layout, points] : registered_points_) {
+  for (const auto& [family, kernel, layout, points] : registered_points_) {
     if (points != n) continue;
     try {
-      checked_run(*kernel, layout, n);
+      checked_run(family, *kernel, layout, n);
     } catch (const Error&) {  // NOLINT(bugprone-empty-catch): reported by the case itself
     }
   }
@@ -422,8 +432,8 @@ void Suite::started(const std::string& name) {
   if (case_started_ && started_.insert(name).second) case_started_(name);
 }
 
-void Suite::gpu_case(benchmark::State& state, const std::string& name, const Kernel& kernel,
-                     Layout layout, std::size_t n) {
+void Suite::gpu_case(benchmark::State& state, const std::string& name, const std::string& family,
+                     const Kernel& kernel, Layout layout, std::size_t n) {
   started(name);
   guard_device_case(state, name, [&] {
     if (counting_instructions()) {
@@ -431,7 +441,7 @@ void Suite::gpu_case(benchmark::State& state, const std::string& name, const Ker
     } else {
       release_all_but(n);
     }
-    const auto [run, errors, fresh] = checked_run(kernel, layout, n);
+    const auto [run, errors, fresh] = checked_run(family, kernel, layout, n);
     if (const std::string why = check_errors(errors); !why.empty()) {
       return fail(state, name, why);
     }
@@ -440,7 +450,7 @@ void Suite::gpu_case(benchmark::State& state, const std::string& name, const Ker
       count_work(state, name, points, [&run = run] { run.run(); });
     } else {
       const double timed_seconds = time_device_runs(state, run, !fresh);
-      set_ceiling_fractions(state, kGpu, kernel, layout, options_.run.storage, n, timed_seconds);
+      set_ceiling_fractions(state, family, kernel, layout, options_.run.storage, n, timed_seconds);
     }
     set_counters(state, kernel, layout, options_.run.storage, n, errors);
   });
@@ -774,7 +784,6 @@ void Suite::register_benchmarks(const std::set<std::string>& finished) {
     for (const Kernel* k : options_.kernels) {
       if (submission_bound && !k->is_copy()) continue;
       for (Layout layout : case_layouts(*k)) {
-        const std::string gpu_name = case_name(kGpu, k->name, to_string(layout), n);
         const auto judged = [&](const std::string& family) {
           return k->is_copy() ? std::vector<std::string>{}
                               : std::vector<std::string>{ceiling(family, layout, n, k->dim),
@@ -783,21 +792,29 @@ void Suite::register_benchmarks(const std::set<std::string>& finished) {
         const auto measures = [&](const std::string& family) {
           return k->is_copy() ? ceiling(family, layout, n, k->dim) : std::string();
         };
-        plan.push_back({gpu_name, measures(kGpu), judged(kGpu), [=, this] {
-                          auto* b = benchmark::RegisterBenchmark(
-                                        gpu_name.c_str(),
-                                        [this, gpu_name, k, layout, n](benchmark::State& s) {
-                                          gpu_case(s, gpu_name, *k, layout, n);
-                                        })
-                                        ->UseManualTime()
-                                        ->Unit(benchmark::kMillisecond)
-                                        ->Apply(counted);
-                          // Their device time is about a third of their submit-to-fence time:
-                          // a third of the quick suite's minimum keeps their wall time that of
-                          // the other cases.
-                          if (submission_bound && !counting_instructions()) b->MinTime(0.015);
-                          registered_points_.emplace_back(k, layout, n);
-                        }});
+        // A device family's case of this kernel: gpu (the run's build), or gpu_plain.
+        const auto device_case = [&](const std::string& family) {
+          const std::string name = case_name(family, k->name, to_string(layout), n);
+          plan.push_back({name, measures(family), judged(family), [=, this] {
+                            auto* b = benchmark::RegisterBenchmark(
+                                          name.c_str(),
+                                          [this, name, family, k, layout, n](benchmark::State& s) {
+                                            gpu_case(s, name, family, *k, layout, n);
+                                          })
+                                          ->UseManualTime()
+                                          ->Unit(benchmark::kMillisecond)
+                                          ->Apply(counted);
+                            // Their device time is about a third of their submit-to-fence
+                            // time: a third of the quick suite's minimum keeps their wall time
+                            // that of the other cases.
+                            if (submission_bound && !counting_instructions()) b->MinTime(0.015);
+                            registered_points_.emplace_back(family, k, layout, n);
+                          }});
+        };
+        device_case(kGpu);
+        if (options_.plain && !k->plain_shader.empty() && !submission_bound) {
+          device_case(kGpuPlain);
+        }
         if (!options_.cpu || submission_bound) continue;
         // The CPU families run where their layout is natural: the reference loop on packed
         // points, the vectorised loop on soa; the copy passes over the bytes of every layout

@@ -37,6 +37,9 @@ struct SuiteOptions {
   // Also time each catalogue kernel's compute-only build (family gpu_compute): the arithmetic
   // bound of its roofline.
   bool rooflines = false;
+  // Also run each point kernel's plain shader where it has one (family gpu_plain: descriptors,
+  // 256 invocations x 4 points), beside the kernel's own build in the same process.
+  bool plain = false;
   RunOptions run;
   std::uint64_t seed = 1;
   // The rotation of the 3D cases and the angle of the 2D ones; seeded random when absent (and
@@ -76,19 +79,22 @@ class Suite {
   struct RecordCase;
   RecordCase& record_setup(const RecordKernel& kernel, std::size_t n);
   Inputs& inputs(int dim, std::size_t n);
-  KernelRun& kernel_run(const Kernel& kernel, Layout layout, std::size_t n);
+  // A device family's run of a point kernel: gpu (the run's build) or gpu_plain.
+  KernelRun& kernel_run(const std::string& family, const Kernel& kernel, Layout layout,
+                        std::size_t n);
   // A point case's run and the errors of its first, checked run; fresh: checked by this call.
   struct CheckedRun {
     KernelRun& run;
     const ErrorStats& errors;
     bool fresh;
   };
-  CheckedRun checked_run(const Kernel& kernel, Layout layout, std::size_t n);
+  CheckedRun checked_run(const std::string& family, const Kernel& kernel, Layout layout,
+                         std::size_t n);
   // The layouts a kernel's cases run in: those it has, filtered by options_.layouts.
   std::vector<Layout> case_layouts(const Kernel& kernel) const;
   void prepare_counts(std::size_t n);
-  void gpu_case(benchmark::State& state, const std::string& name, const Kernel& kernel,
-                Layout layout, std::size_t n);
+  void gpu_case(benchmark::State& state, const std::string& name, const std::string& family,
+                const Kernel& kernel, Layout layout, std::size_t n);
   void cpu_case(benchmark::State& state, const std::string& name, const std::string& family,
                 const Kernel& kernel, Layout layout, std::size_t n);
   void release_all_but(std::size_t n);
@@ -107,7 +113,9 @@ class Suite {
   SuiteOptions options_;
   vk::Context context_;
   std::map<std::pair<int, std::size_t>, std::unique_ptr<Inputs>> inputs_;
-  std::map<std::tuple<std::string_view, Layout, std::size_t>, std::unique_ptr<KernelRun>> runs_;
+  std::map<std::tuple<std::string, std::string_view, Layout, std::size_t>,
+           std::unique_ptr<KernelRun>>
+      runs_;
   std::map<std::tuple<std::string, std::string_view, Layout, std::size_t>, ErrorStats> errors_;
   std::map<std::pair<std::string_view, std::size_t>, std::unique_ptr<RecordCase>> record_cases_;
   std::vector<std::string> failures_;
@@ -119,7 +127,7 @@ class Suite {
   std::function<void(const std::string&)> case_started_;
   std::set<std::string> started_;
   // The device cases registered, for prepare_counts().
-  std::vector<std::tuple<const Kernel*, Layout, std::size_t>> registered_points_;
+  std::vector<std::tuple<std::string, const Kernel*, Layout, std::size_t>> registered_points_;
   std::vector<std::pair<const RecordKernel*, std::size_t>> registered_records_;
   std::size_t counted_points_ = 0;  // the point count prepare_counts() last set up
 };

@@ -13,21 +13,10 @@ export XDG_RUNTIME_DIR=${XDG_RUNTIME_DIR:-/tmp}
 out=results/vector-access
 rounds=${ROUNDS:-3}
 mkdir -p "$out"
-tmp=$(mktemp -d "$out/.vector-access-XXXXXX")
-trap 'rm -rf "$tmp"' EXIT
 common=(--kernels copy,quat_fast,mat3,copy2,complex --layouts padded,packed --points 4Mi
   --repetitions 3 --no-cpu)
-for round in $(seq 1 "$rounds"); do
-  for mesa in 22.3.6 25.0.7 26.1.6 26.2.6; do
-    for addressing in device-address descriptors vector-descriptors; do
-      build/release/rotbench run "${common[@]}" --device "Mesa $mesa" --addressing "$addressing" \
-        --json "$tmp/mesa-$mesa-$addressing-r$round.json" "$@" >/dev/null
-    done
-  done
-done
-# Replace the committed runs only when every run of this sweep completed.
-rm -f "$out"/*.json
-mv "$tmp"/*.json "$out"/
+source scripts/rounds-lib.sh
+lavapipe_rounds "$out" "$rounds" "device-address descriptors vector-descriptors" "${common[@]}" "$@"
 /usr/bin/python3 bench/levers.py "$out"/*.json --out "$out/VECTOR-ACCESS.md" \
   --title "Buffer access: device addresses, scalar descriptors, vector descriptors" \
   --command "bash scripts/vector-access.sh $*"

@@ -147,6 +147,51 @@ TEST(Smoke, EveryPointKernelInEveryLayout) {
   }
 }
 
+// The plain shaders (shaders/kernels/plain/) in every layout, on every driver (a smoke case): at
+// the plain family's 256 x 4 and at rotbench's other shapes (so that their indexing holds for
+// any variant), against the oracle within the kernel's bound, every output written, validation
+// on.
+TEST(Smoke, PlainShadersMatchTheOracleInEveryLayoutAndShape) {
+  const auto devices = test::cpu_devices();
+  ASSERT_FALSE(devices.empty()) << "no CPU Vulkan device";
+  int plain = 0;
+  for (std::uint32_t device : devices) {
+    vk::Context& context = context_for(device);
+    SCOPED_TRACE(context.info().name + " " + context.info().driver_info);
+    for (const Kernel& k : kernels()) {
+      if (k.plain_shader.empty()) continue;
+      ++plain;
+      for (Layout layout : layouts_for(k.dim)) {
+        const std::uint32_t widest = std::min(512U, context.info().max_workgroup_size_x);
+        for (const Variant v : {Variant{256, 4}, Variant{widest, 16}, Variant{64, 1}}) {
+          SCOPED_TRACE(std::string(k.name) + " " + std::string(to_string(layout)) + " " +
+                       std::to_string(v.workgroup_size) + "x" +
+                       std::to_string(v.points_per_invocation));
+          RunOptions options = with(Addressing::descriptors);
+          options.plain = true;
+          options.variant = v;
+          for (std::size_t n : {1UL, 1000UL, 10007UL}) {
+            check_kernel(context, k, layout, points_with_specials(n, k.dim), options,
+                         transform_cases(k.dim, 17, k.translates));
+          }
+        }
+      }
+    }
+  }
+  EXPECT_GE(plain, 2);  // copy and quat_fast at least
+}
+
+// A plain run needs what its shader reads: descriptors over float32, and a kernel with one.
+TEST(KernelRun, PlainRunsRefuseWhatTheirShadersCannotRead) {
+  vk::Context& context = default_context();
+  RunOptions options = with(Addressing::device_address);
+  options.plain = true;
+  EXPECT_THROW(KernelRun(context, *find_kernel("quat_fast"), Layout::padded, 64, options), Error);
+  options.addressing = Addressing::descriptors;
+  EXPECT_THROW(KernelRun(context, *find_kernel("mat3"), Layout::padded, 64, options), Error);
+  EXPECT_EQ(context.validation_messages(), 0U);
+}
+
 TEST(KernelRun, DefaultDeviceIsTheNewestCpuDevice) {
   const auto devices = vk::list_devices();
   ASSERT_FALSE(devices.empty())

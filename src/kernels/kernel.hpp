@@ -72,7 +72,12 @@ struct Kernel {
   std::string_view glsl{};     // the shaders/lib function the kernel calls
   std::string_view shader{};   // its source in shaders/kernels/
   std::string_view defines{};  // preprocessor definitions of its build, space-separated
-  int flops_per_point = 0;     // as the formula is written: mul, add and sub each count one
+  // An independent plain shader for the same work (shaders/kernels/plain/, built as
+  // <name>_plain), or empty: descriptor-bound arrays typed as the layout's points and the
+  // kernel's formula from shaders/lib, written the obvious way. The suite runs it as the
+  // gpu_plain family (`rotbench run --plain`), the reference rotbench's frame must not lose to.
+  std::string_view plain_shader{};
+  int flops_per_point = 0;  // as the formula is written: mul, add and sub each count one
   // Bound on max |out - oracle| / (eps (|v| + |t|)), eps = 2^-23, t the translation (0 but for a
   // translating kernel), for every finite input with no intermediate overflow or underflow;
   // error_bound_why gives the derivation.
@@ -105,6 +110,8 @@ struct Kernel {
   }
   // The SPIR-V of one of its builds (kPointBuilds), which check_build() makes sure of first.
   std::span<const std::uint32_t> spirv(Addressing addressing, StorageFormat storage) const;
+  // The SPIR-V of its plain shader (plain_shader not empty).
+  std::span<const std::uint32_t> plain_spirv() const;
 };
 
 std::string_view to_string(Addressing addressing);  // device-address, descriptors, subgroup-uniform

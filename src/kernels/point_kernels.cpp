@@ -116,6 +116,7 @@ constexpr std::array kKernels{
            .glsl = "-",
            .shader = "copy.comp",
            .defines = "POINT_DIM=3",
+           .plain_shader = "plain/copy.comp",
            .error_bound_why = kNoArithmetic,
            .params = no_params,
            .reference = copy_reference,
@@ -161,6 +162,7 @@ constexpr std::array kKernels{
            .formula = "t = 2 u x v; v' = v + w t + u x t",
            .glsl = "quat_rotate_fast",
            .shader = "quat_fast.comp",
+           .plain_shader = "plain/quat_fast.comp",
            .flops_per_point = 30,
            .error_bound_eps = 8.0,
            .error_bound_why = kFastBound,
@@ -268,6 +270,10 @@ std::span<const std::uint32_t> Kernel::spirv(Addressing addressing, StorageForma
     build.append("_").append(a);
   }
   return spirv_named(build);
+}
+
+std::span<const std::uint32_t> Kernel::plain_spirv() const {
+  return spirv_named(std::string(name) + "_plain");
 }
 
 double Kernel::error_bound_for(StorageFormat format) const {

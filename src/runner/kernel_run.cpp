@@ -23,11 +23,14 @@ vk::ComputePipeline point_pipeline(const vk::Context& context, const Kernel& ker
                                    const RunOptions& options) {
   const vk::DeviceInfo& info = context.info();
   check_build(info, options);
+  if (options.plain && kernel.plain_shader.empty()) {
+    throw Error(ExitCode::usage, "kernel '" + std::string(kernel.name) + "' has no plain shader");
+  }
   const vk::Specialization specialization{
       options.variant.workgroup_size, options.variant.points_per_invocation,
       shape_of(layout, kernel.dim).stride, info.subgroup_size, options.frame_repeat_every};
   return {context,
-          kernel.spirv(options.addressing, options.storage),
+          options.plain ? kernel.plain_spirv() : kernel.spirv(options.addressing, options.storage),
           specialization,
           sizeof(vk::PushConstants),
           uses_descriptors(options.addressing) ? std::span<const std::uint32_t>(vk::kPointBindings)
@@ -63,6 +66,12 @@ void check_build(const vk::DeviceInfo& info, const RunOptions& options) {
                   "only, not " +
                       std::string(to_string(options.addressing)));
     }
+  }
+  if (options.plain && (options.addressing != Addressing::descriptors ||
+                        options.storage != StorageFormat::float32)) {
+    throw Error(ExitCode::usage,
+                "a plain shader reads float32 points through descriptors (addressing "
+                "descriptors, storage float32)");
   }
   if (options.addressing == Addressing::vector_descriptors && !info.scalar_block_layout) {
     throw Error(ExitCode::unsupported, "device '" + info.name +

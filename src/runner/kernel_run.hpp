@@ -37,6 +37,9 @@ struct RunOptions {
   // each repeat ordered after the last by a barrier, so one submission and one fence wait serve
   // them all; run() reports the time per repeat.
   std::uint32_t runs_per_submit = 1;
+  // Run the kernel's plain shader (Kernel::plain_shader) in place of its rotbench build, through
+  // the descriptor path its bindings need: the suite's gpu_plain reference family.
+  bool plain = false;
   // Test hooks for the regression gate (README, "CI regression gate"); results are unchanged.
   // extra_work: dispatch this fraction of the points again after the real work (1.0 does the
   // work twice, 0.1 adds 10%): one kernel's device work slowed.
@@ -60,7 +63,8 @@ RunOptions resolve_variant(RunOptions options, const vk::DeviceInfo& device, boo
 // Throws the usage or unsupported error that a run with these (resolved) options would meet on
 // the device: a workgroup no larger than the device's maximum; subgroup-uniform needs subgroup
 // shuffles, full subgroups, and a workgroup size that is a multiple of the subgroup size;
-// float16 storage needs storageBuffer16BitAccess and is built with device addresses only.
+// float16 storage needs storageBuffer16BitAccess and is built with device addresses only; a
+// plain shader runs with descriptors over float32.
 void check_build(const vk::DeviceInfo& info, const RunOptions& options);
 
 // Points one workgroup of the variant covers.

@@ -36,10 +36,17 @@ BYTES_PER_POINT = {
     ("soa", 2): 16,
 }
 #: Ceiling bytes/s of each family, so families differ the way real runs do.
-FAMILY_CEILING = {"gpu": 40e9, "cpu_simd": 12e9, "cpu_glm": 3e9, "cpu_copy": 15e9}
+FAMILY_CEILING = {
+    "gpu": 40e9,
+    "gpu_plain": 40e9,
+    "cpu_simd": 12e9,
+    "cpu_glm": 3e9,
+    "cpu_copy": 15e9,
+}
 #: What Google Benchmark appends to the name (UseManualTime / UseRealTime).
 FAMILY_SUFFIX = {
     "gpu": "/manual_time",
+    "gpu_plain": "/manual_time",
     "cpu_simd": "/real_time",
     "cpu_glm": "",
     "cpu_copy": "/real_time",

@@ -316,6 +316,18 @@ class Behaviour(ReportCase):
             self.assertEqual(soa[kernel]["\u00d7 cpu_glm"], "\u2014")
             self.assertNotEqual(soa[kernel]["\u00d7 cpu_simd"], "\u2014")
 
+    def test_plain_shader_section_is_the_ratio_of_medians_in_each_layout(self):
+        specs = fx.suite(kernels=("quat_fast",), families=("gpu", "gpu_plain"), layouts=("padded",))
+        doc, samples = fx.build(specs, seed=4, slow={"gpu_plain/quat_fast": 1.3})
+        result = self.report(fx.write(self.path("run.json"), doc))
+        self.assertEqual(result.returncode, 0, result.stderr)
+        rows = md_tables(self.read(SLUG, "REPORT.md"), "## Against a plain shader")[0]
+        row = next(r for r in rows if r["kernel"] == "quat_fast")
+        gpu, plain = (fx.Spec(f, "quat_fast", "padded").run_name for f in ("gpu", "gpu_plain"))
+        expected = np.median(samples[gpu]) / np.median(samples[plain])
+        self.assertAlmostEqual(number(row["rotbench / plain"]), expected, delta=0.005 + 1e-9)
+        self.assertLess(expected, 1)  # the plain shader was made faster
+
     def test_failed_benchmark_is_listed_not_fatal(self):
         doc = fx.build(fx.suite(), seed=1)[0]
         name = fx.Spec("gpu", "mat3").run_name
