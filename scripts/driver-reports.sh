@@ -8,6 +8,8 @@
 # and left out.
 #   DRIVER_ROUNDS  processes per driver (default 4)
 #   DRIVER_POINTS  the point kernels' point count (default 1Mi)
+#   DRIVER_CATALOGUE_ONLY=1  runs the catalogue again and rewrites DRIVERS.md, keeping the
+#                  committed point-kernel runs (results/drivers/<driver>.json) and reports
 set -euo pipefail
 cd "$(dirname "$0")/.."
 export XDG_RUNTIME_DIR=${XDG_RUNTIME_DIR:-/tmp}
@@ -28,6 +30,8 @@ done
 point_kernels=$("$rotbench" kernels --names points)
 catalogue="copy,$("$rotbench" kernels --names records)"
 slug() { echo "${1// /-}"; }
+catalogue_only=${DRIVER_CATALOGUE_ONLY:-0}
+[[ $catalogue_only == 1 ]] && rounds=0
 for round in $(seq 1 "$rounds"); do
   n=${#present[@]}
   for k in $(seq 0 $((n - 1))); do
@@ -41,8 +45,10 @@ merged=()
 catalogues=()
 for driver in "${present[@]}"; do
   s=$(slug "$driver")
-  /usr/bin/python3 bench/merge_runs.py $(seq -f "$work/$s-%g.json" 1 "$rounds") \
-    --out "$out/$s.json" >/dev/null
+  if [[ $catalogue_only != 1 ]]; then
+    /usr/bin/python3 bench/merge_runs.py $(seq -f "$work/$s-%g.json" 1 "$rounds") \
+      --out "$out/$s.json" >/dev/null
+  fi
   "$rotbench" run --device "$driver" --kernels "$catalogue" --layouts packed --no-cpu \
     --points 1Mi --repetitions 1 --json "$out/$s-catalogue.json" >/dev/null
   merged+=("$out/$s.json")
@@ -50,6 +56,7 @@ for driver in "${present[@]}"; do
 done
 /usr/bin/python3 bench/drivers_report.py "${merged[@]}" --catalogue "${catalogues[@]}" \
   --out "$out" --command "bash scripts/driver-reports.sh"
+[[ $catalogue_only == 1 ]] && exit 0
 # One report per implementation, with plots, and the lavapipes' comparison (bench/report.py).
 /usr/bin/python3 bench/report.py "${merged[@]}" --out "$out" --command "bash scripts/driver-reports.sh"
 # What each lavapipe compiles: x86 instructions per 8 points of every point kernel
