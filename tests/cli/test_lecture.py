@@ -195,13 +195,17 @@ class Lecture(unittest.TestCase):
         )
         rate = {k: float(catalogue[k][2]) for k in ("pp_quat", "pp_mat3")}
         serial = {k: float(roofline[k][9]) for k in ("pp_quat", "pp_mat3")}
-        # Ratios of the rounded table cells: within their rounding of the report's own.
-        self.assertAlmostEqual(
-            float(row[3].rstrip("x")), rate["pp_quat"] / rate["pp_mat3"], delta=0.02
-        )
-        self.assertAlmostEqual(
-            float(row[6].rstrip("x")), serial["pp_quat"] / serial["pp_mat3"], delta=0.02
-        )
+
+        def within_rounding(cell, a, b):
+            """The report's ratio (2 decimals) against a ratio of two cells rounded to 0.1:
+            each cell is off by up to 0.05, which moves a / b by up to (0.05/a + 0.05/b) a/b."""
+            ratio = a / b
+            self.assertAlmostEqual(
+                float(cell.rstrip("x")), ratio, delta=ratio * (0.05 / a + 0.05 / b) + 0.005
+            )
+
+        within_rounding(row[3], rate["pp_quat"], rate["pp_mat3"])
+        within_rounding(row[6], serial["pp_quat"], serial["pp_mat3"])
 
     def test_jit_section_counts_the_kernels_and_their_compute_only_builds(self):
         with open(self.jit) as f:
