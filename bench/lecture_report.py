@@ -292,12 +292,8 @@ def jit_section(records: dict, compute: dict, jit: dict | None, missing: str | N
         )
         if code is None:
             continue
-        of_serial = (
-            roofline(bench, compute[kernel][0])["measured"]
-            / roofline(bench, compute[kernel][0])["serial"]
-            if kernel in compute
-            else math.nan
-        )
+        r = roofline(bench, compute[kernel][0]) if kernel in compute else None
+        of_serial = r["measured"] / r["serial"] if r else math.nan
         rows.append(
             [
                 f"`{kernel}`",

@@ -591,7 +591,7 @@ def render_report(group: Group, plots: list, command: Optional[str], comparison_
         + "\n\n".join(sweep_section(group, layout) for layout in group.layouts()),
         "## Best variant per kernel against the ceilings\n\n"
         + (best_variant_section(group) or f"{DASH} (no device runs)"),
-        ("## Against a plain shader\n\n" + plain_section(group)) if plain_section(group) else "",
+        ("## Against a plain shader\n\n" + plain) if (plain := plain_section(group)) else "",
         "## Plots\n\n"
         + (
             "\n\n".join(f"![{title}]({name})" for name, _, title in plots)
