@@ -42,7 +42,7 @@ struct RunFlags {
   bool resume = false;
   std::string dump;
   std::string memory = "auto";
-  std::string addressing = "device-address";
+  std::string addressing;  // empty: the device and layout's default (default_addressing)
   std::string storage = "float32";
   bool validation = false;
   bool no_cpu = false;
@@ -416,7 +416,7 @@ int run_command(const RunFlags& f, const std::vector<std::string>& passthrough,
     options.run.memory = vk::MemoryMode::staged;
   }
   options.run.variant = {f.workgroup_size, f.points_per_invocation};
-  options.run.addressing = *parse_addressing(f.addressing);
+  if (!f.addressing.empty()) options.run.addressing = *parse_addressing(f.addressing);
   options.run.storage = *parse_storage_format(f.storage);
   if (f.plain && options.run.storage != StorageFormat::float32) {
     throw Error(ExitCode::usage,
@@ -611,9 +611,11 @@ int main_impl(int argc, char** argv) {
       ->check(CLI::IsMember({"auto", "mapped", "staged"}));
   run->add_option(
          "--addressing", f.addressing,
-         "how the point kernels reach their buffers: device-address (default), descriptors, "
+         "how the point kernels reach their buffers: device-address, descriptors, "
          "subgroup-uniform (device addresses the same in every lane of a subgroup) or "
-         "vector-descriptors (descriptors typed as one vector per point)")
+         "vector-descriptors (descriptors typed as one vector per point); default: the "
+         "driver's fastest, vector-descriptors in padded and packed on lavapipe with LLVM 15, "
+         "device-address otherwise")
       ->check(CLI::IsMember(names_of(kAddressings)));
   run->add_option("--storage", f.storage,
                   "how the point kernels store coordinates: float32 (default) or float16 (16-bit "

@@ -120,6 +120,14 @@ const std::string kCpuCopy = "cpu_copy";
 const std::string kCpuGather = "cpu_gather";
 const std::string kGpuComputeOnly = "gpu_compute";
 const std::string kGpuPlain = "gpu_plain";
+// The copy kernel's own submission with its dispatches left out, at submission-bound point
+// counts: the floor under a small run (uploads, timestamps, barriers, submit and fence wait),
+// timed by the host clock from submit to fence.
+const std::string kGpuSubmit = "gpu_submit";
+// Up to here a run costs about its submission (results/levers/SMALL-N.md: copy soa at 2^14
+// points moves a sixth of its 2^22 rate). The suite measures the floor beside such a run, and
+// times both by the host clock: a timestamp query costs more on lavapipe than the run's work.
+constexpr std::size_t kSubmissionBoundPoints = std::size_t{1} << 16;
 
 }  // namespace
 
@@ -180,7 +188,7 @@ Suite::Suite(SuiteOptions options) : options_(std::move(options)), context_(opti
   // The point kernels' build, refused before any case runs (record kernels ignore it).
   for (bool planar : {false, true}) {
     if (options_.kernels.empty()) break;
-    const RunOptions run = resolve_variant(options_.run, context_.info(), planar);
+    const RunOptions run = resolve_defaults(options_.run, context_.info(), planar);
     check_build(context_.info(), run);
   }
 }
@@ -244,6 +252,8 @@ KernelRun& Suite::kernel_run(const std::string& family, const Kernel& kernel, La
     run_options.addressing = Addressing::descriptors;
     run_options.variant = {std::min(256U, context_.info().max_workgroup_size_x), 4};
   }
+  run_options.without_dispatches = family == kGpuSubmit;
+  run_options.timestamps = n > kSubmissionBoundPoints;
   announce_pipeline(case_name(family, kernel.name, to_string(layout), n));
   auto run = std::make_unique<KernelRun>(context_, kernel, layout, n, run_options);
   const Inputs& in = inputs(kernel.dim, n);
@@ -255,6 +265,21 @@ KernelRun& Suite::kernel_run(const std::string& family, const Kernel& kernel, La
 }
 
 namespace {
+
+// The context's addressing: the one given, or each layout's default on this device (for example
+// "padded:vector-descriptors,packed:vector-descriptors,soa:device-address").
+std::string addressing_setting(const RunOptions& run, const vk::DeviceInfo& device) {
+  if (run.addressing) return std::string(to_string(*run.addressing));
+  std::string out;
+  for (Layout layout : layouts_for(3)) {
+    const bool planar = shape_of(layout, 3).planar;
+    if (!out.empty()) out += ',';
+    out.append(to_string(layout))
+        .append(":")
+        .append(to_string(default_addressing(device, planar, run.storage)));
+  }
+  return out;
+}
 
 void set_counters(benchmark::State& state, const Kernel& kernel, Layout layout,
                   StorageFormat format, std::size_t n, const ErrorStats& e) {
@@ -284,18 +309,19 @@ std::string check_errors(const ErrorStats& e) {
 }
 
 // The timed loop of a device case, after a warm-up run when another case ran since this one's
-// checked run: each iteration's device time (timestamps, else the host clock). Sets
-// e2e_seconds and returns the seconds timed.
+// checked run: each iteration's device time (timestamps, else or when asked the host clock).
+// Sets e2e_seconds and returns the seconds timed.
 template <typename Run>
-double time_device_runs(benchmark::State& state, Run& run, bool warm_up) {
+double time_device_runs(benchmark::State& state, Run& run, bool warm_up, bool host_clock = false) {
   if (warm_up) run.run();
   double host_seconds = 0;
   double timed_seconds = 0;
   for (auto _ : state) {
     const Timing t = run.run();
-    state.SetIterationTime(t.device_seconds.value_or(t.host_seconds));
+    const double seconds = host_clock ? t.host_seconds : t.device_seconds.value_or(t.host_seconds);
+    state.SetIterationTime(seconds);
     host_seconds += t.host_seconds;
-    timed_seconds += t.device_seconds.value_or(t.host_seconds);
+    timed_seconds += seconds;
   }
   state.counters["e2e_seconds"] =
       host_seconds /
@@ -442,17 +468,24 @@ void Suite::gpu_case(benchmark::State& state, const std::string& name, const std
       release_all_but(n);
     }
     const auto [run, errors, fresh] = checked_run(family, kernel, layout, n);
-    if (const std::string why = check_errors(errors); !why.empty()) {
+    const bool floor = family == kGpuSubmit;
+    const std::size_t floats = n * shape_of(layout, kernel.dim).floats_per_point;
+    if (floor && errors.unwritten != floats) {
+      return fail(state, name,
+                  "the submission floor, which dispatches nothing, changed " +
+                      std::to_string(floats - errors.unwritten) + " poisoned output floats");
+    }
+    if (const std::string why = check_errors(errors); !floor && !why.empty()) {
       return fail(state, name, why);
     }
     if (counting_instructions()) {
       const double points = static_cast<double>(n) * options_.run.runs_per_submit;
       count_work(state, name, points, [&run = run] { run.run(); });
     } else {
-      const double timed_seconds = time_device_runs(state, run, !fresh);
+      const double timed_seconds = time_device_runs(state, run, !fresh, floor);
       set_ceiling_fractions(state, family, kernel, layout, options_.run.storage, n, timed_seconds);
     }
-    set_counters(state, kernel, layout, options_.run.storage, n, errors);
+    set_counters(state, kernel, layout, options_.run.storage, n, floor ? ErrorStats{} : errors);
   });
 }
 
@@ -677,7 +710,7 @@ void Suite::compute_only_case(benchmark::State& state, const std::string& name,
       return;
     }
     RecordCase& c = record_setup(kernel, n);
-    const Variant v = resolve_variant(options_.run, context_.info(), false).variant;
+    const Variant v = resolve_defaults(options_.run, context_.info(), false).variant;
     const bool checked_before = c.compute_only != nullptr;
     if (!checked_before) {
       announce_pipeline(name);
@@ -741,7 +774,7 @@ void Suite::register_benchmarks(const std::set<std::string>& finished) {
       "rotbench_variant",
       "workgroup_size=" + setting(run.variant.workgroup_size) +
           " points_per_invocation=" + setting(run.variant.points_per_invocation) +
-          " addressing=" + std::string(to_string(run.addressing)) +
+          " addressing=" + addressing_setting(run, context_.info()) +
           " storage=" + std::string(to_string(run.storage)) +
           " runs_per_submit=" + std::to_string(run.runs_per_submit));
   // For the tools that read the JSON (bench/rotbench_json.py): each dimension's copy kernel, the
@@ -812,6 +845,9 @@ void Suite::register_benchmarks(const std::set<std::string>& finished) {
                           }});
         };
         device_case(kGpu);
+        if (k->is_copy() && (submission_bound || n <= kSubmissionBoundPoints)) {
+          device_case(kGpuSubmit);
+        }
         if (options_.plain && !k->plain_shader.empty() && !submission_bound) {
           device_case(kGpuPlain);
         }

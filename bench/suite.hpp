@@ -79,7 +79,7 @@ class Suite {
   struct RecordCase;
   RecordCase& record_setup(const RecordKernel& kernel, std::size_t n);
   Inputs& inputs(int dim, std::size_t n);
-  // A device family's run of a point kernel: gpu (the run's build) or gpu_plain.
+  // A device family's run of a point kernel: gpu (the run's build), gpu_plain or gpu_submit.
   KernelRun& kernel_run(const std::string& family, const Kernel& kernel, Layout layout,
                         std::size_t n);
   // A point case's run and the errors of its first, checked run; fresh: checked by this call.

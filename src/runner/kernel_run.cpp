@@ -30,11 +30,11 @@ vk::ComputePipeline point_pipeline(const vk::Context& context, const Kernel& ker
       options.variant.workgroup_size, options.variant.points_per_invocation,
       shape_of(layout, kernel.dim).stride, info.subgroup_size, options.frame_repeat_every};
   return {context,
-          options.plain ? kernel.plain_spirv() : kernel.spirv(options.addressing, options.storage),
+          options.plain ? kernel.plain_spirv() : kernel.spirv(*options.addressing, options.storage),
           specialization,
           sizeof(vk::PushConstants),
-          uses_descriptors(options.addressing) ? std::span<const std::uint32_t>(vk::kPointBindings)
-                                               : std::span<const std::uint32_t>(),
+          uses_descriptors(*options.addressing) ? std::span<const std::uint32_t>(vk::kPointBindings)
+                                                : std::span<const std::uint32_t>(),
           options.addressing == Addressing::subgroup_uniform};
 }
 
@@ -48,6 +48,7 @@ vk::ArrayShape array_shape(Layout layout, int dim, StorageFormat storage) {
 }  // namespace
 
 void check_build(const vk::DeviceInfo& info, const RunOptions& options) {
+  const Addressing addressing = options.addressing.value();
   if (options.variant.workgroup_size > info.max_workgroup_size_x) {
     throw Error(ExitCode::usage, "--workgroup-size " +
                                      std::to_string(options.variant.workgroup_size) +
@@ -60,25 +61,25 @@ void check_build(const vk::DeviceInfo& info, const RunOptions& options) {
                                              "' lacks storageBuffer16BitAccess, which --storage "
                                              "float16 needs");
     }
-    if (!is_built(options.addressing, options.storage)) {
+    if (!is_built(addressing, options.storage)) {
       throw Error(ExitCode::usage,
                   "--storage float16 is built with --addressing device-address "
                   "only, not " +
-                      std::string(to_string(options.addressing)));
+                      std::string(to_string(addressing)));
     }
   }
-  if (options.plain && (options.addressing != Addressing::descriptors ||
-                        options.storage != StorageFormat::float32)) {
+  if (options.plain &&
+      (addressing != Addressing::descriptors || options.storage != StorageFormat::float32)) {
     throw Error(ExitCode::usage,
                 "a plain shader reads float32 points through descriptors (addressing "
                 "descriptors, storage float32)");
   }
-  if (options.addressing == Addressing::vector_descriptors && !info.scalar_block_layout) {
+  if (addressing == Addressing::vector_descriptors && !info.scalar_block_layout) {
     throw Error(ExitCode::unsupported, "device '" + info.name +
                                            "' lacks scalarBlockLayout, which --addressing "
                                            "vector-descriptors needs for packed vec3 arrays");
   }
-  if (options.addressing != Addressing::subgroup_uniform) return;
+  if (addressing != Addressing::subgroup_uniform) return;
   const Variant& variant = options.variant;
   if (!info.subgroup_shuffle || !info.full_subgroups) {
     throw Error(ExitCode::unsupported, "device '" + info.name +
@@ -101,14 +102,14 @@ KernelRun::KernelRun(const vk::Context& context, const Kernel& kernel, Layout la
       kernel_(kernel),
       layout_(layout),
       count_(count),
-      options_(resolve_variant(options, context.info(), shape_of(layout, kernel.dim).planar)),
+      options_(resolve_defaults(options, context.info(), shape_of(layout, kernel.dim).planar)),
       pipeline_(point_pipeline(context, kernel, layout, options_)),
       input_(context, array_shape(layout, kernel.dim, options.storage), count, options.memory,
              options.max_segment_bytes),
       output_(context, array_shape(layout, kernel.dim, options.storage), count, options.memory,
               options.max_segment_bytes),
       commands_(allocate_commands(context)),
-      queries_(make_timestamp_queries(context)),
+      queries_(options.timestamps ? make_timestamp_queries(context) : nullptr),
       fence_(context.device(), ::vk::FenceCreateInfo()) {
   if (count == 0) throw Error(ExitCode::usage, "a kernel run needs at least one point");
   if (options.runs_per_submit == 0)
@@ -140,11 +141,21 @@ Variant default_variant(const vk::DeviceInfo& device, bool planar) {
   return {std::min(v.workgroup_size, device.max_workgroup_size_x), v.points_per_invocation};
 }
 
-RunOptions resolve_variant(RunOptions options, const vk::DeviceInfo& device, bool planar) {
+Addressing default_addressing(const vk::DeviceInfo& device, bool planar, StorageFormat storage) {
+  if (planar || storage != StorageFormat::float32 || !device.scalar_block_layout ||
+      device.driver_name != "llvmpipe") {
+    return Addressing::device_address;
+  }
+  const std::optional<int> llvm = llvm_major_version(device);
+  return llvm && *llvm <= 15 ? Addressing::vector_descriptors : Addressing::device_address;
+}
+
+RunOptions resolve_defaults(RunOptions options, const vk::DeviceInfo& device, bool planar) {
   const Variant d = default_variant(device, planar);
   Variant& v = options.variant;
   if (v.workgroup_size == 0) v.workgroup_size = d.workgroup_size;
   if (v.points_per_invocation == 0) v.points_per_invocation = d.points_per_invocation;
+  if (!options.addressing) options.addressing = default_addressing(device, planar, options.storage);
   return options;
 }
 
@@ -169,7 +180,7 @@ std::size_t max_descriptor_points(const vk::Context& context, std::size_t point_
 // maxComputeWorkGroupCount[0] workgroups (nor, in the descriptor build, maxStorageBufferRange).
 void KernelRun::record() {
   const std::size_t per_group = points_per_workgroup(options_.variant);
-  const bool descriptors = uses_descriptors(options_.addressing);
+  const bool descriptors = uses_descriptors(*options_.addressing);
   std::size_t max_points =
       std::min(input_.segment_points(), max_dispatch_points(context_, options_));
   if (descriptors) {
@@ -222,7 +233,9 @@ void KernelRun::record() {
     }
     cmd.pushConstants<vk::PushConstants>(*pipeline_.layout(), ::vk::ShaderStageFlagBits::eCompute,
                                          0, push);
-    cmd.dispatch(static_cast<std::uint32_t>((n + per_group - 1) / per_group), 1, 1);
+    if (!options_.without_dispatches) {
+      cmd.dispatch(static_cast<std::uint32_t>((n + per_group - 1) / per_group), 1, 1);
+    }
   }
   dispatches_ = dispatches.size();
   record_run_end(cmd, output_, queries_);
@@ -264,8 +277,10 @@ Timing KernelRun::run() {
     submit_and_wait(context_, fence_, empty_commands_, options_.fence_timeout,
                     "in an extra submission", name);
   }
+  const double extra_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   Timing t = timed_submit(context_, fence_, commands_, queries_, options_.fence_timeout, name);
-  t.host_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  t.host_seconds += extra_seconds;
   const double repeats = options_.runs_per_submit;
   if (t.device_seconds) *t.device_seconds /= repeats;
   t.host_seconds /= repeats;

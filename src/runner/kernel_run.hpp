@@ -27,9 +27,18 @@ struct Variant {
 // invocation is slower. A device with smaller workgroups (SwiftShader: 256) gets its largest.
 Variant default_variant(const vk::DeviceInfo& device, bool planar);
 
+// The fastest addressing on each lavapipe (results/vector-access/VECTOR-ACCESS.md, three rounds,
+// every round of every padded and packed kernel at 1.05x or more): with LLVM 15, llvmpipe moves
+// a vector-typed descriptor's points with scalar loads and stores, which beat the gathers and
+// scatters it emits for device addresses (1.1-2.2x); with LLVM 19 and 22 both are gathers, and
+// device addresses are level or faster (0.87-1.37x the other way round). Planar arrays keep their
+// scalar planes in either build, float16 storage is built with device addresses only, and every
+// other device takes device addresses.
+Addressing default_addressing(const vk::DeviceInfo& device, bool planar, StorageFormat storage);
+
 struct RunOptions {
   Variant variant;
-  Addressing addressing = Addressing::device_address;
+  std::optional<Addressing> addressing;  // none: default_addressing of the device and layout
   StorageFormat storage = StorageFormat::float32;
   vk::MemoryMode memory = vk::MemoryMode::automatic;
   std::chrono::milliseconds fence_timeout{60000};
@@ -40,6 +49,13 @@ struct RunOptions {
   // Run the kernel's plain shader (Kernel::plain_shader) in place of its rotbench build, through
   // the descriptor path its bindings need: the suite's gpu_plain reference family.
   bool plain = false;
+  // Record the run's command buffer without its dispatches (uploads, timestamps and barriers
+  // kept): the submission floor under the run, the suite's gpu_submit reference family.
+  bool without_dispatches = false;
+  // Time the run's dispatches with timestamp queries. Off, the run is timed by the host clock from
+  // submit to fence: on lavapipe each timestamp is a flush that wakes llvmpipe's threads, 20-40 us,
+  // more than a run of 2^10 points costs without them (docs/performance.md, "Small runs").
+  bool timestamps = true;
   // Test hooks for the regression gate (README, "CI regression gate"); results are unchanged.
   // extra_work: dispatch this fraction of the points again after the real work (1.0 does the
   // work twice, 0.1 adds 10%): one kernel's device work slowed.
@@ -57,8 +73,9 @@ struct RunOptions {
   std::size_t max_segment_bytes = 0;
 };
 
-// options with each variant field left at 0 taken from default_variant(device, planar).
-RunOptions resolve_variant(RunOptions options, const vk::DeviceInfo& device, bool planar);
+// options with each variant field left at 0 taken from default_variant(device, planar), and the
+// addressing, when none is given, from default_addressing.
+RunOptions resolve_defaults(RunOptions options, const vk::DeviceInfo& device, bool planar);
 
 // Throws the usage or unsupported error that a run with these (resolved) options would meet on
 // the device: a workgroup no larger than the device's maximum; subgroup-uniform needs subgroup

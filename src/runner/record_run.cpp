@@ -50,7 +50,7 @@ RecordRun::RecordRun(const vk::Context& context, const RecordKernel& kernel, std
     : context_(context),
       kernel_(kernel),
       count_(count),
-      options_(resolve_variant(options, context.info(), false)),
+      options_(resolve_defaults(options, context.info(), false)),
       spirv_(supported_spirv(context, kernel, compute_only)),
       in0_(context, {1, words(kernel, kernel.in0)}, count, options.memory,
            options.max_segment_bytes),

@@ -104,6 +104,7 @@ Timing timed_submit(const vk::Context& context, const ::vk::raii::Fence& fence,
   const auto start = std::chrono::steady_clock::now();
   submit_and_wait(context, fence, cmd, timeout, "running the kernel", case_name);
   Timing t;
+  // Submit to fence: reading the timestamps back is the measurement's cost, not the run's.
   t.host_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (*queries) {
     const auto [result, stamps] = queries.getResults<std::uint64_t>(

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cctype>
+#include <charconv>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -56,6 +57,21 @@ std::optional<std::uint32_t> compute_queue_family(const ::vk::raii::PhysicalDevi
   }
   return std::nullopt;
 }
+
+}  // namespace
+
+std::optional<int> llvm_major_version(const DeviceInfo& device) {
+  const std::string_view info = device.driver_info;
+  const std::size_t at = info.find("LLVM ");
+  if (at == std::string_view::npos) return std::nullopt;
+  int major = 0;
+  const char* first = info.data() + at + 5;
+  const auto [end, error] = std::from_chars(first, info.data() + info.size(), major);
+  if (error != std::errc() || end == first) return std::nullopt;
+  return major;
+}
+
+namespace {
 
 DeviceInfo describe(const ::vk::raii::PhysicalDevice& pd, std::uint32_t index) {
   const auto props =

@@ -39,6 +39,10 @@ struct DeviceInfo {
   bool unified_memory = false;  // a device-local, host-visible, host-coherent memory type exists
 };
 
+// The LLVM major version a Mesa driver names in its driver info ("Mesa 25.0.7 (LLVM 15.0.6)"),
+// which decides what llvmpipe compiles; none for a driver that names none.
+std::optional<int> llvm_major_version(const DeviceInfo& device);
+
 struct ContextOptions {
   std::string device;       // index, or a case-insensitive substring of "name driver_info"
   bool validation = false;  // also on with ROTBENCH_VALIDATION=1

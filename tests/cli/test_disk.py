@@ -88,7 +88,8 @@ def main():
             subprocess.run(["mount", "-o", "remount,size=4m", full], check=True)
             r = rotbench(binary, RUN + ["--json", path, "--resume"])
             doc = json.load(open(path)) if r.returncode == 0 else {}
-            complete = len({e["run_name"] for e in doc.get("benchmarks", [])}) == 2
+            cases = {e["run_name"] for e in doc.get("benchmarks", [])}
+            complete = written and cases == {e["run_name"] for e in written["benchmarks"]}
             check(
                 "room again: --resume writes the file from the journal",
                 "" if complete else r.stderr.strip(),

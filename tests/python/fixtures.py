@@ -39,6 +39,7 @@ BYTES_PER_POINT = {
 FAMILY_CEILING = {
     "gpu": 40e9,
     "gpu_plain": 40e9,
+    "gpu_submit": 40e9,
     "cpu_simd": 12e9,
     "cpu_glm": 3e9,
     "cpu_copy": 15e9,
@@ -47,6 +48,7 @@ FAMILY_CEILING = {
 FAMILY_SUFFIX = {
     "gpu": "/manual_time",
     "gpu_plain": "/manual_time",
+    "gpu_submit": "/manual_time",
     "cpu_simd": "/real_time",
     "cpu_glm": "",
     "cpu_copy": "/real_time",
@@ -321,6 +323,15 @@ def _entries(spec, bps, family_index, process_of=None):
             )
         )
     return out
+
+
+def table_rows(text, first_cell="| Mesa"):
+    """The cells of each row of a Markdown table in `text` that starts with `first_cell`."""
+    return [
+        [c.strip() for c in line.strip().strip("|").split("|")]
+        for line in text.splitlines()
+        if line.startswith(first_cell)
+    ]
 
 
 def write(path, doc):
