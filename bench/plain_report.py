@@ -33,11 +33,6 @@ def addressing_of(run: rj.Run) -> str:
     return found.group(1)
 
 
-def round_of(run: rj.Run) -> str:
-    found = re.search(r"-r(\d+)$", os.path.splitext(os.path.basename(run.path))[0])
-    return found.group(1) if found else "1"
-
-
 def ratios(runs: list) -> dict:
     """(driver, kernel, layout) -> {addressing: {round: rotbench / plain}}, and the rates."""
     out = defaultdict(lambda: defaultdict(dict))
@@ -52,7 +47,7 @@ def ratios(runs: list) -> dict:
             if mine is None:
                 continue
             ratio = mine.median("points_per_second") / p.median("points_per_second")
-            out[(driver, p.kernel, p.layout)][addressing][round_of(run)] = (
+            out[(driver, p.kernel, p.layout)][addressing][report.round_of(run)] = (
                 ratio,
                 mine.median("points_per_second"),
                 p.median("points_per_second"),

@@ -259,6 +259,21 @@ def code_block(text: str) -> str:
     return f"{fence}\n{text}\n{fence}"
 
 
+def round_of(run: rj.Run) -> str:
+    """The round of a run whose file name ends in -rN (the scripts that alternate settings)."""
+    found = re.search(r"-r(\d+)$", os.path.splitext(os.path.basename(run.path))[0])
+    return found.group(1) if found else "1"
+
+
+def write_markdown(prog: str, out: str, title: str, intro: str, command, body: list) -> None:
+    """A generated page: its title, what it holds, the command that made it, then `body`."""
+    lines = [f"# {title}", "", intro, ""]
+    if command:
+        lines += ["Reproduce with:", "", code_block(command), ""]
+    rj.write_atomic(out, ("\n".join(lines + body) + "\n").encode())
+    print(f"{prog}: wrote {out}")
+
+
 def result_table(group: Group, pairs: list, copy_header: str, with_family: bool) -> str:
     header = (["family"] if with_family else []) + [
         "kernel",

@@ -3,11 +3,9 @@
 # two rotations beside it (so every % copy is a ratio measured in one process): workgroup size
 # x points per invocation, buffer device addresses vs descriptors vs subgroup-uniform
 # addresses, float16 storage, llvmpipe's vector width, LP_NUM_THREADS, and the two Mesa
-# versions; then, at
-# 1Ki-256Ki points, small-N batching (--runs-per-submit), rated by submit-to-fence time. Every
-# setting runs once per round, for ROUNDS rounds (default 3), so drift between processes on
-# this shared machine falls on all settings alike. Writes results/levers/*.json and
-# results/levers/LEVERS.md, results/levers/small-n/*.json and results/levers/SMALL-N.md
+# versions (small runs and their batching: scripts/small-runs.sh). Every setting runs once per
+# round, for ROUNDS rounds (default 3), so drift between processes on this shared machine falls
+# on all settings alike. Writes results/levers/*.json and results/levers/LEVERS.md
 # (bench/levers.py); then results/levers/CODEGEN.md, what llvmpipe generates
 # (bench/codegen.py). Extra arguments go to every run.
 set -euo pipefail
@@ -18,23 +16,12 @@ rounds=${ROUNDS:-3}
 mkdir -p "$out"
 tmp=$(mktemp -d "$out/.levers-XXXXXX")
 trap 'rm -rf "$tmp"' EXIT
-mkdir -p "$tmp/small-n"
 common=(--kernels copy,quat_fast,mat3 --layouts padded,soa --points 4Mi --repetitions 5 --no-cpu)
 wg256=(--workgroup-size 256 --points-per-invocation 4)
 run() {  # name, then rotbench run flags
   local name=$1
   shift
   build/release/rotbench run "${common[@]}" --json "$tmp/$name-r$round.json" "$@" >/dev/null
-}
-# K runs per submission: the minimum time is per counted run, so it is divided by K to keep the
-# wall time of every setting the same.
-run_small() {  # K, then rotbench run flags
-  local k=$1
-  shift
-  build/release/rotbench run --kernels copy,quat_fast --layouts soa --points 1Ki,16Ki,256Ki \
-    --repetitions 10 --no-cpu --device "Mesa 25.0.7" --runs-per-submit "$k" \
-    --benchmark_min_time="$(awk "BEGIN { print 0.05 / $k }")" \
-    --json "$tmp/small-n/mesa25-runs-per-submit-$k-r$round.json" "$@" >/dev/null
 }
 for round in $(seq 1 "$rounds"); do
   for wg in 64 256 512; do
@@ -51,15 +38,11 @@ for round in $(seq 1 "$rounds"); do
   run "mesa22-wg256-ppi4" --device "Mesa 22.3.6" "${wg256[@]}" "$@"
   run "mesa22-descriptors" --device "Mesa 22.3.6" "${wg256[@]}" --addressing descriptors "$@"
   run "mesa22-float16" --device "Mesa 22.3.6" "${wg256[@]}" --storage float16 "$@"
-  for k in 1 4 16 64; do run_small "$k" "$@"; done
 done
 # Replace the committed runs only when every run of this sweep completed.
-rm -rf "$out"/*.json "$out/small-n"
+rm -rf "$out"/*.json
 mv "$tmp"/*.json "$out"/
-mv "$tmp/small-n" "$out/small-n"
 /usr/bin/python3 bench/levers.py "$out"/*.json --out "$out/LEVERS.md" --command "bash scripts/levers.sh $*"
-/usr/bin/python3 bench/levers.py "$out"/small-n/*.json --e2e --title "Small-N batching on lavapipe" \
-  --out "$out/SMALL-N.md" --command "bash scripts/levers.sh $*"
 /usr/bin/python3 bench/codegen.py --rotbench build/release/rotbench --device "Mesa 25.0.7" \
   --kernels copy,mat3,quat_fast,quat_fast_precise,quat_sandwich,axis_angle,copy2,mat2,complex \
   --layouts padded,packed,soa --storage float32,float16 --out "$out/CODEGEN.md" \

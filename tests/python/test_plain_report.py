@@ -47,14 +47,7 @@ class PlainReport(unittest.TestCase):
         self.assertEqual(result.returncode, 0, result.stderr)
         with open(out, encoding="utf-8") as handle:
             text = handle.read()
-        rows = {
-            (cells[1], cells[2]): cells
-            for cells in (
-                [c.strip() for c in line.strip().strip("|").split("|")]
-                for line in text.splitlines()
-                if line.startswith("| Mesa")
-            )
-        }
+        rows = {(cells[1], cells[2]): cells for cells in fx.table_rows(text)}
         for layout in ("padded", "soa"):
             cells = rows[("quat_fast", layout)]
             for column, addressing in ((4, "device-address"), (5, "vector-descriptors")):
