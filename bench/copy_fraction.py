@@ -110,7 +110,7 @@ def main(argv) -> int:
                     kernel,
                     layout,
                     len(pcts),
-                    f"{median:.0f}% [{min(pcts):.0f}-{max(pcts):.0f}]",
+                    f"{median:.1f}% [{min(pcts):.1f}-{max(pcts):.1f}]",
                     "yes" if reached else "no",
                 ]
                 + code_cells(code.get((kernel, layout)), code.get((copy_kernel, layout)))

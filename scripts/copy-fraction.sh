@@ -19,7 +19,7 @@ mkdir -p "$tmp/runs" "$tmp/jit"
 for round in $(seq 1 "$rounds"); do
   for mesa in 22.3.6 25.0.7 26.1.6 26.2.6; do
     build/release/rotbench run --device "Mesa $mesa" --kernels "$kernels" --points 4Mi \
-      --repetitions 5 --no-cpu --json "$tmp/runs/mesa-$mesa-r$round.json" "$@" >/dev/null
+      --repetitions 3 --no-cpu --json "$tmp/runs/mesa-$mesa-r$round.json" "$@" >/dev/null
   done
 done
 for mesa in 22.3.6 25.0.7 26.1.6 26.2.6; do

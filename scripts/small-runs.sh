@@ -19,7 +19,9 @@ mkdir -p "$tmp/floor" "$tmp/batching"
 for round in $(seq 1 "$rounds"); do
   for mesa in 22.3.6 25.0.7 26.1.6 26.2.6; do
     for threads in default 0; do
-      env ${threads/#0/LP_NUM_THREADS=0} build/release/rotbench run --device "Mesa $mesa" \
+      setting=()
+      [ "$threads" = default ] || setting=("LP_NUM_THREADS=$threads")
+      env "${setting[@]}" build/release/rotbench run --device "Mesa $mesa" \
         --kernels copy,quat_fast --layouts padded,soa --points 1Ki --repetitions 5 --no-cpu \
         --json "$tmp/floor/mesa-$mesa-threads-$threads-r$round.json" "$@" >/dev/null
     done
