@@ -158,7 +158,8 @@ void ResultsTable::print_times() const {
                 error_columns(row.counters).c_str());
   }
   std::printf(
-      "(median ms: device time from timestamp queries; e2e: host submit to fence; GB/s read + "
+      "(median ms: device time from timestamp queries, or submit to fence for point kernels at "
+      "2^16 points or fewer and their gpu_submit floor; e2e: host submit to fence; GB/s read + "
       "written; %% copy: of the copy kernel of the same family, layout and points in this run; "
       "errors against the float64 oracle, in eps*(|v| + |t|), t the translation of mat4, or for "
       "record kernels in the unit "

@@ -409,7 +409,7 @@ Suite::CheckedRun Suite::checked_run(const std::string& family, const Kernel& ke
   const Inputs& in = inputs(kernel.dim, n);
   const ErrorStats e =
       measure_output(layout, kernel.dim, in.points, kernel.oracle_transform(in.transform), out);
-  if (options_.dump) {
+  if (options_.dump && family != kGpuSubmit) {  // a floor computes nothing to dump
     dump_point_case(*options_.dump, case_name(family, kernel.name, to_string(layout), n), kernel,
                     layout, in.points, kernel.oracle_transform(in.transform),
                     case_params(kernel, in.transform, kernel.name == options_.inexact_kernel), out);
