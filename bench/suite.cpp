@@ -121,12 +121,12 @@ const std::string kCpuGather = "cpu_gather";
 const std::string kGpuComputeOnly = "gpu_compute";
 const std::string kGpuPlain = "gpu_plain";
 // The copy kernel's own submission with its dispatches left out, at submission-bound point
-// counts: the floor under a small run (uploads, timestamps, barriers, submit and fence wait),
-// timed by the host clock from submit to fence.
+// counts: the floor under a small run (uploads, barriers, submit and fence wait).
 const std::string kGpuSubmit = "gpu_submit";
-// Up to here a run costs about its submission (results/levers/SMALL-N.md: copy soa at 2^14
-// points moves a sixth of its 2^22 rate). The suite measures the floor beside such a run, and
-// times both by the host clock: a timestamp query costs more on lavapipe than the run's work.
+// Up to here a run costs about its submission (results/small-runs/SMALL-N.md: copy soa at 2^14
+// points moves under half its 2^18 rate). The suite measures the floor beside such a run, and
+// times both by the host clock (no timestamps): a timestamp query costs more on lavapipe than
+// the run's work.
 constexpr std::size_t kSubmissionBoundPoints = std::size_t{1} << 16;
 
 }  // namespace
@@ -309,19 +309,18 @@ std::string check_errors(const ErrorStats& e) {
 }
 
 // The timed loop of a device case, after a warm-up run when another case ran since this one's
-// checked run: each iteration's device time (timestamps, else or when asked the host clock).
-// Sets e2e_seconds and returns the seconds timed.
+// checked run: each iteration's device time (timestamps, else the host clock). Sets
+// e2e_seconds and returns the seconds timed.
 template <typename Run>
-double time_device_runs(benchmark::State& state, Run& run, bool warm_up, bool host_clock = false) {
+double time_device_runs(benchmark::State& state, Run& run, bool warm_up) {
   if (warm_up) run.run();
   double host_seconds = 0;
   double timed_seconds = 0;
   for (auto _ : state) {
     const Timing t = run.run();
-    const double seconds = host_clock ? t.host_seconds : t.device_seconds.value_or(t.host_seconds);
-    state.SetIterationTime(seconds);
+    state.SetIterationTime(t.device_seconds.value_or(t.host_seconds));
     host_seconds += t.host_seconds;
-    timed_seconds += seconds;
+    timed_seconds += t.device_seconds.value_or(t.host_seconds);
   }
   state.counters["e2e_seconds"] =
       host_seconds /
@@ -482,7 +481,7 @@ void Suite::gpu_case(benchmark::State& state, const std::string& name, const std
       const double points = static_cast<double>(n) * options_.run.runs_per_submit;
       count_work(state, name, points, [&run = run] { run.run(); });
     } else {
-      const double timed_seconds = time_device_runs(state, run, !fresh, floor);
+      const double timed_seconds = time_device_runs(state, run, !fresh);
       set_ceiling_fractions(state, family, kernel, layout, options_.run.storage, n, timed_seconds);
     }
     set_counters(state, kernel, layout, options_.run.storage, n, floor ? ErrorStats{} : errors);

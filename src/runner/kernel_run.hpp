@@ -54,7 +54,8 @@ struct RunOptions {
   bool without_dispatches = false;
   // Time the run's dispatches with timestamp queries. Off, the run is timed by the host clock from
   // submit to fence: on lavapipe each timestamp is a flush that wakes llvmpipe's threads, 20-40 us,
-  // more than a run of 2^10 points costs without them (docs/performance.md, "Small runs").
+  // more than a run of 2^10 points costs without them (docs/performance.md, "Small point
+  // counts").
   bool timestamps = true;
   // Test hooks for the regression gate (README, "CI regression gate"); results are unchanged.
   // extra_work: dispatch this fraction of the points again after the real work (1.0 does the
