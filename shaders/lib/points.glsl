@@ -33,6 +33,7 @@
 // is narrowed once at the store (src/kernels/kernel.hpp: error_bound_for).
 
 #extension GL_EXT_buffer_reference : require
+#extension GL_EXT_control_flow_attributes : require
 #ifdef ROTBENCH_VECTOR_DESCRIPTORS
 #define ROTBENCH_DESCRIPTORS
 #extension GL_EXT_scalar_block_layout : require
@@ -124,30 +125,37 @@ point_t rotate_point(point_t v);
 #endif
 
 // In the padded 3D layout the w lane is copied through, so every byte of the output is written
-// and checked.
-point_t load_point(uint i) {
+// and checked. It is read with the point, so that the vector build loads each vec4 once (two
+// loads of one binding are not merged: nothing tells the compiler that dst does not alias src).
+point_t load_point(uint i, out float w) {
   uint a = i * POINT_STRIDE;
+  w = 0.0;
 #ifdef ROTBENCH_VECTOR_DESCRIPTORS
 #if POINT_DIM == 3
-  if (POINT_STRIDE == 4u) return src_vec4.v[i].xyz;
+  if (POINT_STRIDE == 4u) {
+    vec4 p = src_vec4.v[i];
+    w = p.w;
+    return p.xyz;
+  }
   if (POINT_STRIDE == 3u) return src_vec3.v[i];
 #else
   if (POINT_STRIDE == 2u) return src_vec2.v[i];
 #endif
 #endif
 #if POINT_DIM == 3
+  if (POINT_STRIDE == 4u) w = SRC(0, a + 3u);
   return vec3(SRC(0, a), SRC(1, a), SRC(2, a));
 #else
   return vec2(SRC(0, a), SRC(1, a));
 #endif
 }
 
-void store_point(uint i, point_t v) {
+void store_point(uint i, point_t v, float w) {
   uint a = i * POINT_STRIDE;
 #ifdef ROTBENCH_VECTOR_DESCRIPTORS
 #if POINT_DIM == 3
   if (POINT_STRIDE == 4u) {
-    dst_vec4.v[i] = vec4(v, src_vec4.v[i].w);
+    dst_vec4.v[i] = vec4(v, w);
     return;
   }
   if (POINT_STRIDE == 3u) {
@@ -165,21 +173,28 @@ void store_point(uint i, point_t v) {
   STORE(1, a, v.y);
 #if POINT_DIM == 3
   STORE(2, a, v.z);
-  if (POINT_STRIDE == 4u) STORE(0, a + 3u, SRC(0, a + 3u));
+  if (POINT_STRIDE == 4u) STORE(0, a + 3u, w);
 #endif
 }
 
 #ifndef ROTBENCH_SUBGROUP_UNIFORM
 // Invocation l of workgroup g handles points g*W*P + j*W + l, j < P: consecutive invocations touch
 // consecutive points on every iteration, which is what both GPU memory coalescing and llvmpipe's
-// SIMD lanes (one invocation per lane) want.
+// SIMD lanes (one invocation per lane) want. A lane past the end leaves the loop (its later
+// points lie further past it) rather than running each remaining iteration under a mask, and
+// the loop is unrolled by request, since a loop with that second exit is not unrolled by
+// itself on every lavapipe. Both against the loop with a guarded body: docs/performance.md,
+// "Against a plain shader".
 void main() {
   uint first = gl_WorkGroupID.x * gl_WorkGroupSize.x * POINTS_PER_INVOCATION + gl_LocalInvocationID.x;
   uint passes = FRAME_REPEAT_EVERY != 0u && gl_WorkGroupID.x % FRAME_REPEAT_EVERY == 0u ? 2u : 1u;
   for (uint pass = 0u; pass < passes; ++pass) {
-    for (uint j = 0u; j < POINTS_PER_INVOCATION; ++j) {
+    [[unroll]] for (uint j = 0u; j < POINTS_PER_INVOCATION; ++j) {
       uint i = first + j * gl_WorkGroupSize.x;
-      if (i < pc.count) store_point(i, rotate_point(load_point(i)));
+      if (i >= pc.count) break;
+      float w;
+      point_t v = load_point(i, w);
+      store_point(i, rotate_point(v), w);
     }
   }
 }
@@ -192,13 +207,21 @@ void main() {
   for (uint j = 0u; j < POINTS_PER_INVOCATION; ++j) {
     uint base = first + j * gl_WorkGroupSize.x;
     point_t v = point_t(0);
+    float w = 0.0;
     for (uint k = 0u; k < SUBGROUP_SIZE; ++k) {
-      if (base + k < pc.count) v = mix(v, load_point(base + k), point_mask_t(gl_SubgroupInvocationID == k));
+      if (base + k < pc.count) {
+        float wk;
+        point_t vk = load_point(base + k, wk);
+        bool mine = gl_SubgroupInvocationID == k;
+        v = mix(v, vk, point_mask_t(mine));
+        w = mine ? wk : w;
+      }
     }
     point_t r = rotate_point(v);
     for (uint k = 0u; k < SUBGROUP_SIZE; ++k) {
       point_t rk = subgroupShuffle(r, k);
-      if (base + k < pc.count) store_point(base + k, rk);
+      float wk = subgroupShuffle(w, k);
+      if (base + k < pc.count) store_point(base + k, rk, wk);
     }
   }
 }
