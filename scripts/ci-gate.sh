@@ -61,8 +61,7 @@ else
     # The archive has no history: keep git from finding this clone's around it.
     GIT_CEILING_DIRECTORIES=$PWD/$dir cmake -S "$base_src" -B "$base_src/build" -G Ninja \
       -DCMAKE_BUILD_TYPE=Release -DROTBENCH_GIT_COMMIT="${base_commit:0:12}" \
-      -DROTBENCH_DRIVERS="$PWD/.deps/drivers.json" \
-      -DROTBENCH_EXTRA_ICD="$PWD/.deps/mesa-25.0.7/icd.json" >/dev/null
+      -DROTBENCH_DRIVERS="$PWD/.deps/drivers.json" >/dev/null
     GIT_CEILING_DIRECTORIES=$PWD/$dir cmake --build "$base_src/build" --target rotbench >/dev/null
   fi
   base_bin=$(base_binary)

@@ -28,41 +28,45 @@ if(NOT ROTBENCH_SANITIZE)
   rotbench_driver_tests(rotbench_gpu_tests)
 endif()
 
+# COST: a test's rough seconds on the 2-core CI machine (release build; ASan takes 1.5-2.5x), so
+# that `ctest -j` on a clean clone, which has no timings of its own yet, starts the long tests
+# first instead of ending on them.
+
 # The real binaries on bad input: every row of docs/bad-input.md.
 add_test(NAME cli_bad_input
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_bad_input.py
                  $<TARGET_FILE:rotbench> ${CMAKE_SOURCE_DIR}/docs/bad-input.md)
-set_tests_properties(cli_bad_input PROPERTIES TIMEOUT 600 ENVIRONMENT "XDG_RUNTIME_DIR=/tmp")
+set_tests_properties(cli_bad_input PROPERTIES COST 25 TIMEOUT 600 ENVIRONMENT "XDG_RUNTIME_DIR=/tmp")
 
 # kill -9 during a run leaves an existing results file intact and its finished cases in the
 # journal, and --resume completes the run into the file an uninterrupted one would write.
 add_test(NAME cli_interrupt
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_interrupt.py $<TARGET_FILE:rotbench>)
-set_tests_properties(cli_interrupt PROPERTIES TIMEOUT 900 ENVIRONMENT "XDG_RUNTIME_DIR=/tmp")
+set_tests_properties(cli_interrupt PROPERTIES COST 70 TIMEOUT 900 ENVIRONMENT "XDG_RUNTIME_DIR=/tmp")
 
 # Output paths with spaces, through symlinks, on a disk that fills, in a read-only folder.
 add_test(NAME cli_disk
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_disk.py $<TARGET_FILE:rotbench>)
-set_tests_properties(cli_disk PROPERTIES TIMEOUT 600 SKIP_RETURN_CODE 77
+set_tests_properties(cli_disk PROPERTIES COST 25 TIMEOUT 600 SKIP_RETURN_CODE 77
                                          ENVIRONMENT "XDG_RUNTIME_DIR=/tmp")
 
 # `rotbench run --dump`: the dumped input, rotation, output and oracle agree with each other.
 add_test(NAME cli_dump
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_dump.py $<TARGET_FILE:rotbench>)
-set_tests_properties(cli_dump PROPERTIES TIMEOUT 600 ENVIRONMENT "XDG_RUNTIME_DIR=/tmp")
+set_tests_properties(cli_dump PROPERTIES COST 25 TIMEOUT 600 ENVIRONMENT "XDG_RUNTIME_DIR=/tmp")
 
 # The Python tools (bench/compare.py, bench/report.py).
 add_test(NAME python_tools
          COMMAND /usr/bin/python3 -m unittest discover -s ${CMAKE_CURRENT_SOURCE_DIR}/python -v
          WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
-set_tests_properties(python_tools PROPERTIES TIMEOUT 300)
+set_tests_properties(python_tools PROPERTIES COST 65 TIMEOUT 300)
 
 # `rotbench lecture --quick` and its report: the lecture's claims in the measured numbers.
 add_test(NAME cli_lecture
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_lecture.py $<TARGET_FILE:rotbench>)
-set_tests_properties(cli_lecture PROPERTIES TIMEOUT 600 ENVIRONMENT "XDG_RUNTIME_DIR=/tmp")
+set_tests_properties(cli_lecture PROPERTIES COST 60 TIMEOUT 600 ENVIRONMENT "XDG_RUNTIME_DIR=/tmp")
 
 # `rotbench run --count-instructions` under valgrind: counts that repeat and grow with the work.
 add_test(NAME cli_count
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_count.py $<TARGET_FILE:rotbench>)
-set_tests_properties(cli_count PROPERTIES TIMEOUT 600 ENVIRONMENT "XDG_RUNTIME_DIR=/tmp")
+set_tests_properties(cli_count PROPERTIES COST 30 TIMEOUT 600 ENVIRONMENT "XDG_RUNTIME_DIR=/tmp")

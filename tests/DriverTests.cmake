@@ -65,6 +65,10 @@ function(rotbench_driver_tests TARGET)
     foreach(filter IN LISTS filters)
       string(REGEX REPLACE "[^A-Za-z]+.*" "" suite "${filter}")
       add_test(NAME gpu_${slug}_${suite} COMMAND ${command} --gtest_filter=${filter})
+      # The whole per-kernel suite is the longest test of all (COST: tests/CMakeLists.txt).
+      if(suite STREQUAL "AllKernels")
+        set_tests_properties(gpu_${slug}_${suite} PROPERTIES COST 120)
+      endif()
       set_tests_properties(gpu_${slug}_${suite} PROPERTIES TIMEOUT 900 ENVIRONMENT
         "ROTBENCH_VALIDATION=1;XDG_RUNTIME_DIR=/tmp;VK_DRIVER_FILES=${ICD};ROTBENCH_DRIVER=${NAME}")
     endforeach()
