@@ -25,9 +25,12 @@ constexpr const char* kDumpDirVariable = "ROTBENCH_CALLGRIND_DIR";
 constexpr const char* kShaderCacheVariable = "MESA_SHADER_CACHE_DISABLE";
 
 // A fixed cache model, so that the estimate depends on the code and not on the cache sizes
-// valgrind would read from this machine's cpuid: 32 KiB 8-way L1s and a 32 MiB 16-way last
-// level, 64-byte lines.
-constexpr std::array kCacheModel{"--I1=32768,8,64", "--D1=32768,8,64", "--LL=33554432,16,64"};
+// valgrind would read from this machine's cpuid: 32 KiB 8-way L1s and an 8 MiB 16-way last
+// level, 64-byte lines. The last level is well below every working set at 2^20 points (16-32
+// MiB: each line streams in once) and far above those at 2^10. At 32 MiB it held the padded
+// copy's 32 MiB exactly, and its hits then depended on where the buffers landed: estimated
+// cycles 96.77-97.51 per point over six processes, where 8 MiB gives 110.31-110.32.
+constexpr std::array kCacheModel{"--I1=32768,8,64", "--D1=32768,8,64", "--LL=8388608,16,64"};
 
 // The events of one callgrind dump ("events:" names them, "totals:" sums them).
 std::map<std::string, double> read_totals(const std::filesystem::path& dump) {

@@ -125,8 +125,7 @@ point_t rotate_point(point_t v);
 #endif
 
 // In the padded 3D layout the w lane is copied through, so every byte of the output is written
-// and checked. It is read with the point, so that the vector build loads each vec4 once (two
-// loads of one binding are not merged: nothing tells the compiler that dst does not alias src).
+// and checked. It is read with the point, so that the vector build loads each vec4 once.
 point_t load_point(uint i, out float w) {
   uint a = i * POINT_STRIDE;
   w = 0.0;
