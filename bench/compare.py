@@ -5,7 +5,7 @@ Usage:
     compare.py BASELINE.json NEW.json [--counts BASE_COUNTS.json NEW_COUNTS.json]
                [--jit BASE_JIT.json NEW_JIT.json] [--threshold 0.05] [--alpha 0.05]
                [--raw-threshold 0.25] [--raw-alpha 0.02] [--count-threshold 0.01]
-               [--families gpu,cpu_simd,...] [--same-device]
+               [--families gpu,cpu_simd,...] [--same-device] [--checks counts,accuracy]
 
 The verdicts, each in its own column:
 
@@ -30,6 +30,10 @@ fraction    Each benchmark's bytes/s over its copy ceiling's (same family, layou
 accuracy    max_err_eps is deterministic: any increase, or a value above error_bound_eps, is
             ACCURACY. A benchmark that failed in NEW is ERROR.
 
+--checks judges only the verdicts named (default all four). With counts,accuracy the two
+positional files may be the --count-instructions files themselves, which hold each case's
+errors: a judgement that needs no timed process (scripts/measure-gate.sh --timed).
+
 Refused as bad input (one stderr line, exit 2): files the gate cannot judge, benchmarks present
 on one side only (named), count files without their counters or counted on another CPU or
 instruction set, and with --same-device two devices or drivers.
@@ -38,6 +42,7 @@ Exit status: 0 no regression, 1 at least one regression, 2 bad input.
 """
 from __future__ import annotations
 
+import argparse
 import json
 import math
 import os
@@ -155,6 +160,12 @@ def parse_args(argv):
         help="refuse files whose device or driver differ (two builds " "measured on one machine)",
     )
     parser.add_argument(
+        "--checks",
+        type=parse_checks,
+        default=COLUMNS,
+        help="comma-separated verdicts to judge (default: " + ",".join(COLUMNS) + ")",
+    )
+    parser.add_argument(
         "--json",
         metavar="OUT.json",
         help="also write every row's verdicts here (scripts/measure-gate.sh)",
@@ -167,6 +178,16 @@ def parse_args(argv):
         if not 0 < getattr(args, name) <= 1:
             parser.error(f"--{name.replace('_', '-')} must be in (0, 1]")
     return args
+
+
+def parse_checks(text: str) -> tuple:
+    names = tuple(name for name in text.split(",") if name)
+    unknown = [name for name in names if name not in COLUMNS]
+    if unknown or not names:
+        raise argparse.ArgumentTypeError(
+            f"unknown verdict '{','.join(unknown)}' (one of {', '.join(COLUMNS)})"
+        )
+    return names
 
 
 # --------------------------------------------------------------------------- statistics
@@ -302,18 +323,23 @@ def accuracy_check(base: rj.Benchmark, new: rj.Benchmark) -> Check:
 def compare_benchmark(name: str, base_run: rj.Run, new_run: rj.Run, files: CountFiles, args) -> Row:
     base, new = base_run.benchmarks[name], new_run.benchmarks[name]
     row = Row(name)
-    row.checks["counts"] = counts_check(rj.case_name(name), files, args.count_threshold)
-    row.checks["throughput"] = throughput_check(rates(base), rates(new), args)
-    if base.is_ceiling:
-        row.checks["fraction"] = Check("-", "the ceiling itself")
-    else:
-        row.checks["fraction"] = judge(
-            rj.fraction_of_ceiling(base, base_run.ceiling_of(base)),
-            rj.fraction_of_ceiling(new, new_run.ceiling_of(new)),
-            args.threshold,
-            args.alpha,
+    if "counts" in args.checks:
+        row.checks["counts"] = counts_check(rj.case_name(name), files, args.count_threshold)
+    if "throughput" in args.checks:
+        row.checks["throughput"] = throughput_check(rates(base), rates(new), args)
+    if "fraction" in args.checks:
+        row.checks["fraction"] = (
+            Check("-", "the ceiling itself")
+            if base.is_ceiling
+            else judge(
+                rj.fraction_of_ceiling(base, base_run.ceiling_of(base)),
+                rj.fraction_of_ceiling(new, new_run.ceiling_of(new)),
+                args.threshold,
+                args.alpha,
+            )
         )
-    row.checks["accuracy"] = accuracy_check(base, new)
+    if "accuracy" in args.checks:
+        row.checks["accuracy"] = accuracy_check(base, new)
     return row
 
 
@@ -359,7 +385,7 @@ def build_rows(base_run: rj.Run, new_run: rj.Run, files: CountFiles, args) -> li
         else:
             rows.append(compare_benchmark(name, base_run, new_run, files, args))
             judged.append(name)
-    if len(judged) > 1:
+    if len(judged) > 1 and "throughput" in args.checks:
         rows.append(suite_row(base_run, new_run, judged, args))
     return rows
 
@@ -550,14 +576,14 @@ def notes(base_run: rj.Run, new_run: rj.Run, args) -> list:
         ),
     ):
         weak = sorted(s for s in sizes if min_attainable_p(*s) >= alpha)
-        if weak:
+        if weak and label in args.checks:
             n_base, n_new = weak[0]
             out.append(
                 f"note: with {n_base} baseline and {n_new} new samples the "
                 f"{label} test cannot reach p < {alpha:g}, so no benchmark can be "
                 f"SLOWER on it; use {repetitions_needed(alpha)} or more"
             )
-    if not args.counts and not args.jit:
+    if not args.counts and not args.jit and "counts" in args.checks:
         out.append("note: no count files (--counts, --jit): the counts verdict is not made")
     return out
 
@@ -595,6 +621,7 @@ def main(argv) -> int:
     if args.json:
         doc = {
             "summary": summary(rows),
+            "checks": list(args.checks),
             "rows": [
                 {
                     "name": row.name,

@@ -54,8 +54,15 @@ def load(folder: str):
     return configs, trials
 
 
+def judged(doc: dict) -> tuple:
+    """The verdicts a trial made: all four, or counts and accuracy alone in a trial of counts
+    (measure-gate.sh --timed)."""
+    return tuple(doc.get("checks", VERDICTS))
+
+
 def tally(config: dict, docs: list) -> dict:
-    """Per trial: failed, caught (an affected row regressed), by which verdicts, false alarms."""
+    """Per trial: failed, caught (an affected row regressed), by which verdicts, false alarms;
+    and per verdict the trials that made it."""
     out = {
         "trials": len(docs),
         "failed": 0,
@@ -63,6 +70,7 @@ def tally(config: dict, docs: list) -> dict:
         "false_alarms": 0,
         "false_rows": set(),
         **{v: 0 for v in VERDICTS},
+        **{"made " + v: sum(v in judged(doc) for doc in docs) for v in VERDICTS},
     }
     for doc in docs:
         flagged = [row for row in doc["rows"] if row["regressions"]]
@@ -104,7 +112,7 @@ def render(configs: dict, trials: dict) -> str:
     for config in configs["configs"]:
         t = tally(config, trials[config["name"]])
         caught = "-" if config["affected"] == "-" else f"{t['caught']}/{t['trials']}"
-        by = ["-" if config["affected"] == "-" else str(t[v]) for v in VERDICTS]
+        by = ["-" if config["affected"] == "-" else f"{t[v]}/{t['made ' + v]}" for v in VERDICTS]
         lines.append(
             f"| {config['name']} | `{config['flags'] or '-'}` | {t['trials']} | "
             f"{t['failed']}/{t['trials']} | {caught} | "
@@ -119,10 +127,14 @@ def render(configs: dict, trials: dict) -> str:
         "",
         "Each trial is one round of the gate's measurements (`scripts/gate-lib.sh`) of this tree "
         "against itself: a count of each side and four timed processes of each, alternating, "
-        "judged by `bench/compare.py` at the gate's thresholds. A trial catches an injection "
+        "judged by `bench/compare.py` at the gate's thresholds. A trial of counts "
+        "(`measure-gate.sh --timed`) has no timed processes of its new side and is judged on the "
+        "counts and accuracy alone; the gate fails whenever either does, so its `gate failed` "
+        "is what the gate would say or fewer. A trial catches an injection "
         "when the gate fails on a case the injection affects (every case for the shared-path "
         "and host-side ones); `by ...` counts the trials in which that verdict flagged an "
-        "affected case. The rounds' new sides share their baseline's timed processes, which ran "
+        "affected case, of the trials that made that verdict. The rounds' new sides share "
+        "their baseline's timed processes, which ran "
         "up to nine processes apart, where the gate's run next to each other: the timed "
         "verdicts see more drift here than in the gate.",
         "",

@@ -60,8 +60,22 @@ gate_compare() {
     /usr/bin/python3 bench/merge_runs.py $(seq -f "$GATE_DIR/$side-%g.json" 1 "$rounds") \
       --out "$GATE_DIR/$side.json" >/dev/null
   done
-  /usr/bin/python3 bench/compare.py --threshold 0.10 --alpha 0.01 --families gpu --same-device \
-    --counts "$GATE_DIR/$base-counts.json" "$GATE_DIR/$new-counts.json" \
-    --jit "$GATE_DIR/$base-jit.json" "$GATE_DIR/$new-jit.json" "$@" \
+  gate_judge "$base" "$new" --threshold 0.10 --alpha 0.01 "$@" \
     "$GATE_DIR/$base.json" "$GATE_DIR/$new.json"
+}
+
+# gate_compare_counts BASE NEW [compare.py flags]: the two sides judged on their counts and
+# accuracy alone: the count files hold each case's errors, so no timed process is needed.
+gate_compare_counts() {
+  gate_judge "$1" "$2" --checks counts,accuracy "${@:3}" \
+    "$GATE_DIR/$1-counts.json" "$GATE_DIR/$2-counts.json"
+}
+
+# gate_judge BASE NEW [compare.py arguments]: bench/compare.py with both sides' count files.
+gate_judge() {
+  local base=$1 new=$2
+  shift 2
+  /usr/bin/python3 bench/compare.py --families gpu --same-device \
+    --counts "$GATE_DIR/$base-counts.json" "$GATE_DIR/$new-counts.json" \
+    --jit "$GATE_DIR/$base-jit.json" "$GATE_DIR/$new-jit.json" "$@"
 }

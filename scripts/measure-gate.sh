@@ -9,15 +9,52 @@
 # in parts; bench/gate_matrix.py then tabulates every round there: how often each injection was
 # caught, by which verdict, and what else was flagged. About 18 minutes a round on this 2-core
 # machine.
+#
+# Usage: measure-gate.sh [ROUNDS] [--timed NAME,...]
+# --timed names the new sides that are also timed (default: all). The others are judged on their
+# counts and accuracy alone (compare.py --checks counts,accuracy), which fail the gate whatever
+# the timed verdicts say: a round of counts for every side and timed processes for the baseline
+# and the unchanged side alone takes about 10 minutes.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 export XDG_RUNTIME_DIR=${XDG_RUNTIME_DIR:-/tmp}
 source scripts/gate-lib.sh
-rounds=${1:-10}
+command="bash scripts/measure-gate.sh${*:+ $*}"
+rounds=10 timed=all
+while [ $# -gt 0 ]; do
+  case $1 in
+    --timed) timed=${2:?measure-gate: --timed needs a list of new sides}; shift 2 ;;
+    *) rounds=$1; shift ;;
+  esac
+done
 if ! [[ $rounds =~ ^[0-9]+$ ]] || [ "$rounds" -lt 1 ]; then
   echo "measure-gate: ROUNDS must be a positive integer, not '$rounds'" >&2
   exit 2
 fi
+# name|the kernel its injection affects (* every kernel, - none)|the new side's flags
+configs=(
+  "unchanged|-|"
+  "kernel-2pct|quat_fast|--slow-kernel quat_fast --slow-extra-work 0.02"
+  "kernel-5pct|quat_fast|--slow-kernel quat_fast --slow-extra-work 0.05"
+  "kernel-10pct|quat_fast|--slow-kernel quat_fast --slow-extra-work 0.10"
+  "kernel-2x|quat_fast|--slow-kernel quat_fast --slow-extra-work 1.0"
+  "frame-10pct|*|--slow-frame-every 10"
+  "worse-variant|*|--workgroup-size 64 --points-per-invocation 1"
+  "host-submit|*|--slow-submits 1"
+  "accuracy|quat_fast|--inexact-kernel quat_fast"
+)
+names=() affected=() flags=() is_timed=()
+for c in "${configs[@]}"; do
+  IFS='|' read -r name kernel args <<<"$c"
+  names+=("$name") affected+=("$kernel") flags+=("$args")
+  if [ "$timed" = all ] || [[ ",$timed," == *",$name,"* ]]; then is_timed+=(1); else is_timed+=(0); fi
+done
+for name in ${timed//,/ }; do
+  if [ "$name" != all ] && [[ " ${names[*]} " != *" $name "* ]]; then
+    echo "measure-gate: --timed names '$name', which is not a new side (${names[*]})" >&2
+    exit 2
+  fi
+done
 matrix=${MATRIX_DIR:-build/matrix}
 mkdir -p "$matrix"
 bin=$matrix/rotbench
@@ -49,25 +86,8 @@ PY
 fi
 gate_suite_of "$("$bin" kernels --names points)"
 
-# name|the kernel its injection affects (* every kernel, - none)|the new side's flags
-configs=(
-  "unchanged|-|"
-  "kernel-2pct|quat_fast|--slow-kernel quat_fast --slow-extra-work 0.02"
-  "kernel-5pct|quat_fast|--slow-kernel quat_fast --slow-extra-work 0.05"
-  "kernel-10pct|quat_fast|--slow-kernel quat_fast --slow-extra-work 0.10"
-  "kernel-2x|quat_fast|--slow-kernel quat_fast --slow-extra-work 1.0"
-  "frame-10pct|*|--slow-frame-every 10"
-  "worse-variant|*|--workgroup-size 64 --points-per-invocation 1"
-  "host-submit|*|--slow-submits 1"
-  "accuracy|quat_fast|--inexact-kernel quat_fast"
-)
-names=() affected=() flags=()
-for c in "${configs[@]}"; do
-  IFS='|' read -r name kernel args <<<"$c"
-  names+=("$name") affected+=("$kernel") flags+=("$args")
-done
 {
-  echo '{"command": "bash scripts/measure-gate.sh", "commit": "'"$commit"'", "configs": ['
+  echo '{"command": "'"$command"'", "commit": "'"$commit"'", "configs": ['
   for k in "${!names[@]}"; do
     [ "$k" -gt 0 ] && echo ","
     printf '{"name": "%s", "affected": "%s", "flags": "%s"}' "${names[$k]}" "${affected[$k]}" "${flags[$k]}"
@@ -97,13 +117,22 @@ for r in $(seq "$first" $((first + rounds - 1))); do
     if [ $((j + 1)) -lt "$count" ]; then side count $((j + 1)) & pids+=($!); fi
     for pid in "${pids[@]}"; do wait "$pid"; done
   done
-  for i in 1 2 3 4; do
-    order=($(seq 0 $((count - 1))))
-    [ $((i % 2)) = 0 ] && order=($(seq $((count - 1)) -1 0))
-    for j in "${order[@]}"; do side time "$j" "$i"; done
-  done
-  for name in "${names[@]}"; do
-    gate_compare base "$name" 4 --json "$GATE_DIR/verdicts-$name.json" >/dev/null || true
+  times=(0)  # the baseline and the timed new sides, as indices into sides
+  for k in "${!names[@]}"; do [ "${is_timed[$k]}" = 1 ] && times+=($((k + 1))); done
+  if [ "${#times[@]}" -gt 1 ]; then
+    for i in 1 2 3 4; do
+      order=("${times[@]}")
+      [ $((i % 2)) = 0 ] && order=($(printf '%s\n' "${times[@]}" | tac))
+      for j in "${order[@]}"; do side time "$j" "$i"; done
+    done
+  fi
+  for k in "${!names[@]}"; do
+    verdicts=$GATE_DIR/verdicts-${names[$k]}.json
+    if [ "${is_timed[$k]}" = 1 ]; then
+      gate_compare base "${names[$k]}" 4 --json "$verdicts" >/dev/null || true
+    else
+      gate_compare_counts base "${names[$k]}" --json "$verdicts" >/dev/null || true
+    fi
   done
   echo "$commit" > "$GATE_DIR/commit"
   mv "$GATE_DIR" "$matrix/r$r"

@@ -362,6 +362,46 @@ class Counts(CompareCase):
         self.assertIn("gpu/complex/padded/1048576", result.stderr)
 
 
+class CountsAlone(CompareCase):
+    """--checks counts,accuracy judges two count files by themselves (the matrix's trials of
+    counts): their timings, valgrind's, are never judged."""
+
+    def gate(self, specs, base_more=None, new_more=None, *extra):
+        base = fx.write(self.path("base-counts.json"), fx.counts(specs, more=base_more))
+        new = fx.write(self.path("new-counts.json"), fx.counts(specs, more=new_more))
+        return fx.run_script(
+            "compare.py", base, new, "--counts", base, new, "--checks", "counts,accuracy", *extra
+        )
+
+    def test_more_instructions_fail_and_time_is_not_judged(self):
+        specs = fx.suite(layouts=("padded", "soa"))
+        result = self.gate(specs, None, {"quat_fast": 1.05})
+        names = {run_name("gpu", "quat_fast", layout) for layout in ("padded", "soa")}
+        rows = self.assert_gate(result, 1, more=names)
+        self.assertNotIn(SUITE, rows)
+        for row in rows.values():
+            self.assertEqual((row["throughput"], row["fraction"]), ("-", "-"), row)
+
+    def test_an_accuracy_regression_in_the_count_files_fails(self):
+        specs = fx.suite(layouts=("soa",))
+        target = next(s for s in specs if s.kernel == "mat3")
+        base = fx.write(self.path("base-counts.json"), fx.counts(specs))
+        new = fx.write(
+            self.path("new-counts.json"),
+            fx.counts(fx.modify(specs, "mat3", max_err=target.bound * 2)),
+        )
+        result = fx.run_script(
+            "compare.py", base, new, "--counts", base, new, "--checks", "counts,accuracy"
+        )
+        self.assert_gate(result, 1, accuracy={run_name("gpu", "mat3")})
+
+    def test_an_unknown_verdict_is_bad_input(self):
+        result = self.gate(fx.suite(layouts=("soa",)), None, None, "--checks", "counts,speed")
+        self.assertEqual(result.returncode, 2, result.stdout + result.stderr)
+        self.assertEqual(len(result.stderr.strip().splitlines()), 1, result.stderr)
+        self.assertIn("unknown verdict 'speed'", result.stderr)
+
+
 class Accuracy(CompareCase):
     def test_any_increase_of_max_err_is_accuracy(self):
         specs = fx.suite()
