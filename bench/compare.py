@@ -24,9 +24,12 @@ throughput  Raw points per second, the copy ceilings included, by the device's c
             judged by its repetitions. A row "all cases" judges the geometric mean over every
             benchmark per process: what a change that slows every kernel alike moves.
 fraction    Each benchmark's bytes/s over its copy ceiling's (same family, layout, points, and
-            repetition) in the same process, which cancels drift between processes but also
-            every slowdown the copy shares. SLOWER when the median fraction drops by more than
-            --threshold with a one-sided U p < --alpha over the repetitions.
+            repetition) in the same process, which cancels drift that moves a whole process
+            alike but also every slowdown the copy shares. SLOWER when the median fraction
+            drops by more than --threshold with a one-sided U p < --alpha, over the process
+            medians where the file holds several processes (repetitions of one process share
+            its state: a kernel's fraction moved by 12% between processes of one binary, every
+            repetition of each alike), else over the repetitions.
 accuracy    max_err_eps is deterministic: any increase, or a value above error_bound_eps, is
             ACCURACY. A benchmark that failed in NEW is ERROR.
 
@@ -258,6 +261,17 @@ def rates(bench: rj.Benchmark) -> dict:
     return out
 
 
+def fraction_samples(bench: rj.Benchmark, ceiling: rj.Benchmark) -> np.ndarray:
+    """Each repetition's fraction of its ceiling, as per-process medians where the file holds
+    several processes (the repetitions in the order rj.fraction_of_ceiling gives them)."""
+    fractions = rj.fraction_of_ceiling(bench, ceiling)
+    process = np.array([bench.reps[i].get("process_index", 0.0) for i in sorted(bench.reps)])
+    processes = sorted(set(process.tolist()))
+    if len(processes) < 2:
+        return fractions
+    return np.array([np.median(fractions[process == p]) for p in processes], dtype=float)
+
+
 def throughput_check(base: dict, new: dict, args) -> Check:
     """The device's and the host's rates, each judged; SLOWER when either is."""
     checks = {
@@ -332,8 +346,8 @@ def compare_benchmark(name: str, base_run: rj.Run, new_run: rj.Run, files: Count
             Check("-", "the ceiling itself")
             if base.is_ceiling
             else judge(
-                rj.fraction_of_ceiling(base, base_run.ceiling_of(base)),
-                rj.fraction_of_ceiling(new, new_run.ceiling_of(new)),
+                fraction_samples(base, base_run.ceiling_of(base)),
+                fraction_samples(new, new_run.ceiling_of(new)),
                 args.threshold,
                 args.alpha,
             )
@@ -536,9 +550,9 @@ def legend(args) -> str:
             "to fence (e2e), median over processes (or repetitions) base->new, change, one-sided "
             f"U p, samples: SLOWER = a drop of either above {args.raw_threshold:.0%} with p < "
             f"{args.raw_alpha:g} (regression).",
-            "        fraction = bytes/s over the copy ceiling in the same repetition, medians "
-            f"base, new: SLOWER = a drop above {args.threshold:.1%} with p < {args.alpha:g} "
-            "(regression).",
+            "        fraction = bytes/s over the copy ceiling in the same repetition, median "
+            "over processes (or repetitions) base->new, change, one-sided U p, samples: "
+            f"SLOWER = a drop above {args.threshold:.1%} with p < {args.alpha:g} (regression).",
             "        accuracy = max_err_eps old->new/bound: ACCURACY = any increase or above the "
             "bound (regression); ERROR = the benchmark failed in NEW. faster and noisy (a change "
             "beyond the threshold but not significant) never fail.",
@@ -560,7 +574,7 @@ def notes(base_run: rj.Run, new_run: rj.Run, args) -> list:
         (
             "fraction",
             {
-                (b.samples("bytes_per_second").size, n.samples("bytes_per_second").size)
+                (samples_of(b, "bytes_per_second").size, samples_of(n, "bytes_per_second").size)
                 for b, n in benches
                 if not b.is_ceiling
             },

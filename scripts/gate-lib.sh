@@ -60,7 +60,7 @@ gate_compare() {
     /usr/bin/python3 bench/merge_runs.py $(seq -f "$GATE_DIR/$side-%g.json" 1 "$rounds") \
       --out "$GATE_DIR/$side.json" >/dev/null
   done
-  gate_judge "$base" "$new" --threshold 0.10 --alpha 0.01 "$@" \
+  gate_judge "$base" "$new" --threshold 0.20 --alpha 0.02 "$@" \
     "$GATE_DIR/$base.json" "$GATE_DIR/$new.json"
 }
 

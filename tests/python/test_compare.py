@@ -155,6 +155,30 @@ class UniformSlowdowns(CompareCase):
         names = set(table(self.compare(base, base).stdout)) - {SUITE}
         self.assert_gate(self.compare(base, new), 1, raw=names | {SUITE})
 
+    def test_a_fraction_that_moves_with_its_process_is_judged_per_process(self):
+        # One kernel 12% below its copy in every repetition of every new process, as a kernel's
+        # fraction moved between processes of one binary in the gate's matrix: pooled, the 40
+        # repetitions a side give p < 0.001; the gate judges the four process medians, which
+        # separate completely (p = 0.014) but stay within its 20% threshold.
+        specs = fx.suite(families=("gpu",), layouts=("padded",))
+        base, _ = fx.build(specs, reps=40, processes=4, drift=0.15, seed=1)
+        new, _ = fx.build(specs, reps=40, processes=4, drift=0.15, seed=2, slow={"quat_fast": 0.88})
+        name = run_name("gpu", "quat_fast", "padded")
+        rows = self.assert_gate(
+            self.compare(base, new, "--threshold", "0.20", "--alpha", "0.02"), 0
+        )
+        self.assertIn("n=4/4", rows[name]["fraction text"])
+        self.assertLess(change_of(rows[name]["fraction text"]), -8.0)
+        twice, _ = fx.build(
+            specs, reps=40, processes=4, drift=0.15, seed=2, slow={"quat_fast": 0.5}
+        )
+        self.assert_gate(
+            self.compare(base, twice, "--threshold", "0.20", "--alpha", "0.02"),
+            1,
+            slower={name},
+            raw={name},
+        )
+
     def test_ten_percent_uniform_is_below_the_raw_threshold(self):
         # What the timed verdicts cannot tell from drift; the counts verdict sees it (Counts).
         specs = fx.suite(families=("gpu",))
