@@ -38,13 +38,19 @@ def load(folder: str):
     configs = rj.read_json(os.path.join(folder, "configs.json"))
     if not isinstance(configs, dict) or not isinstance(configs.get("configs"), list):
         raise rj.BadInput(folder, "configs.json has no 'configs' list")
-    trials = {}
+    trials, rounds, count_rounds = {}, set(), set()
     for path in sorted(glob.glob(os.path.join(folder, "r*-*.json"))):
         match = re.match(r"^r(\d+)-(.+)\.json$", os.path.basename(path))
         doc = rj.read_json(path)
         if not match or not isinstance(doc, dict) or not isinstance(doc.get("rows"), list):
             raise rj.BadInput(path, "not a compare.py --json file of a round")
+        doc["round"] = f"r{match.group(1)}"
         trials.setdefault(match.group(2), []).append(doc)
+        if "throughput" not in judged(doc):
+            count_rounds.add(int(match.group(1)))
+        rounds.add(int(match.group(1)))
+    configs["count_rounds"] = sorted(count_rounds)
+    configs["timed_rounds"] = sorted(rounds - count_rounds)
     rounds_file = os.path.join(folder, "rounds.json")
     if os.path.exists(rounds_file):
         configs["rounds"] = rj.read_json(rounds_file)
@@ -91,15 +97,76 @@ def tally(config: dict, docs: list) -> dict:
 
 
 def count_spread(docs: list) -> dict:
-    """The largest relative change of each exact count between two sides that ran the same code."""
-    spread = {label: 0.0 for label in COUNTS}
+    """The largest relative change of each exact count between two sides that ran the same code,
+    by the points of the case: {points: {label: change}}."""
+    spread = {}
     for doc in docs:
         for row in doc["rows"]:
             counts = row["checks"].get("counts", {})
+            parts = row["name"].split("/")
+            points = int(parts[3]) if len(parts) > 3 and parts[3].isdigit() else 0
             for label in COUNTS:
                 if label in counts:
-                    spread[label] = max(spread[label], abs(counts[label]))
-    return spread
+                    at = spread.setdefault(points, {name: 0.0 for name in COUNTS})
+                    at[label] = max(at[label], abs(counts[label]))
+    return dict(sorted(spread.items()))
+
+
+def points_text(points: int) -> str:
+    """2^k for a power of two, else the number."""
+    k = points.bit_length() - 1
+    return f"2^{k}" if points > 0 and points == 1 << k else str(points)
+
+
+def rounds_by_kind(configs: dict) -> list:
+    """Which rounds timed every side and which timed the unchanged side alone."""
+    kinds = [
+        ("timed_rounds", "timed every side (`bash scripts/measure-gate.sh N`)"),
+        (
+            "count_rounds",
+            "timed the unchanged side alone (`bash scripts/measure-gate.sh N --timed unchanged`)",
+        ),
+    ]
+    lines = [
+        f"- {', '.join(f'r{r}' for r in configs[key])}: {text};"
+        for key, text in kinds
+        if configs.get(key)
+    ]
+    if len(lines) < 2:
+        return []
+    lines[-1] = lines[-1][:-1] + "."
+    return ["Rounds of two kinds:", "", *lines, ""]
+
+
+def spread_lines(unchanged: list, rounds: dict) -> list:
+    """The count spread over every unchanged trial and, where the rounds measured several
+    commits, over those of the commit measured last."""
+    groups = [(f"the {len(unchanged)} unchanged trials", unchanged)]
+    last = rounds.get(max(rounds, key=lambda r: int(r[1:]))) if rounds else None
+    latest = [doc for doc in unchanged if rounds.get(doc["round"]) == last]
+    if last and 0 < len(latest) < len(unchanged):
+        groups.append(
+            (f"the {len(latest)} unchanged trials of the commit measured last (`{last}`)", latest)
+        )
+    lines = []
+    for what, docs in groups:
+        spread = count_spread(docs)
+        if not spread:
+            continue
+        lines += [
+            "Largest change of an exact count between two sides running the same code, over "
+            f"every case of {what} (the gate fails above 1%):",
+            "",
+            *(
+                f"- at {points_text(points)} points: "
+                + ", ".join(f"{label} {value * 100:.3f}%" for label, value in by.items())
+                + ";"
+                for points, by in spread.items()
+            ),
+            "",
+        ]
+        lines[-2] = lines[-2][:-1] + "."
+    return lines
 
 
 def render(configs: dict, trials: dict) -> str:
@@ -121,7 +188,6 @@ def render(configs: dict, trials: dict) -> str:
         )
         if t["false_rows"]:
             notes.append(f"- {config['name']}: " + "; ".join(sorted(t["false_rows"])))
-    spread = count_spread(trials["unchanged"]) if "unchanged" in trials else None
     text = [
         "# What the CI gate catches",
         "",
@@ -144,6 +210,7 @@ def render(configs: dict, trials: dict) -> str:
         configs.get("command", "bash scripts/measure-gate.sh"),
         "```",
         "",
+        *rounds_by_kind(configs),
         *lines,
         "",
     ]
@@ -157,14 +224,8 @@ def render(configs: dict, trials: dict) -> str:
             + ".",
             "",
         ]
-    if spread is not None:
-        text += [
-            "Largest change of an exact count between two sides running the same code, over "
-            f"every case of the {len(trials['unchanged'])} unchanged trials: "
-            + ", ".join(f"{label} {value * 100:.3f}%" for label, value in spread.items())
-            + " (the gate fails above 1%).",
-            "",
-        ]
+    if "unchanged" in trials:
+        text += spread_lines(trials["unchanged"], rounds or {})
     if notes:
         text += ["Cases flagged that the injection did not touch:", "", *notes, ""]
     return "\n".join(text)

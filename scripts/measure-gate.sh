@@ -14,7 +14,9 @@
 # --timed names the new sides that are also timed (default: all). The others are judged on their
 # counts and accuracy alone (compare.py --checks counts,accuracy), which fail the gate whatever
 # the timed verdicts say: a round of counts for every side and timed processes for the baseline
-# and the unchanged side alone takes about 10 minutes.
+# and the unchanged side alone takes about 11 minutes. ROUNDS 0 measures nothing and judges
+# every round in MATRIX_DIR again from the runs it kept, with this tree's bench/compare.py and
+# the gate's thresholds (gate-lib.sh).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 export XDG_RUNTIME_DIR=${XDG_RUNTIME_DIR:-/tmp}
@@ -27,8 +29,8 @@ while [ $# -gt 0 ]; do
     *) rounds=$1; shift ;;
   esac
 done
-if ! [[ $rounds =~ ^[0-9]+$ ]] || [ "$rounds" -lt 1 ]; then
-  echo "measure-gate: ROUNDS must be a positive integer, not '$rounds'" >&2
+if ! [[ $rounds =~ ^[0-9]+$ ]]; then
+  echo "measure-gate: ROUNDS must be a whole number, not '$rounds'" >&2
   exit 2
 fi
 # name|the kernel its injection affects (* every kernel, - none)|the new side's flags
@@ -58,11 +60,15 @@ done
 matrix=${MATRIX_DIR:-build/matrix}
 mkdir -p "$matrix"
 bin=$matrix/rotbench
-commit=$(build/release/rotbench run --kernels copy --points 64 --no-cpu --repetitions 1 \
+if [ "$rounds" = 0 ] && [ ! -x "$bin" ]; then
+  echo "measure-gate: $matrix holds no rounds to judge again" >&2
+  exit 2
+fi
+[ "$rounds" = 0 ] || commit=$(build/release/rotbench run --kernels copy --points 64 --no-cpu --repetitions 1 \
   --benchmark_min_time=0.001 --json "$matrix/probe.json" >/dev/null 2>&1 &&
   /usr/bin/python3 -c 'import json,sys; print(json.load(open(sys.argv[1]))["context"]["rotbench_git_commit"])' \
   "$matrix/probe.json")
-if [ -x "$bin" ] && [ "$(cat "$matrix/commit")" != "$commit" ]; then
+if [ "$rounds" != 0 ] && [ -x "$bin" ] && [ "$(cat "$matrix/commit")" != "$commit" ]; then
   echo "measure-gate: $matrix holds rounds of $(cat "$matrix/commit"), not of this build ($commit): remove it to start over" >&2
   exit 2
 fi
@@ -86,14 +92,17 @@ PY
 fi
 gate_suite_of "$("$bin" kernels --names points)"
 
-{
-  echo '{"command": "'"$command"'", "commit": "'"$commit"'", "configs": ['
-  for k in "${!names[@]}"; do
-    [ "$k" -gt 0 ] && echo ","
-    printf '{"name": "%s", "affected": "%s", "flags": "%s"}' "${names[$k]}" "${affected[$k]}" "${flags[$k]}"
-  done
-  echo ']}'
-} > "$matrix/configs.json"
+# The command of the last measuring run: judging again keeps it.
+if [ "$rounds" != 0 ]; then
+  {
+    echo '{"command": "'"$command"'", "commit": "'"$commit"'", "configs": ['
+    for k in "${!names[@]}"; do
+      [ "$k" -gt 0 ] && echo ","
+      printf '{"name": "%s", "affected": "%s", "flags": "%s"}' "${names[$k]}" "${affected[$k]}" "${flags[$k]}"
+    done
+    echo ']}'
+  } > "$matrix/configs.json"
+fi
 
 side() {  # index into sides: count or time that side
   local what=$1 j=$2
@@ -106,6 +115,25 @@ side() {  # index into sides: count or time that side
   fi
 }
 
+# judge_round DIR: every new side of a round against its baseline, from the files it kept: a
+# side with timed processes on all four verdicts, one with counts alone on counts and accuracy.
+judge_round() {
+  export GATE_DIR=$1
+  local name
+  for name in "${names[@]}"; do
+    if [ -f "$GATE_DIR/$name-1.json" ]; then
+      gate_compare base "$name" 4 --json "$GATE_DIR/verdicts-$name.json" >/dev/null || true
+    else
+      gate_compare_counts base "$name" --json "$GATE_DIR/verdicts-$name.json" >/dev/null || true
+    fi
+  done
+}
+
+if [ "$rounds" = 0 ]; then
+  for d in $(find "$matrix" -maxdepth 1 -type d -regex '.*/r[0-9]+' | sort -V); do
+    [ -f "$d/base-counts.json" ] && judge_round "$d"  # imported rounds keep their verdicts only
+  done
+fi
 first=$(($(find "$matrix" -maxdepth 1 -type d -regex '.*/r[0-9]+' | wc -l) + 1))
 for r in $(seq "$first" $((first + rounds - 1))); do
   echo "measure-gate: round $r ($((r - first + 1)) of $rounds)" >&2
@@ -126,14 +154,7 @@ for r in $(seq "$first" $((first + rounds - 1))); do
       for j in "${order[@]}"; do side time "$j" "$i"; done
     done
   fi
-  for k in "${!names[@]}"; do
-    verdicts=$GATE_DIR/verdicts-${names[$k]}.json
-    if [ "${is_timed[$k]}" = 1 ]; then
-      gate_compare base "${names[$k]}" 4 --json "$verdicts" >/dev/null || true
-    else
-      gate_compare_counts base "${names[$k]}" --json "$verdicts" >/dev/null || true
-    fi
-  done
+  judge_round "$GATE_DIR"
   echo "$commit" > "$GATE_DIR/commit"
   mv "$GATE_DIR" "$matrix/r$r"
 done

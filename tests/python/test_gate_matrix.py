@@ -82,8 +82,11 @@ class GateMatrix(unittest.TestCase):
         self.assertEqual(
             table_row(text, "unchanged")[2:], ["2", "0/2", "-", "-", "-", "-", "-", "0"]
         )
-        self.assertIn("instr 0.400%", text)  # the largest count change between unchanged sides
+        # The largest count change between unchanged sides, by the points of the case.
+        self.assertIn("- at 2^20 points: instr 0.400%, cycles 0.000%, jit 0.000%.", text)
         self.assertIn("kernel-5pct: gpu/mat3/soa/1048576 (throughput SLOWER)", text)
+        self.assertIn("- r1: timed every side", text)
+        self.assertIn("- r2: timed the unchanged side alone", text)
 
     def test_a_config_without_trials_is_bad_input(self):
         self.write("configs.json", CONFIGS)
