@@ -3,7 +3,7 @@
 
 Usage:
     jit_profile.py --build NAME DISASSEMBLY SAMPLES RUN.json [--build ...] --out MESA22-JIT.md
-                   [--command "..."]
+                   [--command "..."] [--subject "a running soa copy"] [--points-per-lane 1]
 
 DISASSEMBLY is `objdump -D -b binary -m i386:x86-64 --adjust-vma=...` of the executable pages
 the JIT code lives in, SAMPLES the sampled instruction pointers (`perf script -F ip`), one per
@@ -23,6 +23,7 @@ import re
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import codegen  # noqa: E402
 import report  # noqa: E402
 import rotbench_json as rj  # noqa: E402
 
@@ -113,7 +114,9 @@ def profile(dis_path: str, samples_path: str) -> dict:
     run = len(kernel) + sum(
         (LANES - 1) * sum(1 for a, _, _ in kernel if start <= a <= end) for start, end in loops
     )
+    classes = codegen.count([(mnemonic, operands) for _, mnemonic, operands in kernel])
     return {
+        "classes": classes,
         "instructions": len(kernel),
         "run": run,
         "share": in_kernel / total,
@@ -127,16 +130,21 @@ def profile(dis_path: str, samples_path: str) -> dict:
 def device_rate(path: str) -> float:
     """Gpoint/s of the run's one device benchmark (median over repetitions)."""
     benches = [b for b in rj.load_run(path).benchmarks.values() if b.family == "gpu"]
+    if len(benches) > 1:  # a rotation's run holds its copy ceiling too
+        benches = [b for b in benches if not b.is_ceiling]
     if len(benches) != 1:
         raise rj.BadInput(path, f"expected one device benchmark, found {len(benches)}")
     return benches[0].median("points_per_second") * 1e-9
 
 
-def render(builds: list, command: str) -> str:
+def render(builds: list, command: str, subject: str, points_per_lane: int) -> str:
     header = [
         "build",
         "Gpoint/s",
         "kernel function: instructions",
+        "gathers, scatters",
+        "FP (FMA)",
+        "stack accesses",
         "short loops",
         f"instructions run per 8 points (loops x {LANES})",
         "instructions run per ns",
@@ -148,9 +156,12 @@ def render(builds: list, command: str) -> str:
             name,
             f"{p['rate']:.3f}",
             p["instructions"],
+            f"{p['classes']['gather']}, {p['classes']['scatter']}",
+            f"{p['classes']['FP arithmetic'] + p['classes']['FMA']} ({p['classes']['FMA']})",
+            p["classes"]["stack"],
             p["loops"],
-            p["run"],
-            f"{p['run'] / LANES * p['rate']:.1f}",
+            f"{p['run'] / points_per_lane:.0f}",
+            f"{p['run'] / points_per_lane / LANES * p['rate']:.1f}",
             f"{p['share'] * 100:.0f}% of {p['total']}",
             f"{p['in_loops'] * 100:.0f}%",
         ]
@@ -160,14 +171,17 @@ def render(builds: list, command: str) -> str:
         "# Mesa 22.3.6's JIT code, sampled",
         "",
         "Mesa 22.3.6's release build prints no disassembly (`GALLIVM_DEBUG` needs a debug "
-        "build), so `scripts/mesa22-jit.sh` samples a running soa copy (256 x 1 point per "
-        "invocation) with `perf record -e cpu-clock`, dumps the JIT code pages with gdb and "
+        f"build), so `scripts/mesa22-jit.sh` samples {subject} "
+        "with `perf record -e cpu-clock`, dumps the JIT code pages with gdb and "
         "disassembles them with objdump; `bench/jit_profile.py` takes the function that "
-        "holds most samples (the kernel: one 8-lane step of one point per lane), counts "
+        "holds most samples (the kernel: one 8-lane step of "
+        f"{points_per_lane} point{'s' if points_per_lane > 1 else ''} per lane), counts "
         "its instructions and where the samples fall; the rate is of a separate timed run of "
         "the same build (all cores). A short loop is a backward jump of "
         f"under {SHORT_LOOP_BYTES} bytes: gallivm's loops over the 8 lanes, one per load "
-        "or store. See docs/performance.md.",
+        "or store. The instruction classes are `bench/codegen.py`'s; a stack access reads or "
+        "writes the frame: a spill, a reload, or an array kept in memory. See "
+        "docs/performance.md.",
         "",
     ]
     if command:
@@ -191,7 +205,20 @@ def main(argv) -> int:
     )
     parser.add_argument("--out", required=True)
     parser.add_argument("--command", default=None)
+    parser.add_argument(
+        "--subject",
+        default="a running soa copy (256 x 1 point per invocation)",
+        help="what was sampled, for the text",
+    )
+    parser.add_argument(
+        "--points-per-lane",
+        type=int,
+        default=1,
+        help="points one 8-lane step of the kernel function handles (its points per invocation)",
+    )
     args = parser.parse_args(argv)
+    if args.points_per_lane < 1:
+        parser.error("--points-per-lane must be >= 1")
     for _, dis, samples, run in args.build:
         for path in (dis, samples, run):
             if not os.path.isfile(path):
@@ -200,7 +227,9 @@ def main(argv) -> int:
         (name, dict(profile(dis, samples), rate=device_rate(run)))
         for name, dis, samples, run in args.build
     ]
-    rj.write_atomic(args.out, render(builds, args.command).encode())
+    rj.write_atomic(
+        args.out, render(builds, args.command, args.subject, args.points_per_lane).encode()
+    )
     print(args.out)
     return 0
 

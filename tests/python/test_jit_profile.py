@@ -59,6 +59,23 @@ class JitProfile(unittest.TestCase):
         self.assertAlmostEqual(p["in_loops"], 6 / 8)
         self.assertEqual(p["top"][0], (3, "mov (%rsi,%rcx,4),%eax"))  # the sample names 0x113
 
+    def test_the_kernel_counted_by_class(self):
+        # A gather, a spill and its reload, and an FMA, in a kernel of its own.
+        with open(self.dis, "w", encoding="utf-8") as handle:
+            handle.write(
+                LISTING.split("0000000000000100")[0]
+                + "0000000000000200 <.data>:\n"
+                + "     200:	c4 e2 7d 92 04 8e    	vgatherdps %ymm1,(%rsi,%ymm2,4),%ymm0\n"
+                + "     206:	c5 fc 11 44 24 20    	vmovups %ymm0,0x20(%rsp)\n"
+                + "     20c:	c4 e2 75 a8 c2       	vfmadd213ps %ymm2,%ymm1,%ymm0\n"
+                + "     211:	c5 fc 10 44 24 20    	vmovups 0x20(%rsp),%ymm0\n"
+                + "     217:	c3                   	ret\n"
+            )
+        p = jit_profile.profile(self.dis, self.samples([0x206, 0x20C]))
+        self.assertEqual(p["instructions"], 5)
+        c = p["classes"]
+        self.assertEqual((c["gather"], c["scatter"], c["FMA"], c["stack"]), (1, 0, 1, 2))
+
     def test_samples_outside_the_code_are_bad_input(self):
         doc, _ = fx.build([fx.Spec("gpu", "copy")])
         run = fx.write(os.path.join(self.tmp.name, "run.json"), doc)
