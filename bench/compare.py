@@ -265,11 +265,8 @@ def fraction_samples(bench: rj.Benchmark, ceiling: rj.Benchmark) -> np.ndarray:
     """Each repetition's fraction of its ceiling, as per-process medians where the file holds
     several processes (the repetitions in the order rj.fraction_of_ceiling gives them)."""
     fractions = rj.fraction_of_ceiling(bench, ceiling)
-    process = np.array([bench.reps[i].get("process_index", 0.0) for i in sorted(bench.reps)])
-    processes = sorted(set(process.tolist()))
-    if len(processes) < 2:
-        return fractions
-    return np.array([np.median(fractions[process == p]) for p in processes], dtype=float)
+    medians = bench.medians_by_process(fractions)
+    return fractions if medians.size < 2 else medians
 
 
 def throughput_check(base: dict, new: dict, args) -> Check:
@@ -410,8 +407,7 @@ def _by_case(run: rj.Run) -> dict:
 
 def _sort_key(run_name: str):
     parts = run_name.split("/")
-    points = int(parts[3]) if len(parts) > 3 and parts[3].isdigit() else 0
-    return (parts[0], parts[2] if len(parts) > 2 else "", points, run_name)
+    return (parts[0], parts[2] if len(parts) > 2 else "", rj.case_points(run_name), run_name)
 
 
 # --------------------------------------------------------------------------- input checks

@@ -103,8 +103,7 @@ def count_spread(docs: list) -> dict:
     for doc in docs:
         for row in doc["rows"]:
             counts = row["checks"].get("counts", {})
-            parts = row["name"].split("/")
-            points = int(parts[3]) if len(parts) > 3 and parts[3].isdigit() else 0
+            points = rj.case_points(row["name"])
             for label in COUNTS:
                 if label in counts:
                     at = spread.setdefault(points, {name: 0.0 for name in COUNTS})

@@ -170,16 +170,18 @@ class Benchmark:
         return float(values.max())
 
     def process_medians(self, counter: str) -> np.ndarray:
-        """The median of the counter in each process that measured it (bench/merge_runs.py
-        records each repetition's `process_index`; a file without it is one process)."""
-        by_process: dict = {}
-        for index in sorted(self.reps):
-            rep = self.reps[index]
-            by_process.setdefault(rep.get("process_index", 0.0), []).append(
-                rep.get(counter, math.nan)
-            )
+        """The median of the counter in each process that measured it."""
+        return self.medians_by_process(
+            np.array([self.reps[i].get(counter, math.nan) for i in sorted(self.reps)], dtype=float)
+        )
+
+    def medians_by_process(self, values: np.ndarray) -> np.ndarray:
+        """The median of `values` (one per repetition, in repetition order) over each process's
+        repetitions (bench/merge_runs.py records each repetition's `process_index`; a file without
+        it is one process), in process order."""
+        process = np.array([self.reps[i].get("process_index", 0.0) for i in sorted(self.reps)])
         return np.array(
-            [np.median(values) for _, values in sorted(by_process.items())], dtype=float
+            [np.median(values[process == p]) for p in sorted(set(process.tolist()))], dtype=float
         )
 
     def cv_percent(self, counter: str = "points_per_second") -> float:
@@ -484,6 +486,12 @@ def case_name(run_name: str) -> str:
     """`<family>/<kernel>/<layout>/<points>` of a run name, without what Google Benchmark
     appends (`/iterations:1`, `/manual_time`, ...)."""
     return "/".join(run_name.split("/")[:4])
+
+
+def case_points(run_name: str) -> int:
+    """The points of a run name's case (`<family>/<kernel>/<layout>/<points>`), 0 without them."""
+    parts = run_name.split("/")
+    return int(parts[3]) if len(parts) > 3 and parts[3].isdigit() else 0
 
 
 def _json_type(value) -> str:
