@@ -539,6 +539,7 @@ def context_rows(group: Group) -> list:
         ("Vulkan API version", "rotbench_api_version"),
         ("Subgroup size", "rotbench_subgroup_size"),
         ("Float controls", "rotbench_float_controls"),
+        ("Rounding of the kernels", "rotbench_rounding_mode"),
         ("CPU model", "rotbench_cpu_model"),
         ("CPU caches (bytes, as reported)", "rotbench_cpu_caches"),
         ("LP_NUM_THREADS", "rotbench_lp_num_threads"),

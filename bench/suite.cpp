@@ -25,6 +25,7 @@
 #include "math/oracle.hpp"
 #include "report/npy.hpp"
 #include "rotbench_git_commit.hpp"
+#include "vk/rounding_mode.hpp"
 
 #ifndef ROTBENCH_BUILD_TYPE
 #define ROTBENCH_BUILD_TYPE "unknown"
@@ -757,6 +758,7 @@ void Suite::register_benchmarks(const std::set<std::string>& finished) {
   benchmark::AddCustomContext("rotbench_api_version", d.api_version);
   benchmark::AddCustomContext("rotbench_subgroup_size", std::to_string(d.subgroup_size));
   benchmark::AddCustomContext("rotbench_float_controls", d.float_controls);
+  benchmark::AddCustomContext("rotbench_rounding_mode", vk::rounding_mode_text(d));
   const char* lp = std::getenv("LP_NUM_THREADS");
   benchmark::AddCustomContext("rotbench_lp_num_threads", lp != nullptr ? lp : "default");
   benchmark::AddCustomContext("rotbench_cpu_model", cpu_model());

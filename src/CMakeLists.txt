@@ -33,7 +33,8 @@ add_library(rotbench_core STATIC
   vk/context.cpp
   vk/device_array.cpp
   vk/drivers.cpp
-  vk/pipeline.cpp)
+  vk/pipeline.cpp
+  vk/rounding_mode.cpp)
 add_dependencies(rotbench_core rotbench_shaders)
 target_include_directories(rotbench_core PUBLIC
   ${CMAKE_CURRENT_SOURCE_DIR}

@@ -1,6 +1,7 @@
-// Each catalogue kernel's declared cost against its compiled shader: the sin, cos and atan2 calls
-// that RecordKernel::transcendentals declares are counted in the SPIR-V the build made from the
-// kernel's shader, along the call graph from its entry point.
+// Each kernel's declarations against its compiled shader: the sin, cos and atan2 calls that
+// RecordKernel::transcendentals declares are counted in the SPIR-V the build made from the
+// kernel's shader, along the call graph from its entry point; and every build declares the
+// round-to-nearest its error bound takes.
 #include <cstdint>
 #include <map>
 #include <span>
@@ -11,6 +12,9 @@
 #include <gtest/gtest.h>
 
 #include "catalogue/catalogue.hpp"
+#include "kernels/kernel.hpp"
+#include "vk/rounding_mode.hpp"
+#include "vk/spirv_module.hpp"
 
 namespace rotbench {
 namespace {
@@ -19,19 +23,6 @@ namespace {
 constexpr std::uint32_t kOpExtInstImport = 11, kOpExtInst = 12, kOpName = 5, kOpEntryPoint = 15,
                         kOpFunction = 54, kOpFunctionEnd = 56, kOpFunctionCall = 57;
 constexpr std::uint32_t kGlslSin = 13, kGlslCos = 14, kGlslAtan = 18, kGlslAtan2 = 25;
-constexpr std::size_t kHeaderWords = 5;
-
-std::string literal_string(std::span<const std::uint32_t> words) {
-  std::string s;
-  for (std::uint32_t w : words) {
-    for (int byte = 0; byte < 4; ++byte) {
-      const char c = static_cast<char>((w >> (8 * byte)) & 0xffu);
-      if (c == '\0') return s;
-      s += c;
-    }
-  }
-  return s;
-}
 
 // The calls of a sin, cos or atan2 along every path of the call graph from the entry point, each
 // branch counted (the kernels' other branches call none): a call of trig.glsl's portable_sin,
@@ -46,11 +37,11 @@ int transcendental_calls(std::span<const std::uint32_t> spirv) {
   std::map<std::uint32_t, Function> functions;
   std::uint32_t glsl_set = 0, entry = 0, current = 0;
   std::vector<std::uint32_t> call_sites;  // (caller, callee) pairs, resolved after every name
-  for (std::size_t at = kHeaderWords; at < spirv.size();) {
-    const std::uint32_t count = spirv[at] >> 16, opcode = spirv[at] & 0xffffu;
-    const std::span<const std::uint32_t> operands = spirv.subspan(at + 1, count - 1);
-    if (opcode == kOpName) names[operands[0]] = literal_string(operands.subspan(1));
-    if (opcode == kOpExtInstImport && literal_string(operands.subspan(1)) == "GLSL.std.450") {
+  vk::for_each_instruction(spirv, [&](const vk::SpirvInstruction& i) {
+    const std::uint32_t opcode = i.opcode;
+    const std::span<const std::uint32_t> operands = i.operands;
+    if (opcode == kOpName) names[operands[0]] = vk::literal_string(operands.subspan(1));
+    if (opcode == kOpExtInstImport && vk::literal_string(operands.subspan(1)) == "GLSL.std.450") {
       glsl_set = operands[0];
     }
     if (opcode == kOpEntryPoint) entry = operands[1];
@@ -63,8 +54,7 @@ int transcendental_calls(std::span<const std::uint32_t> spirv) {
         ++functions[current].direct;
       }
     }
-    at += count;
-  }
+  });
   const auto is_trig = [&](std::uint32_t id) {
     const std::string_view name = names[id];
     return name.starts_with("portable_sin(") || name.starts_with("portable_cos(") ||
@@ -111,6 +101,44 @@ TEST(Declarations, CountsTheTrigCallsOfHandCountedKernels) {
   EXPECT_EQ(calls("so2_log"), 1);       // atan2(y, x)
   EXPECT_EQ(calls("so2_log_builtin"), 1);
   EXPECT_EQ(calls("euler_to_quat"), 6);  // cos and sin of each half angle
+}
+
+// The bounds take round to nearest (u per correctly rounded operation), so every build of every
+// kernel declares RoundingModeRTE for the width of its arithmetic (shaders/lib/rounding.glsl).
+TEST(Declarations, EveryBuildDeclaresRoundToNearestForItsWidth) {
+  using Widths = std::vector<std::uint32_t>;
+  for (const Kernel& k : kernels()) {
+    for (const PointBuild& b : kPointBuilds) {
+      SCOPED_TRACE(std::string(k.name) + " " + std::string(to_string(b.addressing)));
+      EXPECT_EQ(vk::declared_rte_widths(k.spirv(b.addressing, b.storage)), Widths{32});
+    }
+  }
+  for (const RecordKernel& k : record_kernels()) {
+    SCOPED_TRACE(std::string(k.name));
+    const Widths width{k.precision == Precision::f64 ? 64U : 32U};
+    EXPECT_EQ(vk::declared_rte_widths(k.spirv()), width);
+    EXPECT_EQ(vk::declared_rte_widths(k.compute_only_spirv()), width);
+  }
+}
+
+// A device without the rounding mode gets the module without its declaration and with nothing
+// else changed; one with it gets the module as it is.
+TEST(Declarations, RoundingModeIsLeftOutOnlyWhereUnsupported) {
+  const std::span<const std::uint32_t> spirv =
+      find_kernel("quat_fast")->spirv(Addressing::device_address, StorageFormat::float32);
+  vk::DeviceInfo with, without;
+  with.rounding_rte_f32 = true;
+  EXPECT_TRUE(vk::without_unsupported_rte(spirv, with).empty());
+  const std::vector<std::uint32_t> stripped = vk::without_unsupported_rte(spirv, without);
+  ASSERT_FALSE(stripped.empty());
+  EXPECT_TRUE(vk::declared_rte_widths(stripped).empty());
+  // Removed: the execution mode (4 words), the capability (2) and the extension's OpExtension
+  // ("SPV_KHR_float_controls": 1 + 6 words).
+  EXPECT_EQ(spirv.size() - stripped.size(), 4U + 2U + 7U);
+  std::size_t other_instructions = 0, kept_instructions = 0;
+  vk::for_each_instruction(spirv, [&](const vk::SpirvInstruction&) { ++other_instructions; });
+  vk::for_each_instruction(stripped, [&](const vk::SpirvInstruction&) { ++kept_instructions; });
+  EXPECT_EQ(other_instructions - kept_instructions, 3U);
 }
 
 }  // namespace

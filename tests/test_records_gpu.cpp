@@ -173,6 +173,17 @@ INSTANTIATE_TEST_SUITE_P(Catalogue, RecordKernelOnDevice, ::testing::ValuesIn(al
 namespace rotbench {
 namespace {
 
+// The output of one poisoned run of k over records, with its default parameters.
+std::vector<double> output_of(vk::Context& context, const RecordKernel& k, const Records& records,
+                              const RunOptions& options = {}) {
+  RecordRun run(context, k, records.count, options);
+  run.set_inputs(records);
+  run.set_params(k.default_params);
+  run.poison_output();
+  run.run();
+  return run.output();
+}
+
 TEST(RecordRun, StagedMemoryAndChunkedDispatchesGiveTheSameBits) {
   const RecordKernel& k = *find_record_kernel("pp_mat3");
   const Records records = k.inputs(100003, k.default_params, 11);
@@ -183,16 +194,33 @@ TEST(RecordRun, StagedMemoryAndChunkedDispatchesGiveTheSameBits) {
   RunOptions staged;
   staged.memory = vk::MemoryMode::staged;
   for (const RunOptions& options : {RunOptions{}, staged, chunked}) {
-    RecordRun run(test::default_context(), k, records.count, options);
-    run.set_inputs(records);
-    run.set_params(k.default_params);
-    run.poison_output();
-    run.run();
-    results.push_back(run.output());
+    results.push_back(output_of(test::default_context(), k, records, options));
   }
   EXPECT_EQ(results[0], results[1]);
   EXPECT_EQ(results[0], results[2]);
   EXPECT_EQ(measure_records(k, k.default_params, records, results[0]).unwritten, 0U);
+  EXPECT_EQ(test::default_context().validation_messages(), 0U);
+}
+
+// A device without shaderRoundingModeRTEFloat32 and ...Float64 (lavapipe with them hidden) runs
+// the kernels with their RoundingModeRTE left out: a valid module, which on lavapipe, whose
+// arithmetic rounds to nearest either way, gives the same bits as the declared one.
+TEST(RecordRun, RoundingModeLeftOutGivesAValidModuleAndTheSameBits) {
+  ::setenv("ROTBENCH_HIDE_FEATURES", "shaderRoundingModeRTEFloat32 shaderRoundingModeRTEFloat64",
+           1);
+  vk::Context without(vk::ContextOptions{"", true});
+  ::unsetenv("ROTBENCH_HIDE_FEATURES");
+  ASSERT_FALSE(without.info().rounding_rte_f32);
+  ASSERT_TRUE(test::default_context().info().rounding_rte_f32);
+  for (const std::string_view name : {"so3_exp", "quat_chain_f64"}) {
+    SCOPED_TRACE(std::string(name));
+    const RecordKernel& k = *find_record_kernel(name);
+    const Records records = k.inputs(4099, k.default_params, 5);
+    const std::vector<double> stripped = output_of(without, k, records);
+    EXPECT_EQ(stripped, output_of(test::default_context(), k, records));
+    EXPECT_EQ(measure_records(k, k.default_params, records, stripped).unwritten, 0U);
+  }
+  EXPECT_EQ(without.validation_messages(), 0U);
   EXPECT_EQ(test::default_context().validation_messages(), 0U);
 }
 

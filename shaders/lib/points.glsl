@@ -34,6 +34,7 @@
 
 #extension GL_EXT_buffer_reference : require
 #extension GL_EXT_control_flow_attributes : require
+#include "rounding.glsl"
 #ifdef ROTBENCH_VECTOR_DESCRIPTORS
 #define ROTBENCH_DESCRIPTORS
 #extension GL_EXT_scalar_block_layout : require

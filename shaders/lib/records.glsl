@@ -23,6 +23,7 @@
 #define REAL_ALIGN 4
 #define real float
 #endif
+#include "rounding.glsl"
 
 #ifdef ROTBENCH_PRECISE
 #define PRECISE precise

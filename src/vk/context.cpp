@@ -102,6 +102,7 @@ DeviceInfo describe(const ::vk::raii::PhysicalDevice& pd, std::uint32_t index) {
   fc << "denorm_preserve_f32=" << p12.shaderDenormPreserveFloat32
      << " denorm_flush_f32=" << p12.shaderDenormFlushToZeroFloat32
      << " rte_f32=" << p12.shaderRoundingModeRTEFloat32
+     << " rte_f64=" << p12.shaderRoundingModeRTEFloat64
      << " rtz_f32=" << p12.shaderRoundingModeRTZFloat32
      << " signed_zero_inf_nan_f32=" << p12.shaderSignedZeroInfNanPreserveFloat32;
   info.float_controls = fc.str();
@@ -114,6 +115,10 @@ DeviceInfo describe(const ::vk::raii::PhysicalDevice& pd, std::uint32_t index) {
            std::string_view(hidden_features).find(feature) != std::string_view::npos;
   };
   info.shader_float64 = pd.getFeatures().shaderFloat64 == VK_TRUE && !hidden("shaderFloat64");
+  info.rounding_rte_f32 =
+      p12.shaderRoundingModeRTEFloat32 == VK_TRUE && !hidden("shaderRoundingModeRTEFloat32");
+  info.rounding_rte_f64 =
+      p12.shaderRoundingModeRTEFloat64 == VK_TRUE && !hidden("shaderRoundingModeRTEFloat64");
   info.storage_float16 =
       pd.getFeatures2<::vk::PhysicalDeviceFeatures2, ::vk::PhysicalDeviceVulkan11Features>()
               .get<::vk::PhysicalDeviceVulkan11Features>()

@@ -24,6 +24,10 @@ struct DeviceInfo {
   bool subgroup_shuffle = false;  // subgroupShuffle in compute shaders
   bool full_subgroups = false;    // computeFullSubgroups (Vulkan 1.3): enabled when present
   std::string float_controls;     // denormal and rounding-mode support for fp32
+  // shaderRoundingModeRTEFloat32 / ...Float64: the kernels' RoundingModeRTE may be given
+  // (vk/rounding_mode.hpp).
+  bool rounding_rte_f32 = false;
+  bool rounding_rte_f64 = false;
   bool shader_float64 = false;
   bool storage_float16 = false;      // storageBuffer16BitAccess: float16 point arrays
   bool scalar_block_layout = false;  // scalarBlockLayout: packed vec3 arrays (12-byte stride)

@@ -2,6 +2,8 @@
 
 #include <vector>
 
+#include "vk/rounding_mode.hpp"
+
 namespace rotbench::vk {
 
 namespace {
@@ -28,6 +30,9 @@ namespace {
 ::vk::raii::Pipeline make_pipeline(const Context& context, const ::vk::raii::PipelineLayout& layout,
                                    std::span<const std::uint32_t> spirv,
                                    const Specialization& specialization, bool full_subgroups) {
+  // The kernels declare RoundingModeRTE; a device that does not support it gets them without.
+  const std::vector<std::uint32_t> supported = without_unsupported_rte(spirv, context.info());
+  if (!supported.empty()) spirv = supported;
   const ::vk::raii::ShaderModule module(
       context.device(), ::vk::ShaderModuleCreateInfo({}, spirv.size_bytes(), spirv.data()));
   const std::array entries{
