@@ -158,7 +158,7 @@ def worst_case_table(kernels: list, found: dict) -> list:
         "worst is below it ([trig.md](trig.md)); and a kernel with a division, a square root, "
         "a length or a normalize is bounded by what the precision rules allow them (below), "
         "several times what the correctly rounded operations of the CPU reference, which the "
-        "search runs, and of every driver measured here commit. Those derivations give the "
+        "search runs, and of every driver measured here. Those derivations give the "
         "correctly rounded figure too.",
         "",
         "**The precision rules each bound relies on** (the Vulkan specification, appendix "
@@ -171,9 +171,13 @@ def worst_case_table(kernels: list, found: dict) -> list:
         "the kernels take trig.glsl's; and contraction of a * b + c into one FMA wherever a "
         "result is not `precise`, which every derivation allows (a contraction removes a "
         "rounding). The rules leave the rounding direction of a correctly rounded operation to "
-        "the driver unless the shader declares `RoundingModeRTE`; the bounds take "
-        "round-to-nearest (lavapipe's `quat_fast_precise` reproduces the CPU reference bit for "
-        "bit); with directed rounding each u doubles.",
+        "the driver unless the shader declares `RoundingModeRTE`, which every kernel does "
+        "([`shaders/lib/rounding.glsl`](../shaders/lib/rounding.glsl)): on a driver that "
+        "reports `shaderRoundingModeRTEFloat32` (every lavapipe here) the bounds' u per "
+        "operation holds, and lavapipe's `quat_fast_precise` reproduces the CPU reference bit "
+        "for bit. A driver without it (SwiftShader here) runs the kernels with the declaration "
+        "left out and rounds in a direction of its own, where each u of a bound may double, "
+        "so the bound at most doubles; each run's `rotbench_rounding_mode` says which held.",
         "",
         report.md_table(["kernel", "bound", "worst found", "bound / worst"], rows),
         "",
@@ -294,8 +298,10 @@ def render(kernels: list, runs: list, command: str | None, worst: dict | None = 
     if worst:
         parts += [
             "Each worst case was found on the float CPU reference, which compiles the same "
-            "shaders/lib text, by random restarts of the kernel's own inputs and local steps of "
-            "a few ulps on the inputs the oracle reads as they are (`bench/worst_case.cpp`); "
+            "shaders/lib text, by random restarts of the kernel's own inputs, then local steps "
+            "from the worst: a few ulps on each input the oracle reads as it is, and turns of a "
+            "few 2^-24 rad about each axis of the exact rotation an element is made from, the "
+            "element made from it again (`bench/worst_case.cpp`); "
             "`tests/test_worst_cases_gpu.cpp` reproduces each one and runs it on every CPU "
             "Vulkan device against the bound. Found with:",
             "",

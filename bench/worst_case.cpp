@@ -6,9 +6,11 @@
 // Random restarts: --restarts batches of --elements inputs from the kernel's own generator, each
 // with its own seed (the hard cases first, then random). Then local steps from the --keep worst
 // of them: each input scalar the oracle reads as it is (a point's coordinates, an angle, a
-// rotation vector: RecordKernel::steppable_in0) moved by +-1, 2, 4 and 16 ulps, and a point
-// kernel's rotation by as much about each axis, keeping any step that raises the error, until
-// none does. The search follows Zimmermann et al.'s libm accuracy tables in spirit: the largest
+// rotation vector, an interpolation parameter: RecordKernel::steppable_in0, steppable_in1)
+// moved by +-1, 2, 4 and 16 ulps, and the exact rotation a point kernel's case or a catalogue
+// element is made from (RecordKernel::record_of_rotation) turned by as many 2^-24 rad about each
+// axis, the element made from it again; any step that raises the error is kept, until none
+// does. The search follows Zimmermann et al.'s libm accuracy tables in spirit: the largest
 // known error, with its input, beside the derived bound.
 #include <unistd.h>
 
@@ -29,6 +31,7 @@
 #include "accuracy/inputs.hpp"
 #include "accuracy/record_errors.hpp"
 #include "catalogue/catalogue.hpp"
+#include "catalogue/records.hpp"
 #include "common/error.hpp"
 #include "kernels/kernel.hpp"
 #include "report/npy.hpp"
@@ -129,6 +132,13 @@ struct Found {
   std::string steps;
 };
 
+// A rotation moved by k ulps (2^-24 rad each) about axis s: about z only for a 2D kernel.
+glm::dquat turn(const glm::dquat& q, std::size_t s, int k) {
+  glm::dvec3 axis(0);
+  axis[static_cast<int>(s)] = 1;
+  return glm::normalize(q * glm::angleAxis(k * 0x1p-24, axis));
+}
+
 Found search_record(const RecordKernel& k, const Options& o) {
   // The chains run their K steps per element: as many steps in all as the others' elements.
   const std::size_t n =
@@ -145,13 +155,37 @@ Found search_record(const RecordKernel& k, const Options& o) {
     }
     f.searched += records.count;
   }
-  f.steps = k.steppable_in0 ? "in0 by ulps" : "none (restarts only)";
-  if (k.steppable_in0) {
+  // The steppable scalars in order: in0's, in1's, then the truth's rotation about x, y and z.
+  const std::size_t in0 = k.steppable_in0 ? static_cast<std::size_t>(k.in0) : 0;
+  const std::size_t in1 = k.steppable_in1 ? static_cast<std::size_t>(k.in1) : 0;
+  const std::size_t axes = k.record_of_rotation != nullptr ? 3 : 0;
+  std::vector<std::string> stepped;
+  if (in0 > 0) stepped.emplace_back("in0 by ulps");
+  if (in1 > 0) stepped.emplace_back("in1 by ulps");
+  if (axes > 0) stepped.emplace_back("the truth's rotation about x, y, z");
+  f.steps = stepped.empty() ? "none (restarts only)" : stepped.front();
+  for (std::size_t i = 1; i < stepped.size(); ++i) f.steps += ", " + stepped[i];
+  if (in0 + in1 + axes > 0) {
     for (Candidate& c : best.all()) {
-      climb(c, o, static_cast<std::size_t>(k.in0), [&](Candidate& next, std::size_t s, int u) {
-        next.record.in0[s] = step_ulps(next.record.in0[s], u, k.precision);
+      climb(c, o, in0 + in1 + axes, [&](Candidate& next, std::size_t s, int u) {
+        Records& r = next.record;
+        if (s < in0) {
+          r.in0[s] = step_ulps(r.in0[s], u, k.precision);
+        } else if (s < in0 + in1) {
+          r.in1[s - in0] = step_ulps(r.in1[s - in0], u, k.precision);
+        } else {
+          const glm::dquat q = turn(catalogue::quat_at(r.truth.data()), s - in0 - in1, u);
+          const std::array<double, 4> xyzw{q.x, q.y, q.z, q.w};
+          // The streams the rotation does not make (a per-point kernel's point) stay.
+          Records remade;
+          remade.count = 1;
+          k.record_of_rotation(xyzw.data(), remade);
+          if (remade.in0.empty()) remade.in0 = r.in0;
+          if (remade.in1.empty()) remade.in1 = r.in1;
+          r = std::move(remade);
+        }
         ++f.searched;
-        return record_error(k, next.record);
+        return record_error(k, r);
       });
     }
   }
@@ -163,13 +197,6 @@ Found search_record(const RecordKernel& k, const Options& o) {
 
 // A point kernel's error at one point and rotation: its params built from the rotation as a case
 // builds them, its reference against the oracle, in eps |v|.
-// A rotation moved by k ulps (2^-24 rad each) about axis s: about z only for a 2D kernel.
-glm::dquat turn(const glm::dquat& q, std::size_t s, int k) {
-  glm::dvec3 axis(0);
-  axis[static_cast<int>(s)] = 1;
-  return glm::normalize(q * glm::angleAxis(k * 0x1p-24, axis));
-}
-
 Found search_point(const Kernel& k, const Options& o) {
   Best best(o.keep);
   Found f;

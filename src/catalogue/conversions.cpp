@@ -63,16 +63,6 @@ std::vector<glm::dvec3> euler_angles(std::size_t n, const std::array<int, 3>& ax
   return out;
 }
 
-Records matrix_inputs(std::size_t n, const RecordParams&, std::uint64_t seed) {
-  Records r;
-  r.count = n;
-  for (const glm::dquat& q : rotations(n, seed)) {
-    push(r.in0, glm::mat3_cast(q));
-    push_truth(r.truth, q);
-  }
-  return r;
-}
-
 Records euler_inputs(std::size_t n, const RecordParams& params, std::uint64_t seed) {
   Records r;
   r.count = n;
@@ -91,10 +81,11 @@ Records euler_rotation_inputs(std::size_t n, const RecordParams& params, std::ui
     const glm::dquat q = glm::quat_cast(m);
     if constexpr (Matrix) {
       push(r.in0, m);
+      push_truth(r.truth, q);
     } else {
-      push(r.in0, {q.x, q.y, q.z, q.w});
+      const std::array<double, 4> xyzw{q.x, q.y, q.z, q.w};
+      quat_record(xyzw.data(), r);
     }
-    push_truth(r.truth, q);
   }
   return r;
 }
@@ -195,9 +186,8 @@ void quat_to_axis_angle_ref(const RecordParams&, const double* in0, const double
 const RecordParams kXYZ = euler_params(*math::parse_euler_order("XYZ"));
 
 // Bounds, u = 2^-24: rounding a stored rotation to float moves its map by <= ~2u-4u (as in
-// kernels/point_kernels.cpp); sin/cos/atan2 of lavapipe and of the C library are not correctly
-// rounded, and GLSL leaves their accuracy to the device, so bounds with them are the measured
-// maximum over both lavapipes and the CPU with a margin, and say so.
+// kernels/point_kernels.cpp); sin, cos and atan2 are trig.glsl's, whose derived bounds hold on
+// any conformant driver (records.hpp: ROTBENCH_SINCOS_ACCURACY, ROTBENCH_ATAN_ACCURACY).
 const std::array kKernels{
     RecordKernel{.name = "quat_to_mat3",
                  .group = kGroup,
@@ -212,6 +202,7 @@ const std::array kKernels{
                  .error_unit = kEpsUnit,
                  .error_bound_why = "each entry 1 - 2(y^2 + z^2) or 2(xy +- wz): <= 3u from the "
                                     "products and sums, 4u from rounding q: 7u = 3.5 eps",
+                 .record_of_rotation = quat_record,
                  .inputs = quat_inputs,
                  .reference = quat_to_mat3_ref,
                  .error = quat_to_mat3_error},
@@ -232,6 +223,7 @@ const std::array kKernels{
                      "component by 16u relative; with the rounding of R (u per entry, through "
                      "s <= 1/2: <= 2.6u over the vector) ~19u = 9.3 eps. Correctly rounded "
                      "sqrt and division give ~6.6u = 3.3 eps. " ROTBENCH_SQRT_DIV_ACCURACY,
+                 .record_of_rotation = matrix_record,
                  .inputs = matrix_inputs,
                  .reference = mat3_to_quat_ref,
                  .error = mat3_to_quat_error},
@@ -300,6 +292,7 @@ const std::array kKernels{
                      "division). " ROTBENCH_ATAN_ACCURACY ". " ROTBENCH_SQRT_DIV_ACCURACY,
                  .default_params = kXYZ,
                  .euler_order = true,
+                 .record_of_rotation = matrix_record,
                  .inputs = euler_rotation_inputs<true>,
                  .reference = mat3_to_euler_ref,
                  .error = euler_angles_error},
@@ -323,6 +316,7 @@ const std::array kKernels{
                      "rounded sqrt). " ROTBENCH_ATAN_ACCURACY ". " ROTBENCH_SQRT_DIV_ACCURACY,
                  .default_params = kXYZ,
                  .euler_order = true,
+                 .record_of_rotation = quat_record,
                  .inputs = euler_rotation_inputs<false>,
                  .reference = quat_to_euler_ref,
                  .error = euler_angles_error},
@@ -360,6 +354,7 @@ const std::array kKernels{
                      "by 15.5u in length and 5u in direction, and t = 2 atan2(n, w) by 17u and "
                      "n's 10.5u: ~50u = 25 eps (~26u = 13 eps with correctly rounded sqrt and "
                      "division). " ROTBENCH_ATAN_ACCURACY ". " ROTBENCH_SQRT_DIV_ACCURACY,
+                 .record_of_rotation = quat_record,
                  .inputs = quat_inputs,
                  .reference = quat_to_axis_angle_ref,
                  .error = quat_to_axis_angle_error},

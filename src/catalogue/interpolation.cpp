@@ -160,6 +160,7 @@ const std::array kKernels{
             "lengths' 11u each (2 x 11u), whose error moves the result by up to t times it: "
             "~56.5u = 28.3 eps (~36.5u = 18.3 eps with correctly rounded sqrt and "
             "division). " ROTBENCH_ATAN_ACCURACY ". " ROTBENCH_SQRT_DIV_ACCURACY,
+        .steppable_in1 = true,
         .inputs = interpolation_inputs,
         .reference = slerp_ref,
         .error = slerp_error},
@@ -178,6 +179,7 @@ const std::array kKernels{
                      "the sum (3u) and normalisation (7u) of a vector of length >= 1/sqrt 2: "
                      "~10u = 5 eps (~7u = 3.5 eps with a correctly rounded 1 / "
                      "sqrt). " ROTBENCH_SQRT_DIV_ACCURACY,
+                 .steppable_in1 = true,
                  .inputs = interpolation_inputs,
                  .reference = nlerp_ref,
                  .error = nlerp_error},
@@ -197,6 +199,8 @@ const std::array kKernels{
                      "against the same method in double: the lerp of angles (|e| <= pi: 3u "
                      "relative to pi) and euler_to_quat (10 eps): ~12 eps. Its distance from the "
                      "SLERP path is the method's, reported by `rotbench lecture`",
+                 .steppable_in0 = true,
+                 .steppable_in1 = true,
                  .inputs = euler_lerp_inputs,
                  .reference = euler_lerp_ref,
                  .error = euler_lerp_error},
@@ -220,6 +224,7 @@ const std::array kKernels{
             "quaternion of those columns errs by half their 54u, and Shepperd by 9.3 eps: "
             "~46u = 23 eps (~32u = 16 eps with correctly rounded sqrt and division). A half "
             "turn apart the average is singular; no input is that far. " ROTBENCH_SQRT_DIV_ACCURACY,
+        .steppable_in1 = true,
         .inputs = mat3_lerp_inputs,
         .reference = mat3_lerp_ref,
         .error = mat3_lerp_error},

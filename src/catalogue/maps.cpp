@@ -146,6 +146,7 @@ const std::array kKernels{
                      "atan2 (17u) and quotient (5u t <= 16u); the product u f (u t): ~71u = "
                      "35.5 eps rad (~33u = 16.5 eps rad with correctly rounded sqrt and "
                      "division). " ROTBENCH_ATAN_ACCURACY ". " ROTBENCH_SQRT_DIV_ACCURACY,
+                 .record_of_rotation = quat_record,
                  .inputs = quat_inputs,
                  .reference = so3_log_ref,
                  .error = so3_log_error},

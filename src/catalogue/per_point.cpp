@@ -1,6 +1,8 @@
 // Per-point rotations: a point and its own rotation in each representation's natural storage,
 // to measure what each costs in bytes, throughput and accuracy.
 #include <algorithm>
+#include <array>
+#include <cmath>
 
 #include "accuracy/error_stats.hpp"
 #include "catalogue/catalogue.hpp"
@@ -15,6 +17,26 @@ namespace {
 constexpr std::string_view kGroup = "per_point";
 
 // --- inputs: the points of the uniform kernels, each with a rotation of the catalogue's set ----
+
+// The rotation q (x, y, z, w) stored as a kernel of storage mat3, quat or axis_angle reads it
+// (in1, rounded to float), and q as the truth (RecordKernel::record_of_rotation).
+template <Storage S>
+void rotation_record(const double* q, Records& r) {
+  if constexpr (S == Storage::mat3) {
+    push(r.in1, glm::mat3_cast(quat_at(q)));
+  } else if constexpr (S == Storage::quat) {
+    push(r.in1, {q[0], q[1], q[2], q[3]});
+  } else {
+    static_assert(S == Storage::axis_angle);
+    // Not glm::angle(q), which takes asin for |w| near 1 and so assumes w >= 0.
+    const glm::dvec3 u(q[0], q[1], q[2]);
+    const double s = glm::length(u);
+    const double t = 2 * std::atan2(s, q[3]);
+    const glm::dvec3 k = s == 0 ? glm::dvec3(1, 0, 0) : u / s;
+    push(r.in1, {k.x, k.y, k.z, t});
+  }
+  r.truth.insert(r.truth.end(), q, q + 4);
+}
 
 template <Storage S>
 Records per_point_inputs(std::size_t n, const RecordParams&, std::uint64_t seed) {
@@ -35,16 +57,10 @@ Records per_point_inputs(std::size_t n, const RecordParams&, std::uint64_t seed)
       push(r.in0, {p.x, p.y, p.z});
     }
     glm::dquat q = qs[i];
-    if constexpr (S == Storage::mat3) {
-      push(r.in1, glm::mat3_cast(q));
-    } else if constexpr (S == Storage::quat) {
-      push(r.in1, {q.x, q.y, q.z, q.w});
-    } else if constexpr (S == Storage::axis_angle) {
-      // Not glm::angle(q), which takes asin for |w| near 1 and so assumes w >= 0.
-      const double s = glm::length(glm::dvec3(q.x, q.y, q.z));
-      const double t = 2 * std::atan2(s, q.w);
-      const glm::dvec3 k = s == 0 ? glm::dvec3(1, 0, 0) : glm::dvec3(q.x, q.y, q.z) / s;
-      push(r.in1, {k.x, k.y, k.z, t});
+    if constexpr (S == Storage::mat3 || S == Storage::quat || S == Storage::axis_angle) {
+      const std::array<double, 4> xyzw{q.x, q.y, q.z, q.w};
+      rotation_record<S>(xyzw.data(), r);
+      continue;
     } else if constexpr (S == Storage::euler_xyz) {
       // The stored angles are exact: the truth is their rotation, by GLM's rotate().
       const glm::dvec3 t(to_float(random.uniform(-kPi, kPi)),
@@ -124,6 +140,7 @@ const std::array kKernels{
                  .error_unit = kEpsV,
                  .error_bound_why = "as mat3 (3.46 eps |v|) plus the rounding of R_i to float",
                  .steppable_in0 = true,
+                 .record_of_rotation = rotation_record<Storage::mat3>,
                  .inputs = per_point_inputs<Storage::mat3>,
                  .reference = pp_mat3_ref,
                  .error = per_point_error},
@@ -141,6 +158,7 @@ const std::array kKernels{
                  .error_unit = kEpsV,
                  .error_bound_why = "as quat_fast: 16u |v| = 8 eps |v|",
                  .steppable_in0 = true,
+                 .record_of_rotation = rotation_record<Storage::quat>,
                  .inputs = per_point_inputs<Storage::quat>,
                  .reference = pp_quat_ref,
                  .error = per_point_error},
@@ -162,6 +180,7 @@ const std::array kKernels{
             "axis_angle's 8 eps |v| with cos t, sin t evaluated per point, "
             "whose 2.5u each reach v through three terms: 11.75 eps |v|. " ROTBENCH_SINCOS_ACCURACY,
         .steppable_in0 = true,
+        .record_of_rotation = rotation_record<Storage::axis_angle>,
         .inputs = per_point_inputs<Storage::axis_angle>,
         .reference = pp_axis_angle_ref,
         .error = per_point_error},

@@ -63,14 +63,37 @@ std::vector<glm::dquat> rotations(std::size_t n, std::uint64_t seed) {
   return out;
 }
 
-Records quat_inputs(std::size_t n, const RecordParams&, std::uint64_t seed) {
+void quat_record(const double* q, Records& r) {
+  push(r.in0, {q[0], q[1], q[2], q[3]});
+  r.truth.insert(r.truth.end(), q, q + 4);
+}
+
+void matrix_record(const double* q, Records& r) {
+  push(r.in0, glm::mat3_cast(quat_at(q)));
+  r.truth.insert(r.truth.end(), q, q + 4);
+}
+
+namespace {
+
+Records records_of_rotations(std::size_t n, std::uint64_t seed,
+                             void (*record)(const double*, Records&)) {
   Records r;
   r.count = n;
   for (const glm::dquat& q : rotations(n, seed)) {
-    push(r.in0, {q.x, q.y, q.z, q.w});
-    push_truth(r.truth, q);
+    const std::array<double, 4> xyzw{q.x, q.y, q.z, q.w};
+    record(xyzw.data(), r);
   }
   return r;
+}
+
+}  // namespace
+
+Records quat_inputs(std::size_t n, const RecordParams&, std::uint64_t seed) {
+  return records_of_rotations(n, seed, quat_record);
+}
+
+Records matrix_inputs(std::size_t n, const RecordParams&, std::uint64_t seed) {
+  return records_of_rotations(n, seed, matrix_record);
 }
 
 double rotation_distance(glm::dquat a, glm::dquat b) {
@@ -93,7 +116,10 @@ RecordKernel with_builtin_atan(std::span<const RecordKernel> group, std::string_
   k.error_bound = build.error_bound;
   k.error_bound_why = build.error_bound_why;
   k.variant_of = found->name;
-  k.steppable_in0 = false;  // no worst-case search: its CPU reference is the base kernel's
+  // No worst-case search: its CPU reference is the base kernel's.
+  k.steppable_in0 = false;
+  k.steppable_in1 = false;
+  k.record_of_rotation = nullptr;
   return k;
 }
 

@@ -80,9 +80,17 @@ struct RecordKernel {
   std::string_view variant_of{};
   // Its params 0-2 are an Euler axis order (XYZ by default): the tests run all 24 conventions.
   bool euler_order = false;
-  // The worst-case search (bench/worst_case.cpp) may step in0 by ulps: any float there is an
-  // input of the kernel's domain, which the oracle reads as it is (a point, angles, a vector).
+  // The worst-case search (bench/worst_case.cpp) may step in0 (in1) by ulps: any float there is
+  // an input of the kernel's domain, which the oracle reads as it is (a point, angles, a vector,
+  // an interpolation parameter).
   bool steppable_in0 = false;
+  bool steppable_in1 = false;
+  // For a kernel whose element is made from one exact rotation, its truth: appends to r the
+  // streams that the rotation q (x, y, z, w, as the truth holds it) makes (in0, or a per-point
+  // kernel's in1) and q as the truth, as .inputs makes them, so that the search can turn the
+  // truth by a few 2^-24 rad and make the element again (the caller counts it). nullptr for the
+  // others.
+  void (*record_of_rotation)(const double* q, Records& r) = nullptr;
   // n elements of seeded inputs, the hard cases first.
   Records (*inputs)(std::size_t n, const RecordParams& params, std::uint64_t seed) = nullptr;
   // Element by element, the float (or double) CPU reference: in0, in1 -> out.
