@@ -137,6 +137,13 @@ def device_rate(path: str) -> float:
     return benches[0].median("points_per_second") * 1e-9
 
 
+def time_split(p: dict) -> str:
+    """The time of 8 points (8 / rate) that the kernel's samples spend in its short loops and
+    elsewhere in it: where a rotation's time goes beside its copy's."""
+    ns = 8 / p["rate"] * p["share"]
+    return f"{ns * p['in_loops']:.1f} + {ns * (1 - p['in_loops']):.1f}"
+
+
 def render(builds: list, command: str, subject: str, points_per_lane: int) -> str:
     header = [
         "build",
@@ -150,6 +157,7 @@ def render(builds: list, command: str, subject: str, points_per_lane: int) -> st
         "instructions run per ns",
         "samples in the kernel",
         "of those, inside its short loops",
+        "ns per 8 points: in its short loops + elsewhere in the kernel",
     ]
     rows = [
         [
@@ -164,6 +172,7 @@ def render(builds: list, command: str, subject: str, points_per_lane: int) -> st
             f"{p['run'] / points_per_lane / LANES * p['rate']:.1f}",
             f"{p['share'] * 100:.0f}% of {p['total']}",
             f"{p['in_loops'] * 100:.0f}%",
+            time_split(p),
         ]
         for name, p in builds
     ]
@@ -177,7 +186,8 @@ def render(builds: list, command: str, subject: str, points_per_lane: int) -> st
         "holds most samples (the kernel: one 8-lane step of "
         f"{points_per_lane} point{'s' if points_per_lane > 1 else ''} per lane), counts "
         "its instructions and where the samples fall; the rate is of a separate timed run of "
-        "the same build (all cores). A short loop is a backward jump of "
+        "the same build (all cores), so the time of 8 points splits as the kernel's samples "
+        "do. A short loop is a backward jump of "
         f"under {SHORT_LOOP_BYTES} bytes: gallivm's loops over the 8 lanes, one per load "
         "or store. The instruction classes are `bench/codegen.py`'s; a stack access reads or "
         "writes the frame: a spill, a reload, or an array kept in memory. See "
