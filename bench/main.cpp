@@ -20,6 +20,7 @@
 #include "driver_process.hpp"
 #include "instruction_count.hpp"
 #include "journal.hpp"
+#include "kernels/shader_ops.hpp"
 #include "lecture/experiments.hpp"
 #include "math/rotation_input.hpp"
 #include "progress.hpp"
@@ -149,6 +150,8 @@ int list_kernels_json() {
                    {"float16_lengths", {kFloat16MinLength, kFloat16MaxLength}},
                    {"error_unit", "eps |v|"},
                    {"error_bound_why", k.error_bound_why},
+                   {"precision_rules", precision_rules(shader_ops(k.spirv(
+                                           Addressing::device_address, StorageFormat::float32)))},
                    {"precision", "f32"}});
   }
   for (const RecordKernel& k : record_kernels()) {
@@ -166,6 +169,7 @@ int list_kernels_json() {
                    {"error_bound", k.error_bound},
                    {"error_unit", k.error_unit},
                    {"error_bound_why", k.error_bound_why},
+                   {"precision_rules", precision_rules(shader_ops(k.spirv()))},
                    {"bound_on_mean", k.bound_on_mean},
                    {"precision", to_string(k.precision)},
                    {"scalars_in", k.in0 + k.in1},

@@ -239,6 +239,12 @@ def kernel_entry(k: dict, defs: dict, runs: list, worst: dict | None = None) -> 
             f"({k['scalars_in']} scalars in, {k['scalars_out']} out, {k['precision']})"
         )
     lines += ["**Cost:** " + "; ".join(cost) + ".", ""]
+    if k.get("precision_rules") and k["group"] != "ceiling":
+        lines += [
+            "**Precision rules its compiled shader relies on** (`src/kernels/shader_ops.cpp`, "
+            "from its SPIR-V): " + "; ".join(k["precision_rules"]) + ".",
+            "",
+        ]
     bound_of = "mean" if k.get("bound_on_mean") else "max"
     lines += [
         f"**Error bound:** {bound_of} error <= {k['error_bound']:g} {k['error_unit']} against the "

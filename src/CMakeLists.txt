@@ -23,6 +23,7 @@ add_library(rotbench_core STATIC
   kernels/gather_copy.cpp
   kernels/layout.cpp
   kernels/point_kernels.cpp
+  kernels/shader_ops.cpp
   kernels/spirv.cpp
   lecture/experiments.cpp
   report/npy.cpp

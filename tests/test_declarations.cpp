@@ -3,7 +3,6 @@
 // kernel's shader, along the call graph from its entry point; and every build declares the
 // round-to-nearest its error bound takes.
 #include <cstdint>
-#include <map>
 #include <span>
 #include <string>
 #include <string_view>
@@ -12,70 +11,17 @@
 #include <gtest/gtest.h>
 
 #include "catalogue/catalogue.hpp"
+#include "catalogue/records.hpp"
 #include "kernels/kernel.hpp"
+#include "kernels/shader_ops.hpp"
 #include "vk/rounding_mode.hpp"
 #include "vk/spirv_module.hpp"
 
 namespace rotbench {
 namespace {
 
-// SPIR-V opcodes (the SPIR-V specification, section 3.52) and GLSL.std.450 instruction numbers.
-constexpr std::uint32_t kOpExtInstImport = 11, kOpExtInst = 12, kOpName = 5, kOpEntryPoint = 15,
-                        kOpFunction = 54, kOpFunctionEnd = 56, kOpFunctionCall = 57;
-constexpr std::uint32_t kGlslSin = 13, kGlslCos = 14, kGlslAtan = 18, kGlslAtan2 = 25;
-
-// The calls of a sin, cos or atan2 along every path of the call graph from the entry point, each
-// branch counted (the kernels' other branches call none): a call of trig.glsl's portable_sin,
-// portable_cos or portable_atan2 counts one and is not entered (the atan2 of a *_builtin build
-// is the driver's atan inside it), as does a GLSL.std.450 Sin, Cos, Atan or Atan2 anywhere else.
 int transcendental_calls(std::span<const std::uint32_t> spirv) {
-  struct Function {
-    int direct = 0;                    // trig calls and extended instructions
-    std::vector<std::uint32_t> calls;  // other functions called, once per call site
-  };
-  std::map<std::uint32_t, std::string> names;
-  std::map<std::uint32_t, Function> functions;
-  std::uint32_t glsl_set = 0, entry = 0, current = 0;
-  std::vector<std::uint32_t> call_sites;  // (caller, callee) pairs, resolved after every name
-  vk::for_each_instruction(spirv, [&](const vk::SpirvInstruction& i) {
-    const std::uint32_t opcode = i.opcode;
-    const std::span<const std::uint32_t> operands = i.operands;
-    if (opcode == kOpName) names[operands[0]] = vk::literal_string(operands.subspan(1));
-    if (opcode == kOpExtInstImport && vk::literal_string(operands.subspan(1)) == "GLSL.std.450") {
-      glsl_set = operands[0];
-    }
-    if (opcode == kOpEntryPoint) entry = operands[1];
-    if (opcode == kOpFunction) current = operands[1];
-    if (opcode == kOpFunctionEnd) current = 0;
-    if (opcode == kOpFunctionCall) call_sites.insert(call_sites.end(), {current, operands[2]});
-    if (opcode == kOpExtInst && operands[2] == glsl_set) {
-      const std::uint32_t op = operands[3];
-      if (op == kGlslSin || op == kGlslCos || op == kGlslAtan || op == kGlslAtan2) {
-        ++functions[current].direct;
-      }
-    }
-  });
-  const auto is_trig = [&](std::uint32_t id) {
-    const std::string_view name = names[id];
-    return name.starts_with("portable_sin(") || name.starts_with("portable_cos(") ||
-           name.starts_with("portable_atan2(");
-  };
-  for (std::size_t k = 0; k < call_sites.size(); k += 2) {
-    Function& caller = functions[call_sites[k]];
-    if (is_trig(call_sites[k + 1])) {
-      ++caller.direct;
-    } else {
-      caller.calls.push_back(call_sites[k + 1]);
-    }
-  }
-  // SPIR-V forbids recursion, so the walk ends.
-  const auto total = [&](auto&& self, std::uint32_t id) -> int {
-    const Function& f = functions[id];
-    int n = f.direct;
-    for (std::uint32_t callee : f.calls) n += self(self, callee);
-    return n;
-  };
-  return total(total, entry);
+  return shader_ops(spirv).trig_calls;
 }
 
 TEST(Declarations, TranscendentalCallsAreThoseOfTheCompiledShader) {
@@ -139,6 +85,54 @@ TEST(Declarations, RoundingModeIsLeftOutOnlyWhereUnsupported) {
   vk::for_each_instruction(spirv, [&](const vk::SpirvInstruction&) { ++other_instructions; });
   vk::for_each_instruction(stripped, [&](const vk::SpirvInstruction&) { ++kept_instructions; });
   EXPECT_EQ(other_instructions - kept_instructions, 3U);
+}
+
+// Each derivation accounts for the operations its shader has that the precision rules do not
+// round correctly: division, square root, inversesqrt, length and normalize by the rules' own
+// figures (records.hpp: ROTBENCH_SQRT_DIV_ACCURACY), trig.glsl's calls by theirs, and a driver's
+// atan by its 4096 ulp. The chains are left out: their division and length are in the
+// renormalization, which their default parameters (every = 0) never run.
+TEST(Declarations, EveryDerivationAccountsForItsShadersInexactOperations) {
+  for (const RecordKernel& k : record_kernels()) {
+    if (k.group == "chain") continue;
+    SCOPED_TRACE(std::string(k.name));
+    const ShaderOps ops = shader_ops(k.spirv());
+    const std::string_view why = k.error_bound_why;
+    if (ops.divisions + ops.square_roots + ops.inverse_sqrts + ops.lengths + ops.normalizes > 0) {
+      EXPECT_NE(why.find(ROTBENCH_SQRT_DIV_ACCURACY), std::string_view::npos);
+    }
+    if (ops.builtin_trig > 0) {
+      EXPECT_NE(why.find("4096 ulp"), std::string_view::npos);
+    } else if (ops.trig_calls > 0) {
+      EXPECT_NE(why.find("trig.glsl, on any conformant driver"), std::string_view::npos);
+    }
+  }
+  // The point kernels' parameters are made on the host: their shaders round correctly only.
+  for (const Kernel& k : kernels()) {
+    SCOPED_TRACE(std::string(k.name));
+    const ShaderOps ops = shader_ops(k.spirv(Addressing::device_address, StorageFormat::float32));
+    EXPECT_EQ(precision_rules(ops).size(), 2U);
+  }
+}
+
+// The counter finds each operation where it is: kernels of each kind, by hand.
+TEST(Declarations, CountsTheInexactOperationsOfHandCountedKernels) {
+  const auto ops = [](std::string_view name) {
+    return shader_ops(find_record_kernel(name)->spirv());
+  };
+  EXPECT_EQ(ops("quat_to_mat3").divisions, 0);  // products and sums only
+  EXPECT_EQ(ops("nlerp").normalizes, 1);        // normalize(q0 (1 - t) + q1 t)
+  EXPECT_EQ(ops("so3_exp").square_roots, 1);    // t = sqrt(w.w)
+  EXPECT_EQ(ops("so2_log").divisions, 0);       // atan2 alone: its divisions are trig.glsl's
+  EXPECT_EQ(ops("so2_log").builtin_trig, 0);
+  EXPECT_EQ(ops("so2_log_builtin").builtin_trig, 1);
+  EXPECT_TRUE(
+      shader_ops(
+          find_kernel("quat_fast")->spirv(Addressing::device_address, StorageFormat::float32))
+          .contraction_allowed);
+  EXPECT_FALSE(shader_ops(find_kernel("quat_fast_precise")
+                              ->spirv(Addressing::device_address, StorageFormat::float32))
+                   .contraction_allowed);
 }
 
 }  // namespace

@@ -197,8 +197,10 @@ const std::array kKernels{
                  .error_unit = kEpsUnit,
                  .error_bound_why =
                      "against the same method in double: the lerp of angles (|e| <= pi: 3u "
-                     "relative to pi) and euler_to_quat (10 eps): ~12 eps. Its distance from the "
-                     "SLERP path is the method's, reported by `rotbench lecture`",
+                     "relative to pi) and euler_to_quat (10 eps, from its six sines and "
+                     "cosines: " ROTBENCH_SINCOS_ACCURACY
+                     "): ~12 eps. Its distance from the SLERP path is "
+                     "the method's, reported by `rotbench lecture`",
                  .steppable_in0 = true,
                  .steppable_in1 = true,
                  .inputs = euler_lerp_inputs,
