@@ -15,8 +15,6 @@
 
 #include "common/error.hpp"
 
-extern char** environ;
-
 namespace rotbench {
 
 namespace {

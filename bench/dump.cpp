@@ -20,7 +20,7 @@ namespace {
 std::filesystem::path case_folder(const std::filesystem::path& dir, const std::string& name) {
   std::string folder = name;
   std::replace(folder.begin(), folder.end(), '/', '_');
-  const std::filesystem::path d = dir / folder;
+  std::filesystem::path d = dir / folder;
   std::error_code ec;
   std::filesystem::create_directories(d, ec);
   if (ec) throw Error(ExitCode::usage, "cannot create '" + d.string() + "': " + ec.message());

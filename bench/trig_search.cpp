@@ -104,9 +104,7 @@ void print(const char* name, const Worst& w, const char* at) {
       w.ulps_at[0], w.ulps_at[1]);
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
+int run(int argc, char** argv) {
   CLI::App app{"the worst cases of shaders/lib/trig.glsl against the C library in double"};
   double max_x = 6433;
   std::uint64_t pairs = 1ULL << 26;
@@ -161,4 +159,17 @@ int main(int argc, char** argv) {
         << "\n";
   }
   return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    return run(argc, argv);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "rotbench_trig_search: %s\n", e.what());
+  } catch (...) {
+    std::fprintf(stderr, "rotbench_trig_search: an unknown error\n");
+  }
+  return 1;
 }

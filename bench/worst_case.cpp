@@ -214,7 +214,7 @@ Found search_point(const Kernel& k, const Options& o) {
   }
   f.steps =
       k.dim == 3 ? "point by ulps, rotation about x, y, z" : "point by ulps, rotation about z";
-  const std::size_t coordinates = static_cast<std::size_t>(k.dim);
+  const auto coordinates = static_cast<std::size_t>(k.dim);
   const std::size_t axes = k.dim == 3 ? 3 : 1;
   for (Candidate& c : best.all()) {
     climb(c, o, coordinates + axes, [&](Candidate& next, std::size_t s, int u) {
@@ -387,4 +387,13 @@ int run(int argc, char** argv) {
 }  // namespace
 }  // namespace rotbench
 
-int main(int argc, char** argv) { return rotbench::run(argc, argv); }
+int main(int argc, char** argv) {
+  try {
+    return rotbench::run(argc, argv);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "rotbench_worst_case: %s\n", e.what());
+  } catch (...) {
+    std::fprintf(stderr, "rotbench_worst_case: an unknown error\n");
+  }
+  return 1;
+}

@@ -210,7 +210,7 @@ std::uint32_t choose_device(const std::vector<DeviceInfo>& devices, const std::s
     const auto newness = [](const DeviceInfo& d) {
       std::array<int, 3> mesa{};
       if (const auto at = d.driver_info.find("Mesa "); at != std::string::npos) {
-        std::sscanf(d.driver_info.c_str() + at + 5, "%d.%d.%d", &mesa[0], &mesa[1], &mesa[2]);
+        std::sscanf(d.driver_info.c_str() + at + 5, "%d.%d.%d", mesa.data(), &mesa[1], &mesa[2]);
       }
       return std::make_pair(d.api_version_raw, mesa);
     };
