@@ -15,6 +15,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -174,12 +175,10 @@ Found search_record(const RecordKernel& k, const Options& o) {
         } else if (s < in0 + in1) {
           r.in1[s - in0] = step_ulps(r.in1[s - in0], u, k.precision);
         } else {
-          const glm::dquat q = turn(catalogue::quat_at(r.truth.data()), s - in0 - in1, u);
-          const std::array<double, 4> xyzw{q.x, q.y, q.z, q.w};
           // The streams the rotation does not make (a per-point kernel's point) stay.
           Records remade;
           remade.count = 1;
-          k.record_of_rotation(xyzw.data(), remade);
+          k.record_of_rotation(turn(catalogue::quat_at(r.truth.data()), s - in0 - in1, u), remade);
           if (remade.in0.empty()) remade.in0 = r.in0;
           if (remade.in1.empty()) remade.in1 = r.in1;
           r = std::move(remade);

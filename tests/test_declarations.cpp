@@ -87,6 +87,26 @@ TEST(Declarations, RoundingModeIsLeftOutOnlyWhereUnsupported) {
   EXPECT_EQ(other_instructions - kept_instructions, 3U);
 }
 
+// A run's context names the rounding of each width apart: a device may honour RoundingModeRTE for
+// 32-bit floats and not for the f64 chains' 64-bit ones, or the other way round.
+TEST(Declarations, RoundingModeTextNamesEachWidth) {
+  vk::DeviceInfo both, f32_only, f64_only, neither;
+  both.rounding_rte_f32 = both.rounding_rte_f64 = true;
+  f32_only.rounding_rte_f32 = true;
+  f64_only.rounding_rte_f64 = true;
+  const auto mentions = [](const vk::DeviceInfo& d, std::string_view part) {
+    return vk::rounding_mode_text(d).find(part) != std::string::npos;
+  };
+  EXPECT_TRUE(mentions(both, "32- and 64-bit"));
+  EXPECT_FALSE(mentions(both, "driver's"));
+  EXPECT_TRUE(mentions(f32_only, "no shaderRoundingModeRTEFloat64"));
+  EXPECT_FALSE(mentions(f32_only, "no shaderRoundingModeRTEFloat32"));
+  EXPECT_TRUE(mentions(f64_only, "no shaderRoundingModeRTEFloat32"));
+  EXPECT_FALSE(mentions(f64_only, "no shaderRoundingModeRTEFloat64"));
+  EXPECT_TRUE(mentions(neither, "no shaderRoundingModeRTEFloat32 or ...Float64"));
+  EXPECT_FALSE(mentions(neither, "round to nearest"));
+}
+
 // Each derivation accounts for the operations its shader has that the precision rules do not
 // round correctly: division, square root, inversesqrt, length and normalize by the rules' own
 // figures (records.hpp: ROTBENCH_SQRT_DIV_ACCURACY), trig.glsl's calls by theirs, and a driver's

@@ -83,8 +83,7 @@ Records euler_rotation_inputs(std::size_t n, const RecordParams& params, std::ui
       push(r.in0, m);
       push_truth(r.truth, q);
     } else {
-      const std::array<double, 4> xyzw{q.x, q.y, q.z, q.w};
-      quat_record(xyzw.data(), r);
+      quat_record(q, r);
     }
   }
   return r;

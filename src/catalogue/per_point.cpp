@@ -18,24 +18,24 @@ constexpr std::string_view kGroup = "per_point";
 
 // --- inputs: the points of the uniform kernels, each with a rotation of the catalogue's set ----
 
-// The rotation q (x, y, z, w) stored as a kernel of storage mat3, quat or axis_angle reads it
-// (in1, rounded to float), and q as the truth (RecordKernel::record_of_rotation).
+// The rotation q stored as a kernel of storage mat3, quat or axis_angle reads it (in1, rounded
+// to float), and q as the truth (RecordKernel::record_of_rotation).
 template <Storage S>
-void rotation_record(const double* q, Records& r) {
+void rotation_record(const glm::dquat& q, Records& r) {
   if constexpr (S == Storage::mat3) {
-    push(r.in1, glm::mat3_cast(quat_at(q)));
+    push(r.in1, glm::mat3_cast(q));
   } else if constexpr (S == Storage::quat) {
-    push(r.in1, {q[0], q[1], q[2], q[3]});
+    push(r.in1, {q.x, q.y, q.z, q.w});
   } else {
     static_assert(S == Storage::axis_angle);
     // Not glm::angle(q), which takes asin for |w| near 1 and so assumes w >= 0.
-    const glm::dvec3 u(q[0], q[1], q[2]);
+    const glm::dvec3 u(q.x, q.y, q.z);
     const double s = glm::length(u);
-    const double t = 2 * std::atan2(s, q[3]);
+    const double t = 2 * std::atan2(s, q.w);
     const glm::dvec3 k = s == 0 ? glm::dvec3(1, 0, 0) : u / s;
     push(r.in1, {k.x, k.y, k.z, t});
   }
-  r.truth.insert(r.truth.end(), q, q + 4);
+  push_truth(r.truth, q);
 }
 
 template <Storage S>
@@ -58,8 +58,7 @@ Records per_point_inputs(std::size_t n, const RecordParams&, std::uint64_t seed)
     }
     glm::dquat q = qs[i];
     if constexpr (S == Storage::mat3 || S == Storage::quat || S == Storage::axis_angle) {
-      const std::array<double, 4> xyzw{q.x, q.y, q.z, q.w};
-      rotation_record<S>(xyzw.data(), r);
+      rotation_record<S>(q, r);
       continue;
     } else if constexpr (S == Storage::euler_xyz) {
       // The stored angles are exact: the truth is their rotation, by GLM's rotate().

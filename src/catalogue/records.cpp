@@ -1,7 +1,6 @@
 #include "catalogue/records.hpp"
 
 #include <algorithm>
-#include <array>
 #include <stdexcept>
 #include <string>
 
@@ -63,26 +62,23 @@ std::vector<glm::dquat> rotations(std::size_t n, std::uint64_t seed) {
   return out;
 }
 
-void quat_record(const double* q, Records& r) {
-  push(r.in0, {q[0], q[1], q[2], q[3]});
-  r.truth.insert(r.truth.end(), q, q + 4);
+void quat_record(const glm::dquat& q, Records& r) {
+  push(r.in0, {q.x, q.y, q.z, q.w});
+  push_truth(r.truth, q);
 }
 
-void matrix_record(const double* q, Records& r) {
-  push(r.in0, glm::mat3_cast(quat_at(q)));
-  r.truth.insert(r.truth.end(), q, q + 4);
+void matrix_record(const glm::dquat& q, Records& r) {
+  push(r.in0, glm::mat3_cast(q));
+  push_truth(r.truth, q);
 }
 
 namespace {
 
 Records records_of_rotations(std::size_t n, std::uint64_t seed,
-                             void (*record)(const double*, Records&)) {
+                             void (*record)(const glm::dquat&, Records&)) {
   Records r;
   r.count = n;
-  for (const glm::dquat& q : rotations(n, seed)) {
-    const std::array<double, 4> xyzw{q.x, q.y, q.z, q.w};
-    record(xyzw.data(), r);
-  }
+  for (const glm::dquat& q : rotations(n, seed)) record(q, r);
   return r;
 }
 

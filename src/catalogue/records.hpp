@@ -122,11 +122,11 @@ glm::dvec3 random_axis(Random& random);
 // largest component in turn, a half turn with w = -0.0, near-identity and near-half turns) first,
 // then uniformly random ones.
 std::vector<glm::dquat> rotations(std::size_t n, std::uint64_t seed);
-// The element of the rotation q (x, y, z, w): in0 the unit quaternion (x, y, z, w) rounded to
-// float, the truth q in double (RecordKernel::record_of_rotation).
-void quat_record(const double* q, Records& r);
+// The element of the rotation q: in0 the unit quaternion (x, y, z, w) rounded to float, the truth
+// q in double (RecordKernel::record_of_rotation).
+void quat_record(const glm::dquat& q, Records& r);
 // The same rotation as its matrix, column-major, rounded to float.
-void matrix_record(const double* q, Records& r);
+void matrix_record(const glm::dquat& q, Records& r);
 // Those rotations as quat_record's elements.
 Records quat_inputs(std::size_t n, const RecordParams&, std::uint64_t seed);
 // Those rotations as matrix_record's elements.

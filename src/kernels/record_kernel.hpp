@@ -18,6 +18,8 @@
 #include <string_view>
 #include <vector>
 
+#include <glm/fwd.hpp>
+
 namespace rotbench {
 
 // The kernel's parameters as the shader's push constants hold them (records.glsl: params[12]).
@@ -86,11 +88,10 @@ struct RecordKernel {
   bool steppable_in0 = false;
   bool steppable_in1 = false;
   // For a kernel whose element is made from one exact rotation, its truth: appends to r the
-  // streams that the rotation q (x, y, z, w, as the truth holds it) makes (in0, or a per-point
-  // kernel's in1) and q as the truth, as .inputs makes them, so that the search can turn the
-  // truth by a few 2^-24 rad and make the element again (the caller counts it). nullptr for the
-  // others.
-  void (*record_of_rotation)(const double* q, Records& r) = nullptr;
+  // streams that the rotation q makes (in0, or a per-point kernel's in1) and q as the truth, as
+  // .inputs makes them, so that the search can turn the truth by a few 2^-24 rad and make the
+  // element again (the caller counts it). nullptr for the others.
+  void (*record_of_rotation)(const glm::dquat& q, Records& r) = nullptr;
   // n elements of seeded inputs, the hard cases first.
   Records (*inputs)(std::size_t n, const RecordParams& params, std::uint64_t seed) = nullptr;
   // Element by element, the float (or double) CPU reference: in0, in1 -> out.

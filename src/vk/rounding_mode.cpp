@@ -56,11 +56,22 @@ std::vector<std::uint32_t> without_unsupported_rte(std::span<const std::uint32_t
 }
 
 std::string rounding_mode_text(const DeviceInfo& device) {
-  if (device.rounding_rte_f32) {
-    return "round to nearest even (RoundingModeRTE declared: shaderRoundingModeRTEFloat32)";
+  const bool f32 = device.rounding_rte_f32;
+  const bool f64 = device.rounding_rte_f64;
+  if (f32 && f64)
+    return "round to nearest even (RoundingModeRTE declared for 32- and 64-bit floats)";
+  const std::string drivers =
+      "RoundingModeRTE left out, and each bound's correctly rounded terms may double";
+  if (f32) {
+    return "round to nearest even for 32-bit floats; the driver's for the f64 chains (no "
+           "shaderRoundingModeRTEFloat64: " +
+           drivers + ")";
   }
-  return "the driver's (no shaderRoundingModeRTEFloat32: RoundingModeRTE left out, and each "
-         "bound's correctly rounded terms may double)";
+  if (f64) {
+    return "the driver's for 32-bit floats (no shaderRoundingModeRTEFloat32: " + drivers +
+           "); round to nearest even for the f64 chains";
+  }
+  return "the driver's (no shaderRoundingModeRTEFloat32 or ...Float64: " + drivers + ")";
 }
 
 }  // namespace rotbench::vk

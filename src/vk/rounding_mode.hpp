@@ -21,8 +21,9 @@ std::vector<std::uint32_t> declared_rte_widths(std::span<const std::uint32_t> sp
 std::vector<std::uint32_t> without_unsupported_rte(std::span<const std::uint32_t> spirv,
                                                    const DeviceInfo& device);
 
-// How the device rounds rotbench's kernels, for a run's context: round to nearest where it
-// honours the declaration, else the driver's own direction.
+// How the device rounds rotbench's kernels, for a run's context: round to nearest for each width
+// (32-bit floats, the f64 chains' 64-bit ones) whose declaration it honours, else the driver's
+// own direction.
 std::string rounding_mode_text(const DeviceInfo& device);
 
 }  // namespace rotbench::vk
