@@ -150,6 +150,7 @@ int list_kernels_json() {
                    {"float16_lengths", {kFloat16MinLength, kFloat16MaxLength}},
                    {"error_unit", "eps |v|"},
                    {"error_bound_why", k.error_bound_why},
+                   {"error_bound_gap", k.error_bound_gap},
                    {"precision_rules", precision_rules(shader_ops(k.spirv(
                                            Addressing::device_address, StorageFormat::float32)))},
                    {"precision", "f32"}});
@@ -169,6 +170,7 @@ int list_kernels_json() {
                    {"error_bound", k.error_bound},
                    {"error_unit", k.error_unit},
                    {"error_bound_why", k.error_bound_why},
+                   {"error_bound_gap", k.error_bound_gap},
                    {"precision_rules", precision_rules(shader_ops(k.spirv()))},
                    {"bound_on_mean", k.bound_on_mean},
                    {"precision", to_string(k.precision)},

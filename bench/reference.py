@@ -152,14 +152,17 @@ def worst_case_table(kernels: list, found: dict) -> list:
         "contraction into FMA; the worst cases of the terms rarely meet in one input, so a "
         "search finds less. The wider gaps have causes of their own: a chain's bound grows "
         "linearly with its steps while its rounding errors, of random sign, grow as their "
-        "square root; an Euler extraction's bound holds 50 eps for the rotation dropped at a "
-        "detected gimbal lock, which no searched input came close to; a bound that inherits "
+        "square root; an Euler extraction's worst case found is at a detected gimbal lock, "
+        "where the search reaches the rotation the lock drops but not the other terms at their "
+        "largest in the same input; a bound that inherits "
         "trig.glsl's sin, cos or atan2 allows their derived bound where their measured "
         "worst is below it ([trig.md](trig.md)); and a kernel with a division, a square root, "
         "a length or a normalize is bounded by what the precision rules allow them (below), "
         "several times what the correctly rounded operations of the CPU reference, which the "
         "search runs, and of every driver measured here. Those derivations give the "
-        "correctly rounded figure too.",
+        "correctly rounded figure too. Each kernel whose bound is more than twice its worst "
+        "case found says why under its entry (its declaration's `error_bound_gap`; "
+        "`tests/test_worst_cases_gpu.cpp` holds the two to each other).",
         "",
         "**The precision rules each bound relies on** (the Vulkan specification, appendix "
         '"Precision and Operation of SPIR-V Instructions"), with u = 2^-24 = eps/2 and an ulp of '
@@ -189,12 +192,15 @@ def worst_case_line(k: dict, worst: dict | None) -> list:
     if worst is None:
         return []
     inputs = "; ".join(f"{name} = {numbers(v)}" for name, v in worst["input"].items())
-    return [
+    lines = [
         f"**Worst case found:** {worst['error']:.4g} {worst['error_unit']} on the CPU "
         f"reference, at {inputs}; the bound is {worst['bound_over_worst']:.2f}x it "
         f"({worst['searched']:,} inputs searched; local steps: {worst['steps']}).",
         "",
     ]
+    if k.get("error_bound_gap"):
+        lines += [f"**Why the bound is more than twice it:** {k['error_bound_gap']}.", ""]
+    return lines
 
 
 def kernel_entry(k: dict, defs: dict, runs: list, worst: dict | None = None) -> str:

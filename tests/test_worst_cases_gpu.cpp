@@ -6,6 +6,8 @@
 
 #include <cstdio>
 #include <fstream>
+#include <string>
+#include <string_view>
 
 #include <nlohmann/json.hpp>
 
@@ -105,6 +107,34 @@ TEST(WorstCases, ReproduceOnTheCpuAndStayWithinBoundOnEveryDevice) {
       ASSERT_NE(rk, nullptr) << "no kernel " << name;
       check_record(*rk, c);
     }
+  }
+}
+
+// The recorded bounds are the declarations' (a search run after the last bound change), and a
+// kernel states why its bound stands more than twice above its worst case found exactly where it
+// does (error_bound_gap, shown in docs/reference.md).
+TEST(WorstCases, EachBoundMoreThanTwiceItsWorstExplainsTheGap) {
+  const nlohmann::json cases = worst_cases();
+  ASSERT_FALSE(cases.empty());
+  for (const nlohmann::json& c : cases) {
+    const std::string name = c["kernel"];
+    SCOPED_TRACE(name);
+    double bound = 0;
+    std::string_view gap;
+    if (const Kernel* k = find_kernel(name)) {
+      bound = k->error_bound_eps;
+      gap = k->error_bound_gap;
+    } else {
+      const RecordKernel* rk = find_record_kernel(name);
+      ASSERT_NE(rk, nullptr) << "no kernel " << name;
+      bound = rk->error_bound;
+      gap = rk->error_bound_gap;
+    }
+    EXPECT_EQ(c["error_bound"].get<double>(), bound) << "search again: the bound changed";
+    const bool over_twice = bound > 2 * c["error"].get<double>();
+    EXPECT_EQ(!gap.empty(), over_twice)
+        << (over_twice ? "the bound is over twice the worst found and says not why"
+                       : "the bound is within twice the worst found but explains a gap");
   }
 }
 

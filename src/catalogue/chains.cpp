@@ -139,6 +139,13 @@ void chain_ref(const RecordParams& p, const double* in0, const double*, double* 
 const RecordParams kChain = chain_params(1000, 0);
 
 // The f64 chains are the same shaders with REAL_DOUBLE (shaders/lib/records.glsl).
+// A per-step bound adds every step's largest error with one sign; the drift of K independent
+// roundings grows like sqrt K instead (a random walk), so per step like 1/sqrt K of the bound.
+#define ROTBENCH_CHAIN_GAP                                                                     \
+  "the bound adds each of the K steps' largest error with one sign, linearly; the steps' "     \
+  "roundings are near independent, so their drift grows like sqrt K, a random walk, and per "  \
+  "step like 1/sqrt K of the bound: 1/31.6 at the default K = 1000; a rounding's RMS, u/sqrt " \
+  "3, is below its largest u besides"
 const std::array kKernels{
     RecordKernel{
         .name = "quat_chain",
@@ -156,6 +163,7 @@ const std::array kKernels{
             "each Hamilton product adds <= 4u relative to |q|; the angle error grows at most "
             "linearly (<= ~8u per step; random rounding makes it grow "
             "like sqrt K)",
+        .error_bound_gap = ROTBENCH_CHAIN_GAP,
         .default_params = kChain,
         .inputs = chain_inputs<Storage::quat, float>,
         .reference = chain_ref<Storage::quat, float>,
@@ -174,6 +182,7 @@ const std::array kKernels{
                  .error_unit = kPerStep,
                  .error_bound_why = "each product adds <= gamma_3 ~ 3u per entry of an orthonormal "
                                     "matrix: <= ~6u per step",
+                 .error_bound_gap = ROTBENCH_CHAIN_GAP,
                  .default_params = kChain,
                  .inputs = chain_inputs<Storage::mat3, float>,
                  .reference = chain_ref<Storage::mat3, float>,
@@ -191,6 +200,7 @@ const std::array kKernels{
                  .error_bound = 4.0,
                  .error_unit = kPerStep,
                  .error_bound_why = "each complex product adds <= 2u relative: <= ~3u per step",
+                 .error_bound_gap = ROTBENCH_CHAIN_GAP,
                  .default_params = kChain,
                  .inputs = chain_inputs<Storage::complex, float>,
                  .reference = chain_ref<Storage::complex, float>,
@@ -210,6 +220,7 @@ const std::array kKernels{
                  .error_bound = 1e-7,
                  .error_unit = kPerStep,
                  .error_bound_why = "as quat_chain with u = 2^-53 (2^-29 of the float u)",
+                 .error_bound_gap = ROTBENCH_CHAIN_GAP,
                  .default_params = kChain,
                  .inputs = chain_inputs<Storage::quat, double>,
                  .reference = chain_ref<Storage::quat, double>,
@@ -229,6 +240,7 @@ const std::array kKernels{
                  .error_bound = 1e-7,
                  .error_unit = kPerStep,
                  .error_bound_why = "as mat3_chain with u = 2^-53",
+                 .error_bound_gap = ROTBENCH_CHAIN_GAP,
                  .default_params = kChain,
                  .inputs = chain_inputs<Storage::mat3, double>,
                  .reference = chain_ref<Storage::mat3, double>,
@@ -248,6 +260,7 @@ const std::array kKernels{
                  .error_bound = 1e-7,
                  .error_unit = kPerStep,
                  .error_bound_why = "as complex_chain with u = 2^-53",
+                 .error_bound_gap = ROTBENCH_CHAIN_GAP,
                  .default_params = kChain,
                  .inputs = chain_inputs<Storage::complex, double>,
                  .reference = chain_ref<Storage::complex, double>,

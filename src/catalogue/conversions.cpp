@@ -222,6 +222,8 @@ const std::array kKernels{
                      "component by 16u relative; with the rounding of R (u per entry, through "
                      "s <= 1/2: <= 2.6u over the vector) ~19u = 9.3 eps. Correctly rounded "
                      "sqrt and division give ~6.6u = 3.3 eps. " ROTBENCH_SQRT_DIV_ACCURACY,
+                 .error_bound_gap = ROTBENCH_SQRT_DIV_GAP "; with both correctly rounded the "
+                                                          "derivation gives 3.3 eps",
                  .record_of_rotation = matrix_record,
                  .inputs = matrix_inputs,
                  .reference = mat3_to_quat_ref,
@@ -243,6 +245,7 @@ const std::array kKernels{
             "c col_i + s col_j with |c| + |s| <= sqrt 2, so the three sin/cos errors (2.5u each) "
             "and the products' and sums' roundings compound to ~18u = 9 "
             "eps. " ROTBENCH_SINCOS_ACCURACY,
+        .error_bound_gap = "over the three column rotations, " ROTBENCH_SINCOS_GAP,
         .default_params = kXYZ,
         .euler_order = true,
         .steppable_in0 = true,
@@ -264,6 +267,7 @@ const std::array kKernels{
         .error_bound_why =
             "three unit factors (cos, sin) of half angles (2.5u sqrt 2 each) "
             "and two Hamilton products (4u each): ~19u = 9.5 eps. " ROTBENCH_SINCOS_ACCURACY,
+        .error_bound_gap = "over the three half-angle factors, " ROTBENCH_SINCOS_GAP,
         .default_params = kXYZ,
         .euler_order = true,
         .steppable_in0 = true,
@@ -281,14 +285,19 @@ const std::array kKernels{
                  .truth_size = 4,
                  .flops = 34,
                  .transcendentals = 3,
-                 .error_bound = 84.0,
+                 .error_bound = 53.0,
                  .error_unit = kEpsUnit,
                  .error_bound_why =
-                     "judged as a matrix: Shepperd's 9.3 eps (mat3_to_quat), three atan2 (4.25 eps "
-                     "each) and, in t2 = 2 atan2(|(c, d)|, |(a, b)|), the two lengths' 10u each "
-                     "(10 eps); at a detected lock t3 := 0 drops a rotation of up to 2^-20 x 2 pi "
-                     "= 50 eps: 82 eps (74 with correctly rounded sqrt and "
+                     "judged as a matrix: Shepperd's q errs by 9.3 eps (mat3_to_quat), a rotation "
+                     "of up to 18.6 eps, and its permuted (a, b, c, d) by 1 eps; then "
+                     "quat_to_euler's angle terms, 32.8 eps away from a lock and 31.4 eps at one: "
+                     "52.4 eps (39 eps, the lock case, with correctly rounded sqrt and "
                      "division). " ROTBENCH_ATAN_ACCURACY ". " ROTBENCH_SQRT_DIV_ACCURACY,
+                 .error_bound_gap =
+                     "the worst found is at a detected lock, where the search reaches the drop's "
+                     "2 x 2^-20 = 16 eps but not, in the same input, the lock case's other terms "
+                     "at their largest (Shepperd's 18.6 eps, t1's 10 eps, t2's and the float pi's "
+                     "3.5 eps); and " ROTBENCH_SQRT_DIV_GAP,
                  .default_params = kXYZ,
                  .euler_order = true,
                  .record_of_rotation = matrix_record,
@@ -306,13 +315,28 @@ const std::array kKernels{
                  .truth_size = 4,
                  .flops = 22,
                  .transcendentals = 3,
-                 .error_bound = 76.0,
+                 .error_bound = 35.0,
                  .error_unit = kEpsUnit,
                  .error_bound_why =
-                     "judged as a matrix: the rounding of q (2 eps), three atan2 (4.25 eps each) "
-                     "and the two lengths of t2 (10 eps); at a detected lock t3 := 0 drops a "
-                     "rotation of up to 2^-20 x 2 pi = 50 eps: 74.75 eps (66.75 with correctly "
-                     "rounded sqrt). " ROTBENCH_ATAN_ACCURACY ". " ROTBENCH_SQRT_DIV_ACCURACY,
+                     "judged as a matrix, whose entries move by at most the sum of the angles' "
+                     "errors: rounding q and forming the permuted (a, b, c, d), 2 eps. Away from "
+                     "a lock, t1 and t3 = s +- d of the half-angle atan2s (4.25 eps each) err by "
+                     "2 max(|e_s|, |e_d|) <= 8.5 eps together, plus their sums' roundings (2 eps "
+                     "each, results <= 2 pi) and wrap_angle's float 2 pi (1.47 eps each, its "
+                     "subtraction exact by Sterbenz); t2 = 2 atan2(|(c, d)|, |(a, b)|) by twice "
+                     "6.5u (a result <= pi/2), the lengths' 10u each (10 eps) and, for Tait-Bryan "
+                     "orders, the float pi/2 and its subtraction (0.87 eps): 34.8 eps. At a "
+                     "detected lock, t1 = 2 atan2 errs by 8.5 + 1.47 eps and t2 by 1.9 eps (its "
+                     "atan2 is near 0 or pi/2, where the lengths do not move it), and t3 := 0 "
+                     "drops the commutator of R_b(t2) and R_c(t3), a rotation by 2 |sin(t3/2)| "
+                     "|t2'| with |t2'| (t2 from 0 or pi) <= 2^-20 + 1 eps + the float pi's 0.73 "
+                     "eps: 19.5 eps; 33.4 eps in all. The larger case, 34.8 eps, is the bound "
+                     "(33.4, the lock case, with correctly rounded sqrt). " ROTBENCH_ATAN_ACCURACY
+                     ". " ROTBENCH_SQRT_DIV_ACCURACY,
+                 .error_bound_gap =
+                     "the worst found is at a detected lock, where the search reaches the drop's "
+                     "2 x 2^-20 = 16 eps but not, in the same input, the lock case's other terms "
+                     "at their largest (t1's 10 eps, t2's and the float pi's 3.5 eps, q's 2 eps)",
                  .default_params = kXYZ,
                  .euler_order = true,
                  .record_of_rotation = quat_record,
@@ -353,6 +377,10 @@ const std::array kKernels{
                      "by 15.5u in length and 5u in direction, and t = 2 atan2(n, w) by 17u and "
                      "n's 10.5u: ~50u = 25 eps (~26u = 13 eps with correctly rounded sqrt and "
                      "division). " ROTBENCH_ATAN_ACCURACY ". " ROTBENCH_SQRT_DIV_ACCURACY,
+                 .error_bound_gap = ROTBENCH_SQRT_DIV_GAP
+                 "; with both correctly rounded the derivation gives 13 eps, whose largest "
+                 "term is t's atan2 at its derived 8.5u, which trig.glsl's worst over its "
+                 "dense sample stays below (docs/trig.md); and " ROTBENCH_FIRST_ORDER_GAP,
                  .record_of_rotation = quat_record,
                  .inputs = quat_inputs,
                  .reference = quat_to_axis_angle_ref,

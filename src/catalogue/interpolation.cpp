@@ -160,6 +160,10 @@ const std::array kKernels{
             "lengths' 11u each (2 x 11u), whose error moves the result by up to t times it: "
             "~56.5u = 28.3 eps (~36.5u = 18.3 eps with correctly rounded sqrt and "
             "division). " ROTBENCH_ATAN_ACCURACY ". " ROTBENCH_SQRT_DIV_ACCURACY,
+        .error_bound_gap = ROTBENCH_SQRT_DIV_GAP
+        "; with both correctly rounded the derivation gives 18.3 eps, whose largest "
+        "terms, the atan2's 17u and the lengths' 22u, reach the result only through t "
+        "times the angle's error; and " ROTBENCH_FIRST_ORDER_GAP,
         .steppable_in1 = true,
         .inputs = interpolation_inputs,
         .reference = slerp_ref,
@@ -179,6 +183,9 @@ const std::array kKernels{
                      "the sum (3u) and normalisation (7u) of a vector of length >= 1/sqrt 2: "
                      "~10u = 5 eps (~7u = 3.5 eps with a correctly rounded 1 / "
                      "sqrt). " ROTBENCH_SQRT_DIV_ACCURACY,
+                 .error_bound_gap = "the precision rules allow normalize's inversesqrt 2 ulp, "
+                                    "where the CPU reference rounds 1 / sqrt correctly (3.5 eps "
+                                    "then); and " ROTBENCH_FIRST_ORDER_GAP,
                  .steppable_in1 = true,
                  .inputs = interpolation_inputs,
                  .reference = nlerp_ref,
@@ -201,6 +208,8 @@ const std::array kKernels{
                      "cosines: " ROTBENCH_SINCOS_ACCURACY
                      "): ~12 eps. Its distance from the SLERP path is "
                      "the method's, reported by `rotbench lecture`",
+                 .error_bound_gap = "euler_to_quat's 10 eps is most of it, with that kernel's "
+                                    "gap: " ROTBENCH_SINCOS_GAP,
                  .steppable_in0 = true,
                  .steppable_in1 = true,
                  .inputs = euler_lerp_inputs,
@@ -226,6 +235,10 @@ const std::array kKernels{
             "quaternion of those columns errs by half their 54u, and Shepperd by 9.3 eps: "
             "~46u = 23 eps (~32u = 16 eps with correctly rounded sqrt and division). A half "
             "turn apart the average is singular; no input is that far. " ROTBENCH_SQRT_DIV_ACCURACY,
+        .error_bound_gap = ROTBENCH_SQRT_DIV_GAP
+        "; with both correctly rounded the derivation gives 16 eps, whose largest term, "
+        "y's 33u, needs the shortest lerped column (0.26, a pair 150 degrees apart) and "
+        "normalize's largest error in one input; and " ROTBENCH_FIRST_ORDER_GAP,
         .steppable_in1 = true,
         .inputs = mat3_lerp_inputs,
         .reference = mat3_lerp_ref,

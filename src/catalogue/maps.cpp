@@ -106,28 +106,32 @@ void so2_log_ref(const RecordParams&, const double* in0, const double*, double* 
 }
 
 const std::array kKernels{
-    RecordKernel{.name = "so3_exp",
-                 .group = kGroup,
-                 .formula = "exp(t k) = (sin(t/2) k, cos(t/2)), Taylor below t = 2^-7",
-                 .glsl = "so3_exp",
-                 .shader = "so3_exp.comp",
-                 .in0 = 3,
-                 .out = 4,
-                 .flops = 12,
-                 .transcendentals = 2,
-                 .error_bound = 27.0,
-                 .error_unit = kEpsUnit,
-                 .error_bound_why =
-                     "t = sqrt(w.w) errs by 10.5u, which moves the half angle by 10.5u t/2 <= "
-                     "33u (|w| < 2 pi) and scales the vector part by 10.5u; the quotient "
-                     "sin(t/2)/t 5u, " ROTBENCH_SINCOS_ACCURACY " (3.5u over the pair), the "
-                     "product w im u: ~53u = 26.5 eps (~16u = 8 eps with correctly rounded sqrt "
-                     "and division); the Taylor series below |w| = 2^-7 errs by "
-                     "3u. " ROTBENCH_SQRT_DIV_ACCURACY,
-                 .steppable_in0 = true,
-                 .inputs = rotation_vector_inputs,
-                 .reference = so3_exp_ref,
-                 .error = so3_exp_error},
+    RecordKernel{
+        .name = "so3_exp",
+        .group = kGroup,
+        .formula = "exp(t k) = (sin(t/2) k, cos(t/2)), Taylor below t = 2^-7",
+        .glsl = "so3_exp",
+        .shader = "so3_exp.comp",
+        .in0 = 3,
+        .out = 4,
+        .flops = 12,
+        .transcendentals = 2,
+        .error_bound = 27.0,
+        .error_unit = kEpsUnit,
+        .error_bound_why =
+            "t = sqrt(w.w) errs by 10.5u, which moves the half angle by 10.5u t/2 <= "
+            "33u (|w| < 2 pi) and scales the vector part by 10.5u; the quotient "
+            "sin(t/2)/t 5u, " ROTBENCH_SINCOS_ACCURACY " (3.5u over the pair), the "
+            "product w im u: ~53u = 26.5 eps (~16u = 8 eps with correctly rounded sqrt "
+            "and division); the Taylor series below |w| = 2^-7 errs by "
+            "3u. " ROTBENCH_SQRT_DIV_ACCURACY,
+        .error_bound_gap = ROTBENCH_SQRT_DIV_GAP
+        "; with both correctly rounded the derivation gives 8 eps, whose largest "
+        "term, t's error moving the half angle, needs |w| near 2 pi; and " ROTBENCH_FIRST_ORDER_GAP,
+        .steppable_in0 = true,
+        .inputs = rotation_vector_inputs,
+        .reference = so3_exp_ref,
+        .error = so3_exp_error},
     RecordKernel{.name = "so3_log",
                  .group = kGroup,
                  .formula = "log q = 2 atan2(|u|, |w|) u / |u|, Taylor below |u| = 2^-7 |w|",
@@ -146,6 +150,10 @@ const std::array kKernels{
                      "atan2 (17u) and quotient (5u t <= 16u); the product u f (u t): ~71u = "
                      "35.5 eps rad (~33u = 16.5 eps rad with correctly rounded sqrt and "
                      "division). " ROTBENCH_ATAN_ACCURACY ". " ROTBENCH_SQRT_DIV_ACCURACY,
+                 .error_bound_gap = ROTBENCH_SQRT_DIV_GAP
+                 "; with both correctly rounded the derivation gives 16.5 eps rad, of which "
+                 "the atan2's 17u is at its derived 4.5u + 1 ulp, which trig.glsl's worst "
+                 "over its dense sample stays below (docs/trig.md); and " ROTBENCH_FIRST_ORDER_GAP,
                  .record_of_rotation = quat_record,
                  .inputs = quat_inputs,
                  .reference = so3_log_ref,
@@ -160,9 +168,12 @@ const std::array kKernels{
         .out = 2,
         .flops = 0,
         .transcendentals = 2,
-        .error_bound = 2.0,
+        .error_bound = 1.77,
         .error_unit = kEpsUnit,
         .error_bound_why = "|error| <= sqrt 2 x 2.5u = 1.77 eps: " ROTBENCH_SINCOS_ACCURACY,
+        .error_bound_gap = "it takes the sine and the cosine of one angle each at its derived "
+                           "2.5u, which trig.glsl's worst over every float stays below for "
+                           "each, at different angles (docs/trig.md)",
         .steppable_in0 = true,
         .inputs = angle_inputs,
         .reference = so2_exp_ref,
@@ -176,7 +187,7 @@ const std::array kKernels{
                  .out = 1,
                  .flops = 0,
                  .transcendentals = 1,
-                 .error_bound = 5.0,
+                 .error_bound = 4.25,
                  .error_unit = kEpsRad,
                  .error_bound_why = "atan2 alone: " ROTBENCH_ATAN_ACCURACY,
                  .steppable_in0 = true,

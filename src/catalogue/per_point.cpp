@@ -135,9 +135,11 @@ const std::array kKernels{
                  .out = 3,
                  .truth_size = 4,
                  .flops = 15,
-                 .error_bound = 4.0,
+                 .error_bound = 3.5,
                  .error_unit = kEpsV,
-                 .error_bound_why = "as mat3 (3.46 eps |v|) plus the rounding of R_i to float",
+                 .error_bound_why = "as mat3, whose u per row beside gamma_3 is this rounding of "
+                                    "R_i to float: 3.46 eps |v|",
+                 .error_bound_gap = ROTBENCH_MATRIX_GAP,
                  .steppable_in0 = true,
                  .record_of_rotation = rotation_record<Storage::mat3>,
                  .inputs = per_point_inputs<Storage::mat3>,
@@ -178,6 +180,8 @@ const std::array kKernels{
         .error_bound_why =
             "axis_angle's 8 eps |v| with cos t, sin t evaluated per point, "
             "whose 2.5u each reach v through three terms: 11.75 eps |v|. " ROTBENCH_SINCOS_ACCURACY,
+        .error_bound_gap =
+            "as axis_angle, with the per-point sine and cosine: " ROTBENCH_SINCOS_GAP,
         .steppable_in0 = true,
         .record_of_rotation = rotation_record<Storage::axis_angle>,
         .inputs = per_point_inputs<Storage::axis_angle>,
@@ -199,6 +203,8 @@ const std::array kKernels{
                  .error_bound_why =
                      "euler_to_mat3's entries (~18u) and the product with v (4u sqrt 3): "
                      "~29u |v| = 14.5 eps |v|. " ROTBENCH_SINCOS_ACCURACY,
+                 .error_bound_gap = "euler_to_mat3's entries are most of it, with that kernel's "
+                                    "gap: " ROTBENCH_SINCOS_GAP,
                  .steppable_in0 = true,
                  .inputs = per_point_inputs<Storage::euler_xyz>,
                  .reference = pp_euler_ref,
@@ -213,9 +219,10 @@ const std::array kKernels{
                  .out = 2,
                  .truth_size = 4,
                  .flops = 6,
-                 .error_bound = 3.0,
+                 .error_bound = 2.2,
                  .error_unit = kEpsV,
-                 .error_bound_why = "as complex (2.12 eps |v|) plus the rounding of z_i",
+                 .error_bound_why = "as complex, whose u per row beside gamma_2 is this rounding "
+                                    "of z_i to float: 2.12 eps |v|",
                  .steppable_in0 = true,
                  .inputs = per_point_inputs<Storage::complex>,
                  .reference = pp_complex_ref,
@@ -230,9 +237,10 @@ const std::array kKernels{
                  .out = 2,
                  .truth_size = 4,
                  .flops = 6,
-                 .error_bound = 3.0,
+                 .error_bound = 2.2,
                  .error_unit = kEpsV,
-                 .error_bound_why = "as mat2 (2.12 eps |v|) plus the rounding of M_i",
+                 .error_bound_why = "as mat2, whose u per row beside gamma_2 is this rounding of "
+                                    "M_i to float: 2.12 eps |v|",
                  .steppable_in0 = true,
                  .inputs = per_point_inputs<Storage::mat2>,
                  .reference = pp_mat2_ref,

@@ -111,6 +111,7 @@ RecordKernel with_builtin_atan(std::span<const RecordKernel> group, std::string_
   k.defines = build.defines;
   k.error_bound = build.error_bound;
   k.error_bound_why = build.error_bound_why;
+  k.error_bound_gap = {};
   k.variant_of = found->name;
   // No worst-case search: its CPU reference is the base kernel's.
   k.steppable_in0 = false;

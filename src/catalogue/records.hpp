@@ -18,6 +18,7 @@
 #include <glm/gtc/quaternion.hpp>
 
 #include "accuracy/inputs.hpp"
+#include "kernels/error_bound.hpp"
 #include "kernels/record_kernel.hpp"
 #include "math/glsl.hpp"
 
@@ -37,6 +38,10 @@ inline constexpr std::string_view kMismatch = "fraction of pixels";
 // atan2 inherit (u = 2^-24 = eps/2; docs/trig.md): derived
 // from the Vulkan precision rules, so it holds on every conformant driver, contracted or not.
 #define ROTBENCH_SINCOS_ACCURACY "sin and cos <= 2.5u each (trig.glsl, on any conformant driver)"
+// Why a bound made mostly of sines' and cosines' 2.5u stands above what the search finds.
+#define ROTBENCH_SINCOS_GAP                                                                      \
+  "it takes every sine and cosine at its derived 2.5u at once, a figure trig.glsl's worst over " \
+  "every float stays below (docs/trig.md); and " ROTBENCH_FIRST_ORDER_GAP
 #define ROTBENCH_ATAN_ACCURACY                                                                \
   "atan2 <= 4.5u + 1 ulp of its result, <= 8.5u = 4.25 eps for results <= pi (trig.glsl, on " \
   "any conformant driver)"

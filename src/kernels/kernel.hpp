@@ -80,9 +80,11 @@ struct Kernel {
   int flops_per_point = 0;  // as the formula is written: mul, add and sub each count one
   // Bound on max |out - oracle| / (eps (|v| + |t|)), eps = 2^-23, t the translation (0 but for a
   // translating kernel), for every finite input with no intermediate overflow or underflow;
-  // error_bound_why gives the derivation.
+  // error_bound_why gives the derivation, and error_bound_gap why the bound is more than twice
+  // the worst case the search found (results/reference/worst-cases.json), where it is.
   double error_bound_eps = 0;
   std::string_view error_bound_why{};
+  std::string_view error_bound_gap{};
   PointParams (*params)(const Transform& transform) = nullptr;
   // The float CPU reference: the kernel's own formula (shaders/lib through math/glsl.hpp).
   glm::vec3 (*reference)(const PointParams& params, const glm::vec3& v) = nullptr;

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "kernels/batch.hpp"
+#include "kernels/error_bound.hpp"
 #include "kernels/kernel.hpp"
 #include "kernels/spirv.hpp"
 #include "math/glsl.hpp"
@@ -129,6 +130,7 @@ constexpr std::array kKernels{
            .error_bound_eps = 3.5,
            .error_bound_why = "per row (gamma_3 + u) sum_j |R_ij||v_j| <= 4u |v|; over 3 rows "
                               "4u || |R| ||_2 |v| <= 4u sqrt(3) |v| = 3.46 eps |v|",
+           .error_bound_gap = ROTBENCH_MATRIX_GAP,
            .params = matrix_params,
            .reference = matrix_reference,
            .batch = apply_batch<matrix_reference>},
@@ -142,6 +144,10 @@ constexpr std::array kKernels{
                "per row a 4-term dot product (gamma_4) of entries rounded to float (u): "
                "5u (sum_j |R_ij||v_j| + |t_i|); over 3 rows 5u (sqrt(3) |v| + |t|) <= "
                "5 sqrt(3) u (|v| + |t|) = 4.33 eps (|v| + |t|)",
+           .error_bound_gap =
+               "the search turns the rotation and steps the point with no translation, where "
+               "adding t_i = 0 is exact and mat4 computes mat3's very numbers (the same worst "
+               "case): the fifth u per row is a translation's sum; beyond it, " ROTBENCH_MATRIX_GAP,
            .params = affine_params,
            .reference = affine_reference,
            .batch = apply_batch<affine_reference>,
@@ -155,6 +161,8 @@ constexpr std::array kKernels{
            .error_bound_why =
                "each Hamilton product errs by <= (gamma_4 + ...) ~ 4u |p||q| per component, two "
                "products and |q|^2 = 1 +- 2u from rounding q: ~20u |v| = 10 eps |v|",
+           .error_bound_gap =
+               "two Hamilton products of 4-term sums and the scale of q: " ROTBENCH_FIRST_ORDER_GAP,
            .params = quaternion_params,
            .reference = sandwich_reference,
            .batch = apply_batch<sandwich_reference>},

@@ -75,6 +75,9 @@ struct RecordKernel {
   double error_bound = 0;
   std::string_view error_unit{};
   std::string_view error_bound_why{};
+  // Why the bound is more than twice the worst case the search found
+  // (results/reference/worst-cases.json), where it is; empty where it is not.
+  std::string_view error_bound_gap{};
   bool bound_on_mean = false;
   RecordParams default_params{};
   // The kernel this one is another build of (a *_builtin kernel: the driver's own atan in place
