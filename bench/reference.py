@@ -131,19 +131,26 @@ def numbers(values) -> str:
     return "(" + ", ".join(exact(v) for v in values) + ")"
 
 
-def worst_case_table(kernels: list, found: dict) -> list:
+def largest_found(name: str, found: dict, driver: dict) -> float:
+    """The larger of the two searches' worst errors: on the CPU reference, and on the worst
+    conformant driver where the kernel has one."""
+    return max(found[name]["error"], driver[name]["error"] if name in driver else 0)
+
+
+def worst_case_table(kernels: list, found: dict, driver: dict) -> list:
     """Every searched kernel's bound beside the largest error found, with their ratio."""
     rows = [
         [
             f"`{k['name']}`",
             f"{k['error_bound']:g} {k['error_unit']}",
             f"{found[k['name']]['error']:.4g}",
-            f"{k['error_bound'] / found[k['name']]['error']:.2f}x",
+            f"{driver[k['name']]['error']:.4g}" if k["name"] in driver else "-",
+            f"{k['error_bound'] / largest_found(k['name'], found, driver):.2f}x",
         ]
         for k in kernels
         if k["name"] in found
     ]
-    within = sum(1 for r in rows if float(r[3][:-1]) <= 2)
+    within = sum(1 for r in rows if float(r[4][:-1]) <= 2)
     return [
         "## Bounds and the worst cases found",
         "",
@@ -152,16 +159,22 @@ def worst_case_table(kernels: list, found: dict) -> list:
         "contraction into FMA; the worst cases of the terms rarely meet in one input, so a "
         "search finds less. The wider gaps have causes of their own: a chain's bound grows "
         "linearly with its steps while its rounding errors, of random sign, grow as their "
-        "square root; an Euler extraction's worst case found is at a detected gimbal lock, "
+        "square root; an Euler extraction's worst case on the CPU reference is at a detected "
+        "gimbal lock, "
         "where the search reaches the rotation the lock drops but not the other terms at their "
         "largest in the same input; a bound that inherits "
         "trig.glsl's sin, cos or atan2 allows their derived bound where their measured "
-        "worst is below it ([trig.md](trig.md)); and a kernel with a division, a square root, "
-        "a length or a normalize is bounded by what the precision rules allow them (below), "
-        "several times what the correctly rounded operations of the CPU reference, which the "
-        "search runs, and of every driver measured here. Those derivations give the "
-        "correctly rounded figure too. Each kernel whose bound is more than twice its worst "
-        "case found says why under its entry (its declaration's `error_bound_gap`; "
+        "worst is below it ([trig.md](trig.md)). A kernel with a division, a square root, a "
+        "length or a normalize is bounded by what the precision rules allow them (below), "
+        "several times what the correctly rounded operations of the CPU reference and of "
+        "every driver measured here make; so the search runs it a second time on the worst "
+        "conformant driver, emulated ([`src/math/rules_float.hpp`]"
+        "(../src/math/rules_float.hpp): each division, sqrt and inversesqrt displaced from "
+        "its correctly rounded result by as many ulps as its rule allows, 2, 4 and 1, up or "
+        "down as an adversary's pattern picks, and the pattern searched with the inputs), "
+        "whose worst error is in the fourth column. Each kernel whose bound is more than "
+        "twice the larger of its worst cases "
+        "says why under its entry (its declaration's `error_bound_gap`; "
         "`tests/test_worst_cases_gpu.cpp` holds the two to each other).",
         "",
         "**The precision rules each bound relies on** (the Vulkan specification, appendix "
@@ -182,28 +195,47 @@ def worst_case_table(kernels: list, found: dict) -> list:
         "left out and rounds in a direction of its own, where each u of a bound may double, "
         "so the bound at most doubles; each run's `rotbench_rounding_mode` says which held.",
         "",
-        report.md_table(["kernel", "bound", "worst found", "bound / worst"], rows),
+        report.md_table(
+            [
+                "kernel",
+                "bound",
+                "worst found",
+                "worst on the worst conformant driver",
+                "bound / worst",
+            ],
+            rows,
+        ),
         "",
     ]
 
 
-def worst_case_line(k: dict, worst: dict | None) -> list:
-    """The largest error the search found, its input, and the bound's distance from it."""
+def worst_case_line(k: dict, worst: dict | None, driver: dict | None = None) -> list:
+    """The largest error each search found, its input, and the bound's distance from it."""
     if worst is None:
         return []
-    inputs = "; ".join(f"{name} = {numbers(v)}" for name, v in worst["input"].items())
-    lines = [
-        f"**Worst case found:** {worst['error']:.4g} {worst['error_unit']} on the CPU "
-        f"reference, at {inputs}; the bound is {worst['bound_over_worst']:.2f}x it "
-        f"({worst['searched']:,} inputs searched; local steps: {worst['steps']}).",
-        "",
-    ]
+    lines = []
+    for case, where in (
+        (worst, "on the CPU reference"),
+        (driver, "on the worst conformant driver"),
+    ):
+        if case is None:
+            continue
+        inputs = "; ".join(f"{name} = {numbers(v)}" for name, v in case["input"].items())
+        pattern = f", the adversary's pattern {case['pattern']}" if "pattern" in case else ""
+        lines += [
+            f"**Worst case found {where}:** {case['error']:.4g} {case['error_unit']}, at "
+            f"{inputs}{pattern}; the bound is {case['bound_over_worst']:.2f}x it "
+            f"({case['searched']:,} inputs searched; local steps: {case['steps']}).",
+            "",
+        ]
     if k.get("error_bound_gap"):
         lines += [f"**Why the bound is more than twice it:** {k['error_bound_gap']}.", ""]
     return lines
 
 
-def kernel_entry(k: dict, defs: dict, runs: list, worst: dict | None = None) -> str:
+def kernel_entry(
+    k: dict, defs: dict, runs: list, worst: dict | None = None, driver: dict | None = None
+) -> str:
     lines = [f"### `{k['name']}`", "", f"**Formula:** {k['formula']}", ""]
     fn = k["glsl"]
     if fn in defs:
@@ -271,7 +303,7 @@ def kernel_entry(k: dict, defs: dict, runs: list, worst: dict | None = None) -> 
             ),
             "",
         ]
-    lines += worst_case_line(k, worst)
+    lines += worst_case_line(k, worst, driver)
     rows = measured(runs, k["name"])
     if rows:
         lines += [
@@ -288,6 +320,7 @@ def render(kernels: list, runs: list, command: str | None, worst: dict | None = 
     """worst: the rotbench_worst_case --json document, or None."""
     defs = glsl_definitions()
     found = {w["kernel"]: w for w in worst["kernels"]} if worst else {}
+    driver = {w["kernel"]: w for w in worst.get("worst_conformant_driver", [])} if worst else {}
     parts = [
         "# rotbench GPU math reference",
         "",
@@ -314,8 +347,9 @@ def render(kernels: list, runs: list, command: str | None, worst: dict | None = 
             "from the worst: a few ulps on each input the oracle reads as it is, and turns of a "
             "few 2^-24 rad about each axis of the exact rotation an element is made from, the "
             "element made from it again (`bench/worst_case.cpp`); "
-            "`tests/test_worst_cases_gpu.cpp` reproduces each one and runs it on every CPU "
-            "Vulkan device against the bound. Found with:",
+            "`tests/test_worst_cases_gpu.cpp` reproduces each one, runs the CPU reference's on "
+            "every CPU Vulkan device against the bound, and holds the worst conformant "
+            "driver's, on its emulation, to the bound too. Found with:",
             "",
             report.code_block(
                 "build/release/" + worst["command"] + " --json results/reference/worst-cases.json"
@@ -325,13 +359,14 @@ def render(kernels: list, runs: list, command: str | None, worst: dict | None = 
     if command:
         parts += ["Regenerate with:", "", report.code_block(command), ""]
     if found:
-        parts += worst_case_table(kernels, found)
+        parts += worst_case_table(kernels, found, driver)
     for group, title in GROUP_TITLES.items():
         members = [k for k in kernels if k["group"] == group]
         if not members:
             continue
         parts += [f"## {title}", ""] + [
-            kernel_entry(k, defs, runs, found.get(k["name"])) for k in members
+            kernel_entry(k, defs, runs, found.get(k["name"]), driver.get(k["name"]))
+            for k in members
         ]
     return "\n".join(parts)
 

@@ -115,7 +115,7 @@ int run(int argc, char** argv) {
   app.add_option("--json", json_path, "write the worst cases here");
   CLI11_PARSE(app, argc, argv);
 
-  PortableTrig trig;
+  PortableTrig<float> trig;
   const std::uint32_t top = std::bit_cast<std::uint32_t>(static_cast<float>(max_x)) + 1;
   auto both_signs = [&](auto f, auto exact) {
     return over_floats(0, top, [&](Worst& w, float x) {

@@ -12,6 +12,10 @@
 // axis, the element made from it again; any step that raises the error is kept, until none
 // does. The search follows Zimmermann et al.'s libm accuracy tables in spirit: the largest
 // known error, with its input, beside the derived bound.
+//
+// A catalogue kernel with a division, square root or normalize is searched a second time on the
+// worst conformant driver (RecordKernel::rules_reference, math/rules_float.hpp): each input under
+// eight patterns of the adversary's displacements, the pattern then stepped with the inputs.
 #include <unistd.h>
 
 #include <algorithm>
@@ -48,6 +52,7 @@ struct Candidate {
   Records record;         // one element (record kernels)
   glm::dquat rotation{};  // point kernels
   glm::vec3 point{};
+  std::uint64_t pattern = 0;  // the math::Adversary's, on the worst conformant driver
 };
 
 struct Options {
@@ -89,6 +94,23 @@ double record_error(const RecordKernel& k, const Records& one) {
   const std::vector<double> out = reference_output(k, k.default_params, one);
   const double e = element_error(k, k.default_params, one, out, 0);
   return std::isnan(e) ? INFINITY : e;
+}
+
+// The same on the worst conformant driver (RecordKernel::rules_reference), its adversary's
+// displacements drawn from `pattern`.
+double rules_error(const RecordKernel& k, const Records& one, std::uint64_t pattern) {
+  const std::vector<double> out = rules_reference_output(k, k.default_params, one, pattern);
+  const double e = element_error(k, k.default_params, one, out, 0);
+  return std::isnan(e) ? INFINITY : e;
+}
+
+// The adversary's patterns each input is tried under: every displacement up, every one down, and
+// six of random signs.
+constexpr std::array<std::uint64_t, 8> kPatterns{0, 1, 2, 3, 4, 5, 6, 7};
+
+// Another pattern of random signs, a step away from p.
+std::uint64_t next_pattern(std::uint64_t p, int k) {
+  return kPatterns.size() + (p * 31 + static_cast<std::uint64_t>(k + 17)) % 1000003;
 }
 
 // Keeps the `keep` largest of the candidates offered.
@@ -140,14 +162,24 @@ glm::dquat turn(const glm::dquat& q, std::size_t s, int k) {
   return glm::normalize(q * glm::angleAxis(k * 0x1p-24, axis));
 }
 
-Found search_record(const RecordKernel& k, const Options& o) {
+// rules: on the worst conformant driver (rules_error), each input under every pattern of
+// kPatterns, with as many evaluations in all as the CPU reference's search.
+Found search_record(const RecordKernel& k, const Options& o, bool rules) {
   // The chains run their K steps per element: as many steps in all as the others' elements.
-  const std::size_t n =
-      k.group == "chain" ? std::max<std::size_t>(64, o.elements / 1000) : o.elements;
+  std::size_t n = k.group == "chain" ? std::max<std::size_t>(64, o.elements / 1000) : o.elements;
+  if (rules) n = std::max<std::size_t>(16, n / kPatterns.size());
   Best best(o.keep);
   Found f;
   for (int r = 0; r < o.restarts; ++r) {
     const Records records = k.inputs(n, k.default_params, o.seed * 1000003 + r);
+    if (rules) {
+      for (std::size_t i = 0; i < records.count; ++i) {
+        const Records one = element(k, records, i);
+        for (std::uint64_t p : kPatterns) best.offer({rules_error(k, one, p), one, {}, {}, p});
+      }
+      f.searched += records.count * kPatterns.size();
+      continue;
+    }
     const std::vector<double> out = reference_output(k, k.default_params, records);
     for (std::size_t i = 0; i < records.count; ++i) {
       double e = element_error(k, k.default_params, records, out, i);
@@ -164,13 +196,17 @@ Found search_record(const RecordKernel& k, const Options& o) {
   if (in0 > 0) stepped.emplace_back("in0 by ulps");
   if (in1 > 0) stepped.emplace_back("in1 by ulps");
   if (axes > 0) stepped.emplace_back("the truth's rotation about x, y, z");
+  if (rules) stepped.emplace_back("the adversary's pattern");
   f.steps = stepped.empty() ? "none (restarts only)" : stepped.front();
   for (std::size_t i = 1; i < stepped.size(); ++i) f.steps += ", " + stepped[i];
-  if (in0 + in1 + axes > 0) {
+  const std::size_t scalars = in0 + in1 + axes + (rules ? 1 : 0);
+  if (scalars > 0) {
     for (Candidate& c : best.all()) {
-      climb(c, o, in0 + in1 + axes, [&](Candidate& next, std::size_t s, int u) {
+      climb(c, o, scalars, [&](Candidate& next, std::size_t s, int u) {
         Records& r = next.record;
-        if (s < in0) {
+        if (s == in0 + in1 + axes) {
+          next.pattern = next_pattern(next.pattern, u);
+        } else if (s < in0) {
           r.in0[s] = step_ulps(r.in0[s], u, k.precision);
         } else if (s < in0 + in1) {
           r.in1[s - in0] = step_ulps(r.in1[s - in0], u, k.precision);
@@ -184,7 +220,7 @@ Found search_record(const RecordKernel& k, const Options& o) {
           r = std::move(remade);
         }
         ++f.searched;
-        return record_error(k, r);
+        return rules ? rules_error(k, r, next.pattern) : record_error(k, r);
       });
     }
   }
@@ -233,20 +269,22 @@ Found search_point(const Kernel& k, const Options& o) {
   return f;
 }
 
-nlohmann::ordered_json record_json(const RecordKernel& k, const Found& f) {
+nlohmann::ordered_json record_json(const RecordKernel& k, const Found& f, bool rules) {
   const Records& r = f.worst.record;
   nlohmann::ordered_json input{{"in0", r.in0}};
   if (k.in1 > 0) input["in1"] = r.in1;
   if (k.truth_size > 0) input["truth"] = r.truth;
-  return {{"kernel", k.name},
-          {"kind", "record"},
-          {"error", f.worst.error},
-          {"error_unit", k.error_unit},
-          {"error_bound", k.error_bound},
-          {"bound_over_worst", k.error_bound / f.worst.error},
-          {"searched", f.searched},
-          {"steps", f.steps},
-          {"input", input}};
+  nlohmann::ordered_json out{{"kernel", k.name},
+                             {"kind", "record"},
+                             {"error", f.worst.error},
+                             {"error_unit", k.error_unit},
+                             {"error_bound", k.error_bound},
+                             {"bound_over_worst", k.error_bound / f.worst.error},
+                             {"searched", f.searched},
+                             {"steps", f.steps},
+                             {"input", input}};
+  if (rules) out["pattern"] = f.worst.pattern;
+  return out;
 }
 
 nlohmann::ordered_json point_json(const Kernel& k, const Found& f) {
@@ -330,8 +368,21 @@ int run(int argc, char** argv) {
     }
   }
 
-  // Each kernel on its own, two at a time: the results do not depend on the order.
-  std::vector<nlohmann::ordered_json> results(selected.size());
+  // Each search on its own, two at a time: the results do not depend on the order. A kernel
+  // with a rules_reference is searched twice: on the CPU reference, and on the worst conformant
+  // driver.
+  struct Job {
+    std::string name;
+    bool rules = false;
+  };
+  std::vector<Job> jobs;
+  jobs.reserve(2 * selected.size());
+  for (const std::string& name : selected) jobs.push_back({name});
+  for (const std::string& name : selected) {
+    const RecordKernel* rk = find_record_kernel(name);
+    if (rk != nullptr && rk->rules_reference != nullptr) jobs.push_back({name, true});
+  }
+  std::vector<nlohmann::ordered_json> results(jobs.size());
   std::mutex print;
   std::size_t next = 0;
   const auto worker = [&] {
@@ -339,22 +390,23 @@ int run(int argc, char** argv) {
       std::size_t i = 0;
       {
         const std::lock_guard lock(print);
-        if (next == selected.size()) return;
+        if (next == jobs.size()) return;
         i = next++;
       }
-      const std::string& name = selected[i];
-      if (const Kernel* pk = find_kernel(name)) {
+      const Job& job = jobs[i];
+      if (const Kernel* pk = find_kernel(job.name)) {
         results[i] = point_json(*pk, search_point(*pk, o));
       } else {
-        const RecordKernel& rk = *find_record_kernel(name);
-        results[i] = record_json(rk, search_record(rk, o));
+        const RecordKernel& rk = *find_record_kernel(job.name);
+        results[i] = record_json(rk, search_record(rk, o, job.rules), job.rules);
       }
       const std::lock_guard lock(print);
-      std::printf(
-          "%-20s worst %8.4g %-16s bound %6.4g (%.2fx) over %zu inputs\n", name.c_str(),
-          results[i]["error"].get<double>(), results[i]["error_unit"].get<std::string>().c_str(),
-          results[i]["error_bound"].get<double>(), results[i]["bound_over_worst"].get<double>(),
-          results[i]["searched"].get<std::size_t>());
+      std::printf("%-20s %-7s worst %8.4g %-16s bound %6.4g (%.2fx) over %zu inputs\n",
+                  job.name.c_str(), job.rules ? "rules" : "cpu", results[i]["error"].get<double>(),
+                  results[i]["error_unit"].get<std::string>().c_str(),
+                  results[i]["error_bound"].get<double>(),
+                  results[i]["bound_over_worst"].get<double>(),
+                  results[i]["searched"].get<std::size_t>());
       std::fflush(stdout);
     }
   };
@@ -365,13 +417,16 @@ int run(int argc, char** argv) {
 
   bool within = true;
   for (const auto& r : results) within = within && r["bound_over_worst"].get<double>() >= 1;
+  std::vector<nlohmann::ordered_json> cpu, rules;
+  for (std::size_t i = 0; i < jobs.size(); ++i) (jobs[i].rules ? rules : cpu).push_back(results[i]);
   if (!json.empty()) {
     nlohmann::ordered_json out{
         {"command", "rotbench_worst_case" +
                         std::string(names.empty() ? "" : " --kernels " + names) + " --restarts " +
                         std::to_string(o.restarts) + " --elements " + std::to_string(o.elements) +
                         " --keep " + std::to_string(o.keep) + " --seed " + std::to_string(o.seed)},
-        {"kernels", results}};
+        {"kernels", cpu},
+        {"worst_conformant_driver", rules}};
     try {
       write_file_atomically(json, [&](std::ostream& f) { f << out.dump(1) << "\n"; });
     } catch (const Error& e) {

@@ -87,6 +87,22 @@ TEST(Declarations, RoundingModeIsLeftOutOnlyWhereUnsupported) {
   EXPECT_EQ(other_instructions - kept_instructions, 3U);
 }
 
+// A catalogue kernel whose shader divides, takes a square root, an inversesqrt, a length or a
+// normalize has its reference on the worst conformant driver too (RecordKernel::rules_reference),
+// so that the worst-case search reaches the room the precision rules leave those operations. The
+// chains' are in the renormalization their default parameters never run; a *_builtin build has
+// no search.
+TEST(Declarations, EveryLooselyBoundedOperationHasTheWorstConformantDriversReference) {
+  for (const RecordKernel& k : record_kernels()) {
+    if (k.group == "chain" || !k.variant_of.empty()) continue;
+    SCOPED_TRACE(std::string(k.name));
+    const ShaderOps ops = shader_ops(k.spirv());
+    const int loose =
+        ops.divisions + ops.square_roots + ops.inverse_sqrts + ops.lengths + ops.normalizes;
+    if (loose > 0) EXPECT_NE(k.rules_reference, nullptr);
+  }
+}
+
 // A run's context names the rounding of each width apart: a device may honour RoundingModeRTE for
 // 32-bit floats and not for the f64 chains' 64-bit ones, or the other way round.
 TEST(Declarations, RoundingModeTextNamesEachWidth) {

@@ -4,8 +4,10 @@
 // error at the input is printed beside the CPU's.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <fstream>
+#include <map>
 #include <string>
 #include <string_view>
 
@@ -21,10 +23,12 @@
 namespace rotbench {
 namespace {
 
-nlohmann::json worst_cases() {
+// The search's worst cases on the CPU reference ("kernels"), or on the worst conformant driver
+// ("worst_conformant_driver").
+nlohmann::json worst_cases(const char* search = "kernels") {
   std::ifstream in(ROTBENCH_WORST_CASES);
   EXPECT_TRUE(in) << "cannot read " << ROTBENCH_WORST_CASES;
-  return nlohmann::json::parse(in)["kernels"];
+  return nlohmann::json::parse(in)[search];
 }
 
 std::string device_name(const vk::Context& context) {
@@ -110,12 +114,40 @@ TEST(WorstCases, ReproduceOnTheCpuAndStayWithinBoundOnEveryDevice) {
   }
 }
 
-// The recorded bounds are the declarations' (a search run after the last bound change), and a
-// kernel states why its bound stands more than twice above its worst case found exactly where it
-// does (error_bound_gap, shown in docs/reference.md).
+// The worst conformant driver's cases (math/rules_float.hpp) reproduce on its emulation, under
+// their adversary's pattern, and stay within bound: the bounds' room for division and square
+// root holds where that room is taken.
+TEST(WorstCases, ReproduceOnTheWorstConformantDriverWithinBound) {
+  const nlohmann::json cases = worst_cases("worst_conformant_driver");
+  ASSERT_FALSE(cases.empty());
+  for (const nlohmann::json& c : cases) {
+    const std::string name = c["kernel"];
+    SCOPED_TRACE(name);
+    const RecordKernel* k = find_record_kernel(name);
+    ASSERT_NE(k, nullptr) << "no catalogue kernel " << name;
+    ASSERT_NE(k->rules_reference, nullptr);
+    const Records r = one_record(c["input"]);
+    const std::vector<double> out =
+        rules_reference_output(*k, k->default_params, r, c["pattern"].get<std::uint64_t>());
+    const double e = element_error(*k, k->default_params, r, out, 0);
+    expect_reproduced(e, c["error"].get<double>());
+    EXPECT_LE(e, k->error_bound);
+  }
+}
+
+// The recorded bounds are the declarations' (a search run after the last bound change), every
+// kernel with a rules_reference was searched on the worst conformant driver too, and a kernel
+// states why its bound stands more than twice above the larger of its worst cases found exactly
+// where it does (error_bound_gap, shown in docs/reference.md).
 TEST(WorstCases, EachBoundMoreThanTwiceItsWorstExplainsTheGap) {
   const nlohmann::json cases = worst_cases();
   ASSERT_FALSE(cases.empty());
+  std::map<std::string, double> on_driver;
+  for (const nlohmann::json& c : worst_cases("worst_conformant_driver")) {
+    EXPECT_EQ(c["error_bound"].get<double>(),
+              find_record_kernel(c["kernel"].get<std::string>())->error_bound);
+    on_driver[c["kernel"]] = c["error"].get<double>();
+  }
   for (const nlohmann::json& c : cases) {
     const std::string name = c["kernel"];
     SCOPED_TRACE(name);
@@ -129,9 +161,12 @@ TEST(WorstCases, EachBoundMoreThanTwiceItsWorstExplainsTheGap) {
       ASSERT_NE(rk, nullptr) << "no kernel " << name;
       bound = rk->error_bound;
       gap = rk->error_bound_gap;
+      EXPECT_EQ(on_driver.contains(name), rk->rules_reference != nullptr)
+          << "search again: the kernels with a worst conformant driver changed";
     }
     EXPECT_EQ(c["error_bound"].get<double>(), bound) << "search again: the bound changed";
-    const bool over_twice = bound > 2 * c["error"].get<double>();
+    const double worst = std::max(c["error"].get<double>(), on_driver[name]);
+    const bool over_twice = bound > 2 * worst;
     EXPECT_EQ(!gap.empty(), over_twice)
         << (over_twice ? "the bound is over twice the worst found and says not why"
                        : "the bound is within twice the worst found but explains a gap");

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 
+#include "math/rules_float.hpp"
+
 namespace rotbench {
 
 double element_error(const RecordKernel& kernel, const RecordParams& params, const Records& records,
@@ -44,17 +46,37 @@ RecordErrors measure_records(const RecordKernel& kernel, const RecordParams& par
   return e;
 }
 
-std::vector<double> reference_output(const RecordKernel& kernel, const RecordParams& params,
-                                     const Records& records) {
+namespace {
+
+// Element by element through `reference`, with `before` called ahead of each.
+template <typename Before>
+std::vector<double> output_of(const RecordKernel& kernel,
+                              void (*reference)(const RecordParams&, const double*, const double*,
+                                                double*),
+                              const RecordParams& params, const Records& records, Before before) {
   const auto in0 = static_cast<std::size_t>(kernel.in0);
   const auto in1 = static_cast<std::size_t>(kernel.in1);
   const auto out = static_cast<std::size_t>(kernel.out);
   std::vector<double> output(records.count * out);
   for (std::size_t i = 0; i < records.count; ++i) {
-    kernel.reference(params, records.in0.data() + i * in0,
-                     in1 > 0 ? records.in1.data() + i * in1 : nullptr, output.data() + i * out);
+    before();
+    reference(params, records.in0.data() + i * in0,
+              in1 > 0 ? records.in1.data() + i * in1 : nullptr, output.data() + i * out);
   }
   return output;
+}
+
+}  // namespace
+
+std::vector<double> reference_output(const RecordKernel& kernel, const RecordParams& params,
+                                     const Records& records) {
+  return output_of(kernel, kernel.reference, params, records, [] {});
+}
+
+std::vector<double> rules_reference_output(const RecordKernel& kernel, const RecordParams& params,
+                                           const Records& records, std::uint64_t pattern) {
+  return output_of(kernel, kernel.rules_reference, params, records,
+                   [pattern] { math::Adversary::begin(pattern); });
 }
 
 }  // namespace rotbench

@@ -2,6 +2,7 @@
 // error unit; and the composition drift of the chain kernels.
 #pragma once
 
+#include <cstdint>
 #include <span>
 #include <vector>
 
@@ -31,5 +32,10 @@ double element_error(const RecordKernel& kernel, const RecordParams& params, con
 // The float (or double) CPU reference's output for every element: the same shaders/lib text.
 std::vector<double> reference_output(const RecordKernel& kernel, const RecordParams& params,
                                      const Records& records);
+
+// The same on the worst conformant driver (kernel.rules_reference, which must be set), each
+// element's evaluation under the adversary's `pattern` (math/rules_float.hpp).
+std::vector<double> rules_reference_output(const RecordKernel& kernel, const RecordParams& params,
+                                           const Records& records, std::uint64_t pattern);
 
 }  // namespace rotbench

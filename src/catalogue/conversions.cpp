@@ -160,8 +160,9 @@ double quat_to_axis_angle_error(const RecordParams&, const double*, const double
 void quat_to_mat3_ref(const RecordParams&, const double* in0, const double*, double* out) {
   F::put(out, Lib{}.quat_to_mat3(F::v4(in0)));
 }
+template <typename Real>
 void mat3_to_quat_ref(const RecordParams&, const double* in0, const double*, double* out) {
-  F::put(out, Lib{}.mat3_to_quat(F::m3(in0)));
+  Io<Real>::put(out, math::Glsl<Real>{}.mat3_to_quat(Io<Real>::m3(in0)));
 }
 void euler_to_mat3_ref(const RecordParams& p, const double* in0, const double*, double* out) {
   F::put(out, Lib{}.euler_to_mat3(axis(p, 0), axis(p, 1), axis(p, 2), F::v3(in0)));
@@ -169,17 +170,22 @@ void euler_to_mat3_ref(const RecordParams& p, const double* in0, const double*, 
 void euler_to_quat_ref(const RecordParams& p, const double* in0, const double*, double* out) {
   F::put(out, Lib{}.euler_to_quat(axis(p, 0), axis(p, 1), axis(p, 2), F::v3(in0)));
 }
+template <typename Real>
 void mat3_to_euler_ref(const RecordParams& p, const double* in0, const double*, double* out) {
-  F::put(out, Lib{}.mat3_to_euler(F::m3(in0), axis(p, 0), axis(p, 1), axis(p, 2)));
+  Io<Real>::put(
+      out, math::Glsl<Real>{}.mat3_to_euler(Io<Real>::m3(in0), axis(p, 0), axis(p, 1), axis(p, 2)));
 }
+template <typename Real>
 void quat_to_euler_ref(const RecordParams& p, const double* in0, const double*, double* out) {
-  F::put(out, Lib{}.quat_to_euler(F::v4(in0), axis(p, 0), axis(p, 1), axis(p, 2)));
+  Io<Real>::put(
+      out, math::Glsl<Real>{}.quat_to_euler(Io<Real>::v4(in0), axis(p, 0), axis(p, 1), axis(p, 2)));
 }
 void axis_angle_to_quat_ref(const RecordParams&, const double* in0, const double*, double* out) {
   F::put(out, Lib{}.axis_angle_to_quat(F::v4(in0)));
 }
+template <typename Real>
 void quat_to_axis_angle_ref(const RecordParams&, const double* in0, const double*, double* out) {
-  F::put(out, Lib{}.quat_to_axis_angle(F::v4(in0)));
+  Io<Real>::put(out, math::Glsl<Real>{}.quat_to_axis_angle(Io<Real>::v4(in0)));
 }
 
 const RecordParams kXYZ = euler_params(*math::parse_euler_order("XYZ"));
@@ -222,11 +228,10 @@ const std::array kKernels{
                      "component by 16u relative; with the rounding of R (u per entry, through "
                      "s <= 1/2: <= 2.6u over the vector) ~19u = 9.3 eps. Correctly rounded "
                      "sqrt and division give ~6.6u = 3.3 eps. " ROTBENCH_SQRT_DIV_ACCURACY,
-                 .error_bound_gap = ROTBENCH_SQRT_DIV_GAP "; with both correctly rounded the "
-                                                          "derivation gives 3.3 eps",
                  .record_of_rotation = matrix_record,
                  .inputs = matrix_inputs,
-                 .reference = mat3_to_quat_ref,
+                 .reference = mat3_to_quat_ref<float>,
+                 .rules_reference = mat3_to_quat_ref<math::RulesFloat>,
                  .error = mat3_to_quat_error},
     RecordKernel{
         .name = "euler_to_mat3",
@@ -294,15 +299,18 @@ const std::array kKernels{
                      "52.4 eps (39 eps, the lock case, with correctly rounded sqrt and "
                      "division). " ROTBENCH_ATAN_ACCURACY ". " ROTBENCH_SQRT_DIV_ACCURACY,
                  .error_bound_gap =
-                     "the worst found is at a detected lock, where the search reaches the drop's "
-                     "2 x 2^-20 = 16 eps but not, in the same input, the lock case's other terms "
-                     "at their largest (Shepperd's 18.6 eps, t1's 10 eps, t2's and the float pi's "
-                     "3.5 eps); and " ROTBENCH_SQRT_DIV_GAP,
+                     "on the CPU reference the worst found is at a detected lock, where the "
+                     "search reaches the drop's 2 x 2^-20 = 16 eps but not, in the same input, "
+                     "the lock case's other terms at their largest (Shepperd's 18.6 eps, t1's 10 "
+                     "eps, t2's and the float pi's 3.5 eps); on the worst conformant driver it is "
+                     "away from a lock, where Shepperd's 18.6 eps and the angles' 32.8 eps do "
+                     "not meet at their largest either: " ROTBENCH_FIRST_ORDER_GAP,
                  .default_params = kXYZ,
                  .euler_order = true,
                  .record_of_rotation = matrix_record,
                  .inputs = euler_rotation_inputs<true>,
-                 .reference = mat3_to_euler_ref,
+                 .reference = mat3_to_euler_ref<float>,
+                 .rules_reference = mat3_to_euler_ref<math::RulesFloat>,
                  .error = euler_angles_error},
     RecordKernel{.name = "quat_to_euler",
                  .group = kGroup,
@@ -334,14 +342,16 @@ const std::array kKernels{
                      "(33.4, the lock case, with correctly rounded sqrt). " ROTBENCH_ATAN_ACCURACY
                      ". " ROTBENCH_SQRT_DIV_ACCURACY,
                  .error_bound_gap =
-                     "the worst found is at a detected lock, where the search reaches the drop's "
-                     "2 x 2^-20 = 16 eps but not, in the same input, the lock case's other terms "
-                     "at their largest (t1's 10 eps, t2's and the float pi's 3.5 eps, q's 2 eps)",
+                     "the worst found, on the CPU reference and on the worst conformant driver, "
+                     "is at a detected lock, where the search reaches the drop's 2 x 2^-20 = 16 "
+                     "eps but not, in the same input, the lock case's other terms at their "
+                     "largest (t1's 10 eps, t2's and the float pi's 3.5 eps, q's 2 eps)",
                  .default_params = kXYZ,
                  .euler_order = true,
                  .record_of_rotation = quat_record,
                  .inputs = euler_rotation_inputs<false>,
-                 .reference = quat_to_euler_ref,
+                 .reference = quat_to_euler_ref<float>,
+                 .rules_reference = quat_to_euler_ref<math::RulesFloat>,
                  .error = euler_angles_error},
     RecordKernel{.name = "axis_angle_to_quat",
                  .group = kGroup,
@@ -370,20 +380,25 @@ const std::array kKernels{
                  .truth_size = 4,
                  .flops = 10,
                  .transcendentals = 1,
-                 .error_bound = 26.0,
+                 .error_bound = 13.0,
                  .error_unit = kEpsRad,
                  .error_bound_why =
-                     "judged as a rotation: rounding q (2u); n = |u| errs by 10.5u, so k = u / n "
-                     "by 15.5u in length and 5u in direction, and t = 2 atan2(n, w) by 17u and "
-                     "n's 10.5u: ~50u = 25 eps (~26u = 13 eps with correctly rounded sqrt and "
+                     "judged as a rotation, whose quaternion (cos(t/2), sin(t/2) k) the oracle "
+                     "normalizes: n = |u| may err by 10.5u, but k = u / n and t = 2 atan2(n, w) "
+                     "carry it with effects that cancel exactly (tan(t/2) |k| = (n'/w)(|u|/n') "
+                     "= |u|/w whatever n' is); rounding q (2u); the quotient's 5u per component, "
+                     "a vector error of 5u |k| that moves the rotation by <= 10u; and t = 2 "
+                     "atan2(n, w) of a result <= pi/2 (w >= 0), 2 x 6.5u: 25u = 12.5 eps rad "
+                     "(17u = 8.5 eps rad with correctly rounded "
                      "division). " ROTBENCH_ATAN_ACCURACY ". " ROTBENCH_SQRT_DIV_ACCURACY,
-                 .error_bound_gap = ROTBENCH_SQRT_DIV_GAP
-                 "; with both correctly rounded the derivation gives 13 eps, whose largest "
-                 "term is t's atan2 at its derived 8.5u, which trig.glsl's worst over its "
-                 "dense sample stays below (docs/trig.md); and " ROTBENCH_FIRST_ORDER_GAP,
+                 .error_bound_gap =
+                     "t's atan2, half the bound, is taken at its derived 4.5u + 1 ulp, which "
+                     "trig.glsl's worst over its dense sample stays below (docs/trig.md); "
+                     "and " ROTBENCH_FIRST_ORDER_GAP,
                  .record_of_rotation = quat_record,
                  .inputs = quat_inputs,
-                 .reference = quat_to_axis_angle_ref,
+                 .reference = quat_to_axis_angle_ref<float>,
+                 .rules_reference = quat_to_axis_angle_ref<math::RulesFloat>,
                  .error = quat_to_axis_angle_error},
 };
 
@@ -396,10 +411,10 @@ const std::array kBuiltinAtan{
         {.name = "quat_to_axis_angle_builtin",
          .shader = "quat_to_axis_angle.comp",
          .defines = "ROTBENCH_BUILTIN_ATAN",
-         .error_bound = 8210.0,
+         .error_bound = 8200.0,
          .error_bound_why =
              "judged as a rotation: quat_to_axis_angle's budget without its atan2 "
-             "(33u) and t = 2 atan2 (<= 8192 eps): ~8209 eps. " ROTBENCH_BUILTIN_ATAN_ACCURACY
+             "(12u) and t = 2 atan2 (<= 8192 eps): ~8198 eps. " ROTBENCH_BUILTIN_ATAN_ACCURACY
              ". " ROTBENCH_SQRT_DIV_ACCURACY}),
 };
 

@@ -126,17 +126,23 @@ double mat3_lerp_error(const RecordParams&, const double* in0, const double* in1
 
 // --- references --------------------------------------------------------------------------------
 
+template <typename Real>
 void slerp_ref(const RecordParams&, const double* in0, const double* in1, double* out) {
-  F::put(out, Lib{}.quat_slerp(F::v4(in0), F::v4(in0 + 4), F::s(in1)));
+  Io<Real>::put(out, math::Glsl<Real>{}.quat_slerp(Io<Real>::v4(in0), Io<Real>::v4(in0 + 4),
+                                                   Io<Real>::s(in1)));
 }
+template <typename Real>
 void nlerp_ref(const RecordParams&, const double* in0, const double* in1, double* out) {
-  F::put(out, Lib{}.quat_nlerp(F::v4(in0), F::v4(in0 + 4), F::s(in1)));
+  Io<Real>::put(out, math::Glsl<Real>{}.quat_nlerp(Io<Real>::v4(in0), Io<Real>::v4(in0 + 4),
+                                                   Io<Real>::s(in1)));
 }
 void euler_lerp_ref(const RecordParams&, const double* in0, const double* in1, double* out) {
   F::put(out, Lib{}.euler_lerp(F::v3(in0), F::v3(in0 + 3), F::s(in1)));
 }
+template <typename Real>
 void mat3_lerp_ref(const RecordParams&, const double* in0, const double* in1, double* out) {
-  F::put(out, Lib{}.mat3_lerp(F::m3(in0), F::m3(in0 + 9), F::s(in1)));
+  Io<Real>::put(out, math::Glsl<Real>{}.mat3_lerp(Io<Real>::m3(in0), Io<Real>::m3(in0 + 9),
+                                                  Io<Real>::s(in1)));
 }
 
 const std::array kKernels{
@@ -160,13 +166,13 @@ const std::array kKernels{
             "lengths' 11u each (2 x 11u), whose error moves the result by up to t times it: "
             "~56.5u = 28.3 eps (~36.5u = 18.3 eps with correctly rounded sqrt and "
             "division). " ROTBENCH_ATAN_ACCURACY ". " ROTBENCH_SQRT_DIV_ACCURACY,
-        .error_bound_gap = ROTBENCH_SQRT_DIV_GAP
-        "; with both correctly rounded the derivation gives 18.3 eps, whose largest "
-        "terms, the atan2's 17u and the lengths' 22u, reach the result only through t "
-        "times the angle's error; and " ROTBENCH_FIRST_ORDER_GAP,
+        .error_bound_gap =
+            "its largest terms, the atan2's 17u and the lengths' 22u, reach the result only "
+            "through t times the angle's error; and " ROTBENCH_FIRST_ORDER_GAP,
         .steppable_in1 = true,
         .inputs = interpolation_inputs,
-        .reference = slerp_ref,
+        .reference = slerp_ref<float>,
+        .rules_reference = slerp_ref<math::RulesFloat>,
         .error = slerp_error},
     RecordKernel{.name = "nlerp",
                  .group = kGroup,
@@ -183,12 +189,11 @@ const std::array kKernels{
                      "the sum (3u) and normalisation (7u) of a vector of length >= 1/sqrt 2: "
                      "~10u = 5 eps (~7u = 3.5 eps with a correctly rounded 1 / "
                      "sqrt). " ROTBENCH_SQRT_DIV_ACCURACY,
-                 .error_bound_gap = "the precision rules allow normalize's inversesqrt 2 ulp, "
-                                    "where the CPU reference rounds 1 / sqrt correctly (3.5 eps "
-                                    "then); and " ROTBENCH_FIRST_ORDER_GAP,
+                 .error_bound_gap = ROTBENCH_FIRST_ORDER_GAP,
                  .steppable_in1 = true,
                  .inputs = interpolation_inputs,
-                 .reference = nlerp_ref,
+                 .reference = nlerp_ref<float>,
+                 .rules_reference = nlerp_ref<math::RulesFloat>,
                  .error = nlerp_error},
     RecordKernel{.name = "euler_lerp",
                  .group = kGroup,
@@ -235,13 +240,14 @@ const std::array kKernels{
             "quaternion of those columns errs by half their 54u, and Shepperd by 9.3 eps: "
             "~46u = 23 eps (~32u = 16 eps with correctly rounded sqrt and division). A half "
             "turn apart the average is singular; no input is that far. " ROTBENCH_SQRT_DIV_ACCURACY,
-        .error_bound_gap = ROTBENCH_SQRT_DIV_GAP
-        "; with both correctly rounded the derivation gives 16 eps, whose largest term, "
-        "y's 33u, needs the shortest lerped column (0.26, a pair 150 degrees apart) and "
-        "normalize's largest error in one input; and " ROTBENCH_FIRST_ORDER_GAP,
+        .error_bound_gap =
+            "its largest term, y's 33u, needs the shortest lerped column (0.26, a pair 150 "
+            "degrees apart) and normalize's largest error in one input; "
+            "and " ROTBENCH_FIRST_ORDER_GAP,
         .steppable_in1 = true,
         .inputs = mat3_lerp_inputs,
-        .reference = mat3_lerp_ref,
+        .reference = mat3_lerp_ref<float>,
+        .rules_reference = mat3_lerp_ref<math::RulesFloat>,
         .error = mat3_lerp_error},
 };
 

@@ -92,17 +92,20 @@ double so2_log_error(const RecordParams&, const double* in0, const double*, cons
 
 // --- references --------------------------------------------------------------------------------
 
+template <typename Real>
 void so3_exp_ref(const RecordParams&, const double* in0, const double*, double* out) {
-  F::put(out, Lib{}.so3_exp(F::v3(in0)));
+  Io<Real>::put(out, math::Glsl<Real>{}.so3_exp(Io<Real>::v3(in0)));
 }
+template <typename Real>
 void so3_log_ref(const RecordParams&, const double* in0, const double*, double* out) {
-  F::put(out, Lib{}.so3_log(F::v4(in0)));
+  Io<Real>::put(out, math::Glsl<Real>{}.so3_log(Io<Real>::v4(in0)));
 }
 void so2_exp_ref(const RecordParams&, const double* in0, const double*, double* out) {
   F::put(out, Lib{}.so2_exp(F::s(in0)));
 }
+template <typename Real>
 void so2_log_ref(const RecordParams&, const double* in0, const double*, double* out) {
-  out[0] = static_cast<double>(Lib{}.so2_log(F::v2(in0)));
+  out[0] = static_cast<double>(math::Glsl<Real>{}.so2_log(Io<Real>::v2(in0)));
 }
 
 const std::array kKernels{
@@ -125,39 +128,41 @@ const std::array kKernels{
             "product w im u: ~53u = 26.5 eps (~16u = 8 eps with correctly rounded sqrt "
             "and division); the Taylor series below |w| = 2^-7 errs by "
             "3u. " ROTBENCH_SQRT_DIV_ACCURACY,
-        .error_bound_gap = ROTBENCH_SQRT_DIV_GAP
-        "; with both correctly rounded the derivation gives 8 eps, whose largest "
-        "term, t's error moving the half angle, needs |w| near 2 pi; and " ROTBENCH_FIRST_ORDER_GAP,
+        .error_bound_gap =
+            "its largest term, t's error moving the half angle (33u), needs |w| near "
+            "2 pi and sqrt's largest displacement in one input; and " ROTBENCH_FIRST_ORDER_GAP,
         .steppable_in0 = true,
         .inputs = rotation_vector_inputs,
-        .reference = so3_exp_ref,
+        .reference = so3_exp_ref<float>,
+        .rules_reference = so3_exp_ref<math::RulesFloat>,
         .error = so3_exp_error},
-    RecordKernel{.name = "so3_log",
-                 .group = kGroup,
-                 .formula = "log q = 2 atan2(|u|, |w|) u / |u|, Taylor below |u| = 2^-7 |w|",
-                 .glsl = "so3_log",
-                 .shader = "so3_log.comp",
-                 .in0 = 4,
-                 .out = 3,
-                 .truth_size = 4,
-                 .flops = 11,
-                 .transcendentals = 1,
-                 .error_bound = 36.0,
-                 .error_unit = kEpsRad,
-                 .error_bound_why =
-                     "judged as a rotation, t = |u f|: rounding q (2u); n = |u| errs by 10.5u, "
-                     "which moves t by 10.5u |t - sin t| <= 33u; f = 2 atan2(n, w) / n by its "
-                     "atan2 (17u) and quotient (5u t <= 16u); the product u f (u t): ~71u = "
-                     "35.5 eps rad (~33u = 16.5 eps rad with correctly rounded sqrt and "
-                     "division). " ROTBENCH_ATAN_ACCURACY ". " ROTBENCH_SQRT_DIV_ACCURACY,
-                 .error_bound_gap = ROTBENCH_SQRT_DIV_GAP
-                 "; with both correctly rounded the derivation gives 16.5 eps rad, of which "
-                 "the atan2's 17u is at its derived 4.5u + 1 ulp, which trig.glsl's worst "
-                 "over its dense sample stays below (docs/trig.md); and " ROTBENCH_FIRST_ORDER_GAP,
-                 .record_of_rotation = quat_record,
-                 .inputs = quat_inputs,
-                 .reference = so3_log_ref,
-                 .error = so3_log_error},
+    RecordKernel{
+        .name = "so3_log",
+        .group = kGroup,
+        .formula = "log q = 2 atan2(|u|, |w|) u / |u|, Taylor below |u| = 2^-7 |w|",
+        .glsl = "so3_log",
+        .shader = "so3_log.comp",
+        .in0 = 4,
+        .out = 3,
+        .truth_size = 4,
+        .flops = 11,
+        .transcendentals = 1,
+        .error_bound = 36.0,
+        .error_unit = kEpsRad,
+        .error_bound_why =
+            "judged as a rotation, t = |u f|: rounding q (2u); n = |u| errs by 10.5u, "
+            "which moves t by 10.5u |t - sin t| <= 33u; f = 2 atan2(n, w) / n by its "
+            "atan2 (17u) and quotient (5u t <= 16u); the product u f (u t): ~71u = "
+            "35.5 eps rad (~33u = 16.5 eps rad with correctly rounded sqrt and "
+            "division). " ROTBENCH_ATAN_ACCURACY ". " ROTBENCH_SQRT_DIV_ACCURACY,
+        .error_bound_gap =
+            "the atan2's 17u is taken at its derived 4.5u + 1 ulp, which trig.glsl's "
+            "worst over its dense sample stays below (docs/trig.md); and " ROTBENCH_FIRST_ORDER_GAP,
+        .record_of_rotation = quat_record,
+        .inputs = quat_inputs,
+        .reference = so3_log_ref<float>,
+        .rules_reference = so3_log_ref<math::RulesFloat>,
+        .error = so3_log_error},
     RecordKernel{
         .name = "so2_exp",
         .group = kGroup,
@@ -192,7 +197,8 @@ const std::array kKernels{
                  .error_bound_why = "atan2 alone: " ROTBENCH_ATAN_ACCURACY,
                  .steppable_in0 = true,
                  .inputs = unit_complex_inputs,
-                 .reference = so2_log_ref,
+                 .reference = so2_log_ref<float>,
+                 .rules_reference = so2_log_ref<math::RulesFloat>,
                  .error = so2_log_error},
 };
 

@@ -112,6 +112,7 @@ RecordKernel with_builtin_atan(std::span<const RecordKernel> group, std::string_
   k.error_bound = build.error_bound;
   k.error_bound_why = build.error_bound_why;
   k.error_bound_gap = {};
+  k.rules_reference = nullptr;
   k.variant_of = found->name;
   // No worst-case search: its CPU reference is the base kernel's.
   k.steppable_in0 = false;

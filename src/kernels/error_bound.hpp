@@ -10,12 +10,6 @@
   "with one sign; a rounding reaches u only for a result halfway between two floats, and no " \
   "input the search found puts them all there with one sign"
 
-// The room the Vulkan precision rules leave division and square root above correctly rounded
-// (ROTBENCH_SQRT_DIV_ACCURACY), which the CPU reference's IEEE operations never take.
-#define ROTBENCH_SQRT_DIV_GAP                                                                   \
-  "the precision rules allow division 2.5 ulp and sqrt 1 / inversesqrt's error, where the CPU " \
-  "reference, which the search runs, rounds them correctly"
-
 // A matrix times a vector, bounded by u || |R| ||_2 |v| per rounding: || |R| ||_2 = sqrt 3 needs
 // every |R_ij| = 1/sqrt 3, a Hadamard matrix of order 3, which does not exist.
 #define ROTBENCH_MATRIX_GAP                                                                      \

@@ -100,6 +100,12 @@ struct RecordKernel {
   // Element by element, the float (or double) CPU reference: in0, in1 -> out.
   void (*reference)(const RecordParams& params, const double* in0, const double* in1,
                     double* out) = nullptr;
+  // The same reference on the worst conformant driver the search emulates (math/rules_float.hpp:
+  // division, sqrt and inversesqrt displaced as far as the precision rules allow, each way the
+  // math::Adversary picks), for a kernel whose shader has such an operation; nullptr for the
+  // others, where it would be the reference itself.
+  void (*rules_reference)(const RecordParams& params, const double* in0, const double* in1,
+                          double* out) = nullptr;
   // The error of one output record against the float64 oracle, in error_unit.
   double (*error)(const RecordParams& params, const double* in0, const double* in1,
                   const double* truth, const double* out) = nullptr;
