@@ -7,6 +7,11 @@
 // reported as max |f - exact| in u = 2^-24 and as max ulps of the exact result, with the input
 // where each occurs; --json writes the same. The derived bounds it checks are in
 // docs/trig.md.
+//
+// atan2 is then run on the worst conformant driver (math/rules_float.hpp): its two divisions
+// displaced by 2 ulps, both up and both down, and under two patterns of random signs, over every
+// 64th float of the line and its reflections and --pairs / 16 random pairs: the bound the
+// derivation claims for any conformant driver, where the division takes its whole 2.5 ulp.
 #include <algorithm>
 #include <bit>
 #include <cmath>
@@ -26,7 +31,9 @@
 
 namespace {
 
+using rotbench::math::Adversary;
 using rotbench::math::PortableTrig;
+using rotbench::math::RulesFloat;
 
 constexpr double kU = 0x1p-24;
 
@@ -99,7 +106,7 @@ nlohmann::json to_json(const Worst& w) {
 
 void print(const char* name, const Worst& w, const char* at) {
   std::printf(
-      "%-6s %12llu inputs  max |error| %.3f u at %s = (%.9g, %.9g)  max %.3f ulp at (%.9g, %.9g)\n",
+      "%s %llu inputs  max |error| %.3f u at %s = (%.9g, %.9g)  max %.3f ulp at (%.9g, %.9g)\n",
       name, static_cast<unsigned long long>(w.count), w.abs_u, at, w.abs_at[0], w.abs_at[1], w.ulps,
       w.ulps_at[0], w.ulps_at[1]);
 }
@@ -149,12 +156,39 @@ int run(int argc, char** argv) {
   }
   print("atan2", atan2, "(y, x)");
 
+  // atan2 on the worst conformant driver, under the adversary's patterns 0-3.
+  PortableTrig<RulesFloat> rules;
+  Worst rules_atan2 =
+      over_floats(std::bit_cast<std::uint32_t>(0x1p-40F), std::bit_cast<std::uint32_t>(1.0F) + 1,
+                  [&](Worst& w, float a) {
+                    if ((std::bit_cast<std::uint32_t>(a) & 63U) != 0) return;
+                    for (const auto& [y, x] : {std::pair{a, 1.0F}, std::pair{1.0F, a},
+                                               std::pair{a, -1.0F}, std::pair{1.0F, -a}}) {
+                      for (std::uint64_t pattern = 0; pattern < 4; ++pattern) {
+                        Adversary::begin(pattern);
+                        const auto got = static_cast<float>(rules.portable_atan2(y, x));
+                        w.add(got, std::atan2(double{y}, double{x}), y, x);
+                      }
+                    }
+                  });
+  for (std::uint64_t i = 0; i < pairs / 16; ++i) {
+    const float y = std::ldexp(mantissa(rng), exponent(rng));
+    const float x = std::ldexp(mantissa(rng), exponent(rng));
+    for (std::uint64_t pattern = 0; pattern < 4; ++pattern) {
+      Adversary::begin(pattern);
+      const auto got = static_cast<float>(rules.portable_atan2(y, x));
+      rules_atan2.add(got, std::atan2(double{y}, double{x}), y, x);
+    }
+  }
+  print("atan2 on the worst conformant driver", rules_atan2, "(y, x)");
+
   if (!json_path.empty()) {
     std::ofstream out(json_path);
     out << nlohmann::json{{"max_x", max_x},
                           {"sin", to_json(sin)},
                           {"cos", to_json(cos)},
-                          {"atan2", to_json(atan2)}}
+                          {"atan2", to_json(atan2)},
+                          {"atan2_worst_conformant_driver", to_json(rules_atan2)}}
                .dump(2)
         << "\n";
   }
