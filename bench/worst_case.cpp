@@ -39,6 +39,7 @@
 #include "catalogue/records.hpp"
 #include "common/error.hpp"
 #include "kernels/kernel.hpp"
+#include "math/rules_float.hpp"
 #include "report/npy.hpp"
 
 namespace rotbench {
@@ -196,15 +197,27 @@ Found search_record(const RecordKernel& k, const Options& o, bool rules) {
   if (in0 > 0) stepped.emplace_back("in0 by ulps");
   if (in1 > 0) stepped.emplace_back("in1 by ulps");
   if (axes > 0) stepped.emplace_back("the truth's rotation about x, y, z");
-  if (rules) stepped.emplace_back("the adversary's pattern");
+  // On the worst conformant driver: another random pattern, then each loose operation's sign
+  // flipped alone (the pattern as a mask), for as many operations as the kernel's evaluation has.
+  std::size_t flips = 0;
+  if (rules) {
+    stepped.emplace_back("the adversary's pattern and each operation's sign");
+    rules_error(k, best.all().front().record, 0);
+    flips = std::min<std::size_t>(63, math::Adversary::operations());
+  }
   f.steps = stepped.empty() ? "none (restarts only)" : stepped.front();
   for (std::size_t i = 1; i < stepped.size(); ++i) f.steps += ", " + stepped[i];
-  const std::size_t scalars = in0 + in1 + axes + (rules ? 1 : 0);
+  const std::size_t pattern_step = in0 + in1 + axes;
+  const std::size_t scalars = pattern_step + (rules ? 1 + flips : 0);
   if (scalars > 0) {
     for (Candidate& c : best.all()) {
       climb(c, o, scalars, [&](Candidate& next, std::size_t s, int u) {
         Records& r = next.record;
-        if (s == in0 + in1 + axes) {
+        if (s > pattern_step) {
+          if (u != 1) return -1.0;  // a flip has one step
+          next.pattern =
+              math::Adversary::as_mask(next.pattern) ^ (std::uint64_t{1} << (s - pattern_step - 1));
+        } else if (s == pattern_step) {
           next.pattern = next_pattern(next.pattern, u);
         } else if (s < in0) {
           r.in0[s] = step_ulps(r.in0[s], u, k.precision);

@@ -62,19 +62,24 @@ TEST(RulesFloat, NormalizeAndLengthAreTheRulesOwn) {
 }
 
 // A pattern other than 0 and 1 gives each operation its own sign, both signs in a few operations,
-// and the same signs again when the evaluation starts over.
+// and the same signs again when the evaluation starts over; its mask gives the same 63 signs, and
+// a mask's bit flips one operation's alone.
 TEST(RulesFloat, APatternDrawsEachOperationsSignAndRepeats) {
   const auto signs = [](std::uint64_t pattern) {
     Adversary::begin(pattern);
     std::uint64_t bits = 0;
-    for (int i = 0; i < 64; ++i) bits = bits << 1 | (Adversary::next(2) > 0 ? 1U : 0U);
+    for (int i = 0; i < 63; ++i) bits |= Adversary::next(2) > 0 ? std::uint64_t{1} << i : 0;
     return bits;
   };
   const std::uint64_t a = signs(5);
   EXPECT_NE(a, 0U);
-  EXPECT_NE(a, ~std::uint64_t{0});
+  EXPECT_NE(a, ~Adversary::kMask);
   EXPECT_EQ(signs(5), a);
   EXPECT_NE(signs(6), a);
+  EXPECT_EQ(signs(Adversary::as_mask(5)), a);
+  EXPECT_EQ(signs(Adversary::as_mask(5) ^ 8U), a ^ 8U);
+  EXPECT_EQ(signs(Adversary::as_mask(0)), ~Adversary::kMask);
+  EXPECT_EQ(signs(Adversary::as_mask(1)), 0U);
 }
 
 }  // namespace

@@ -147,16 +147,16 @@ const std::array kKernels{
         .truth_size = 4,
         .flops = 11,
         .transcendentals = 1,
-        .error_bound = 36.0,
+        .error_bound = 34.0,
         .error_unit = kEpsRad,
         .error_bound_why =
             "judged as a rotation, t = |u f|: rounding q (2u); n = |u| errs by 10.5u, "
             "which moves t by 10.5u |t - sin t| <= 33u; f = 2 atan2(n, w) / n by its "
-            "atan2 (17u) and quotient (5u t <= 16u); the product u f (u t): ~71u = "
-            "35.5 eps rad (~33u = 16.5 eps rad with correctly rounded sqrt and "
-            "division). " ROTBENCH_ATAN_ACCURACY ". " ROTBENCH_SQRT_DIV_ACCURACY,
+            "atan2 of a result <= pi/2 (w >= 0: 2 x 6.5u = 13u) and quotient (5u t <= 16u); "
+            "the product u f (u t): ~67u = 33.5 eps rad (~29u = 14.5 eps rad with correctly "
+            "rounded sqrt and division). " ROTBENCH_ATAN_ACCURACY ". " ROTBENCH_SQRT_DIV_ACCURACY,
         .error_bound_gap =
-            "the atan2's 17u is taken at its derived 4.5u + 1 ulp, which trig.glsl's "
+            "the atan2's 13u is taken at its derived 4.5u + 1 ulp, which trig.glsl's "
             "worst over its dense sample stays below (docs/trig.md); and " ROTBENCH_FIRST_ORDER_GAP,
         .record_of_rotation = quat_record,
         .inputs = quat_inputs,

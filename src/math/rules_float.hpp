@@ -24,11 +24,13 @@
 namespace rotbench::math {
 
 // Which way each loosely bounded operation goes, one evaluation at a time: pattern 0 displaces
-// every one up, 1 every one down, any other pattern each operation by a sign drawn from the
-// pattern and the operation's index in the evaluation. Thread-local, so that the search's
-// threads each have their own.
+// every one up, 1 every one down, a mask (kMask set) operation i < 63 up where its bit i is set,
+// and any other pattern each operation by a sign drawn from the pattern and the operation's index
+// in the evaluation. Thread-local, so that the search's threads each have their own.
 class Adversary {
  public:
+  static constexpr std::uint64_t kMask = std::uint64_t{1} << 63;
+
   // Starts an evaluation under `pattern`.
   static void begin(std::uint64_t pattern) {
     state().pattern = pattern;
@@ -40,12 +42,26 @@ class Adversary {
     const std::uint64_t op = s.op++;
     if (s.pattern == 0) return allowance;
     if (s.pattern == 1) return -allowance;
+    if ((s.pattern & kMask) != 0)
+      return op >= 63 || ((s.pattern >> op) & 1) != 0 ? allowance : -allowance;
     // splitmix64 of (pattern, op): a sign per operation.
     std::uint64_t z = s.pattern * 0x9E3779B97F4A7C15ULL + op + 1;
     z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
     z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
     z ^= z >> 31;
     return (z & 1) != 0 ? allowance : -allowance;
+  }
+  // The loosely bounded operations of the evaluation so far.
+  static std::uint64_t operations() { return state().op; }
+  // The mask with the same signs for the first 63 operations as `pattern`.
+  static std::uint64_t as_mask(std::uint64_t pattern) {
+    if ((pattern & kMask) != 0) return pattern;
+    const State saved = state();
+    begin(pattern);
+    std::uint64_t mask = kMask;
+    for (int i = 0; i < 63; ++i) mask |= next(1) > 0 ? std::uint64_t{1} << i : 0;
+    state() = saved;
+    return mask;
   }
 
  private:
