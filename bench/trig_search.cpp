@@ -137,49 +137,42 @@ int run(int argc, char** argv) {
                                [](double x) { return std::cos(x); });
   print("cos", cos, "x");
 
-  // atan2: the line y = a, x = 1 and its reflections, then random pairs.
-  Worst atan2 =
-      over_floats(std::bit_cast<std::uint32_t>(0x1p-40F), std::bit_cast<std::uint32_t>(1.0F) + 1,
-                  [&](Worst& w, float a) {
-                    for (const auto& [y, x] : {std::pair{a, 1.0F}, std::pair{1.0F, a},
-                                               std::pair{a, -1.0F}, std::pair{1.0F, -a}}) {
-                      w.add(trig.portable_atan2(y, x), std::atan2(double{y}, double{x}), y, x);
-                    }
-                  });
+  // atan2: the line y = a, x = 1 and its reflections (every `every`-th a), then random pairs,
+  // each pair given to `add`.
   std::mt19937_64 rng(2024);
   std::uniform_real_distribution<float> mantissa(-2.0F, 2.0F);
   std::uniform_int_distribution<int> exponent(-60, 60);
-  for (std::uint64_t i = 0; i < pairs; ++i) {
-    const float y = std::ldexp(mantissa(rng), exponent(rng));
-    const float x = std::ldexp(mantissa(rng), exponent(rng));
-    atan2.add(trig.portable_atan2(y, x), std::atan2(double{y}, double{x}), y, x);
-  }
+  const auto search_atan2 = [&](std::uint32_t every, std::uint64_t random_pairs,
+                                const std::function<void(Worst&, float, float)>& add) {
+    Worst w = over_floats(std::bit_cast<std::uint32_t>(0x1p-40F),
+                          std::bit_cast<std::uint32_t>(1.0F) + 1, [&](Worst& part, float a) {
+                            if (std::bit_cast<std::uint32_t>(a) % every != 0) return;
+                            for (const auto& [y, x] : {std::pair{a, 1.0F}, std::pair{1.0F, a},
+                                                       std::pair{a, -1.0F}, std::pair{1.0F, -a}}) {
+                              add(part, y, x);
+                            }
+                          });
+    for (std::uint64_t i = 0; i < random_pairs; ++i) {
+      const float y = std::ldexp(mantissa(rng), exponent(rng));
+      const float x = std::ldexp(mantissa(rng), exponent(rng));
+      add(w, y, x);
+    }
+    return w;
+  };
+  const Worst atan2 = search_atan2(1, pairs, [&](Worst& w, float y, float x) {
+    w.add(trig.portable_atan2(y, x), std::atan2(double{y}, double{x}), y, x);
+  });
   print("atan2", atan2, "(y, x)");
 
   // atan2 on the worst conformant driver, under the adversary's patterns 0-3.
   PortableTrig<RulesFloat> rules;
-  Worst rules_atan2 =
-      over_floats(std::bit_cast<std::uint32_t>(0x1p-40F), std::bit_cast<std::uint32_t>(1.0F) + 1,
-                  [&](Worst& w, float a) {
-                    if ((std::bit_cast<std::uint32_t>(a) & 63U) != 0) return;
-                    for (const auto& [y, x] : {std::pair{a, 1.0F}, std::pair{1.0F, a},
-                                               std::pair{a, -1.0F}, std::pair{1.0F, -a}}) {
-                      for (std::uint64_t pattern = 0; pattern < 4; ++pattern) {
-                        Adversary::begin(pattern);
-                        const auto got = static_cast<float>(rules.portable_atan2(y, x));
-                        w.add(got, std::atan2(double{y}, double{x}), y, x);
-                      }
-                    }
-                  });
-  for (std::uint64_t i = 0; i < pairs / 16; ++i) {
-    const float y = std::ldexp(mantissa(rng), exponent(rng));
-    const float x = std::ldexp(mantissa(rng), exponent(rng));
+  const Worst rules_atan2 = search_atan2(64, pairs / 16, [&](Worst& w, float y, float x) {
     for (std::uint64_t pattern = 0; pattern < 4; ++pattern) {
       Adversary::begin(pattern);
       const auto got = static_cast<float>(rules.portable_atan2(y, x));
-      rules_atan2.add(got, std::atan2(double{y}, double{x}), y, x);
+      w.add(got, std::atan2(double{y}, double{x}), y, x);
     }
-  }
+  });
   print("atan2 on the worst conformant driver", rules_atan2, "(y, x)");
 
   if (!json_path.empty()) {

@@ -91,18 +91,21 @@ Records element(const RecordKernel& k, const Records& r, std::size_t i) {
   return one;
 }
 
-double record_error(const RecordKernel& k, const Records& one) {
-  const std::vector<double> out = reference_output(k, k.default_params, one);
-  const double e = element_error(k, k.default_params, one, out, 0);
+// Element i's error in `out`, a NaN (an output not finite) as the largest.
+double searched_error(const RecordKernel& k, const Records& r, const std::vector<double>& out,
+                      std::size_t i) {
+  const double e = element_error(k, k.default_params, r, out, i);
   return std::isnan(e) ? INFINITY : e;
+}
+
+double record_error(const RecordKernel& k, const Records& one) {
+  return searched_error(k, one, reference_output(k, k.default_params, one), 0);
 }
 
 // The same on the worst conformant driver (RecordKernel::rules_reference), its adversary's
 // displacements drawn from `pattern`.
 double rules_error(const RecordKernel& k, const Records& one, std::uint64_t pattern) {
-  const std::vector<double> out = rules_reference_output(k, k.default_params, one, pattern);
-  const double e = element_error(k, k.default_params, one, out, 0);
-  return std::isnan(e) ? INFINITY : e;
+  return searched_error(k, one, rules_reference_output(k, k.default_params, one, pattern), 0);
 }
 
 // The adversary's patterns each input is tried under: every displacement up, every one down, and
@@ -183,9 +186,7 @@ Found search_record(const RecordKernel& k, const Options& o, bool rules) {
     }
     const std::vector<double> out = reference_output(k, k.default_params, records);
     for (std::size_t i = 0; i < records.count; ++i) {
-      double e = element_error(k, k.default_params, records, out, i);
-      if (std::isnan(e)) e = INFINITY;
-      best.offer({e, element(k, records, i), {}, {}});
+      best.offer({searched_error(k, records, out, i), element(k, records, i), {}, {}});
     }
     f.searched += records.count;
   }
