@@ -6,6 +6,7 @@ Usage:
                [--jit BASE_JIT.json NEW_JIT.json] [--threshold 0.05] [--alpha 0.05]
                [--raw-threshold 0.25] [--raw-alpha 0.02] [--count-threshold 0.01]
                [--families gpu,cpu_simd,...] [--same-device] [--checks counts,accuracy]
+               [--json OUT.json] [--markdown OUT.md]
 
 The verdicts, each in its own column:
 
@@ -21,8 +22,9 @@ throughput  Raw points per second, the copy ceilings included, by the device's c
             several processes (bench/merge_runs.py) is judged by its processes' medians: SLOWER
             when the median drops by more than --raw-threshold and a one-sided Mann-Whitney U
             test over the process medians gives p < --raw-alpha. A file of one process is
-            judged by its repetitions. A row "all cases" judges the geometric mean over every
-            benchmark per process: what a change that slows every kernel alike moves.
+            judged by its repetitions, and a note says so. A row "all cases" judges the
+            geometric mean over every benchmark per process: what a change that slows every
+            kernel alike moves.
 fraction    Each benchmark's bytes/s over its copy ceiling's (same family, layout, points, and
             repetition) in the same process, which cancels drift that moves a whole process
             alike but also every slowdown the copy shares. SLOWER when the median fraction
@@ -32,6 +34,10 @@ fraction    Each benchmark's bytes/s over its copy ceiling's (same family, layou
             repetition of each alike), else over the repetitions.
 accuracy    max_err_eps is deterministic: any increase, or a value above error_bound_eps, is
             ACCURACY. A benchmark that failed in NEW is ERROR.
+
+A change beyond a threshold that is not significant is "noisy"; one that so few samples could
+never make significant (the exact test's smallest p is not below alpha) is "undecided", and
+says so. Neither fails.
 
 --checks judges only the verdicts named (default all four). With counts,accuracy the two
 positional files may be the --count-instructions files themselves, which hold each case's
@@ -52,10 +58,10 @@ import os
 import sys
 import warnings
 from dataclasses import dataclass, field
+from functools import cached_property
 from typing import Optional
 
 import numpy as np
-from scipy.stats import mannwhitneyu
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import rotbench_json as rj  # noqa: E402
@@ -100,6 +106,14 @@ class CountFiles:
     new: Optional[rj.Run] = None
     base_jit: Optional[rj.JitCounts] = None
     new_jit: Optional[rj.JitCounts] = None
+
+    @cached_property
+    def base_table(self) -> dict:
+        return count_table(self.base, self.base_jit)
+
+    @cached_property
+    def new_table(self) -> dict:
+        return count_table(self.new, self.new_jit)
 
 
 def parse_args(argv):
@@ -173,6 +187,12 @@ def parse_args(argv):
         metavar="OUT.json",
         help="also write every row's verdicts here (scripts/measure-gate.sh)",
     )
+    parser.add_argument(
+        "--markdown",
+        metavar="OUT.md",
+        help="also write the verdicts as a GitHub-flavoured markdown table, regressions "
+        "first (a CI job summary or a pull-request comment)",
+    )
     args = parser.parse_args(argv)
     for name in ("threshold", "raw_threshold", "count_threshold"):
         if not getattr(args, name) >= 0:
@@ -200,7 +220,10 @@ def one_sided_p(new: np.ndarray, base: np.ndarray, alternative: str) -> float:
     """Mann-Whitney U p-value that `new` is stochastically less/greater than `base`.
 
     Identical samples make the statistic degenerate (NaN); that is "no evidence", p = 1.
+    scipy is imported here: the gate's count-only tools (bench/landings.py) never need it.
     """
+    from scipy.stats import mannwhitneyu
+
     with warnings.catch_warnings(), np.errstate(all="ignore"):
         warnings.simplefilter("ignore")
         p = float(mannwhitneyu(new, base, alternative=alternative).pvalue)
@@ -224,9 +247,19 @@ def repetitions_needed(alpha: float) -> int:
 
 
 def judge(
-    base: np.ndarray, new: np.ndarray, threshold: float, alpha: float, scale: float = 1.0
+    base: np.ndarray,
+    new: np.ndarray,
+    threshold: float,
+    alpha: float,
+    scale: float = 1.0,
+    unit: str = "repetitions",
 ) -> Check:
-    """A change must be both large and significant to count; medians are shown times `scale`."""
+    """A change must be both large and significant to count; medians are shown times `scale`.
+
+    A change beyond the threshold that the samples could never make significant (too few of
+    them for the exact test to reach alpha) is "undecided", not "noisy": the test could not
+    decide, which says nothing about the noise.
+    """
     base_median, new_median = float(np.median(base)), float(np.median(new))
     change = new_median / base_median - 1.0
     if change < 0:
@@ -235,20 +268,36 @@ def judge(
     else:
         p = one_sided_p(new, base, "greater")
         verdict = "faster" if change > threshold and p < alpha else "ok"
-    if verdict == "ok" and abs(change) > threshold:
-        verdict = "noisy"
-    return Check(
-        verdict,
+    text = (
         f"{_num(base_median * scale)}->{_num(new_median * scale)} "
-        f"{change * 100:+.2f}% p={p:.3f} n={base.size}/{new.size}",
-        {"change": change, "p": p},
+        f"{change * 100:+.2f}% p={p:.3f} n={base.size}/{new.size} {unit}"
     )
+    if verdict == "ok" and abs(change) > threshold:
+        smallest = min_attainable_p(base.size, new.size)
+        if smallest >= alpha:
+            verdict = "undecided"
+            text += (
+                f"; cannot decide: n={base.size}/{new.size} {unit}, the smallest possible p "
+                f"is {smallest:.3g} >= {alpha:g}"
+            )
+        else:
+            verdict = "noisy"
+    return Check(verdict, text, {"change": change, "p": p})
 
 
 def samples_of(bench: rj.Benchmark, counter: str) -> np.ndarray:
     """Per-process medians where the file holds several processes, else the repetitions."""
     by_process = bench.process_medians(counter)
     return by_process if by_process.size > 1 else bench.samples(counter)
+
+
+def unit_of(base: rj.Benchmark, new: rj.Benchmark) -> str:
+    """What samples_of() draws from each side: `processes`, `repetitions`, or both, in order."""
+    units = [
+        "processes" if b.process_medians("points_per_second").size > 1 else "repetitions"
+        for b in (base, new)
+    ]
+    return units[0] if units[0] == units[1] else "/".join(units)
 
 
 def rates(bench: rj.Benchmark) -> dict:
@@ -269,15 +318,15 @@ def fraction_samples(bench: rj.Benchmark, ceiling: rj.Benchmark) -> np.ndarray:
     return fractions if medians.size < 2 else medians
 
 
-def throughput_check(base: dict, new: dict, args) -> Check:
+def throughput_check(base: dict, new: dict, args, unit: str) -> Check:
     """The device's and the host's rates, each judged; SLOWER when either is."""
     checks = {
-        kind: judge(base[kind], new[kind], args.raw_threshold, args.raw_alpha, GPOINTS)
+        kind: judge(base[kind], new[kind], args.raw_threshold, args.raw_alpha, GPOINTS, unit)
         for kind in base
         if kind in new
     }
     verdicts = [c.verdict for c in checks.values()]
-    verdict = next((v for v in ("SLOWER", "noisy", "faster") if v in verdicts), "ok")
+    verdict = next((v for v in ("SLOWER", "undecided", "noisy", "faster") if v in verdicts), "ok")
     values = {}
     for kind, c in checks.items():
         prefix = "" if kind == "device" else kind + "_"
@@ -289,22 +338,34 @@ def throughput_check(base: dict, new: dict, args) -> Check:
 # --------------------------------------------------------------------------- checks
 
 
-def counts_check(name: str, files: CountFiles, threshold: float) -> Check:
-    """MORE if any exact count grew by more than `threshold`; fewer if all that changed fell."""
-    changes = []  # (label, base, new)
-    if files.base is not None:
-        base_b, new_b = _by_case(files.base).get(name), _by_case(files.new).get(name)
-        if base_b is not None and new_b is not None:
-            for counter, label in zip(rj.COUNT_COUNTERS, ("instr", "cycles")):
-                changes.append((label, base_b.worst(counter), new_b.worst(counter)))
-    if files.base_jit is not None and name in files.base_jit.cases and name in files.new_jit.cases:
-        changes.append(
-            (
-                "jit",
-                float(files.base_jit.cases[name]["total"]),
-                float(files.new_jit.cases[name]["total"]),
-            )
-        )
+#: The exact counts of a case, by the label the table shows.
+COUNT_LABELS = ("instr", "cycles", "jit")
+
+
+def count_table(counts: Optional[rj.Run], jit: Optional[rj.JitCounts]) -> dict:
+    """case -> {label: value} of the count files given: callgrind's instructions and estimated
+    cycles per point, and the JIT code's static instructions. The form bench/landings.py keeps
+    a landed commit's counts in."""
+    table = {}
+    if counts is not None:
+        for name, bench in counts.benchmarks.items():
+            row = table.setdefault(rj.case_name(name), {})
+            for label, counter in zip(COUNT_LABELS, rj.COUNT_COUNTERS):
+                row[label] = bench.worst(counter)
+    if jit is not None:
+        for name, case in jit.cases.items():
+            table.setdefault(name, {})["jit"] = float(case["total"])
+    return table
+
+
+def counts_check(base: Optional[dict], new: Optional[dict], threshold: float) -> Check:
+    """MORE if any exact count grew by more than `threshold`; fewer if all that changed fell.
+    `base` and `new` are one case's rows of count_table()."""
+    changes = [
+        (label, base[label], new[label])
+        for label in COUNT_LABELS
+        if base is not None and new is not None and label in base and label in new
+    ]
     if not changes:
         return Check()
     relative = [new / base - 1.0 if base > 0 else math.inf for _, base, new in changes]
@@ -335,9 +396,13 @@ def compare_benchmark(name: str, base_run: rj.Run, new_run: rj.Run, files: Count
     base, new = base_run.benchmarks[name], new_run.benchmarks[name]
     row = Row(name)
     if "counts" in args.checks:
-        row.checks["counts"] = counts_check(rj.case_name(name), files, args.count_threshold)
+        case = rj.case_name(name)
+        row.checks["counts"] = counts_check(
+            files.base_table.get(case), files.new_table.get(case), args.count_threshold
+        )
+    unit = unit_of(base, new)
     if "throughput" in args.checks:
-        row.checks["throughput"] = throughput_check(rates(base), rates(new), args)
+        row.checks["throughput"] = throughput_check(rates(base), rates(new), args, unit)
     if "fraction" in args.checks:
         row.checks["fraction"] = (
             Check("-", "the ceiling itself")
@@ -347,6 +412,7 @@ def compare_benchmark(name: str, base_run: rj.Run, new_run: rj.Run, files: Count
                 fraction_samples(new, new_run.ceiling_of(new)),
                 args.threshold,
                 args.alpha,
+                unit=unit,
             )
         )
     if "accuracy" in args.checks:
@@ -367,7 +433,8 @@ def suite_row(base_run: rj.Run, new_run: rj.Run, names: list, args) -> Row:
         return out
 
     row = Row(SUITE_ROW)
-    row.checks["throughput"] = throughput_check(geomeans(base_run), geomeans(new_run), args)
+    unit = unit_of(base_run.benchmarks[names[0]], new_run.benchmarks[names[0]])
+    row.checks["throughput"] = throughput_check(geomeans(base_run), geomeans(new_run), args, unit)
     return row
 
 
@@ -529,6 +596,31 @@ def format_table(rows: list) -> str:
     return "\n".join(lines)
 
 
+def format_markdown(rows: list, notes_: list, args) -> str:
+    """The table for a reviewer: the summary as its heading, the rows with a regression first
+    (each in bold), every cell's verdict first, then the notes and the legend."""
+    ordered = [r for r in rows if r.regressions] + [r for r in rows if not r.regressions]
+
+    def escape(text: str) -> str:
+        return text.replace("|", "\\|")
+
+    lines = [
+        f"### {summary(rows)}",
+        "",
+        "| benchmark | " + " | ".join(COLUMNS) + " | regression |",
+        "|---" * (len(COLUMNS) + 2) + "|",
+    ]
+    for row in ordered:
+        name = f"**{row.name}**" if row.regressions else row.name
+        cells = [escape(_cell(row.checks.get(c))) for c in COLUMNS]
+        lines.append(
+            f"| {name} | " + " | ".join(cells) + f" | {', '.join(row.regressions) or '-'} |"
+        )
+    lines += [""] + [f"> {escape(line)}" for line in notes_]
+    lines += ["", "<details><summary>legend</summary>", "", legend(args), "", "</details>", ""]
+    return "\n".join(lines)
+
+
 def _cell(check: Optional[Check]) -> str:
     if check is None or (check.verdict == "-" and not check.text):
         return "-"
@@ -550,8 +642,9 @@ def legend(args) -> str:
             "over processes (or repetitions) base->new, change, one-sided U p, samples: "
             f"SLOWER = a drop above {args.threshold:.1%} with p < {args.alpha:g} (regression).",
             "        accuracy = max_err_eps old->new/bound: ACCURACY = any increase or above the "
-            "bound (regression); ERROR = the benchmark failed in NEW. faster and noisy (a change "
-            "beyond the threshold but not significant) never fail.",
+            "bound (regression); ERROR = the benchmark failed in NEW. faster, noisy (a change "
+            "beyond the threshold but not significant) and undecided (a change beyond the "
+            "threshold that so few samples could never make significant) never fail.",
         ]
     )
 
@@ -589,9 +682,24 @@ def notes(base_run: rj.Run, new_run: rj.Run, args) -> list:
         if weak and label in args.checks:
             n_base, n_new = weak[0]
             out.append(
-                f"note: with {n_base} baseline and {n_new} new samples the "
-                f"{label} test cannot reach p < {alpha:g}, so no benchmark can be "
-                f"SLOWER on it; use {repetitions_needed(alpha)} or more"
+                f"note: cannot decide the {label} verdict: with {n_base} baseline and {n_new} "
+                f"new samples the smallest possible p is {min_attainable_p(n_base, n_new):.3g} "
+                f">= {alpha:g}, so no benchmark can be SLOWER on it; use "
+                f"{repetitions_needed(alpha)} or more a side"
+            )
+    timed = {"throughput", "fraction"} & set(args.checks)
+    if benches and timed:
+        single = [
+            run.path
+            for run, b in zip((base_run, new_run), benches[0])
+            if b.process_medians("points_per_second").size < 2
+        ]
+        if single:
+            out.append(
+                f"note: {' and '.join(single)} hold{'s' if len(single) == 1 else ''} one process: "
+                f"{' and '.join(sorted(timed))} are judged over its repetitions, which share "
+                "that process's state and cannot show the drift between processes "
+                "(bench/merge_runs.py merges several)"
             )
     if not args.counts and not args.jit and "counts" in args.checks:
         out.append("note: no count files (--counts, --jit): the counts verdict is not made")
@@ -623,7 +731,8 @@ def main(argv) -> int:
     base_run, new_run = rj.load_run(args.baseline), rj.load_run(args.new)
     check_inputs(base_run, new_run, args)
     rows = build_rows(base_run, new_run, load_count_files(args), args)
-    for line in notes(base_run, new_run, args):
+    notes_ = notes(base_run, new_run, args)
+    for line in notes_:
         print(line)
     print(format_table(rows))
     print(legend(args))
@@ -645,6 +754,8 @@ def main(argv) -> int:
             ],
         }
         rj.write_atomic(args.json, (json.dumps(doc, indent=1) + "\n").encode())
+    if args.markdown:
+        rj.write_atomic(args.markdown, format_markdown(rows, notes_, args).encode())
     return 1 if any(r.regressions for r in rows) else 0
 
 

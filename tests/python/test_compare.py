@@ -296,8 +296,60 @@ class Slowdowns(CompareCase):
         new, _ = fx.build(specs, reps=3, seed=2, slow={"gpu/mat3": 0.5})
         result = self.compare(base, new)
         self.assertEqual(result.returncode, 0)  # the test cannot reach alpha with 3 vs 3
-        self.assertIn("fraction test cannot reach p < 0.05", result.stdout)
-        self.assertEqual(table(result.stdout)[run_name("gpu", "mat3")]["fraction"], "noisy")
+        # 1 / C(6, 3) = 0.05: a -50% drop is undecided, and the cell and a note say why.
+        self.assertIn("cannot decide the fraction verdict", result.stdout)
+        self.assertIn("smallest possible p is 0.05 >= 0.05", result.stdout)
+        cell = table(result.stdout)[run_name("gpu", "mat3")]
+        self.assertEqual(cell["fraction"], "undecided")
+        self.assertIn("cannot decide: n=3/3 repetitions", cell["fraction text"])
+        self.assertIn("judged over its repetitions", result.stdout)
+
+    def test_three_processes_a_side_cannot_decide_a_doubled_time(self):
+        """The gate's raw test over process medians: 3 a side can reach p = 1/20 at best."""
+        specs = fx.suite()
+        base, _ = fx.build(specs, reps=15, processes=3, drift=0.05, seed=1)
+        new, _ = fx.build(specs, reps=15, processes=3, drift=0.05, seed=2, slow={"gpu/mat3": 0.5})
+        result = self.compare(base, new, "--raw-alpha", "0.02", "--alpha", "0.02")
+        self.assertEqual(result.returncode, 0, result.stdout)
+        cell = table(result.stdout)[run_name("gpu", "mat3")]
+        self.assertEqual(cell["throughput"], "undecided")
+        self.assertIn(
+            "cannot decide: n=3/3 processes, the smallest possible p is 0.05 >= 0.02",
+            cell["throughput text"],
+        )
+        self.assertNotIn("noisy", cell["throughput text"])
+        self.assertIn("cannot decide the throughput verdict", result.stdout)
+        # Four a side can: 1 / C(8, 4) = 0.014.
+        base, _ = fx.build(specs, reps=16, processes=4, drift=0.05, seed=1)
+        new, _ = fx.build(specs, reps=16, processes=4, drift=0.05, seed=2, slow={"gpu/mat3": 0.5})
+        self.assert_gate(
+            self.compare(base, new, "--raw-alpha", "0.02", "--alpha", "0.02"),
+            1,
+            slower={run_name("gpu", "mat3")},
+            raw={run_name("gpu", "mat3")},
+        )
+
+
+class Markdown(CompareCase):
+    def test_the_summary_table_puts_regressions_first(self):
+        specs = fx.suite(kernels=("mat3", "quat_fast", "complex"))
+        base, _ = fx.build(specs, reps=10, seed=1)
+        new, _ = fx.build(specs, reps=10, seed=2, slow={"gpu/quat_fast": 0.5})
+        out = self.path("summary.md")
+        result = self.compare(base, new, "--markdown", out)
+        self.assertEqual(result.returncode, 1, result.stdout)
+        with open(out, encoding="utf-8") as handle:
+            lines = handle.read().splitlines()
+        self.assertEqual(lines[0], "### " + result.stdout.strip().splitlines()[-1])
+        self.assertEqual(
+            lines[2], "| benchmark | counts | throughput | fraction | accuracy | regression |"
+        )
+        rows = [line for line in lines if line.startswith("| ") and "benchmark" not in line]
+        self.assertEqual(len(rows), len(table(result.stdout)))
+        self.assertTrue(rows[0].startswith(f"| **{run_name('gpu', 'quat_fast')}** |"), rows[0])
+        self.assertIn("throughput SLOWER", rows[0])
+        self.assertTrue(all("**" not in row for row in rows[1:]), rows)
+        self.assertTrue(all(row.count(" | ") == 5 for row in rows), rows)
 
 
 class Counts(CompareCase):
