@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """The CI gate's detection matrix: how often each injected regression was caught, and how.
 
-Usage: gate_matrix.py TRIALS_FOLDER --out DETECTION.md
+Usage: gate_matrix.py TRIALS_FOLDER --out DETECTION.md [--landings LANDING_TRIALS_FOLDER]
 
 TRIALS_FOLDER is what scripts/measure-gate.sh writes: configs.json (each new side's name, the
 kernel its injection affects, `*` for every kernel, and its flags), one `compare.py --json`
@@ -230,13 +230,110 @@ def render(configs: dict, trials: dict) -> str:
     return "\n".join(text)
 
 
+#: The scenarios of scripts/measure-landings.sh: (label, what must hold, test of a trial).
+LANDING_CHECKS = (
+    (
+        "committed-slowdown",
+        "the gate names the landed commit, not the slowed one or the remade baseline's",
+        lambda t: t["committed-slowdown"]["reference named"],
+    ),
+    (
+        "committed-slowdown",
+        "the gate fails the slowed tree against it, on a quat_fast case",
+        lambda t: t["committed-slowdown"]["gate failed"] and t["committed-slowdown"]["caught"],
+    ),
+    (
+        "committed-slowdown",
+        "no case but quat_fast's flagged",
+        lambda t: not t["committed-slowdown"]["other cases flagged"],
+    ),
+    (
+        "committed-slowdown",
+        "recording the slowed commit as a landing is refused",
+        lambda t: t["committed-slowdown"]["record refused"],
+    ),
+    (
+        "creep",
+        "landings 1 and 2 (+0.8%, +1.6%) pass the gate and their creep checks, and are recorded",
+        lambda t: all(
+            t["creep"].get(k) == 0 for k in ("record 1", "record 2", "creep 1", "creep 2")
+        ),
+    ),
+    (
+        "creep",
+        "landing 3 (+2.4%) fails its creep check and is refused",
+        lambda t: t["creep"].get("creep 3") == 1 and t["creep"].get("record 3") == 2,
+    ),
+    (
+        "unchanged",
+        "the reference counted again agrees with its landing's counts",
+        lambda t: t["unchanged"]["counts agree"],
+    ),
+    ("unchanged", "and passes the creep check", lambda t: t["unchanged"]["creep passed"]),
+)
+
+
+def render_landings(folder: str) -> str:
+    """The scenarios that turn on what the gate is held to, one row per property."""
+    trials = [
+        rj.read_json(os.path.join(folder, name))
+        for name in sorted(os.listdir(folder), key=lambda n: int(n[1:-5]))
+        if name.endswith(".json")
+    ]
+    if not trials:
+        raise rj.BadInput(folder, "holds no trial of scripts/measure-landings.sh")
+    changes = [
+        t["committed-slowdown"]["caught"] for t in trials if t["committed-slowdown"]["caught"]
+    ]
+    lines = [
+        "## Against the landed code",
+        "",
+        "Two scenarios that fooled the gate when its reference was the commit that last wrote the "
+        "stored baseline, and the unchanged reference, each measured with the exact counts "
+        '(docs/ci-gate.md, "The reference" and "Creep"). committed-slowdown: a clone with '
+        "a device-only slowdown of `quat_fast` (one more sum per point, behind a test no input "
+        "meets) committed, and the baseline remade from it and committed on top. creep: three "
+        "landings of +0.8% each on `quat_fast` (`--slow-extra-work 0.008`, `0.016`, `0.024`), "
+        "each gated against the one before and recorded in a scratch ledger by "
+        "`bench/landings.py`.",
+        "",
+        "Reproduce with:",
+        "",
+        "```",
+        f"bash scripts/measure-landings.sh {len(trials)}",
+        "```",
+        "",
+        "| scenario | what must hold | trials | held |",
+        "| --- | --- | --- | --- |",
+    ]
+    for label, what, holds in LANDING_CHECKS:
+        held = sum(bool(holds(t)) for t in trials)
+        lines.append(f"| {label} | {what} | {len(trials)} | {held}/{len(trials)} |")
+    lines += [
+        "",
+        f"The verdicts that caught the committed slowdown: "
+        f"{', '.join(sorted({v for c in changes for v in c})) or 'none'}. Reference measured: "
+        f"`{trials[-1]['reference'][:12]}`.",
+        "",
+    ]
+    return "\n".join(lines)
+
+
 def main(argv) -> int:
     parser = rj.OneLineArgumentParser(prog=PROG, description=__doc__.splitlines()[0])
     parser.add_argument("folder")
     parser.add_argument("--out", required=True)
+    parser.add_argument(
+        "--landings",
+        metavar="FOLDER",
+        help="the trials of scripts/measure-landings.sh, rendered as a section of their own",
+    )
     args = parser.parse_args(argv)
     configs, trials = load(args.folder)
-    rj.write_atomic(args.out, render(configs, trials).encode())
+    text = render(configs, trials)
+    if args.landings and os.path.isdir(args.landings):
+        text += "\n" + render_landings(args.landings)
+    rj.write_atomic(args.out, text.encode())
     print(args.out)
     return 0
 

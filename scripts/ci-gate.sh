@@ -1,7 +1,11 @@
 #!/usr/bin/env bash
-# The CI regression gate: this tree's quick device suite against the commit that made
-# results/baseline/quick.json, both built and measured on this machine. bench/compare.py judges
-# every case on four verdicts (README, "CI regression gate"):
+# The CI regression gate: this tree's quick device suite against the reference, the code that
+# last landed on main, both built and measured on this machine (docs/ci-gate.md).
+#
+# The reference is the newest landing of results/baseline/landings.json, verified in git by
+# bench/landings.py (every rule in docs/ci-gate.md, "The reference"), or the commit --base names
+# (a CI system's base commit: a pull request's merge-base). bench/compare.py judges every case on
+# four verdicts:
 #   counts      exact, from one `rotbench run --count-instructions` per side (callgrind's
 #               instructions and estimated cycles per point) and the static instructions of
 #               each case's native JIT code (GALLIVM_DEBUG=asm, bench/codegen.py --dump): any
@@ -10,63 +14,69 @@
 #               a U test over the process medians, the copy kernels included;
 #   fraction    each case's fraction of the copy kernel in the same process, as before;
 #   accuracy    any larger max error.
-# Extra arguments go to the new side's `rotbench run` only (the test hooks of
+# Then the tree's counts against the ledger's creep anchor (any count up by more than 2% since
+# then fails), and the reference's counts measured now against the ledger's (they must agree).
+#
+# Usage: ci-gate.sh [--base REF] [rotbench flags]
+# The rotbench flags go to the new side's `rotbench run` only (the test hooks of
 # scripts/measure-gate.sh).
-#   GATE_ROUNDS  timed processes per side (default 4)
-#   GATE_DIR     where the runs and the baseline's build go (default build/gate)
+#   GATE_ROUNDS  timed processes per side (default 4, at least 4: the U test's smallest p with
+#                n a side is 1 / C(2n, n), and 3 a side gives 0.05, above its 0.02)
+#   GATE_DIR     where the runs, the reference's build and summary.md go (default build/gate)
 #   GATE_DEVICE  the device both sides run on (default Mesa 25.0.7)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 export XDG_RUNTIME_DIR=${XDG_RUNTIME_DIR:-/tmp}
 source scripts/gate-lib.sh
+base_ref=""
+if [ "${1:-}" = --base ]; then
+  base_ref=${2:?ci-gate: --base needs a commit}
+  shift 2
+fi
 rounds=${GATE_ROUNDS:-4}
-if ! [[ $rounds =~ ^[0-9]+$ ]] || [ "$rounds" -lt 2 ]; then
-  echo "ci-gate: GATE_ROUNDS must be an integer >= 2 (each side is merged from its processes), not '$rounds'" >&2
+if ! [[ $rounds =~ ^[0-9]+$ ]] || [ "$rounds" -lt 4 ]; then
+  echo "ci-gate: GATE_ROUNDS must be an integer >= 4 (below it the U test can never reach p < 0.02), not '$rounds'" >&2
   exit 2
 fi
 export GATE_DIR=${GATE_DIR:-build/gate}
 dir=$GATE_DIR
 new_bin=build/release/rotbench
+landings=(/usr/bin/python3 bench/landings.py)
 start=$SECONDS
+mkdir -p "$dir"
+rm -f "$dir/summary.md"
 
-# The baseline's code is the commit that last wrote it (scripts/make-baseline.sh measures the
-# tree it is committed with), or this tree while a new baseline is not yet committed.
 if [ "$(git rev-parse --is-shallow-repository)" = true ] && ! git fetch -q --unshallow; then
-  echo "ci-gate: a shallow clone without its history cannot build the baseline's commit" >&2
+  echo "ci-gate: a shallow clone without its history cannot build or verify the reference" >&2
   exit 2
 fi
-base_commit=$(git log -1 --format=%H -- results/baseline/quick.json)
-if [ -z "$base_commit" ]; then
-  echo "ci-gate: no commit wrote results/baseline/quick.json" >&2
-  exit 2
+if [ -n "$base_ref" ]; then
+  if ! base_commit=$(git rev-parse --verify -q "$base_ref^{commit}"); then
+    echo "ci-gate: --base '$base_ref' names no commit of this clone" >&2
+    exit 2
+  fi
+  why="reference ${base_commit:0:12}: given by --base $base_ref"
+  # The ledger still holds the creep anchor, where it is verified.
+  have_ledger=1
+  "${landings[@]}" reference >/dev/null 2>"$dir/reference.txt" || have_ledger=0
+else
+  if ! base_commit=$("${landings[@]}" reference 2>"$dir/reference.txt"); then
+    echo "ci-gate: $(cat "$dir/reference.txt")" >&2
+    exit 2
+  fi
+  why=$(cat "$dir/reference.txt")
+  have_ledger=1
 fi
+echo "ci-gate: $why" >&2
+
+# Build the reference's commit unless nothing its binary is built from differs from this tree.
 code=(src shaders cmake CMakeLists.txt CMakePresets.json bench/CMakeLists.txt 'bench/*.cpp'
       'bench/*.hpp')
-if ! git diff --quiet HEAD -- results/baseline/quick.json ||
-   git diff --quiet "$base_commit" -- "${code[@]}"; then
-  base_bin=$new_bin  # nothing the binary is built from has changed since the baseline
+if git diff --quiet "$base_commit" -- "${code[@]}"; then
+  base_bin=$new_bin
 else
-  base_src=$dir/baseline-${base_commit:0:12}
-  # Where the baseline's build puts rotbench: the top of the build folder, or src/ in older trees.
-  base_binary() {
-    local b
-    for b in "$base_src/build/rotbench" "$base_src/build/src/rotbench"; do
-      if [ -x "$b" ]; then echo "$b"; return; fi
-    done
-  }
-  if [ -z "$(base_binary)" ]; then
-    echo "ci-gate: building the baseline's commit ${base_commit:0:12} in $base_src" >&2
-    rm -rf "$base_src" && mkdir -p "$base_src"
-    git archive "$base_commit" | tar -x -C "$base_src"
-    # The archive has no history: keep git from finding this clone's around it.
-    GIT_CEILING_DIRECTORIES=$PWD/$dir cmake -S "$base_src" -B "$base_src/build" -G Ninja \
-      -DCMAKE_BUILD_TYPE=Release -DROTBENCH_GIT_COMMIT="${base_commit:0:12}" \
-      -DROTBENCH_DRIVERS="$PWD/.deps/drivers.json" >/dev/null
-    GIT_CEILING_DIRECTORIES=$PWD/$dir cmake --build "$base_src/build" --target rotbench >/dev/null
-  fi
-  base_bin=$(base_binary)
+  base_bin=$(gate_build "$base_commit")
 fi
-mkdir -p "$dir"
 kernels=$(gate_kernels "$new_bin" "$base_bin")
 gate_suite_of "$kernels"
 echo "ci-gate: gating $kernels" >&2
@@ -95,6 +105,44 @@ for i in $(seq 1 "$rounds"); do
     gate_time base "$base_bin" "$i" || exit 1
   fi
 done
-echo "ci-gate: baseline ${base_commit:0:12} against this tree, $rounds timed processes a side" \
+echo "ci-gate: reference ${base_commit:0:12} against this tree, $rounds timed processes a side" \
      "and one count a side, on this machine ($((SECONDS - start)) s)"
-gate_compare base new "$rounds"
+status=0
+gate_compare base new "$rounds" --json "$dir/verdict.json" --markdown "$dir/compare.md" ||
+  status=$?
+[ "$status" -le 1 ] || exit "$status"
+
+# Against the ledger: the reference's counts as recorded, and the creep since the anchor.
+: >"$dir/ledger-checks.txt"
+# ledger_check ARGS: one check of bench/landings.py, shown and kept for the summary; a failure
+# fails the gate, bad input (a broken ledger) stops it.
+ledger_check() {
+  local s=0
+  "${landings[@]}" "$@" >"$dir/ledger-check.txt" || s=$?
+  tee -a "$dir/ledger-checks.txt" <"$dir/ledger-check.txt"
+  [ "$s" -le 1 ] || exit "$s"
+  [ "$s" = 0 ] || status=1
+}
+if [ "$have_ledger" = 1 ]; then
+  ledger_check check-reference --commit "$base_commit" --counts "$dir/base-counts.json" \
+    --jit "$dir/base-jit.json"
+  ledger_check creep --counts "$dir/new-counts.json" --jit "$dir/new-jit.json"
+  "${landings[@]}" plot --counts "$dir/new-counts.json" --jit "$dir/new-jit.json" \
+    --out "$dir/counts-history.png" >/dev/null
+  echo "counts across the landings and this tree: $dir/counts-history.png" >>"$dir/ledger-checks.txt"
+else
+  echo "ci-gate: no verified ledger of landings: no creep check ($(cat "$dir/reference.txt"))" |
+    tee -a "$dir/ledger-checks.txt"
+fi
+
+# The summary a reviewer reads: the verdict, what it was held to, then the table.
+{
+  head -n 1 "$dir/compare.md"
+  echo
+  echo "- $why"
+  sed 's/^/- /' "$dir/ledger-checks.txt"
+  echo "- gate: $([ "$status" = 0 ] && echo passed || echo FAILED)"
+  tail -n +2 "$dir/compare.md"
+} >"$dir/summary.md"
+if [ -n "${GITHUB_STEP_SUMMARY:-}" ]; then cat "$dir/summary.md" >>"$GITHUB_STEP_SUMMARY"; fi
+exit "$status"

@@ -16,6 +16,24 @@ gate_kernels() {
   (IFS=,; echo "${kept[*]}")
 }
 
+# gate_build COMMIT: builds COMMIT's rotbench (git archive into build/gate/reference-<commit>,
+# kept for the next gate) unless it is built there already, and prints the binary's path.
+gate_build() {
+  local commit=$1 builds=build/gate src
+  src=$builds/reference-${1:0:12}
+  if [ ! -x "$src/build/rotbench" ]; then
+    echo "gate: building ${commit:0:12} in $src" >&2
+    rm -rf "$src" && mkdir -p "$src"
+    git archive "$commit" | tar -x -C "$src"
+    # The archive has no history: keep git from finding this clone's around it.
+    GIT_CEILING_DIRECTORIES=$PWD/$builds cmake -S "$src" -B "$src/build" -G Ninja \
+      -DCMAKE_BUILD_TYPE=Release -DROTBENCH_GIT_COMMIT="${commit:0:12}" \
+      -DROTBENCH_DRIVERS="$PWD/.deps/drivers.json" >/dev/null
+    GIT_CEILING_DIRECTORIES=$PWD/$builds cmake --build "$src/build" --target rotbench >/dev/null
+  fi
+  echo "$src/build/rotbench"
+}
+
 # gate_suite KERNELS: the quick suite's arguments, on GATE_DEVICE (default Mesa 25.0.7: both
 # sides must run the same driver, and the newest lavapipes need a process of their own, which
 # valgrind follows but older baselines cannot start).

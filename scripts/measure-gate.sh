@@ -168,4 +168,5 @@ for d in $(find "$matrix" -maxdepth 1 -type d -regex '.*/r[0-9]+' | sort -V); do
   rounds+="\"$r\": \"$(cat "$d/commit" 2>/dev/null || cat "$matrix/commit")\""
 done
 echo "$rounds}" > results/gate/trials/rounds.json
-/usr/bin/python3 bench/gate_matrix.py results/gate/trials --out results/gate/DETECTION.md
+/usr/bin/python3 bench/gate_matrix.py results/gate/trials --landings results/gate/landings \
+  --out results/gate/DETECTION.md

@@ -59,7 +59,7 @@ set_tests_properties(cli_dump PROPERTIES COST 25 TIMEOUT 600 ENVIRONMENT "XDG_RU
 add_test(NAME python_tools
          COMMAND /usr/bin/python3 -m unittest discover -s ${CMAKE_CURRENT_SOURCE_DIR}/python -v
          WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
-set_tests_properties(python_tools PROPERTIES COST 65 TIMEOUT 300)
+set_tests_properties(python_tools PROPERTIES COST 80 TIMEOUT 600)
 
 # `rotbench lecture --quick` and its report: the lecture's claims in the measured numbers.
 add_test(NAME cli_lecture

@@ -39,7 +39,9 @@ def table_row(markdown, name):
     return [cell.strip() for cell in line.strip("|").split("|")]
 
 
-class GateMatrix(unittest.TestCase):
+class MatrixCase(unittest.TestCase):
+    """A temp folder of trials and gate_matrix.py run over it."""
+
     def setUp(self):
         self.tmp = tempfile.TemporaryDirectory()
         self.addCleanup(self.tmp.cleanup)
@@ -55,6 +57,8 @@ class GateMatrix(unittest.TestCase):
         with open(out) as f:
             return f.read()
 
+
+class GateMatrix(MatrixCase):
     def test_trials_of_counts_count_only_the_verdicts_they_made(self):
         self.write("configs.json", CONFIGS)
         quat = "gpu/quat_fast/soa/1048576/manual_time"
@@ -100,3 +104,72 @@ class GateMatrix(unittest.TestCase):
 
 if __name__ == "__main__":
     unittest.main()
+
+
+def landing_trial(named=True, caught=("counts",), third_refused=True):
+    return {
+        "reference": "54c7969101856d78a1c69ab6d9a7ee93a98e8e3c",
+        "committed-slowdown": {
+            "reference named": named,
+            "gate failed": bool(caught),
+            "caught": list(caught),
+            "other cases flagged": [],
+            "record refused": True,
+        },
+        "unchanged": {"counts agree": True, "creep passed": True},
+        "creep": {
+            "record 0": 0,
+            "creep 1": 0,
+            "record 1": 0,
+            "creep 2": 0,
+            "record 2": 0,
+            "creep 3": 1 if third_refused else 0,
+            "record 3": 2 if third_refused else 0,
+        },
+    }
+
+
+class LandingScenarios(MatrixCase):
+    def test_each_property_is_tallied_over_the_trials(self):
+        self.write("configs.json", CONFIGS)
+        self.write("r1-unchanged.json", trial([row("gpu/mat3/soa/1048576/manual_time")]))
+        self.write(
+            "r1-kernel-5pct.json", trial([row("gpu/quat_fast/soa/1048576", ["counts MORE"])])
+        )
+        landings = os.path.join(self.tmp.name, "landings")
+        os.makedirs(landings)
+        for r, doc in enumerate(
+            [landing_trial(), landing_trial(named=False, caught=()), landing_trial()], start=1
+        ):
+            with open(os.path.join(landings, f"r{r}.json"), "w") as f:
+                json.dump(doc, f)
+        # Round 10 sorts after round 9, not after round 1.
+        with open(os.path.join(landings, "r10.json"), "w") as f:
+            json.dump(landing_trial(third_refused=False), f)
+        out = os.path.join(self.tmp.name, "DETECTION.md")
+        result = fx.run_script(
+            "gate_matrix.py", self.tmp.name, "--out", out, "--landings", landings
+        )
+        self.assertEqual(result.returncode, 0, result.stdout + result.stderr)
+        with open(out) as f:
+            text = f.read()
+        self.assertIn("## Against the landed code", text)
+        self.assertIn("bash scripts/measure-landings.sh 4", text)
+        rows = {
+            cells[1]: cells[2:]
+            for cells in (
+                [c.strip() for c in line.strip("|").split("|")]
+                for line in text.split("## Against the landed code")[1].splitlines()
+                if line.startswith("| committed") or line.startswith("| creep")
+            )
+        }
+        self.assertEqual(
+            rows[next(k for k in rows if k.startswith("the gate names"))], ["4", "3/4"]
+        )
+        self.assertEqual(
+            rows[next(k for k in rows if k.startswith("the gate fails"))], ["4", "3/4"]
+        )
+        self.assertEqual(rows[next(k for k in rows if k.startswith("landing 3"))], ["4", "3/4"])
+        self.assertEqual(
+            rows[next(k for k in rows if k.startswith("landings 1 and 2"))], ["4", "4/4"]
+        )
