@@ -8,6 +8,8 @@
 # only when every run completed. Extra arguments go to every timed run.
 set -euo pipefail
 cd "$(dirname "$0")/.."
+source scripts/committed-tree.sh "$@"
+set -- "${script_args[@]}"
 export XDG_RUNTIME_DIR=${XDG_RUNTIME_DIR:-/tmp}
 out=results/copy-fraction
 rounds=${ROUNDS:-3}

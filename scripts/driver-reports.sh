@@ -12,6 +12,8 @@
 #                  committed point-kernel runs (results/drivers/<driver>.json) and reports
 set -euo pipefail
 cd "$(dirname "$0")/.."
+source scripts/committed-tree.sh "$@"
+set -- "${script_args[@]}"
 export XDG_RUNTIME_DIR=${XDG_RUNTIME_DIR:-/tmp}
 rotbench=build/release/rotbench
 rounds=${DRIVER_ROUNDS:-4}

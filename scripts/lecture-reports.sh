@@ -7,6 +7,8 @@
 # kernel's error on each of the five drivers).
 set -euo pipefail
 cd "$(dirname "$0")/.."
+source scripts/committed-tree.sh "$@"
+set -- "${script_args[@]}"
 export XDG_RUNTIME_DIR=${XDG_RUNTIME_DIR:-/tmp}
 rotbench=build/release/rotbench
 # The catalogue, and the copy kernel its bandwidth is measured against.

@@ -19,6 +19,8 @@
 # the gate's thresholds (gate-lib.sh).
 set -euo pipefail
 cd "$(dirname "$0")/.."
+source scripts/committed-tree.sh "$@"
+set -- "${script_args[@]}"
 export XDG_RUNTIME_DIR=${XDG_RUNTIME_DIR:-/tmp}
 source scripts/gate-lib.sh
 command="bash scripts/measure-gate.sh${*:+ $*}"

@@ -11,6 +11,8 @@
 # Needs perf (linux-perf), gdb and objdump (binutils); run it on an otherwise idle machine.
 set -euo pipefail
 cd "$(dirname "$0")/.."
+source scripts/committed-tree.sh "$@"
+set -- "${script_args[@]}"
 for tool in perf gdb objdump; do
   command -v "$tool" >/dev/null || { echo "mesa22-jit.sh: needs $tool (apt-get install linux-perf gdb binutils)" >&2; exit 3; }
 done

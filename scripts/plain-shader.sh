@@ -8,6 +8,8 @@
 # results/plain/PLAIN.md (bench/plain_report.py). Extra arguments go to every run.
 set -euo pipefail
 cd "$(dirname "$0")/.."
+source scripts/committed-tree.sh "$@"
+set -- "${script_args[@]}"
 export XDG_RUNTIME_DIR=${XDG_RUNTIME_DIR:-/tmp}
 out=results/plain
 rounds=${ROUNDS:-3}

@@ -7,6 +7,8 @@
 # Extra arguments go to both runs.
 set -euo pipefail
 cd "$(dirname "$0")/.."
+source scripts/committed-tree.sh "$@"
+set -- "${script_args[@]}"
 export XDG_RUNTIME_DIR=${XDG_RUNTIME_DIR:-/tmp}
 out=results/scaling
 mkdir -p "$out"

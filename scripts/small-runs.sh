@@ -9,6 +9,8 @@
 # every run of the sweep completed. Extra arguments go to every run.
 set -euo pipefail
 cd "$(dirname "$0")/.."
+source scripts/committed-tree.sh "$@"
+set -- "${script_args[@]}"
 export XDG_RUNTIME_DIR=${XDG_RUNTIME_DIR:-/tmp}
 out=results/small-runs
 rounds=${ROUNDS:-3}
