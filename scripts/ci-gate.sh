@@ -68,6 +68,14 @@ else
   have_ledger=1
 fi
 echo "ci-gate: $why" >&2
+# The gate's own code is part of the tree it judges: a change to it is said, for review.
+gate_code=(.ci scripts/ci-gate.sh scripts/gate-lib.sh bench/compare.py bench/landings.py
+           bench/rotbench_json.py bench/merge_runs.py bench/codegen.py)
+edited=$(git diff --name-only "$base_commit" -- "${gate_code[@]}" | tr '\n' ' ')
+if [ -n "$edited" ]; then
+  why+="; this change edits the gate itself since the reference, review it: ${edited% }"
+  echo "ci-gate: this change edits the gate itself since the reference, review it: ${edited% }" >&2
+fi
 
 # Build the reference's commit unless nothing its binary is built from differs from this tree.
 code=(src shaders cmake CMakeLists.txt CMakePresets.json bench/CMakeLists.txt 'bench/*.cpp'

@@ -21,6 +21,8 @@
 # Usage: measure-landings.sh [ROUNDS]
 set -euo pipefail
 cd "$(dirname "$0")/.."
+source scripts/committed-tree.sh "$@"
+set -- "${script_args[@]}"
 export XDG_RUNTIME_DIR=${XDG_RUNTIME_DIR:-/tmp}
 source scripts/gate-lib.sh
 rounds=${1:-10}
@@ -60,7 +62,7 @@ point_t rotate_point(point_t v) {
 GLSL
     git commit -q -am "Compute one more sum per point in quat_fast"
     cmake --preset release >/dev/null
-    cmake --build --preset release >/dev/null
+    cmake --build --preset release --target rotbench >/dev/null
     build/release/rotbench run --quick --no-cpu --device "${GATE_DEVICE:-Mesa 25.0.7}" \
       --kernels quat_fast,copy --json results/baseline/quick.json >/dev/null 2>&1
     git commit -q -am "Make the baseline from the tree with one more sum"
