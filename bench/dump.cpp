@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <array>
-#include <fstream>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -11,6 +10,7 @@
 #include "common/error.hpp"
 #include "math/oracle.hpp"
 #include "report/npy.hpp"
+#include "report/output.hpp"
 
 namespace rotbench {
 
@@ -107,9 +107,7 @@ void dump_record_case(const std::filesystem::path& dir, const std::string& name,
                               {"error_bound_on", kernel.bound_on_mean ? "mean" : "max"},
                               {"files", files}};
   if (kernel.euler_order) meta["euler_order"] = axis_order(params);
-  std::ofstream out(d / "kernel.json");
-  out << meta.dump(2) << "\n";
-  if (!out) throw Error(ExitCode::failure, "cannot write '" + (d / "kernel.json").string() + "'");
+  write_output(d / "kernel.json", meta.dump(2) + "\n");
 }
 
 }  // namespace rotbench

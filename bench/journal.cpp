@@ -172,28 +172,4 @@ void JournalWriter::write_line(const std::string& line, bool kill_halfway) {
   sync(fd_, path_);
 }
 
-void write_file_atomically(const std::filesystem::path& path, const std::string& text) {
-  std::filesystem::path tmp = path;
-  tmp += ".tmp";
-  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (fd < 0) {
-    throw Error(ExitCode::failure, "cannot write '" + tmp.string() + "': " + std::strerror(errno));
-  }
-  try {
-    write_all(fd, text.data(), text.size(), tmp);
-    sync(fd, tmp);
-  } catch (...) {
-    ::close(fd);
-    std::filesystem::remove(tmp);  // a full disk: nothing half-written is left behind
-    throw;
-  }
-  ::close(fd);
-  std::filesystem::rename(tmp, path);
-  const std::filesystem::path folder = path.has_parent_path() ? path.parent_path() : ".";
-  if (const int dir = ::open(folder.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC); dir >= 0) {
-    ::fsync(dir);
-    ::close(dir);
-  }
-}
-
 }  // namespace rotbench

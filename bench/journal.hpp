@@ -1,7 +1,9 @@
 // The journal of a run with --json FILE: FILE.partial, one JSON line per finished case, written
 // and fsync'd as each case finishes, so that an interrupted run keeps what it finished and
 // `rotbench run ... --resume` runs only the rest. When the run completes, FILE is written from the
-// journal and this run's cases at once (FILE.tmp renamed over FILE) and the journal removed.
+// journal and this run's cases at once (FILE.tmp renamed over FILE: report/output.hpp) and the
+// journal removed. Only a FILE that is a file has one: a device, FIFO, socket or standard output
+// is written in place when the run completes, and such a run cannot be resumed.
 //
 // Its first line says whose it is: {"rotbench_journal": 1, "arguments": [...], "build": ...,
 // "device": ..., "cases": N, "started": ..., "context": ...}; each further line {"case": NAME,
@@ -76,9 +78,5 @@ class JournalWriter {
   std::size_t appended_ = 0;
   std::size_t kill_at_ = 0;
 };
-
-// Writes `text` to `path` atomically and durably: PATH.tmp written and fsync'd, renamed over
-// PATH, the folder fsync'd.
-void write_file_atomically(const std::filesystem::path& path, const std::string& text);
 
 }  // namespace rotbench

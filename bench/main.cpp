@@ -1,6 +1,8 @@
 // rotbench: `devices` lists the Vulkan devices, `kernels` the kernel table, `run` benchmarks
 // kernels on a device beside native CPU references (Google Benchmark underneath: every
 // --benchmark_* flag passes through).
+#include <unistd.h>
+
 #include <algorithm>
 #include <csignal>
 #include <cstdio>
@@ -24,6 +26,7 @@
 #include "lecture/experiments.hpp"
 #include "math/rotation_input.hpp"
 #include "progress.hpp"
+#include "report/output.hpp"
 #include "results_table.hpp"
 #include "run_reporter.hpp"
 #include "suite.hpp"
@@ -241,22 +244,6 @@ glm::dquat parse_rotation(const std::string& text) {
   return q / norm;
 }
 
-// The JSON goes to FILE.tmp and is renamed over FILE only after a complete run: an interrupted
-// run leaves an existing results file as it was, and its finished cases in FILE.partial.
-// --json: a file that can be written (through its .tmp beside it), not a folder.
-void check_writable(const std::filesystem::path& path) {
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) {
-    throw Error(ExitCode::usage, "--json '" + path.string() + "' is a folder, not a file");
-  }
-  std::filesystem::path tmp = path;
-  tmp += ".tmp";
-  std::ofstream probe(tmp);
-  if (!probe) throw Error(ExitCode::usage, "cannot write --json '" + path.string() + "'");
-  probe.close();
-  std::filesystem::remove(tmp);
-}
-
 // --dump: a folder that exists or can be made, and can be written in.
 void check_dump_folder(const std::filesystem::path& path) {
   std::error_code ec;
@@ -296,7 +283,8 @@ std::vector<std::string> journal_arguments(const std::vector<std::string>& argv)
 }
 
 // --json FILE and --resume: the journal to go on with, or none; one line and exit 2 for a
-// --resume without one, or a journal that a run without --resume would overwrite.
+// --resume without one, or a journal that a run without --resume would overwrite. A FILE that is
+// a file has its journal beside it; a stream (a device, FIFO, socket, standard output) has none.
 std::optional<JsonOutput> json_output(const RunFlags& f, const std::vector<std::string>& argv) {
   if (f.json.empty()) {
     if (f.resume) {
@@ -306,7 +294,8 @@ std::optional<JsonOutput> json_output(const RunFlags& f, const std::vector<std::
     return std::nullopt;
   }
   JsonOutput out;
-  out.path = f.json;
+  out.target = output_target(f.json, "--json");
+  out.path = out.target.path;
   out.identity.arguments = journal_arguments(argv);
   out.identity.build = this_build();
   const std::time_t now = std::time(nullptr);
@@ -316,7 +305,16 @@ std::optional<JsonOutput> json_output(const RunFlags& f, const std::vector<std::
   if (const char* k = std::getenv("ROTBENCH_TEST_KILL_DURING_JOURNAL")) {
     out.kill_during_append = std::stoul(k);  // test hook: tests/cli/test_interrupt.py
   }
-  const std::filesystem::path journal = journal_path(f.json);
+  if (out.target.stream) {
+    out.journal = false;
+    if (f.resume) {
+      throw Error(ExitCode::usage, "--resume: --json '" + f.json +
+                                       "' is not a file (a device, FIFO, socket or standard "
+                                       "output): such a run keeps no journal to resume");
+    }
+    return out;
+  }
+  const std::filesystem::path journal = journal_path(out.path);
   std::error_code ec;
   const bool exists = std::filesystem::exists(journal, ec);
   if (f.resume) {
@@ -449,11 +447,12 @@ int run_command(const RunFlags& f, const std::vector<std::string>& passthrough,
       throw Error(ExitCode::usage, "unknown kernel '" + *hook + "' in a test hook flag");
     }
   }
-  if (!f.json.empty()) check_writable(f.json);
+  check_passthrough(passthrough);
   const std::optional<JsonOutput> json = json_output(f, argv);
   if (!f.dump.empty()) check_dump_folder(f.dump);
-  check_passthrough(passthrough);
   options.context = {device_in_this_process(f.device, argv), f.validation};
+  // --json - (or /dev/stdout): the JSON alone on stdout, the table and messages on stderr.
+  if (json && json->target.fd == STDOUT_FILENO) route_stdout_to_stderr();
   if (f.count_instructions && !counting_instructions()) {
     // The counts are of CPU instructions: only a CPU implementation's work is one.
     const vk::Context device(options.context);
@@ -605,11 +604,14 @@ int main_impl(int argc, char** argv) {
                   "repetitions per case (median and spread reported)")
       ->check(CLI::Range(1, 1000));
   run->add_option("--json", f.json,
-                  "write Google Benchmark JSON here (atomically; each finished case is kept in "
-                  "FILE.partial until the run completes)");
+                  "write Google Benchmark JSON here when the run completes: a file through "
+                  "FILE.tmp renamed over it (its mode and owner kept), each finished case kept "
+                  "in the journal FILE.partial until then; a device, "
+                  "FIFO, socket, /dev/stdout or /dev/fd/N in place, with no journal (no "
+                  "--resume); - for stdout (the table then goes to stderr)");
   run->add_flag("--resume", f.resume,
                 "go on with the interrupted run of the same command and --json FILE: run only "
-                "the cases its FILE.partial does not hold");
+                "the cases its FILE.partial does not hold (a FILE that is a file only)");
   run->add_option("--dump", f.dump,
                   "write each device case's inputs, output and float64 oracle as .npy here");
   run->add_option("--memory", f.memory,

@@ -24,7 +24,7 @@ RunReporter::~RunReporter() = default;
 
 bool RunReporter::ReportContext(const Context& context) {
   context_ = context_text(context);
-  if (json_ && !journal_) {
+  if (json_ && json_->journal && !journal_) {
     json_->identity.context = context_;
     journal_ = std::make_unique<JournalWriter>(journal_path(json_->path), json_->identity);
     journal_->kill_during_append(json_->kill_during_append);
@@ -92,8 +92,8 @@ void RunReporter::write_json() const {
   };
   for (const std::string& name : json_->case_order) add(name);
   for (const auto& [name, entry] : entries_) add(name);
-  write_file_atomically(json_->path, text + body + std::string(kJsonTail));
-  std::remove(journal_path(json_->path).c_str());
+  write_output(json_->target, text + body + std::string(kJsonTail));
+  if (json_->journal) std::remove(journal_path(json_->path).c_str());
 }
 
 }  // namespace rotbench

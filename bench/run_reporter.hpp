@@ -1,7 +1,7 @@
 // What Google Benchmark reports to as a run goes: each finished case's entries go to the table,
 // to the progress lines and, with --json FILE, to the journal (journal.hpp); when the run
 // completes FILE is written from the journal's cases and this run's, in the run's case order,
-// exactly as Google Benchmark's JSONReporter writes a file.
+// exactly as Google Benchmark's JSONReporter writes a file (report/output.hpp says where it goes).
 #pragma once
 
 #include <filesystem>
@@ -16,13 +16,16 @@
 
 #include "journal.hpp"
 #include "progress.hpp"
+#include "report/output.hpp"
 #include "results_table.hpp"
 
 namespace rotbench {
 
 // --json FILE: the journal of this run, and the file it makes.
 struct JsonOutput {
-  std::filesystem::path path;
+  OutputTarget target;
+  std::filesystem::path path;  // the file (target.path): FILE.partial is its journal
+  bool journal = true;         // false for a stream: written once, at the end, and no --resume
   RunIdentity identity;
   std::optional<Journal> resumed;       // the interrupted run this one goes on with
   std::vector<std::string> case_order;  // every case of the run, in its order

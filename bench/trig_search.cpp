@@ -28,6 +28,7 @@
 #include <nlohmann/json.hpp>
 
 #include "math/glsl.hpp"
+#include "report/output.hpp"
 
 namespace {
 
@@ -176,14 +177,14 @@ int run(int argc, char** argv) {
   print("atan2 on the worst conformant driver", rules_atan2, "(y, x)");
 
   if (!json_path.empty()) {
-    std::ofstream out(json_path);
-    out << nlohmann::json{{"max_x", max_x},
-                          {"sin", to_json(sin)},
-                          {"cos", to_json(cos)},
-                          {"atan2", to_json(atan2)},
-                          {"atan2_worst_conformant_driver", to_json(rules_atan2)}}
-               .dump(2)
-        << "\n";
+    rotbench::write_output(std::filesystem::path(json_path),
+                           nlohmann::json{{"max_x", max_x},
+                                          {"sin", to_json(sin)},
+                                          {"cos", to_json(cos)},
+                                          {"atan2", to_json(atan2)},
+                                          {"atan2_worst_conformant_driver", to_json(rules_atan2)}}
+                                   .dump(2) +
+                               "\n");
   }
   return 0;
 }

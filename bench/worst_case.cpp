@@ -25,6 +25,7 @@
 #include <filesystem>
 #include <functional>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <thread>
 #include <vector>
@@ -40,7 +41,7 @@
 #include "common/error.hpp"
 #include "kernels/kernel.hpp"
 #include "math/rules_float.hpp"
-#include "report/npy.hpp"
+#include "report/output.hpp"
 
 namespace rotbench {
 namespace {
@@ -369,17 +370,26 @@ int run(int argc, char** argv) {
     }
   }
 
+  // Before the search: a file in a folder that exists and can be written in, or a stream
+  // (report/output.hpp); `-` writes the JSON to stdout, and the table goes to stderr.
+  std::optional<OutputTarget> target;
   if (!json.empty()) {
-    // Before the search: a folder that exists and can be written in.
-    const std::filesystem::path folder = std::filesystem::path(json).parent_path();
-    const std::filesystem::path in = folder.empty() ? "." : folder;
-    if (!std::filesystem::is_directory(in) || ::access(in.c_str(), W_OK) != 0) {
-      std::fprintf(stderr,
-                   "rotbench_worst_case: cannot write --json '%s': '%s' is not a folder "
-                   "this user can write in\n",
-                   json.c_str(), in.c_str());
+    try {
+      target = output_target(json, "--json");
+    } catch (const Error& e) {
+      const std::filesystem::path folder = std::filesystem::path(json).parent_path();
+      const std::filesystem::path in = folder.empty() ? "." : folder;
+      if (!std::filesystem::is_directory(in) || ::access(in.c_str(), W_OK) != 0) {
+        std::fprintf(stderr,
+                     "rotbench_worst_case: cannot write --json '%s': '%s' is not a folder "
+                     "this user can write in\n",
+                     json.c_str(), in.c_str());
+      } else {
+        std::fprintf(stderr, "rotbench_worst_case: %s\n", e.what());
+      }
       return 2;
     }
+    if (target->fd == STDOUT_FILENO) route_stdout_to_stderr();
   }
 
   // Each search on its own, two at a time: the results do not depend on the order. A kernel
@@ -442,7 +452,7 @@ int run(int argc, char** argv) {
         {"kernels", cpu},
         {"worst_conformant_driver", rules}};
     try {
-      write_file_atomically(json, [&](std::ostream& f) { f << out.dump(1) << "\n"; });
+      write_output(*target, out.dump(1) + "\n");
     } catch (const Error& e) {
       std::fprintf(stderr, "rotbench_worst_case: %s\n", e.what());
       return 2;

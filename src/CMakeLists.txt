@@ -7,7 +7,7 @@
 #   catalogue/ the lecture catalogue: one file per group of record kernels
 #   runner/    one kernel run on a device
 #   lecture/   the `rotbench lecture` experiments
-#   report/    .npy files
+#   report/    .npy files, and where every output goes (output.hpp)
 add_library(rotbench_core STATIC
   accuracy/error_stats.cpp
   accuracy/inputs.cpp
@@ -27,6 +27,7 @@ add_library(rotbench_core STATIC
   kernels/spirv.cpp
   lecture/experiments.cpp
   report/npy.cpp
+  report/output.cpp
   runner/kernel_run.cpp
   runner/record_run.cpp
   runner/submission.cpp

@@ -1,35 +1,17 @@
 #include "report/npy.hpp"
 
-#include <fstream>
+#include <sstream>
 #include <string>
-#include <system_error>
 
-#include "common/error.hpp"
+#include "report/output.hpp"
 
 namespace rotbench {
 
 void write_file_atomically(const std::filesystem::path& path,
                            const std::function<void(std::ostream&)>& write) {
-  std::filesystem::path tmp = path;
-  tmp += ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw Error(ExitCode::usage, "cannot write '" + path.string() + "'");
-    write(out);
-    out.flush();
-    if (!out) {
-      out.close();
-      std::error_code ec;
-      std::filesystem::remove(tmp, ec);
-      throw Error(ExitCode::usage, "cannot write '" + path.string() + "' (disk full?)");
-    }
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) {
-    std::filesystem::remove(tmp, ec);
-    throw Error(ExitCode::usage, "cannot write '" + path.string() + "': " + ec.message());
-  }
+  std::ostringstream text(std::ios::binary);
+  write(text);
+  write_output(path, text.view());
 }
 
 namespace {

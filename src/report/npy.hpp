@@ -1,6 +1,5 @@
 // NumPy .npy files (format version 1.0), so anyone can check rotbench's numbers with numpy or
-// scipy: numpy.load("output.npy"). And the write-to-temp-then-rename that keeps an existing
-// file intact when a run is interrupted.
+// scipy: numpy.load("output.npy").
 #pragma once
 
 #include <cstddef>
@@ -12,8 +11,8 @@
 
 namespace rotbench {
 
-// Writes through `write` into path.tmp, then renames it over path; on any failure path is
-// untouched and the temporary removed. Throws Error(usage) naming the path when it cannot.
+// Writes what `write` makes to path by write_output (report/output.hpp): a file through
+// path.tmp renamed over it, a device, FIFO or socket in place.
 void write_file_atomically(const std::filesystem::path& path,
                            const std::function<void(std::ostream&)>& write);
 

@@ -3,11 +3,14 @@
 usage: test_bad_input.py ROTBENCH_BINARY docs/bad-input.md
 
 Each row must exit with its code and print exactly one stderr line containing its text; no row
-may crash, hang or print a sanitizer report or a Python traceback.
+may crash, hang or print a sanitizer report or a Python traceback. A row whose command begins
+with `nobody` runs as that user (runuser); it, and a row that names a device node only root can
+make, is skipped when the test does not run as root.
 """
 import os
 import re
 import shlex
+import stat
 import subprocess
 import sys
 import tempfile
@@ -69,6 +72,20 @@ def write_files(tmp):
     files["notdir"] = os.path.join(tmp, "notdir")
     open(files["notdir"], "w").close()
     files["tmp"] = tmp
+    # Outputs: a FIFO, a device only root may write and a full one (made here, never in /dev;
+    # without root, FIFOs and no full device), in a folder the user nobody can enter.
+    os.chmod(tmp, 0o755)
+    files["fifo"] = os.path.join(tmp, "fifo")
+    os.mkfifo(files["fifo"], 0o666)
+    os.chmod(files["fifo"], 0o666)
+    files["private"] = os.path.join(tmp, "private")
+    if os.geteuid() == 0:
+        os.mknod(files["private"], 0o600 | stat.S_IFCHR, os.makedev(1, 3))
+        files["full"] = os.path.join(tmp, "full")
+        os.mknod(files["full"], 0o666 | stat.S_IFCHR, os.makedev(1, 7))
+        os.chmod(files["full"], 0o666)
+    else:
+        os.mkfifo(files["private"], 0o600)
     return files
 
 
@@ -84,7 +101,13 @@ def main():
                 command = command.replace("{" + key + "}", path)
                 says = says.replace("{" + key + "}", path)
             words = shlex.split(command)
+            user = words.pop(0) if words[0] == "nobody" else None
+            if "{" in command or (user and os.geteuid() != 0):
+                print(f"row {number}: skipped (needs root): {command}")
+                continue
             env = dict(os.environ)
+            if user:
+                env["MESA_SHADER_CACHE_DISABLE"] = "true"  # nobody has no home to keep it in
             while "=" in words[0]:
                 key, value = words.pop(0).split("=", 1)
                 env[key] = value
@@ -96,7 +119,7 @@ def main():
             }[words[0]]
             try:
                 r = subprocess.run(
-                    program + words[1:],
+                    (["runuser", "-u", user, "--"] if user else []) + program + words[1:],
                     env=env,
                     capture_output=True,
                     text=True,

@@ -1,0 +1,42 @@
+// Where an output goes, and how it is written there, for every file a rotbench program writes.
+//
+// A regular file or a path that does not exist yet (the symlinks it names followed, so a link
+// stays a link) is written through PATH.tmp beside it, fsync'd and renamed over it, keeping an
+// existing file's mode and owner: readers see the old file or the new one, never half of one.
+// Anything else is a stream and is opened and written in place, once: a character or block
+// device (/dev/null, /dev/full), a FIFO, a UNIX socket, `-` (standard output) and the
+// descriptors /dev/stdout, /dev/stderr, /dev/fd/N and /proc/self/fd/N, or a symlink to any of
+// them. A stream is never replaced, so a run can write into `jq`, `tee` or `>(...)`.
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <string_view>
+
+namespace rotbench {
+
+struct OutputTarget {
+  std::filesystem::path given;  // as the command line names it
+  std::filesystem::path path;   // a file: the file the symlinks lead to; a stream: what to open
+  bool stream = false;          // written in place (see above) rather than renamed over
+  int fd = -1;                  // a stream that is one of this process's descriptors (-: 1)
+};
+
+// Where `given` leads; `flag` names it in errors ("--json"). Throws Error(usage) for a folder
+// ("'X' is a folder, not a file"), a descriptor this process does not have, or a target this
+// user cannot write (a file: its PATH.tmp cannot be made).
+OutputTarget output_target(const std::filesystem::path& given, const std::string& flag);
+
+// Writes `text` to the target as described above; Error(failure), "cannot write 'X': why", on
+// any failure (a full disk, /dev/full, a reader that went away), an existing file left as it was
+// and no PATH.tmp behind.
+void write_output(const OutputTarget& target, std::string_view text);
+// The same for a path that is classified here (a folder is an error).
+void write_output(const std::filesystem::path& path, std::string_view text);
+
+// When the output is standard output: the process's stdout becomes its stderr, so that tables
+// and messages printed with printf stay out of the data, and `-` (or /dev/stdout) writes to the
+// original stdout. Call once, in the process that writes the output.
+void route_stdout_to_stderr();
+
+}  // namespace rotbench
