@@ -61,19 +61,19 @@ def main(argv) -> int:
             )
         offset += 1 + max((e.get("repetition_index", 0) for e in entries), default=0)
         process_offset += 1 + max((e.get("process_index", 0) for e in entries), default=0)
-    folder = os.path.dirname(os.path.abspath(args.out))
-    if not os.path.isdir(folder):
+    kind, where = rj.output_target(args.out)
+    if kind == "file" and not os.path.isdir(os.path.dirname(os.path.abspath(where))):
         raise rj.BadInput(args.out, "output folder does not exist")
-    fd, tmp = tempfile.mkstemp(dir=folder, prefix=".merge-")
-    try:
-        with os.fdopen(fd, "w") as out:
-            json.dump(merged, out, indent=1)
-        rj.load_run(tmp)  # what is written reads back before it replaces anything
-        os.replace(tmp, args.out)
-    finally:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-    print(args.out)
+    text = json.dumps(merged, indent=1)
+    # What is written reads back before it replaces anything.
+    with tempfile.TemporaryDirectory() as scratch:
+        check = os.path.join(scratch, "merged.json")
+        with open(check, "w") as out:
+            out.write(text)
+        rj.load_run(check)
+    rj.write_atomic(args.out, text.encode())
+    if kind == "file":
+        print(args.out)
     return 0
 
 

@@ -12,6 +12,8 @@ import json
 import math
 import os
 import re
+import socket
+import stat
 import sys
 import tempfile
 from dataclasses import dataclass, field
@@ -592,19 +594,116 @@ def _counters(path: str, run_name: str, entry: dict, required: Sequence[str]) ->
 # --------------------------------------------------------------------------- writing
 
 
+FD_PATHS = re.compile(r"^/(dev/fd|proc/self/fd|proc/thread-self/fd)/(\d+)$")
+STD_PATHS = {"/dev/stdin": 0, "/dev/stdout": 1, "/dev/stderr": 2}
+
+
+def output_target(path: str):
+    """Where an output path leads, as rotbench's own programs see it (src/report/output.hpp):
+    ("file", FILE) for a regular file or a new path, the symlinks it names followed; ("fd", N)
+    for `-` (stdout), /dev/stdout, /dev/fd/N and the like; ("stream", PATH) for a character or
+    block device, a FIFO or a socket, or a symlink to one."""
+    if path == "-":
+        return "fd", 1
+    p = path
+    for _ in range(40):
+        match = FD_PATHS.match(p)
+        if p in STD_PATHS or match:
+            return "fd", STD_PATHS[p] if p in STD_PATHS else int(match.group(2))
+        try:
+            st = os.lstat(p)
+        except OSError:
+            break  # a new file (also where a dangling link points)
+        if stat.S_ISLNK(st.st_mode):
+            p = os.path.join(os.path.dirname(p), os.readlink(p))
+            continue
+        if stat.S_ISDIR(st.st_mode):
+            raise BadInput(path, "is a folder, not a file")
+        if not stat.S_ISREG(st.st_mode):
+            return "stream", p
+        break
+    return "file", p
+
+
+_stdout_fd = 1  # where `-` writes (route_stdout_to_stderr moves it)
+OUTPUT_OPTIONS = ("--out", "--json", "--markdown", "--readme")
+
+
+def route_stdout_to_stderr(argv: Sequence[str]) -> None:
+    """When an output option of `argv` names stdout (`-`, /dev/stdout): the process's stdout
+    becomes its stderr, so that what a tool prints stays out of the data, and the output goes to
+    the original stdout."""
+    global _stdout_fd
+    for i, arg in enumerate(argv):
+        name, eq, value = arg.partition("=")
+        if name not in OUTPUT_OPTIONS or (not eq and i + 1 >= len(argv)):
+            continue
+        try:
+            if output_target(value if eq else argv[i + 1]) != ("fd", 1):
+                continue
+        except BadInput:
+            continue
+        if _stdout_fd == 1:
+            sys.stdout.flush()
+            _stdout_fd = os.dup(1)
+            os.dup2(2, 1)
+        return
+
+
+def _write_stream(kind: str, where, path: str, data: bytes) -> None:
+    try:
+        if kind == "fd":
+            sys.stdout.flush()
+            fd, close = (_stdout_fd if where == 1 else where), False
+        elif stat.S_ISSOCK(os.stat(where).st_mode):
+            sock = socket.socket(socket.AF_UNIX, socket.SOCK_STREAM)
+            with sock:
+                sock.connect(where)
+                sock.sendall(data)
+            return
+        else:
+            fd, close = os.open(where, os.O_WRONLY | os.O_NOCTTY), True
+        try:
+            view = memoryview(data)
+            while view:
+                view = view[os.write(fd, view) :]
+        finally:
+            if close:
+                os.close(fd)
+    except OSError as err:
+        raise BadInput(path, f"cannot write: {err.strerror or err}") from None
+
+
 def write_atomic(path: str, data: bytes) -> None:
-    """Write beside the target and os.replace it in: readers see old or new, never half."""
-    folder = os.path.dirname(path) or "."
+    """Write an output where the user points it (src/report/output.hpp has the rules): a file
+    beside itself and os.replace'd in, keeping an existing file's mode and owner, so readers see
+    old or new, never half; a device, FIFO, socket, `-` or /dev/stdout in place, once."""
+    kind, where = output_target(path)
+    if kind != "file":
+        _write_stream(kind, where, path, data)
+        return
+    folder = os.path.dirname(where) or "."
     try:
         os.makedirs(folder, exist_ok=True)
-        fd, tmp = tempfile.mkstemp(dir=folder, prefix=f".{os.path.basename(path)}.", suffix=".tmp")
+        fd, tmp = tempfile.mkstemp(dir=folder, prefix=f".{os.path.basename(where)}.", suffix=".tmp")
     except OSError as err:
         raise BadInput(folder, f"cannot create output: {err.strerror or err}") from None
     try:
         with os.fdopen(fd, "wb") as handle:
             handle.write(data)
-        os.chmod(tmp, 0o644)
-        os.replace(tmp, path)
+            try:
+                old = os.stat(where)
+            except FileNotFoundError:
+                umask = os.umask(0)
+                os.umask(umask)
+                os.fchmod(handle.fileno(), 0o666 & ~umask)
+            else:
+                try:
+                    os.fchown(handle.fileno(), old.st_uid, old.st_gid)
+                except PermissionError:
+                    pass  # as cp keeps it where it may: another user's file becomes this user's
+                os.fchmod(handle.fileno(), stat.S_IMODE(old.st_mode))
+        os.replace(tmp, where)
     except BaseException as err:
         try:
             os.unlink(tmp)
@@ -642,6 +741,7 @@ def run_main(prog: str, main: Callable[[list], int]) -> None:
     line (with the exception type) rather than a traceback.
     """
     try:
+        route_stdout_to_stderr(sys.argv[1:])
         status = main(sys.argv[1:])
     except BadInput as err:
         _die(prog, str(err))
