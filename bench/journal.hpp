@@ -3,7 +3,8 @@
 // `rotbench run ... --resume` runs only the rest. When the run completes, FILE is written from the
 // journal and this run's cases at once (FILE.tmp renamed over FILE: report/output.hpp) and the
 // journal removed. Only a FILE that is a file has one: a device, FIFO, socket or standard output
-// is written in place when the run completes, and such a run cannot be resumed.
+// is written in place when the run completes, and such a run cannot be resumed. The journal is
+// also the run's lock (OutputLock): one run per FILE at a time.
 //
 // Its first line says whose it is: {"rotbench_journal": 1, "arguments": [...], "build": ...,
 // "device": ..., "cases": N, "started": ..., "context": ...}; each further line {"case": NAME,

@@ -284,8 +284,10 @@ std::vector<std::string> journal_arguments(const std::vector<std::string>& argv)
 
 // --json FILE and --resume: the journal to go on with, or none; one line and exit 2 for a
 // --resume without one, or a journal that a run without --resume would overwrite. A FILE that is
-// a file has its journal beside it; a stream (a device, FIFO, socket, standard output) has none.
-std::optional<JsonOutput> json_output(const RunFlags& f, const std::vector<std::string>& argv) {
+// a file has its journal beside it, locked (`lock`) for the run: a second run on the same FILE is
+// refused, naming the first. A stream (a device, FIFO, socket, standard output) has none.
+std::optional<JsonOutput> json_output(const RunFlags& f, const std::vector<std::string>& argv,
+                                      OutputLock& lock) {
   if (f.json.empty()) {
     if (f.resume) {
       throw Error(ExitCode::usage,
@@ -317,14 +319,19 @@ std::optional<JsonOutput> json_output(const RunFlags& f, const std::vector<std::
   const std::filesystem::path journal = journal_path(out.path);
   std::error_code ec;
   const bool exists = std::filesystem::exists(journal, ec);
+  lock = OutputLock(journal, "--json '" + f.json + "'");
+  // The lock made the journal empty, or found one a kill left so (no case kept): none.
+  const bool keeps = std::filesystem::file_size(journal, ec) > 0 && !ec;
   if (f.resume) {
     if (!exists) {
       throw Error(ExitCode::usage, "--resume: there is no journal '" + journal.string() +
                                        "' (no run with this --json was interrupted)");
     }
-    out.resumed = read_journal(journal);
-    check_same_run(journal, out.resumed->identity, out.identity, false);
-  } else if (exists && !read_journal(journal).cases.empty()) {
+    if (keeps) {
+      out.resumed = read_journal(journal);
+      check_same_run(journal, out.resumed->identity, out.identity, false);
+    }
+  } else if (keeps && !read_journal(journal).cases.empty()) {
     throw Error(ExitCode::usage,
                 "'" + journal.string() + "' keeps the finished cases of an " +
                     "interrupted run: add --resume to go on with it, or remove it");
@@ -448,8 +455,13 @@ int run_command(const RunFlags& f, const std::vector<std::string>& passthrough,
     }
   }
   check_passthrough(passthrough);
-  const std::optional<JsonOutput> json = json_output(f, argv);
-  if (!f.dump.empty()) check_dump_folder(f.dump);
+  OutputLock json_lock;
+  const std::optional<JsonOutput> json = json_output(f, argv, json_lock);
+  OutputLock dump_lock;
+  if (!f.dump.empty()) {
+    check_dump_folder(f.dump);
+    dump_lock = OutputLock(f.dump, "--dump '" + f.dump + "'");
+  }
   options.context = {device_in_this_process(f.device, argv), f.validation};
   // --json - (or /dev/stdout): the JSON alone on stdout, the table and messages on stderr.
   if (json && json->target.fd == STDOUT_FILENO) route_stdout_to_stderr();
@@ -584,7 +596,8 @@ int main_impl(int argc, char** argv) {
   bool lecture_quick = false;
   std::uint64_t lecture_seed = 1;
   lecture->add_option("--out", lecture_out,
-                      "folder for lecture.json and the PNGs (default results/lecture)");
+                      "folder for lecture.json and the PNGs (default results/lecture; one run "
+                      "per folder at a time)");
   lecture->add_option("--device", lecture_device, "device index or name/driver substring");
   lecture->add_flag("--validation", lecture_validation, "enable the Khronos validation layer");
   lecture->add_flag("--quick", lecture_quick, "chains to 1000 steps, small images");
@@ -606,14 +619,15 @@ int main_impl(int argc, char** argv) {
   run->add_option("--json", f.json,
                   "write Google Benchmark JSON here when the run completes: a file through "
                   "FILE.tmp renamed over it (its mode and owner kept), each finished case kept "
-                  "in the journal FILE.partial until then; a device, "
+                  "in the journal FILE.partial until then, one run per FILE at a time; a device, "
                   "FIFO, socket, /dev/stdout or /dev/fd/N in place, with no journal (no "
                   "--resume); - for stdout (the table then goes to stderr)");
   run->add_flag("--resume", f.resume,
                 "go on with the interrupted run of the same command and --json FILE: run only "
                 "the cases its FILE.partial does not hold (a FILE that is a file only)");
   run->add_option("--dump", f.dump,
-                  "write each device case's inputs, output and float64 oracle as .npy here");
+                  "write each device case's inputs, output and float64 oracle as .npy in this "
+                  "folder (one run per folder at a time)");
   run->add_option("--memory", f.memory,
                   "auto, mapped (host-visible) or staged (device-local + staging)")
       ->check(CLI::IsMember({"auto", "mapped", "staged"}));
@@ -713,6 +727,10 @@ int main_impl(int argc, char** argv) {
     return kernels_json ? list_kernels_json() : list_kernels_command();
   }
   if (app.got_subcommand("lecture")) {
+    std::error_code ec;
+    std::filesystem::create_directories(lecture_out, ec);
+    if (ec) throw Error(ExitCode::usage, "cannot create '" + lecture_out + "': " + ec.message());
+    const OutputLock lock(lecture_out, "lecture --out '" + lecture_out + "'");
     const vk::Context context(
         {device_in_this_process(lecture_device, {argv, argv + argc}), lecture_validation});
     std::printf("rotbench: device %s (%s)\n", context.info().name.c_str(),

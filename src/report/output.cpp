@@ -1,15 +1,21 @@
 #include "report/output.hpp"
 
 #include <fcntl.h>
+#include <sys/file.h>
 #include <sys/socket.h>
 #include <sys/stat.h>
+#include <sys/sysmacros.h>
 #include <sys/un.h>
 #include <unistd.h>
 
 #include <cerrno>
 #include <csignal>
 #include <cstring>
+#include <fstream>
+#include <iterator>
 #include <optional>
+#include <sstream>
+#include <vector>
 
 #include "common/error.hpp"
 
@@ -140,6 +146,50 @@ void write_file(const std::filesystem::path& path, std::string_view text) {
   }
 }
 
+// The process holding a flock on the file `fd` is open on, from /proc/locks: "pid N (COMMAND)".
+std::string holder_of(int fd) {
+  struct stat st {};
+  if (::fstat(fd, &st) != 0) return "";
+  std::ifstream locks("/proc/locks");
+  std::string line;
+  while (std::getline(locks, line)) {
+    std::istringstream words(line);
+    std::string word, kind, pid, device;
+    words >> word >> kind;
+    if (kind == "->") continue;  // a process waiting for the lock, not holding it
+    words >> word >> word >> pid >> device;
+    const std::size_t colon = device.rfind(':');
+    if (kind != "FLOCK" || colon == std::string::npos ||
+        device.substr(colon + 1) != std::to_string(st.st_ino)) {
+      continue;
+    }
+    // Its command from the program on: a driver's own process runs under that driver's loader.
+    std::ifstream cmdline("/proc/" + pid + "/cmdline", std::ios::binary);
+    std::vector<std::string> args;
+    for (std::string a; std::getline(cmdline, a, '\0');) args.push_back(a);
+    std::size_t from = 0;
+    for (std::size_t i = 0; i < args.size(); ++i) {
+      if (std::filesystem::path(args[i]).filename().string().starts_with("rotbench")) {
+        from = i;
+        break;
+      }
+    }
+    std::string command;
+    for (std::size_t i = from; i < args.size(); ++i)
+      command += (command.empty() ? "" : " ") + args[i];
+    if (command.size() > 200) command = command.substr(0, 197) + "...";
+    return "pid " + pid + (command.empty() ? "" : ": " + command);
+  }
+  return "";
+}
+
+// Whether this process holds the flock already (a lock inherited across exec: the same pid).
+bool held_here(int fd) {
+  const std::string holder = holder_of(fd);
+  const std::string me = "pid " + std::to_string(::getpid());
+  return holder == me || holder.starts_with(me + ":");
+}
+
 }  // namespace
 
 OutputTarget output_target(const std::filesystem::path& given, const std::string& flag) {
@@ -214,6 +264,81 @@ void route_stdout_to_stderr() {
     throw Error(ExitCode::failure, "cannot move standard output aside: " + why(errno));
   }
   g_stdout = kept;
+}
+
+OutputLock::OutputLock(const std::filesystem::path& path, const std::string& what) : path_(path) {
+  for (int attempt = 0; attempt < 10; ++attempt) {
+    struct stat st {};
+    const bool folder = ::stat(path.c_str(), &st) == 0 && S_ISDIR(st.st_mode);
+    file_ = !folder;
+    // Not O_CLOEXEC: a run that goes on in a driver's own process (execve, the same pid) keeps
+    // the lock through the exec.
+    fd_ = folder ? ::open(path.c_str(), O_RDONLY | O_DIRECTORY)
+                 : ::open(path.c_str(), O_RDWR | O_CREAT | O_EXCL, 0666);
+    if (fd_ < 0 && !folder && errno == EEXIST) {
+      fd_ = ::open(path.c_str(), O_RDONLY);  // a flock needs no more, even on another's file
+    }
+    if (fd_ < 0) {
+      throw Error(ExitCode::usage,
+                  "cannot lock " + what + " ('" + path.string() + "'): " + why(errno));
+    }
+    if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+      const int error = errno;
+      if (error == EWOULDBLOCK && held_here(fd_)) return;  // its own, from before an exec
+      const std::string holder = error == EWOULDBLOCK ? holder_of(fd_) : "";
+      ::close(fd_);
+      fd_ = -1;
+      if (error != EWOULDBLOCK) {
+        throw Error(ExitCode::usage,
+                    "cannot lock " + what + " ('" + path.string() + "'): " + why(error));
+      }
+      throw Error(ExitCode::usage, what + " is being written by another run (" +
+                                       (holder.empty() ? "its process unknown" : holder) +
+                                       "): wait for it to finish, or write elsewhere");
+    }
+    // The path may have been removed, or replaced, between the open and the lock: lock again.
+    struct stat locked {
+    }, now{};
+    if (::fstat(fd_, &locked) == 0 && ::stat(path.c_str(), &now) == 0 &&
+        locked.st_ino == now.st_ino && locked.st_dev == now.st_dev) {
+      return;
+    }
+    ::close(fd_);
+    fd_ = -1;
+  }
+  throw Error(ExitCode::usage,
+              "cannot lock " + what + " ('" + path.string() + "'): it keeps changing");
+}
+
+OutputLock::~OutputLock() { release(); }
+
+OutputLock::OutputLock(OutputLock&& other) noexcept
+    : path_(std::move(other.path_)), fd_(other.fd_), file_(other.file_) {
+  other.fd_ = -1;
+}
+
+OutputLock& OutputLock::operator=(OutputLock&& other) noexcept {
+  if (this != &other) {
+    release();
+    path_ = std::move(other.path_);
+    fd_ = other.fd_;
+    file_ = other.file_;
+    other.fd_ = -1;
+  }
+  return *this;
+}
+
+void OutputLock::release() {
+  if (fd_ < 0) return;
+  struct stat st {
+  }, now{};
+  // A lock file nothing wrote into (a run refused before its first case, or one killed so).
+  if (file_ && ::fstat(fd_, &st) == 0 && st.st_size == 0 && ::stat(path_.c_str(), &now) == 0 &&
+      now.st_ino == st.st_ino) {
+    ::unlink(path_.c_str());
+  }
+  ::close(fd_);
+  fd_ = -1;
 }
 
 }  // namespace rotbench

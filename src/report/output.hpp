@@ -7,6 +7,9 @@
 // device (/dev/null, /dev/full), a FIFO, a UNIX socket, `-` (standard output) and the
 // descriptors /dev/stdout, /dev/stderr, /dev/fd/N and /proc/self/fd/N, or a symlink to any of
 // them. A stream is never replaced, so a run can write into `jq`, `tee` or `>(...)`.
+//
+// One run per output at a time: OutputLock is a flock(2) on a file or folder, taken before any
+// device work and released by the kernel when its process ends, however it ends.
 #pragma once
 
 #include <filesystem>
@@ -38,5 +41,27 @@ void write_output(const std::filesystem::path& path, std::string_view text);
 // and messages printed with printf stay out of the data, and `-` (or /dev/stdout) writes to the
 // original stdout. Call once, in the process that writes the output.
 void route_stdout_to_stderr();
+
+// An exclusive flock on `path` (a file, made empty if missing, and removed at the end if it is
+// still empty; or a folder). Throws one-line
+// Error(usage) "WHAT is being written by another run (pid N, COMMAND): ..." when another process
+// holds it. A lock this same process already holds (inherited across exec) is accepted.
+class OutputLock {
+ public:
+  OutputLock() = default;
+  OutputLock(const std::filesystem::path& path, const std::string& what);
+  ~OutputLock();
+  OutputLock(OutputLock&& other) noexcept;
+  OutputLock& operator=(OutputLock&& other) noexcept;
+  OutputLock(const OutputLock&) = delete;
+  OutputLock& operator=(const OutputLock&) = delete;
+
+ private:
+  void release();
+
+  std::filesystem::path path_;
+  int fd_ = -1;
+  bool file_ = false;  // a file, not a folder: removed if the lock ends with it empty
+};
 
 }  // namespace rotbench

@@ -7,6 +7,7 @@ may crash, hang or print a sanitizer report or a Python traceback. A row whose c
 with `nobody` runs as that user (runuser); it, and a row that names a device node only root can
 make, is skipped when the test does not run as root.
 """
+import fcntl
 import os
 import re
 import shlex
@@ -73,8 +74,12 @@ def write_files(tmp):
     open(files["notdir"], "w").close()
     files["tmp"] = tmp
     # Outputs: a FIFO, a device only root may write and a full one (made here, never in /dev;
-    # without root, FIFOs and no full device), in a folder the user nobody can enter.
+    # without root, FIFOs and no full device), and a results file and a --dump folder that
+    # another run holds, in a folder the user nobody can write in.
     os.chmod(tmp, 0o755)
+    shared = os.path.join(tmp, "shared")
+    os.mkdir(shared)
+    os.chmod(shared, 0o777)
     files["fifo"] = os.path.join(tmp, "fifo")
     os.mkfifo(files["fifo"], 0o666)
     os.chmod(files["fifo"], 0o666)
@@ -86,6 +91,16 @@ def write_files(tmp):
         os.chmod(files["full"], 0o666)
     else:
         os.mkfifo(files["private"], 0o600)
+    files["locked"] = os.path.join(shared, "locked.json")
+    files["lockeddump"] = os.path.join(shared, "dump")
+    os.mkdir(files["lockeddump"])
+    os.chmod(files["lockeddump"], 0o777)
+    held = [os.open(files["locked"] + ".partial", os.O_WRONLY | os.O_CREAT)]
+    held.append(os.open(files["lockeddump"], os.O_RDONLY | os.O_DIRECTORY))
+    for fd in held:
+        fcntl.flock(fd, fcntl.LOCK_EX)
+    files["held"] = held  # open, and so locked, until the test ends
+    files["pid"] = str(os.getpid())
     return files
 
 
@@ -98,8 +113,9 @@ def main():
         files = write_files(tmp)
         for number, command, code, says in rows:
             for key, path in files.items():
-                command = command.replace("{" + key + "}", path)
-                says = says.replace("{" + key + "}", path)
+                if isinstance(path, str):
+                    command = command.replace("{" + key + "}", path)
+                    says = says.replace("{" + key + "}", path)
             words = shlex.split(command)
             user = words.pop(0) if words[0] == "nobody" else None
             if "{" in command or (user and os.geteuid() != 0):

@@ -115,9 +115,10 @@ def main():
             check(results, f"kill -9 {what}: results file intact", "" if intact else "changed")
             if "delay" in when:
                 # Killed while the device was being opened: no case finished, and a fresh run
-                # may overwrite a journal that holds none.
+                # may overwrite a journal that holds none (the run's lock made it empty).
                 journal = path + ".partial"
-                empty = not os.path.exists(journal) or journal_cases(journal) == 0
+                empty = not os.path.exists(journal) or os.path.getsize(journal) == 0
+                empty = empty or journal_cases(journal) == 0
                 check(results, f"kill -9 {what}: no case kept", "" if empty else "a case kept")
                 continue
             print(f"    the journal holds {journal_cases(path + '.partial')} finished case(s)")

@@ -6,14 +6,17 @@ Through the real binary (the Python tools' side is tests/python/test_outputs.py)
 reader and a symlink to it get the JSON and stay what they were; a character device node made
 here (never in /dev) stays a device node; a UNIX socket gets the JSON; `--json -`, /dev/stdout
 and `>(...)` send the JSON alone to stdout or the pipe, the table to stderr; a file keeps its
-mode (and, as root, its owner) across a rerun, and a symlink to a file stays a link. The checks
-that need root (mknod, chown, another user) run as root and again as the user `nobody`; without
-root they are skipped, saying so.
+mode (and, as root, its owner) across a rerun, and a symlink to a file stays a link. Two runs on
+the same --json: the second is refused in one line naming the first's pid, and the file then
+holds the first run's cases only; after a kill -9 the lock has died with its process and
+--resume goes on. The checks that need root (mknod, chown, another user) run as root and again
+as the user `nobody`; without root they are skipped, saying so.
 """
 import json
 import os
 import pwd
 import shlex
+import signal
 import socket
 import stat
 import subprocess
@@ -24,6 +27,9 @@ import time
 
 QUICK = ["run", "--kernels", "copy", "--layouts", "soa", "--points", "1Ki", "--no-cpu"]
 QUICK += ["--repetitions", "2"]
+# Four cases, each a few seconds: a signal or a second run lands while the first runs.
+SLOW = ["run", "--kernels", "copy,quat_fast", "--layouts", "soa,padded", "--points", "64Ki"]
+SLOW += ["--no-cpu", "--repetitions", "2"]
 ROOT = os.geteuid() == 0
 results = []
 
@@ -218,6 +224,41 @@ def files(binary, tmp, user, who):
     )
 
 
+def wait_for_journal(path, lines, process):
+    """Until FILE.partial holds `lines` lines (0: exists), or the run ended."""
+    deadline = time.monotonic() + 300
+    while process.poll() is None and time.monotonic() < deadline:
+        try:
+            if open(path + ".partial", "rb").read().count(b"\n") >= lines:
+                return
+        except (FileNotFoundError, PermissionError):
+            pass
+        time.sleep(0.01)
+
+
+def two_runs(binary, tmp, user, who):
+    """The race, on purpose; then a kill -9 and a --resume that needs no help."""
+    path = os.path.join(tmp, "race.json")
+    first = start(binary, SLOW + ["--json", path], user)
+    wait_for_journal(path, 0, first)
+    second = rotbench(binary, ["run", "--kernels", "mat3", "--points", "64", "--json", path], user)
+    lines = said(second.stderr)
+    ok = second.returncode == 2 and len(lines) == 1 and f"pid {first.pid}" in lines[0]
+    check(f"{who}: a second run on the same --json: refused, naming the first", "" if ok else lines)
+    first.wait(300)
+    names = benchmarks(open(path).read())
+    only = first.returncode == 0 and isinstance(names, list) and not any("mat3" in n for n in names)
+    check(f"{who}: the file holds the first run's cases only", "" if only else names)
+
+    run = start(binary, SLOW + ["--json", path], user)
+    wait_for_journal(path, 2, run)
+    run.send_signal(signal.SIGKILL)
+    run.wait(60)
+    r = rotbench(binary, SLOW + ["--json", path, "--resume"], user)
+    ok = r.returncode == 0 and not os.path.exists(path + ".partial")
+    check(f"{who}: after kill -9, --resume goes on (the lock died)", "" if ok else said(r.stderr))
+
+
 def main():
     binary = sys.argv[1]
     users = [(None, "root" if os.geteuid() == 0 else "this user")]
@@ -229,7 +270,7 @@ def main():
         with tempfile.TemporaryDirectory() as tmp:
             if user:
                 os.chmod(tmp, 0o777)
-            for probe in (streams, stdout_paths, files):
+            for probe in (streams, stdout_paths, files, two_runs):
                 probe(binary, tmp, user, who)
     failed = results.count(False)
     print(f"outputs: {len(results) - failed} passed, {failed} failed")
