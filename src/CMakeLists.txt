@@ -35,6 +35,7 @@ add_library(rotbench_core STATIC
   vk/context.cpp
   vk/device_array.cpp
   vk/drivers.cpp
+  vk/memory_types.cpp
   vk/pipeline.cpp
   vk/rounding_mode.cpp)
 add_dependencies(rotbench_core rotbench_shaders)

@@ -3,7 +3,8 @@ include(GoogleTest)
 
 # Pure math: the lecture's identities and the CPU references against independent formulas.
 add_executable(rotbench_math_tests test_declarations.cpp test_defaults.cpp test_identities.cpp test_inputs.cpp
-                                  test_lecture.cpp test_points_parsing.cpp test_rules_float.cpp)
+                                  test_lecture.cpp test_memory_types.cpp test_points_parsing.cpp
+                                  test_rules_float.cpp)
 target_link_libraries(rotbench_math_tests PRIVATE rotbench_suite GTest::gtest_main)
 gtest_discover_tests(rotbench_math_tests DISCOVERY_TIMEOUT 60)
 

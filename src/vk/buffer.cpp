@@ -1,20 +1,25 @@
 #include "vk/buffer.hpp"
 
 #include "common/error.hpp"
+#include "vk/memory_types.hpp"
 
 namespace rotbench::vk {
 
 namespace {
 
 ::vk::raii::DeviceMemory allocate(const Context& context, const ::vk::raii::Buffer& buffer,
-                                  ::vk::MemoryPropertyFlags properties) {
+                                  std::span<const ::vk::MemoryPropertyFlags> choices,
+                                  bool& host_visible) {
   const auto requirements = buffer.getMemoryRequirements();
-  const auto type = context.find_memory_type(requirements.memoryTypeBits, properties);
+  const auto type =
+      pick_memory_type(context.memory_properties(), requirements.memoryTypeBits, choices);
   if (!type) {
     throw Error(ExitCode::unsupported, "device '" + context.info().name +
                                            "' has no memory type with " +
-                                           ::vk::to_string(properties));
+                                           ::vk::to_string(choices.back()));
   }
+  host_visible = static_cast<bool>(context.memory_properties().memoryTypes[*type].propertyFlags &
+                                   ::vk::MemoryPropertyFlagBits::eHostVisible);
   const ::vk::MemoryAllocateFlagsInfo flags(::vk::MemoryAllocateFlagBits::eDeviceAddress);
   const ::vk::MemoryAllocateInfo info(requirements.size, *type, &flags);
   try {
@@ -31,15 +36,15 @@ namespace {
 }  // namespace
 
 Buffer::Buffer(const Context& context, ::vk::DeviceSize size, ::vk::BufferUsageFlags usage,
-               ::vk::MemoryPropertyFlags properties)
+               std::span<const ::vk::MemoryPropertyFlags> choices)
     : size_(size),
       buffer_(context.device(),
               ::vk::BufferCreateInfo({}, size,
                                      usage | ::vk::BufferUsageFlagBits::eShaderDeviceAddress)),
-      memory_(allocate(context, buffer_, properties)) {
+      memory_(allocate(context, buffer_, choices, host_visible_)) {
   buffer_.bindMemory(*memory_, 0);
   address_ = context.device().getBufferAddress(::vk::BufferDeviceAddressInfo(*buffer_));
-  if (properties & ::vk::MemoryPropertyFlagBits::eHostVisible) {
+  if (host_visible_) {
     mapped_ = static_cast<std::byte*>(memory_.mapMemory(0, size));
   }
 }

@@ -12,6 +12,7 @@
 
 #include "common/error.hpp"
 #include "vk/drivers.hpp"
+#include "vk/memory_types.hpp"
 
 namespace rotbench::vk {
 
@@ -146,12 +147,7 @@ DeviceInfo describe(const ::vk::raii::PhysicalDevice& pd, std::uint32_t index) {
       info.heap_bytes = std::max<std::uint64_t>(info.heap_bytes, memory.memoryHeaps[h].size);
     }
   }
-  const auto unified = ::vk::MemoryPropertyFlagBits::eDeviceLocal |
-                       ::vk::MemoryPropertyFlagBits::eHostVisible |
-                       ::vk::MemoryPropertyFlagBits::eHostCoherent;
-  for (std::uint32_t t = 0; t < memory.memoryTypeCount; ++t) {
-    if ((memory.memoryTypes[t].propertyFlags & unified) == unified) info.unified_memory = true;
-  }
+  info.unified_memory = is_unified_memory(memory);
   return info;
 }
 
@@ -273,6 +269,7 @@ Context::Context(const ContextOptions& options)
   const std::uint32_t chosen = choose_device(infos, local != nullptr ? local : options.device);
   physical_device_ = std::move(devices[chosen]);
   info_ = infos[chosen];
+  memory_ = physical_device_.getMemoryProperties();
   if (info_.api_version_raw < VK_API_VERSION_1_2) {
     throw Error(ExitCode::unsupported, "device '" + info_.name + "' supports Vulkan " +
                                            info_.api_version + "; rotbench needs 1.2");
@@ -312,17 +309,6 @@ Context::Context(const ContextOptions& options)
   queue_ = ::vk::raii::Queue(device_, queue_family_, 0);
   command_pool_ = ::vk::raii::CommandPool(
       device_, {::vk::CommandPoolCreateFlagBits::eResetCommandBuffer, queue_family_});
-}
-
-std::optional<std::uint32_t> Context::find_memory_type(std::uint32_t type_bits,
-                                                       ::vk::MemoryPropertyFlags flags) const {
-  const auto memory = physical_device_.getMemoryProperties();
-  for (std::uint32_t t = 0; t < memory.memoryTypeCount; ++t) {
-    if ((type_bits & (1U << t)) != 0 && (memory.memoryTypes[t].propertyFlags & flags) == flags) {
-      return t;
-    }
-  }
-  return std::nullopt;
 }
 
 }  // namespace rotbench::vk

@@ -40,7 +40,9 @@ struct DeviceInfo {
   std::uint32_t max_workgroup_size_x = 0;      // maxComputeWorkGroupSize[0]
   std::uint32_t max_storage_buffer_range = 0;  // bytes one storage-buffer descriptor spans
   std::uint64_t min_storage_buffer_offset_alignment = 0;
-  bool unified_memory = false;  // a device-local, host-visible, host-coherent memory type exists
+  // The host and the device share fast memory: arrays are mapped, not staged
+  // (vk/memory_types.hpp).
+  bool unified_memory = false;
 };
 
 // The LLVM major version a Mesa driver names in its driver info ("Mesa 25.0.7 (LLVM 15.0.6)"),
@@ -74,8 +76,7 @@ class Context {
   // Validation messages (warnings and errors) received so far; each is also printed on stderr.
   std::uint32_t validation_messages() const { return *messages_; }
 
-  std::optional<std::uint32_t> find_memory_type(std::uint32_t type_bits,
-                                                ::vk::MemoryPropertyFlags flags) const;
+  const ::vk::PhysicalDeviceMemoryProperties& memory_properties() const { return memory_; }
 
  private:
   ::vk::raii::Context context_;
@@ -84,6 +85,7 @@ class Context {
   std::optional<::vk::raii::DebugUtilsMessengerEXT> messenger_;
   ::vk::raii::PhysicalDevice physical_device_;
   DeviceInfo info_;
+  ::vk::PhysicalDeviceMemoryProperties memory_;
   std::uint32_t queue_family_ = 0;
   ::vk::raii::Device device_;
   ::vk::raii::Queue queue_;

@@ -8,6 +8,7 @@
 #include <glm/gtc/packing.hpp>
 
 #include "common/error.hpp"
+#include "vk/memory_types.hpp"
 
 namespace rotbench::vk {
 
@@ -15,8 +16,6 @@ namespace {
 constexpr auto kStorage = ::vk::BufferUsageFlagBits::eStorageBuffer;
 constexpr auto kTransferSrc = ::vk::BufferUsageFlagBits::eTransferSrc;
 constexpr auto kTransferDst = ::vk::BufferUsageFlagBits::eTransferDst;
-constexpr auto kHost =
-    ::vk::MemoryPropertyFlagBits::eHostVisible | ::vk::MemoryPropertyFlagBits::eHostCoherent;
 }  // namespace
 
 DeviceArray::DeviceArray(const Context& context, const ArrayShape& shape, std::size_t count,
@@ -26,17 +25,16 @@ DeviceArray::DeviceArray(const Context& context, const ArrayShape& shape, std::s
 }
 
 void DeviceArray::allocate(const Context& context, MemoryMode mode, std::size_t max_segment_bytes) {
-  staged_ = mode == MemoryMode::staged ||
-            (mode == MemoryMode::automatic && !context.info().unified_memory);
+  staged_ = is_staged(mode, context.info());
   std::uint64_t limit = std::min<std::uint64_t>(context.info().max_allocation_bytes, 1ULL << 31);
   if (max_segment_bytes > 0) limit = std::min<std::uint64_t>(limit, max_segment_bytes);
   // Segments hold a multiple of 1024 points (whole workgroups of the 256 x 4 default).
   const std::size_t point_bytes = shape_.stride * element_bytes();
   segment_points_ = std::max<std::size_t>(1024, (limit / point_bytes) / 1024 * 1024);
   segments_per_plane_ = (count_ + segment_points_ - 1) / segment_points_;
+  const bool unified = context.info().unified_memory;
   const auto device_memory =
-      staged_ ? ::vk::MemoryPropertyFlags(::vk::MemoryPropertyFlagBits::eDeviceLocal)
-              : ::vk::MemoryPropertyFlags(kHost);
+      memory_choices(staged_ ? MemoryUse::staged_array : MemoryUse::mapped_array, unified);
   for (std::uint32_t p = 0; p < shape_.planes; ++p) {
     for (std::size_t s = 0; s < segments_per_plane_; ++s) {
       const std::size_t points = std::min(segment_points_, count_ - s * segment_points_);
@@ -45,7 +43,10 @@ void DeviceArray::allocate(const Context& context, MemoryMode mode, std::size_t 
       Segment seg{Buffer(context, bytes, kStorage | kTransferSrc | kTransferDst, device_memory),
                   std::nullopt, p * count_ * shape_.stride + s * segment_points_ * shape_.stride,
                   floats};
-      if (staged_) seg.staging.emplace(context, bytes, kTransferSrc | kTransferDst, kHost);
+      if (staged_) {
+        seg.staging.emplace(context, bytes, kTransferSrc | kTransferDst,
+                            memory_choices(MemoryUse::staging, unified));
+      }
       segments_.push_back(std::move(seg));
     }
   }

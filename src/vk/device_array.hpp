@@ -1,8 +1,8 @@
 // One array on the device, split into allocations no larger than the device allows
 // (maxMemoryAllocationSize is 2 GiB on lavapipe: 64M padded points need 1 GiB, 256M need 4 GiB).
-// Mapped on unified memory; device-local with host-visible staging otherwise. Values are stored
-// as float or float16; the host side is float either way. The runner gives a point array its
-// shape from the data layout (kernels/layout.hpp) and a record stream its words.
+// Mapped on unified memory; device-local with host-visible staging otherwise (vk/memory_types.hpp).
+// Values are stored as float or float16; the host side is float either way. The runner gives a
+// point array its shape from the data layout (kernels/layout.hpp) and a record stream its words.
 #pragma once
 
 #include <span>
@@ -14,6 +14,12 @@
 namespace rotbench::vk {
 
 enum class MemoryMode { automatic, mapped, staged };
+
+// Whether an array of this mode is staged on the device: automatic stages unless the memory is
+// unified.
+inline bool is_staged(MemoryMode mode, const DeviceInfo& device) {
+  return mode == MemoryMode::staged || (mode == MemoryMode::automatic && !device.unified_memory);
+}
 
 // How an array's values sit in memory: `planes` planes one after another (one per coordinate
 // for planar points), each of `count` elements of `stride` values.
