@@ -548,6 +548,8 @@ def context_rows(group: Group) -> list:
         ("Git commit", "rotbench_git_commit"),
         ("Point-kernel variant", "rotbench_variant"),
         ("Timing", "rotbench_timing"),
+        ("Timestamp period (ns)", "rotbench_timestamp_period_ns"),
+        ("Memory", "rotbench_memory"),
         ("Date", "date"),
         ("Host", "host_name"),
         ("CPUs", "num_cpus"),

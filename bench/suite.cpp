@@ -11,6 +11,7 @@
 #include <functional>
 #include <iostream>
 #include <numbers>
+#include <sstream>
 #include <thread>
 
 #include <nlohmann/json.hpp>
@@ -768,6 +769,13 @@ void Suite::register_benchmarks(const std::set<std::string>& finished) {
   benchmark::AddCustomContext("rotbench_git_commit", ROTBENCH_GIT_COMMIT);
   benchmark::AddCustomContext("rotbench_timing", d.timestamps ? "timestamp queries" : "host clock");
   const RunOptions& run = options_.run;
+  // The memory the arrays live in: mapped (unified memory, or --memory mapped) or staged
+  // (device-local, copied to and from host-visible staging around each run).
+  benchmark::AddCustomContext("rotbench_memory",
+                              vk::is_staged(run.memory, d) ? "staged" : "mapped");
+  std::ostringstream period;
+  period << d.timestamp_period_ns;
+  benchmark::AddCustomContext("rotbench_timestamp_period_ns", period.str());
   const auto setting = [](std::uint32_t value) {
     return value == 0 ? std::string("layout-default") : std::to_string(value);
   };

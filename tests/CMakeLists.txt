@@ -62,6 +62,11 @@ add_test(NAME cli_dump
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_dump.py $<TARGET_FILE:rotbench>)
 set_tests_properties(cli_dump PROPERTIES COST 25 TIMEOUT 600 ENVIRONMENT "XDG_RUNTIME_DIR=/tmp")
 
+# `rotbench run --memory staged`, a discrete GPU's path, against --memory mapped, validation on.
+add_test(NAME cli_memory
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_memory.py $<TARGET_FILE:rotbench>)
+set_tests_properties(cli_memory PROPERTIES COST 20 TIMEOUT 600 ENVIRONMENT "XDG_RUNTIME_DIR=/tmp")
+
 # The Python tools (bench/compare.py, bench/report.py).
 add_test(NAME python_tools
          COMMAND /usr/bin/python3 -m unittest discover -s ${CMAKE_CURRENT_SOURCE_DIR}/python -v
