@@ -5,6 +5,8 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
+#include <cstdlib>
 #include <cstring>
 
 #include "accuracy/error_stats.hpp"
@@ -256,6 +258,37 @@ TEST(KernelRun, StagedMemoryGivesTheSameBitsAsMapped) {
               0);
   }
   EXPECT_EQ(default_context().validation_messages(), 0U);
+}
+
+// A device whose timestamps tick every P ns (ROTBENCH_TIMESTAMP_PERIOD_NS emulates one over
+// lavapipe's 1 ns counter; AMD's tick is 10 or 40 ns, Intel's 83.333): a run's device time is a
+// whole number of P-ns ticks, so the period was applied to a tick count, and lies inside the
+// host clock's interval from submit to fence, so it was applied once, for a whole and a
+// fractional period.
+TEST(KernelRun, DeviceTimeIsInTicksOfTheDevicesTimestampPeriod) {
+  if (!default_context().info().timestamps) GTEST_SKIP() << "the device has no timestamps";
+  const Kernel& k = *find_kernel("quat_fast");
+  const auto points = points_with_specials(1 << 20, 3);
+  for (const char* period : {"40", "83.333"}) {
+    SCOPED_TRACE(std::string("period ") + period + " ns");
+    setenv("ROTBENCH_TIMESTAMP_PERIOD_NS", period, 1);
+    vk::Context context({"", true});
+    unsetenv("ROTBENCH_TIMESTAMP_PERIOD_NS");
+    const double tick_ns = context.info().timestamp_period_ns;
+    EXPECT_DOUBLE_EQ(tick_ns, static_cast<double>(std::strtof(period, nullptr)));
+    KernelRun run(context, k, Layout::soa, points.size());
+    run.set_points(points);
+    run.set_params(k.params(transform_cases(3, 2)[1].transform));
+    for (int r = 0; r < 5; ++r) {
+      const Timing t = run.run();
+      ASSERT_TRUE(t.device_seconds.has_value());
+      const double ticks = *t.device_seconds * 1e9 / tick_ns;
+      EXPECT_GE(ticks, 1.0);
+      EXPECT_NEAR(ticks, std::round(ticks), 1e-4) << *t.device_seconds;
+      EXPECT_LE(*t.device_seconds, t.host_seconds);
+    }
+    EXPECT_EQ(context.validation_messages(), 0U);
+  }
 }
 
 // The poison check itself: an output poisoned and never written is counted unwritten, every

@@ -107,12 +107,18 @@ Timing timed_submit(const vk::Context& context, const ::vk::raii::Fence& fence,
   // Submit to fence: reading the timestamps back is the measurement's cost, not the run's.
   t.host_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (*queries) {
-    const auto [result, stamps] = queries.getResults<std::uint64_t>(
+    auto [result, stamps] = queries.getResults<std::uint64_t>(
         0, 2, 2 * sizeof(std::uint64_t), sizeof(std::uint64_t),
         ::vk::QueryResultFlagBits::e64 | ::vk::QueryResultFlagBits::eWait);
     if (result == ::vk::Result::eSuccess) {
       const unsigned bits = context.info().timestamp_valid_bits;
       const std::uint64_t mask = bits >= 64 ? ~0ULL : ((1ULL << bits) - 1);
+      if (context.info().timestamp_tick_divisor > 0) {  // the test hook (vk/context.hpp)
+        for (std::uint64_t& s : stamps) {
+          s = static_cast<std::uint64_t>(static_cast<double>(s) /
+                                         context.info().timestamp_tick_divisor);
+        }
+      }
       const std::uint64_t ticks = (stamps[1] - stamps[0]) & mask;
       t.device_seconds = static_cast<double>(ticks) *
                          static_cast<double>(context.info().timestamp_period_ns) * 1e-9;

@@ -134,6 +134,15 @@ DeviceInfo describe(const ::vk::raii::PhysicalDevice& pd, std::uint32_t index) {
     info.timestamp_valid_bits = pd.getQueueFamilyProperties()[*family].timestampValidBits;
   }
   info.timestamp_period_ns = p.limits.timestampPeriod;
+  if (const char* period = std::getenv("ROTBENCH_TIMESTAMP_PERIOD_NS")) {
+    const float ns = std::strtof(period, nullptr);
+    if (!(ns >= 1.0F) || !(p.limits.timestampPeriod > 0.0F)) {
+      throw Error(ExitCode::usage, std::string("ROTBENCH_TIMESTAMP_PERIOD_NS='") + period +
+                                       "': a period of at least 1 ns on a device with timestamps");
+    }
+    info.timestamp_tick_divisor = static_cast<double>(ns) / p.limits.timestampPeriod;
+    info.timestamp_period_ns = ns;
+  }
   info.timestamps =
       info.timestamp_valid_bits > 0 && p.limits.timestampComputeAndGraphics == VK_TRUE;
   info.max_workgroups_x = p.limits.maxComputeWorkGroupCount[0];

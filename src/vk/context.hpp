@@ -33,6 +33,10 @@ struct DeviceInfo {
   bool scalar_block_layout = false;  // scalarBlockLayout: packed vec3 arrays (12-byte stride)
   bool timestamps = false;
   float timestamp_period_ns = 0;
+  // Test hook ROTBENCH_TIMESTAMP_PERIOD_NS=P: the device's timestamps read back are divided by
+  // this (P over the device's own period), and P is the period reported, so that a device whose
+  // counter ticks every 1 ns (lavapipe) runs the conversion of a device whose tick is P ns; 0 off.
+  double timestamp_tick_divisor = 0;
   std::uint32_t timestamp_valid_bits = 0;
   std::uint64_t heap_bytes = 0;                // the largest device-local heap
   std::uint64_t max_allocation_bytes = 0;      // maxMemoryAllocationSize
