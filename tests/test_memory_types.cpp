@@ -1,5 +1,5 @@
 // The memory type each allocation takes (vk/memory_types.hpp), on the memory tables of devices
-// this machine has not got, written as their drivers report them: a discrete GPU must get its
+// this machine has not got, modelled on what their drivers report: a discrete GPU must get its
 // arrays in device memory with cached staging, never host memory its kernels read over PCIe.
 #include <gtest/gtest.h>
 
