@@ -148,6 +148,7 @@ runner() {
   local bin=$gpu/bin/rotbench
   [ -x "$bin" ] || { echo "gpu-run: $bin missing (bash scripts/gpu-run.sh prepare)" >&2; exit 2; }
   work=$(mktemp -d /tmp/gpu-run.XXXXXX)
+  trap 'rm -rf "$work"' EXIT
   export XDG_RUNTIME_DIR=${XDG_RUNTIME_DIR:-/tmp}
   # No unpacked CPU drivers of this checkout's .deps/ there: the machine's own drivers only.
   export ROTBENCH_DRIVERS=
@@ -161,11 +162,19 @@ runner() {
       log "unpacked the loader packages"
     fi
   fi
-  # The carried libraries, for those the machine lacks.
+  # The carried libraries, for those the machine lacks or has too old ("version `GLIBCXX_3.4.30'
+  # not found").
   mkdir -p "$work/lib"
   local missing
-  missing=$(ldd "$bin" | awk '/not found/ {print $1}')
-  for lib in $missing; do ln -sf "$gpu/lib/$lib" "$work/lib/$lib"; done
+  missing=$(ldd "$bin" 2>&1 | awk '/not found/ {
+    if ($2 == "=>") { print $1; next }
+    for (i = 1; i <= NF; i++) if ($i ~ /\/lib[^\/]*\.so/) {
+      n = split($i, a, "/"); sub(/:$/, "", a[n]); print a[n]; break
+    }
+  }' | sort -u)
+  for lib in $missing; do
+    [ -e "$gpu/lib/$lib" ] && ln -sf "$gpu/lib/$lib" "$work/lib/$lib"
+  done
   [ -n "$missing" ] && log "carried libraries used: $(echo "$missing" | tr '\n' ' ')"
   export LD_LIBRARY_PATH=$work/lib${LD_LIBRARY_PATH:+:$LD_LIBRARY_PATH}
   if [ "$local_run" = 1 ]; then
@@ -191,10 +200,12 @@ runner() {
       log "no GPU found by the loader: VK_DRIVER_FILES=$VK_DRIVER_FILES"
       device=$("$bin" devices --json 2>>"$OUT/gpu-run.log" | python3 -c "$pick" 2>/dev/null)
     fi
-    [ -n "$device" ] || log "no GPU device found: the stages run on device 0"
-    device=${device:-0}
   fi
   stage devices 20 "$bin" devices
+  if [ "$local_run" = 0 ] && [ -z "$device" ]; then
+    log "no GPU device found (the log above says what the loader saw): nothing run"
+    exit 1
+  fi
 
   # Sizes: the run's, or the local test's (lavapipe on two cores).
   local small=16Mi large=256Mi records=4Mi reps=5 record_reps=3
@@ -256,7 +267,6 @@ runner() {
     status=1
   fi
   [ "${#done_jsons[@]}" = "${#jsons[@]}" ] || status=1
-  rm -rf "$work"
   log "done in ${SECONDS}s: $(cd "$OUT" && echo *)"
   exit "$status"
 }
