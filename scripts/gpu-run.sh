@@ -228,7 +228,7 @@ runner() {
     stage "$name" "$limit" "${run[@]}" "$@" --json "$work/$name.json"
     jsons+=("$work/$name.json")
   }
-  points "points-$small" 110 --kernels "$point_kernels" --points "$small" \
+  points "points-$small" 150 --kernels "$point_kernels" --points "$small" \
     --repetitions "$reps"
   # The catalogue with the copy its bandwidth is measured against and its compute-only builds,
   # as scripts/lecture-reports.sh runs it, and `rotbench lecture`: LECTURE.md's two inputs.
@@ -242,9 +242,9 @@ runner() {
   grep -q '"rotbench_memory": "mapped"' "$work/points-$small.json" 2>/dev/null && memory=staged
   points "memory-$small" 30 --memory "$memory" --kernels copy,quat_fast \
     --layouts soa --points "$small" --repetitions "$reps"
-  # Each case at 2^28 points costs the host about 20 s (inputs, the float64 oracle, staged arrays
-  # over PCIe each iteration): the 3D copy and three rotations in the layouts a GPU favours.
-  points "points-$large" 180 --kernels copy,mat3,quat_fast,quat_sandwich --layouts padded,soa \
+  # Each case at 2^28 points costs the host tens of seconds (inputs, the float64 oracle, staged
+  # arrays over PCIe each iteration): the 3D copy and three rotations, in two layouts.
+  points "points-$large" 150 --kernels copy,mat3,quat_fast,quat_sandwich --layouts padded,soa \
     --points "$large" --repetitions "$reps"
 
   # Into $OUT: each finished JSON, and the journals of the stages that ran out of time.
