@@ -54,7 +54,12 @@ void record_run_start(const ::vk::raii::CommandBuffer& cmd,
   }
   if (*queries) {
     cmd.resetQueryPool(*queries, 0, 2);
-    cmd.writeTimestamp(::vk::PipelineStageFlagBits::eTopOfPipe, *queries, 0);
+    // A top-of-pipe timestamp waits for nothing before it: on a GPU it would be written while
+    // the uploads still run, and the run's time would hold them. After uploads, the first
+    // timestamp waits for the transfers (on lavapipe a flush; mapped runs keep top of pipe).
+    const auto stage =
+        staged ? ::vk::PipelineStageFlagBits::eTransfer : ::vk::PipelineStageFlagBits::eTopOfPipe;
+    cmd.writeTimestamp(stage, *queries, 0);
   }
 }
 

@@ -29,7 +29,8 @@ void memory_barrier(const ::vk::raii::CommandBuffer& cmd, ::vk::PipelineStageFla
 void poison(const vk::Context& context, const ::vk::raii::Fence& fence, vk::DeviceArray& output,
             std::chrono::milliseconds timeout, const std::string& case_name);
 
-// The start of a run's command buffer: staged inputs uploaded, then the first timestamp.
+// The start of a run's command buffer: staged inputs uploaded, then the first timestamp, written
+// once the uploads are done.
 void record_run_start(const ::vk::raii::CommandBuffer& cmd,
                       std::span<const vk::DeviceArray* const> inputs,
                       const ::vk::raii::QueryPool& queries);
