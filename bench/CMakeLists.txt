@@ -2,8 +2,8 @@
 # library (src/); beside them the Python tools that read its JSON: compare.py (the CI regression
 # gate), report.py (results/ reports) and the others.
 add_library(rotbench_suite STATIC arguments.cpp driver_process.cpp dump.cpp gb_json.cpp
-                                  instruction_count.cpp journal.cpp progress.cpp results_table.cpp
-                                  run_reporter.cpp suite.cpp)
+                                  instruction_count.cpp interrupt.cpp journal.cpp progress.cpp
+                                  results_table.cpp run_reporter.cpp suite.cpp)
 target_include_directories(rotbench_suite PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_include_directories(rotbench_suite PRIVATE ${CMAKE_BINARY_DIR}/generated)
 add_dependencies(rotbench_suite rotbench_git_commit)

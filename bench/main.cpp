@@ -21,6 +21,7 @@
 #include "common/error.hpp"
 #include "driver_process.hpp"
 #include "instruction_count.hpp"
+#include "interrupt.hpp"
 #include "journal.hpp"
 #include "kernels/shader_ops.hpp"
 #include "lecture/experiments.hpp"
@@ -339,6 +340,27 @@ std::optional<JsonOutput> json_output(const RunFlags& f, const std::vector<std::
   return out;
 }
 
+// SIGINT and SIGTERM from here on: one line saying what is kept and how to go on.
+void handle_interrupts(const std::optional<JsonOutput>& json,
+                       const std::vector<std::string>& argv) {
+  if (!json) {
+    on_interrupt_say("no case is kept without --json FILE");
+    return;
+  }
+  if (!json->journal) {
+    on_interrupt_say("--json '" + json->target.given.string() +
+                     "' is not a file, so no journal keeps the finished cases: run again "
+                     "to measure them");
+    return;
+  }
+  std::vector<std::string> resume = argv;
+  if (std::find(resume.begin(), resume.end(), "--resume") == resume.end()) {
+    resume.emplace_back("--resume");
+  }
+  on_interrupt_resume(journal_path(json->path).string(), shell_command(resume));
+  interrupt_count(json->resumed ? json->resumed->cases.size() : 0, 0);
+}
+
 // A run's identity once its device is open: the device's name and driver.
 RunIdentity identity_of(const JsonOutput& json, const vk::DeviceInfo& device) {
   RunIdentity id = json.identity;
@@ -462,6 +484,7 @@ int run_command(const RunFlags& f, const std::vector<std::string>& passthrough,
     check_dump_folder(f.dump);
     dump_lock = OutputLock(f.dump, "--dump '" + f.dump + "'");
   }
+  handle_interrupts(json, argv);
   options.context = {device_in_this_process(f.device, argv), f.validation};
   // --json - (or /dev/stdout): the JSON alone on stdout, the table and messages on stderr.
   if (json && json->target.fd == STDOUT_FILENO) route_stdout_to_stderr();

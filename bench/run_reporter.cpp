@@ -4,6 +4,7 @@
 #include <cstdio>
 
 #include "gb_json.hpp"
+#include "interrupt.hpp"
 
 namespace rotbench {
 
@@ -15,6 +16,7 @@ RunReporter::RunReporter(ResultsTable& table, Progress& progress, std::optional<
     table_.add(parse_lenient("[" + c.runs + "]"));
     entries_[c.name] = c.runs;
     from_journal_.insert(c.name);
+    journaled_.insert(c.name);
   }
   journal_ = std::make_unique<JournalWriter>(journal_path(json_->path), *json_->resumed);
   journal_->kill_during_append(json_->kill_during_append);
@@ -63,7 +65,12 @@ void RunReporter::add_case(const std::string& name, const std::string& text) {
   progress_.finished(name, summary);
   entries_[name] = text;
   from_journal_.erase(name);
-  if (journal_) journal_->append({name, text});
+  if (!journal_) return;
+  // An interrupt lands before or after the line, and says how many the journal keeps.
+  const SignalsHeld held;
+  journal_->append({name, text});
+  journaled_.insert(name);
+  interrupt_count(journaled_.size(), json_->identity.cases);
 }
 
 void RunReporter::Finalize() {
@@ -92,8 +99,16 @@ void RunReporter::write_json() const {
   };
   for (const std::string& name : json_->case_order) add(name);
   for (const auto& [name, entry] : entries_) add(name);
-  write_output(json_->target, text + body + std::string(kJsonTail));
-  if (json_->journal) std::remove(journal_path(json_->path).c_str());
+  const std::string file = text + body + std::string(kJsonTail);
+  if (json_->journal) {
+    // The file and the journal's removal, or neither: an interrupt now would be too late.
+    hold_signals_to_exit();
+    write_output(json_->target, file);
+    std::remove(journal_path(json_->path).c_str());
+  } else {
+    write_output(json_->target, file);  // a FIFO may wait for its reader: Ctrl-C still ends it
+    hold_signals_to_exit();
+  }
 }
 
 }  // namespace rotbench

@@ -53,6 +53,7 @@ class RunReporter : public benchmark::BenchmarkReporter {
   std::unique_ptr<JournalWriter> journal_;
   std::map<std::string, std::string> entries_;  // case -> its entries' text
   std::set<std::string> from_journal_;          // the cases the file takes from the journal
+  std::set<std::string> journaled_;             // the cases the journal keeps
   std::string pending_name_;                    // a case whose aggregates are still to come
   std::string pending_text_;
 };

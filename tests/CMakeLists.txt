@@ -52,7 +52,7 @@ set_tests_properties(cli_disk PROPERTIES COST 25 TIMEOUT 600 SKIP_RETURN_CODE 77
                                          ENVIRONMENT "XDG_RUNTIME_DIR=/tmp")
 
 # Outputs where the user points them: FIFOs, device nodes, sockets, stdout, links, file modes, two
-# runs at once; as root and as nobody.
+# runs at once, SIGINT and SIGTERM; as root and as nobody.
 add_test(NAME cli_outputs
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_outputs.py $<TARGET_FILE:rotbench>)
 set_tests_properties(cli_outputs PROPERTIES COST 90 TIMEOUT 900 ENVIRONMENT "XDG_RUNTIME_DIR=/tmp")

@@ -9,8 +9,10 @@ and `>(...)` send the JSON alone to stdout or the pipe, the table to stderr; a f
 mode (and, as root, its owner) across a rerun, and a symlink to a file stays a link. Two runs on
 the same --json: the second is refused in one line naming the first's pid, and the file then
 holds the first run's cases only; after a kill -9 the lock has died with its process and
---resume goes on. The checks that need root (mknod, chown, another user) run as root and again
-as the user `nobody`; without root they are skipped, saying so.
+--resume goes on. SIGINT and SIGTERM end a run with one line saying how many cases the journal
+keeps and the command that resumes it, exit 130 and 143, and that command completes the run.
+The checks that need root (mknod, chown, another user) run as root and again as the user
+`nobody`; without root they are skipped, saying so.
 """
 import json
 import os
@@ -259,6 +261,27 @@ def two_runs(binary, tmp, user, who):
     check(f"{who}: after kill -9, --resume goes on (the lock died)", "" if ok else said(r.stderr))
 
 
+def interrupts(binary, tmp, user, who):
+    """SIGINT and SIGTERM: one line, the count, the command; that command completes the run."""
+    path = os.path.join(tmp, "interrupted.json")
+    for sig, code in ((signal.SIGINT, 130), (signal.SIGTERM, 143)):
+        run = start(binary, SLOW + ["--json", path], user, stderr=subprocess.PIPE)
+        wait_for_journal(path, 2, run)
+        run.send_signal(sig)
+        _, err = run.communicate(timeout=120)
+        kept = open(path + ".partial", "rb").read().count(b"\n") - 1
+        lines = said(err)
+        line = next((x for x in lines if "interrupted" in x), "")
+        ok = run.returncode == code and len(lines) == 1
+        ok = ok and f"keeps {kept} of 6 cases; resume with: " in line
+        check(f"{who}: {sig.name}: exit {code}, one line with the count", "" if ok else lines)
+        resume = line.partition("resume with: ")[2]
+        r = subprocess.run(["sh", "-c", resume], capture_output=True, timeout=300, **as_user(user))
+        names = benchmarks(open(path).read()) if r.returncode == 0 else said(r.stderr)
+        ok = isinstance(names, list) and len(names) == 6
+        check(f"{who}: {sig.name}: the command it names completes the run", "" if ok else names)
+
+
 def main():
     binary = sys.argv[1]
     users = [(None, "root" if os.geteuid() == 0 else "this user")]
@@ -270,7 +293,7 @@ def main():
         with tempfile.TemporaryDirectory() as tmp:
             if user:
                 os.chmod(tmp, 0o777)
-            for probe in (streams, stdout_paths, files, two_runs):
+            for probe in (streams, stdout_paths, files, two_runs, interrupts):
                 probe(binary, tmp, user, who)
     failed = results.count(False)
     print(f"outputs: {len(results) - failed} passed, {failed} failed")
