@@ -320,7 +320,7 @@ std::optional<JsonOutput> json_output(const RunFlags& f, const std::vector<std::
   const std::filesystem::path journal = journal_path(out.path);
   std::error_code ec;
   const bool exists = std::filesystem::exists(journal, ec);
-  lock = OutputLock(journal, "--json '" + f.json + "'");
+  lock = OutputLock(journal, "--json '" + f.json + "'", counting_instructions());
   // The lock made the journal empty, or found one a kill left so (no case kept): none.
   const bool keeps = std::filesystem::file_size(journal, ec) > 0 && !ec;
   if (f.resume) {
@@ -482,7 +482,7 @@ int run_command(const RunFlags& f, const std::vector<std::string>& passthrough,
   OutputLock dump_lock;
   if (!f.dump.empty()) {
     check_dump_folder(f.dump);
-    dump_lock = OutputLock(f.dump, "--dump '" + f.dump + "'");
+    dump_lock = OutputLock(f.dump, "--dump '" + f.dump + "'", counting_instructions());
   }
   handle_interrupts(json, argv);
   options.context = {device_in_this_process(f.device, argv), f.validation};

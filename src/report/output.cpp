@@ -183,11 +183,11 @@ std::string holder_of(int fd) {
   return "";
 }
 
-// Whether this process holds the flock already (a lock inherited across exec: the same pid).
-bool held_here(int fd) {
+// Whether process `pid` holds the flock on fd (a lock inherited across exec: the same pid).
+bool held_by(int fd, ::pid_t pid) {
   const std::string holder = holder_of(fd);
-  const std::string me = "pid " + std::to_string(::getpid());
-  return holder == me || holder.starts_with(me + ":");
+  const std::string who = "pid " + std::to_string(pid);
+  return holder == who || holder.starts_with(who + ":");
 }
 
 }  // namespace
@@ -266,7 +266,9 @@ void route_stdout_to_stderr() {
   g_stdout = kept;
 }
 
-OutputLock::OutputLock(const std::filesystem::path& path, const std::string& what) : path_(path) {
+OutputLock::OutputLock(const std::filesystem::path& path, const std::string& what,
+                       bool parent_holds_it)
+    : path_(path) {
   for (int attempt = 0; attempt < 10; ++attempt) {
     struct stat st {};
     const bool folder = ::stat(path.c_str(), &st) == 0 && S_ISDIR(st.st_mode);
@@ -284,7 +286,11 @@ OutputLock::OutputLock(const std::filesystem::path& path, const std::string& wha
     }
     if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
       const int error = errno;
-      if (error == EWOULDBLOCK && held_here(fd_)) return;  // its own, from before an exec
+      // Its own, from before an exec; or its parent's, which waits for this process.
+      if (error == EWOULDBLOCK &&
+          (held_by(fd_, ::getpid()) || (parent_holds_it && held_by(fd_, ::getppid())))) {
+        return;
+      }
       const std::string holder = error == EWOULDBLOCK ? holder_of(fd_) : "";
       ::close(fd_);
       fd_ = -1;

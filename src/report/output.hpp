@@ -45,11 +45,14 @@ void route_stdout_to_stderr();
 // An exclusive flock on `path` (a file, made empty if missing, and removed at the end if it is
 // still empty; or a folder). Throws one-line
 // Error(usage) "WHAT is being written by another run (pid N, COMMAND): ..." when another process
-// holds it. A lock this same process already holds (inherited across exec) is accepted.
+// holds it. A lock this same process already holds (inherited across exec) is accepted, and with
+// `parent_holds_it` one its parent holds: a run that its parent re-executes under callgrind
+// (`--count-instructions`), which keeps the lock for it.
 class OutputLock {
  public:
   OutputLock() = default;
-  OutputLock(const std::filesystem::path& path, const std::string& what);
+  OutputLock(const std::filesystem::path& path, const std::string& what,
+             bool parent_holds_it = false);
   ~OutputLock();
   OutputLock(OutputLock&& other) noexcept;
   OutputLock& operator=(OutputLock&& other) noexcept;
