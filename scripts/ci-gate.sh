@@ -22,7 +22,8 @@
 # scripts/measure-gate.sh).
 #   GATE_ROUNDS  timed processes per side (default 4, at least 4: the U test's smallest p with
 #                n a side is 1 / C(2n, n), and 3 a side gives 0.05, above its 0.02)
-#   GATE_DIR     where the runs, the reference's build and summary.md go (default build/gate)
+#   GATE_DIR     where the runs and summary.md go (default build/gate; the reference is built
+#                in build/gate/reference-<commit> whatever GATE_DIR, and kept for the next gate)
 #   GATE_DEVICE  the device both sides run on (default Mesa 25.0.7)
 set -euo pipefail
 cd "$(dirname "$0")/.."
