@@ -3,12 +3,12 @@
 # last landed on main, both built and measured on this machine (docs/ci-gate.md).
 #
 # The reference is the newest landing of results/baseline/landings.json, verified in git by
-# bench/landings.py (every rule in docs/ci-gate.md, "The reference"), or the commit --base names
-# (a CI system's base commit: a pull request's merge-base). bench/compare.py judges every case on
+# rotbench-landings (every rule in docs/ci-gate.md, "The reference"), or the commit --base names
+# (a CI system's base commit: a pull request's merge-base). rotbench-compare judges every case on
 # four verdicts:
 #   counts      exact, from one `rotbench run --count-instructions` per side (callgrind's
 #               instructions and estimated cycles per point) and the static instructions of
-#               each case's native JIT code (GALLIVM_DEBUG=asm, bench/codegen.py --dump): any
+#               each case's native JIT code (GALLIVM_DEBUG=asm, rotbench-codegen --dump): any
 #               increase above 1% fails;
 #   throughput  raw points/s over GATE_ROUNDS timed processes a side, alternating (ABBA...), by
 #               a U test over the process medians, the copy kernels included;
@@ -42,7 +42,7 @@ fi
 export GATE_DIR=${GATE_DIR:-build/gate}
 dir=$GATE_DIR
 new_bin=build/release/rotbench
-landings=(/usr/bin/python3 bench/landings.py)
+landings=(rotbench_tool landings)
 start=$SECONDS
 mkdir -p "$dir"
 rm -f "$dir/summary.md"
@@ -70,8 +70,8 @@ else
 fi
 echo "ci-gate: $why" >&2
 # The gate's own code is part of the tree it judges: a change to it is said, for review.
-gate_code=(.ci scripts/ci-gate.sh scripts/gate-lib.sh bench/compare.py bench/landings.py
-           bench/rotbench_json.py bench/merge_runs.py bench/codegen.py)
+gate_code=(.ci scripts/ci-gate.sh scripts/gate-lib.sh scripts/tools.sh
+           tools/rotbench_tools/{compare,landings,rotbench_json,merge_runs,codegen}.py)
 edited=$(git diff --name-only "$base_commit" -- "${gate_code[@]}" | tr '\n' ' ')
 if [ -n "$edited" ]; then
   why+="; this change edits the gate itself since the reference, review it: ${edited% }"
@@ -123,7 +123,7 @@ gate_compare base new "$rounds" --json "$dir/verdict.json" --markdown "$dir/comp
 
 # Against the ledger: the reference's counts as recorded, and the creep since the anchor.
 : >"$dir/ledger-checks.txt"
-# ledger_check ARGS: one check of bench/landings.py, shown and kept for the summary; a failure
+# ledger_check ARGS: one check of rotbench-landings, shown and kept for the summary; a failure
 # fails the gate, bad input (a broken ledger) stops it.
 ledger_check() {
   local s=0

@@ -3,11 +3,12 @@
 # machine, in the default variant and addressing: ROUNDS rounds (default 3) of one
 # `rotbench run` per lavapipe at 2^22 points, so that drift between processes falls on every
 # driver alike, then one run per lavapipe with GALLIVM_DEBUG=asm at 256 x 1 (one 8-lane step per
-# compute function) whose JIT code bench/codegen.py --dump counts. Writes
-# results/copy-fraction/COPY-FRACTION.md (bench/copy_fraction.py), replacing the committed runs
+# compute function) whose JIT code rotbench-codegen --dump counts. Writes
+# results/copy-fraction/COPY-FRACTION.md (rotbench-copy-fraction), replacing the committed runs
 # only when every run completed. Extra arguments go to every timed run.
 set -euo pipefail
 cd "$(dirname "$0")/.."
+source scripts/tools.sh
 source scripts/committed-tree.sh "$@"
 set -- "${script_args[@]}"
 export XDG_RUNTIME_DIR=${XDG_RUNTIME_DIR:-/tmp}
@@ -31,7 +32,7 @@ for mesa in 22.3.6 25.0.7 26.1.6 26.2.6; do
     2> "$tmp/jit-dump.txt" >/dev/null
   # A release llvmpipe built without GALLIVM_DEBUG support (Mesa 22.3.6) prints no code.
   if grep -q '^cs_co_variant:\|^cs_variant:' "$tmp/jit-dump.txt"; then
-    /usr/bin/python3 bench/codegen.py --dump "$tmp/jit-dump.txt" --run "$tmp/jit-run.json" \
+    rotbench_tool codegen --dump "$tmp/jit-dump.txt" --run "$tmp/jit-run.json" \
       --json "$tmp/jit/mesa-$mesa.json"
   fi
 done
@@ -39,5 +40,5 @@ rm -rf "$out"/runs "$out"/jit
 mv "$tmp/runs" "$tmp/jit" "$out"/
 jit=()
 for f in "$out"/jit/*.json; do [ -e "$f" ] && jit+=(--jit "$f"); done
-/usr/bin/python3 bench/copy_fraction.py "$out"/runs/*.json "${jit[@]}" \
+rotbench_tool copy-fraction "$out"/runs/*.json "${jit[@]}" \
   --out "$out/COPY-FRACTION.md" --command "bash scripts/copy-fraction.sh $*"

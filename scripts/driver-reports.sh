@@ -3,8 +3,8 @@
 # each CPU driver of this machine in interleaved rounds (one process per driver per round, the
 # order rotated each round, so that the shared machine's drift falls on every driver alike),
 # then the lecture catalogue once per driver for its accuracy; merged per driver by
-# bench/merge_runs.py, tabled by bench/drivers_report.py (DRIVERS.md) and reported per driver by
-# bench/report.py (<driver>/REPORT.md, comparison/REPORT.md). A driver this machine lacks is named
+# rotbench-merge-runs, tabled by rotbench-drivers-report (DRIVERS.md) and reported per driver by
+# rotbench-report (<driver>/REPORT.md, comparison/REPORT.md). A driver this machine lacks is named
 # and left out.
 #   DRIVER_ROUNDS  processes per driver (default 4)
 #   DRIVER_POINTS  the point kernels' point count (default 1Mi)
@@ -12,6 +12,7 @@
 #                  committed point-kernel runs (results/drivers/<driver>.json) and reports
 set -euo pipefail
 cd "$(dirname "$0")/.."
+source scripts/tools.sh
 source scripts/committed-tree.sh "$@"
 set -- "${script_args[@]}"
 export XDG_RUNTIME_DIR=${XDG_RUNTIME_DIR:-/tmp}
@@ -48,7 +49,7 @@ catalogues=()
 for driver in "${present[@]}"; do
   s=$(slug "$driver")
   if [[ $catalogue_only != 1 ]]; then
-    /usr/bin/python3 bench/merge_runs.py $(seq -f "$work/$s-%g.json" 1 "$rounds") \
+    rotbench_tool merge-runs $(seq -f "$work/$s-%g.json" 1 "$rounds") \
       --out "$out/$s.json" >/dev/null
   fi
   "$rotbench" run --device "$driver" --kernels "$catalogue" --layouts packed --no-cpu \
@@ -56,16 +57,16 @@ for driver in "${present[@]}"; do
   merged+=("$out/$s.json")
   catalogues+=("$out/$s-catalogue.json")
 done
-/usr/bin/python3 bench/drivers_report.py "${merged[@]}" --catalogue "${catalogues[@]}" \
+rotbench_tool drivers-report "${merged[@]}" --catalogue "${catalogues[@]}" \
   --out "$out" --command "bash scripts/driver-reports.sh"
 [[ $catalogue_only == 1 ]] && exit 0
-# One report per implementation, with plots, and the lavapipes' comparison (bench/report.py).
-/usr/bin/python3 bench/report.py "${merged[@]}" --out "$out" --command "bash scripts/driver-reports.sh"
+# One report per implementation, with plots, and the lavapipes' comparison (rotbench-report).
+rotbench_tool report "${merged[@]}" --out "$out" --command "bash scripts/driver-reports.sh"
 # What each lavapipe compiles: x86 instructions per 8 points of every point kernel
 # (GALLIVM_DEBUG=asm: not in Mesa 22.3.6's build, results/levers/MESA22-JIT.md; SwiftShader is
 # no llvmpipe).
 lavapipes=()
 for driver in "${present[@]}"; do [[ $driver == Mesa* && $driver != "Mesa 22.3.6" ]] && lavapipes+=("$driver"); done
-/usr/bin/python3 bench/codegen.py --rotbench "$rotbench" --device "$(IFS=,; echo "${lavapipes[*]}")" \
+rotbench_tool codegen --rotbench "$rotbench" --device "$(IFS=,; echo "${lavapipes[*]}")" \
   --kernels "$point_kernels" --layouts padded,packed,soa --addressing device-address \
   --out "$out/CODEGEN.md" --command "bash scripts/driver-reports.sh"

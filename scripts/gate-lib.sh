@@ -1,6 +1,7 @@
 # The CI gate's measurements, sourced by scripts/ci-gate.sh and scripts/measure-gate.sh: one
 # side's exact counts, one timed process, and the judgement of two sides. A side is a name and
 # a rotbench binary; its files go to $GATE_DIR/<name>-*.
+source "$(dirname "${BASH_SOURCE[0]}")/tools.sh"
 
 # gate_kernels NEW_BINARY BASE_BINARY: the point kernels both sides have, of those the new side's
 # table has the gate measure (`rotbench kernels --names points`: all but the diagnostic builds).
@@ -52,7 +53,7 @@ gate_count() {
   GALLIVM_DEBUG=asm MESA_SHADER_CACHE_DISABLE=true "$bin" "${gate_suite[@]}" --repetitions 1 \
     --benchmark_min_time=0.001 --json "$GATE_DIR/$name-jit-run.json" "$@" \
     >/dev/null 2>"$GATE_DIR/$name-jit.txt" &&
-  /usr/bin/python3 bench/codegen.py --dump "$GATE_DIR/$name-jit.txt" \
+  rotbench_tool codegen --dump "$GATE_DIR/$name-jit.txt" \
     --run "$GATE_DIR/$name-jit-run.json" --json "$GATE_DIR/$name-jit.json" >/dev/null
 }
 
@@ -69,31 +70,31 @@ gate_time() {
   fi
 }
 
-# gate_compare BASE NEW ROUNDS [compare.py flags]: the two sides' timed processes merged, judged
-# with their counts by bench/compare.py at the gate's thresholds.
+# gate_compare BASE NEW ROUNDS [rotbench-compare flags]: the two sides' timed processes merged, judged
+# with their counts by rotbench-compare at the gate's thresholds.
 gate_compare() {
   local base=$1 new=$2 rounds=$3 side
   shift 3
   for side in "$base" "$new"; do
-    /usr/bin/python3 bench/merge_runs.py $(seq -f "$GATE_DIR/$side-%g.json" 1 "$rounds") \
+    rotbench_tool merge-runs $(seq -f "$GATE_DIR/$side-%g.json" 1 "$rounds") \
       --out "$GATE_DIR/$side.json" >/dev/null
   done
   gate_judge "$base" "$new" --threshold 0.20 --alpha 0.02 "$@" \
     "$GATE_DIR/$base.json" "$GATE_DIR/$new.json"
 }
 
-# gate_compare_counts BASE NEW [compare.py flags]: the two sides judged on their counts and
+# gate_compare_counts BASE NEW [rotbench-compare flags]: the two sides judged on their counts and
 # accuracy alone: the count files hold each case's errors, so no timed process is needed.
 gate_compare_counts() {
   gate_judge "$1" "$2" --checks counts,accuracy "${@:3}" \
     "$GATE_DIR/$1-counts.json" "$GATE_DIR/$2-counts.json"
 }
 
-# gate_judge BASE NEW [compare.py arguments]: bench/compare.py with both sides' count files.
+# gate_judge BASE NEW [rotbench-compare arguments]: rotbench-compare with both sides' count files.
 gate_judge() {
   local base=$1 new=$2
   shift 2
-  /usr/bin/python3 bench/compare.py --families gpu --same-device \
+  rotbench_tool compare --families gpu --same-device \
     --counts "$GATE_DIR/$base-counts.json" "$GATE_DIR/$new-counts.json" \
     --jit "$GATE_DIR/$base-jit.json" "$GATE_DIR/$new-jit.json" "$@"
 }

@@ -7,6 +7,7 @@
 # kernel's error on each of the five drivers).
 set -euo pipefail
 cd "$(dirname "$0")/.."
+source scripts/tools.sh
 source scripts/committed-tree.sh "$@"
 set -- "${script_args[@]}"
 export XDG_RUNTIME_DIR=${XDG_RUNTIME_DIR:-/tmp}
@@ -27,14 +28,14 @@ for driver in "${drivers[@]}"; do
   "$rotbench" run --device "$driver" --kernels "$catalogue" --layouts packed --no-cpu \
     --points 1Mi,4Mi --repetitions 5 --rooflines --json "$out/catalogue.json" "${resume[@]}"
   # The JIT code of each kernel and its compute-only build, at one element per lane so that a
-  # function is one 8-lane step (bench/codegen.py --dump); its run's timings are not kept.
+  # function is one 8-lane step (rotbench-codegen --dump); its run's timings are not kept.
   jit_run=$(mktemp --suffix=.json) jit_dump=$(mktemp)
   GALLIVM_DEBUG=asm MESA_SHADER_CACHE_DISABLE=true "$rotbench" run --device "$driver" \
     --kernels "$catalogue" --layouts packed --no-cpu --points 4Ki --repetitions 1 --rooflines \
     --workgroup-size 256 --points-per-invocation 1 --json "$jit_run" 2> "$jit_dump" > /dev/null
   # A release llvmpipe built without GALLIVM_DEBUG support (Mesa 22.3.6) prints no code.
   if grep -q '^cs_co_variant:\|^cs_variant:' "$jit_dump"; then
-    /usr/bin/python3 bench/codegen.py --dump "$jit_dump" --run "$jit_run" --json "$out/jit.json"
+    rotbench_tool codegen --dump "$jit_dump" --run "$jit_run" --json "$out/jit.json"
     jit=(--jit "$out/jit.json")
   else
     rm -f "$out/jit.json"
@@ -42,9 +43,9 @@ for driver in "${drivers[@]}"; do
 (results/levers/MESA22-JIT.md reads it from memory instead)")
   fi
   rm -f "$jit_run" "$jit_dump"
-  /usr/bin/python3 bench/lecture_report.py "$out" --suite "$out/catalogue.json" \
+  rotbench_tool lecture-report "$out" --suite "$out/catalogue.json" \
     --kernels results/lecture/kernels.json "${jit[@]}" --command "$command"
 done
-/usr/bin/python3 bench/reference.py results/lecture/kernels.json results/runs/lavapipe-Mesa-*.json \
+rotbench_tool reference results/lecture/kernels.json results/runs/lavapipe-Mesa-*.json \
   results/lecture/lavapipe-*/catalogue.json results/drivers/*-catalogue.json --out docs/reference.md \
   --command "bash scripts/driver-reports.sh; $command"

@@ -6,10 +6,11 @@
 # versions (small runs and their batching: scripts/small-runs.sh). Every setting runs once per
 # round, for ROUNDS rounds (default 3), so drift between processes on this shared machine falls
 # on all settings alike. Writes results/levers/*.json and results/levers/LEVERS.md
-# (bench/levers.py); then results/levers/CODEGEN.md, what llvmpipe generates
-# (bench/codegen.py). Extra arguments go to every run.
+# (rotbench-levers); then results/levers/CODEGEN.md, what llvmpipe generates
+# (rotbench-codegen). Extra arguments go to every run.
 set -euo pipefail
 cd "$(dirname "$0")/.."
+source scripts/tools.sh
 source scripts/committed-tree.sh "$@"
 set -- "${script_args[@]}"
 export XDG_RUNTIME_DIR=${XDG_RUNTIME_DIR:-/tmp}
@@ -44,8 +45,8 @@ done
 # Replace the committed runs only when every run of this sweep completed.
 rm -rf "$out"/*.json
 mv "$tmp"/*.json "$out"/
-/usr/bin/python3 bench/levers.py "$out"/*.json --out "$out/LEVERS.md" --command "bash scripts/levers.sh $*"
-/usr/bin/python3 bench/codegen.py --rotbench build/release/rotbench --device "Mesa 25.0.7" \
+rotbench_tool levers "$out"/*.json --out "$out/LEVERS.md" --command "bash scripts/levers.sh $*"
+rotbench_tool codegen --rotbench build/release/rotbench --device "Mesa 25.0.7" \
   --kernels copy,mat3,quat_fast,quat_fast_precise,quat_sandwich,axis_angle,copy2,mat2,complex \
   --layouts padded,packed,soa --storage float32,float16 --out "$out/CODEGEN.md" \
   --command "bash scripts/levers.sh $*"

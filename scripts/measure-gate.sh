@@ -4,18 +4,18 @@
 # new side and with each injected regression. A round counts the baseline and every new side once
 # (two at a time: counts do not depend on the load), then runs four timed processes of each,
 # alternating the order, and judges every new side against the round's baseline with
-# bench/compare.py as scripts/ci-gate.sh does (gate-lib.sh). Rounds accumulate in MATRIX_DIR
+# rotbench-compare as scripts/ci-gate.sh does (gate-lib.sh). Rounds accumulate in MATRIX_DIR
 # (default build/matrix), measured with one copy of the binary, so that a matrix can be measured
-# in parts; bench/gate_matrix.py then tabulates every round there: how often each injection was
+# in parts; rotbench-gate-matrix then tabulates every round there: how often each injection was
 # caught, by which verdict, and what else was flagged. About 18 minutes a round on this 2-core
 # machine.
 #
 # Usage: measure-gate.sh [ROUNDS] [--timed NAME,...]
 # --timed names the new sides that are also timed (default: all). The others are judged on their
-# counts and accuracy alone (compare.py --checks counts,accuracy), which fail the gate whatever
+# counts and accuracy alone (rotbench-compare --checks counts,accuracy), which fail the gate whatever
 # the timed verdicts say: a round of counts for every side and timed processes for the baseline
 # and the unchanged side alone takes about 11 minutes. ROUNDS 0 measures nothing and judges
-# every round in MATRIX_DIR again from the runs it kept, with this tree's bench/compare.py and
+# every round in MATRIX_DIR again from the runs it kept, with this tree's rotbench-compare and
 # the gate's thresholds (gate-lib.sh).
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -170,5 +170,5 @@ for d in $(find "$matrix" -maxdepth 1 -type d -regex '.*/r[0-9]+' | sort -V); do
   rounds+="\"$r\": \"$(cat "$d/commit" 2>/dev/null || cat "$matrix/commit")\""
 done
 echo "$rounds}" > results/gate/trials/rounds.json
-/usr/bin/python3 bench/gate_matrix.py results/gate/trials --landings results/gate/landings \
+rotbench_tool gate-matrix results/gate/trials --landings results/gate/landings \
   --out results/gate/DETECTION.md

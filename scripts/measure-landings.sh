@@ -5,7 +5,7 @@
 #   committed-slowdown  a clone of this tree with a device-only slowdown of quat_fast committed
 #                       (one more sum per point, behind a data test that no input meets) and,
 #                       on top, the stored baseline remade from it and committed. The gate must
-#                       still name the landed commit as its reference (bench/landings.py
+#                       still name the landed commit as its reference (rotbench-landings
 #                       reference), fail the slowed tree against it, and refuse to record the
 #                       slowed commit as a landing.
 #   creep               three landings of +0.8% each on quat_fast (the test hook
@@ -16,7 +16,7 @@
 #                       (check-reference) and pass the creep check.
 # A round counts the reference and the slowed clone (the suite of the gate), then the creep's
 # four sides (quat_fast and its copy ceilings alone), two at a time: counts do not depend on
-# the load. bench/gate_matrix.py tabulates the rounds.
+# the load. rotbench-gate-matrix tabulates the rounds.
 #
 # Usage: measure-landings.sh [ROUNDS]
 set -euo pipefail
@@ -30,7 +30,7 @@ if ! [[ $rounds =~ ^[0-9]+$ ]]; then
   echo "measure-landings: ROUNDS must be a whole number, not '$rounds'" >&2
   exit 2
 fi
-landings=(/usr/bin/python3 "$PWD/bench/landings.py")
+landings=(rotbench_tool landings)
 matrix=${MATRIX_DIR:-build/landings-matrix}
 mkdir -p "$matrix"
 matrix=$(cd "$matrix" && pwd)
@@ -159,5 +159,5 @@ for d in $(find "$matrix" -maxdepth 1 -type d -regex '.*/r[0-9]+' | sort -V); do
   cp "$d/trial.json" "results/gate/landings/$(basename "$d").json"
 done
 echo "measure-landings: $(ls results/gate/landings | wc -l) rounds in results/gate/landings/" >&2
-/usr/bin/python3 bench/gate_matrix.py results/gate/trials --landings results/gate/landings \
+rotbench_tool gate-matrix results/gate/trials --landings results/gate/landings \
   --out results/gate/DETECTION.md

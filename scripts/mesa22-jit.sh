@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # What Mesa 22.3.6 generates for a kernel, which its release build will not print (GALLIVM_DEBUG
 # needs a debug build): each build runs, perf samples it, gdb dumps the executable anonymous
-# pages (llvmpipe's JIT code) and objdump disassembles them; bench/jit_profile.py then reads
+# pages (llvmpipe's JIT code) and objdump disassembles them; rotbench-jit-profile then reads
 # where the samples fall, beside a timed run of each build.
 #
 # Usage: mesa22-jit.sh [--kernels K1,K2,... --layout LAYOUT --shape WGxPPI --out FILE]
@@ -11,6 +11,7 @@
 # Needs perf (linux-perf), gdb and objdump (binutils); run it on an otherwise idle machine.
 set -euo pipefail
 cd "$(dirname "$0")/.."
+source scripts/tools.sh
 source scripts/committed-tree.sh "$@"
 set -- "${script_args[@]}"
 for tool in perf gdb objdump; do
@@ -76,4 +77,4 @@ if [ -n "$kernels" ]; then
   described=(--subject "running $layout kernels ($workgroup x $per_invocation points per invocation)"
              --points-per-lane "$per_invocation")
 fi
-/usr/bin/python3 bench/jit_profile.py "${builds[@]}" --out "$out" --command "$command" "${described[@]}"
+rotbench_tool jit-profile "${builds[@]}" --out "$out" --command "$command" "${described[@]}"

@@ -9,7 +9,7 @@
 # creep anchor, is refused unless --accept gives a reason, which the ledger keeps and the gate
 # prints. The gate's new side becomes the stored baseline: its counts go into the ledger, its
 # GATE_ROUNDS (4) timed processes, merged, into results/baseline/quick.json (for
-# `bench/compare.py results/baseline/quick.json RUN.json`), and results/baseline/counts-history.png
+# `rotbench-compare results/baseline/quick.json RUN.json`), and results/baseline/counts-history.png
 # plots every case's counts across the landings.
 #
 # Usage: record-landing.sh [--accept REASON] [--anchor REASON]
@@ -17,6 +17,7 @@
 #   --anchor REASON  make HEAD the creep anchor (a release)
 set -euo pipefail
 cd "$(dirname "$0")/.."
+source scripts/tools.sh
 flags=()
 while [ $# -gt 0 ]; do
   case $1 in
@@ -32,7 +33,7 @@ if [ -n "$(git status --porcelain --untracked-files=no)" ]; then
 fi
 head=$(git rev-parse HEAD)
 ledger=results/baseline/landings.json
-landings=(/usr/bin/python3 bench/landings.py)
+landings=(rotbench_tool landings)
 export GATE_DIR=build/record
 rm -rf "$GATE_DIR"
 mkdir -p "$GATE_DIR"
@@ -56,7 +57,7 @@ bash scripts/ci-gate.sh --base "$previous" || status=$?
 
 "${landings[@]}" record --commit "$head" --counts "$GATE_DIR/new-counts.json" \
   --jit "$GATE_DIR/new-jit.json" "${against[@]}" "${flags[@]}"
-/usr/bin/python3 bench/merge_runs.py $(seq -f "$GATE_DIR/new-%g.json" 1 "${GATE_ROUNDS:-4}") \
+rotbench_tool merge-runs $(seq -f "$GATE_DIR/new-%g.json" 1 "${GATE_ROUNDS:-4}") \
   --out results/baseline/quick.json >/dev/null
 "${landings[@]}" plot --out results/baseline/counts-history.png >/dev/null
 git add "$ledger" results/baseline/quick.json results/baseline/counts-history.png

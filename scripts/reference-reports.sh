@@ -1,10 +1,11 @@
 #!/usr/bin/env bash
 # The committed reference reports: the main benchmark on both lavapipes of this machine (Mesa
 # 22.3.6 from Debian 12, Mesa 25.0.7 from bookworm-backports), then one report per driver and
-# their comparison under results/, and the README's headline (bench/readme.py). Extra arguments
+# their comparison under results/, and the README's headline (rotbench-readme). Extra arguments
 # go to both `rotbench run`s.
 set -euo pipefail
 cd "$(dirname "$0")/.."
+source scripts/tools.sh
 source scripts/committed-tree.sh "$@"
 set -- "${script_args[@]}"
 export XDG_RUNTIME_DIR=${XDG_RUNTIME_DIR:-/tmp}
@@ -19,6 +20,6 @@ for driver in "Mesa 22.3.6" "Mesa 25.0.7"; do
     --json "$json" "$@" "${resume[@]}"
   runs+=("$json")
 done
-/usr/bin/python3 bench/report.py "${runs[@]}" --out results \
+rotbench_tool report "${runs[@]}" --out results \
   --command "bash scripts/reference-reports.sh $*"
-/usr/bin/python3 bench/readme.py "${runs[@]}" --readme README.md
+rotbench_tool readme "${runs[@]}" --readme README.md

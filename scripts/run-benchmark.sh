@@ -4,6 +4,7 @@
 # run` (for example --device 'Mesa 22' or --points 1Mi,16Mi).
 set -euo pipefail
 cd "$(dirname "$0")/.."
+source scripts/tools.sh
 bash scripts/setup.sh
 cmake --preset release >/dev/null
 cmake --build --preset release
@@ -14,5 +15,5 @@ cmd=(build/release/rotbench run --json results/latest/run.json "$@")
 resume=()
 [[ -e results/latest/run.json.partial ]] && resume=(--resume) && echo "resuming the interrupted run"
 "${cmd[@]}" "${resume[@]}"
-/usr/bin/python3 bench/report.py results/latest/run.json --out results/latest --command "${cmd[*]}"
+rotbench_tool report results/latest/run.json --out results/latest --command "${cmd[*]}"
 echo "report: results/latest/ (REPORT.md per device and driver)"

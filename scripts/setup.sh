@@ -11,6 +11,7 @@ packages=(cmake ninja-build g++ pkg-config git
   libvulkan-dev mesa-vulkan-drivers vulkan-validationlayers vulkan-tools
   glslang-tools spirv-tools libglm-dev libbenchmark-dev libgtest-dev libgmock-dev
   libcli11-dev nlohmann-json3-dev libstb-dev python3-matplotlib python3-numpy python3-scipy
+  python3-pytest python3-venv python3-pip python3-setuptools
   valgrind)
 case "${1:-}" in
   "") ;;

@@ -4,11 +4,12 @@
 # LP_NUM_THREADS=0 (every dispatch run on the submitting thread); then small-N batching
 # (--runs-per-submit 1, 4, 16, 64 at 1Ki, 16Ki and 256Ki points on Mesa 25.0.7). Every setting
 # runs once per round, for ROUNDS rounds (default 3), so that drift between processes falls on
-# every setting alike. Writes results/small-runs/FLOOR.md (bench/floor_report.py) and
-# results/small-runs/SMALL-N.md (bench/levers.py --e2e), replacing the committed runs only when
+# every setting alike. Writes results/small-runs/FLOOR.md (rotbench-floor-report) and
+# results/small-runs/SMALL-N.md (rotbench-levers --e2e), replacing the committed runs only when
 # every run of the sweep completed. Extra arguments go to every run.
 set -euo pipefail
 cd "$(dirname "$0")/.."
+source scripts/tools.sh
 source scripts/committed-tree.sh "$@"
 set -- "${script_args[@]}"
 export XDG_RUNTIME_DIR=${XDG_RUNTIME_DIR:-/tmp}
@@ -39,7 +40,7 @@ for round in $(seq 1 "$rounds"); do
 done
 rm -rf "$out"/floor "$out"/batching
 mv "$tmp/floor" "$tmp/batching" "$out"/
-/usr/bin/python3 bench/floor_report.py "$out"/floor/*.json --out "$out/FLOOR.md" \
+rotbench_tool floor-report "$out"/floor/*.json --out "$out/FLOOR.md" \
   --command "bash scripts/small-runs.sh $*"
-/usr/bin/python3 bench/levers.py "$out"/batching/*.json --e2e --out "$out/SMALL-N.md" \
+rotbench_tool levers "$out"/batching/*.json --e2e --out "$out/SMALL-N.md" \
   --title "Small-N batching on lavapipe" --command "bash scripts/small-runs.sh $*"

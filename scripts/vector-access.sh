@@ -5,10 +5,11 @@
 # beside them, so every % of copy is a ratio from one process. Every setting runs once per
 # round for ROUNDS rounds (default 3), so that drift between processes falls on all alike.
 # Writes results/vector-access/*.json and results/vector-access/VECTOR-ACCESS.md
-# (bench/levers.py), then results/vector-access/CODEGEN.md, the JIT code of each access on the
-# lavapipes that print it (bench/codegen.py). Extra arguments go to every run.
+# (rotbench-levers), then results/vector-access/CODEGEN.md, the JIT code of each access on the
+# lavapipes that print it (rotbench-codegen). Extra arguments go to every run.
 set -euo pipefail
 cd "$(dirname "$0")/.."
+source scripts/tools.sh
 source scripts/committed-tree.sh "$@"
 set -- "${script_args[@]}"
 export XDG_RUNTIME_DIR=${XDG_RUNTIME_DIR:-/tmp}
@@ -19,10 +20,10 @@ common=(--kernels copy,quat_fast,mat3,copy2,complex --layouts padded,packed --po
   --repetitions 3 --no-cpu)
 source scripts/rounds-lib.sh
 lavapipe_rounds "$out" "$rounds" "device-address descriptors vector-descriptors" "${common[@]}" "$@"
-/usr/bin/python3 bench/levers.py "$out"/*.json --out "$out/VECTOR-ACCESS.md" \
+rotbench_tool levers "$out"/*.json --out "$out/VECTOR-ACCESS.md" \
   --title "Buffer access: device addresses, scalar descriptors, vector descriptors" \
   --command "bash scripts/vector-access.sh $*"
-/usr/bin/python3 bench/codegen.py --rotbench build/release/rotbench \
+rotbench_tool codegen --rotbench build/release/rotbench \
   --device "Mesa 25.0.7,Mesa 26.1.6,Mesa 26.2.6" --kernels copy,quat_fast,copy2 \
   --layouts padded,packed --addressing device-address,descriptors,vector-descriptors \
   --storage float32 --out "$out/CODEGEN.md" --command "bash scripts/vector-access.sh $*"

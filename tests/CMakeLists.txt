@@ -33,17 +33,22 @@ endif()
 # that `ctest -j` on a clean clone, which has no timings of its own yet, starts the long tests
 # first instead of ending on them.
 
+# The Python tools run from this checkout as `pip install .` would install them (pyproject.toml).
+set(ROTBENCH_TOOLS_PATH "PYTHONPATH=${CMAKE_SOURCE_DIR}/tools")
+
 # The real binaries on bad input: every row of docs/bad-input.md.
 add_test(NAME cli_bad_input
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_bad_input.py
                  $<TARGET_FILE:rotbench> ${CMAKE_SOURCE_DIR}/docs/bad-input.md)
-set_tests_properties(cli_bad_input PROPERTIES COST 25 TIMEOUT 600 ENVIRONMENT "XDG_RUNTIME_DIR=/tmp")
+set_tests_properties(cli_bad_input PROPERTIES COST 25 TIMEOUT 600
+                     ENVIRONMENT "XDG_RUNTIME_DIR=/tmp;${ROTBENCH_TOOLS_PATH}:${CMAKE_CURRENT_SOURCE_DIR}/python")
 
 # kill -9 during a run leaves an existing results file intact and its finished cases in the
 # journal, and --resume completes the run into the file an uninterrupted one would write.
 add_test(NAME cli_interrupt
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_interrupt.py $<TARGET_FILE:rotbench>)
-set_tests_properties(cli_interrupt PROPERTIES COST 70 TIMEOUT 900 ENVIRONMENT "XDG_RUNTIME_DIR=/tmp")
+set_tests_properties(cli_interrupt PROPERTIES COST 70 TIMEOUT 900
+                     ENVIRONMENT "XDG_RUNTIME_DIR=/tmp;${ROTBENCH_TOOLS_PATH}")
 
 # Output paths with spaces, through symlinks, on a disk that fills, in a read-only folder.
 add_test(NAME cli_disk
@@ -67,16 +72,17 @@ add_test(NAME cli_memory
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_memory.py $<TARGET_FILE:rotbench>)
 set_tests_properties(cli_memory PROPERTIES COST 20 TIMEOUT 600 ENVIRONMENT "XDG_RUNTIME_DIR=/tmp")
 
-# The Python tools (bench/compare.py, bench/report.py).
+# The Python tools (tools/rotbench_tools/), by pytest as pyproject.toml configures it.
 add_test(NAME python_tools
-         COMMAND /usr/bin/python3 -m unittest discover -s ${CMAKE_CURRENT_SOURCE_DIR}/python -v
+         COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python
          WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
 set_tests_properties(python_tools PROPERTIES COST 80 TIMEOUT 600)
 
 # `rotbench lecture --quick` and its report: the lecture's claims in the measured numbers.
 add_test(NAME cli_lecture
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_lecture.py $<TARGET_FILE:rotbench>)
-set_tests_properties(cli_lecture PROPERTIES COST 60 TIMEOUT 600 ENVIRONMENT "XDG_RUNTIME_DIR=/tmp")
+set_tests_properties(cli_lecture PROPERTIES COST 60 TIMEOUT 600
+                     ENVIRONMENT "XDG_RUNTIME_DIR=/tmp;${ROTBENCH_TOOLS_PATH}")
 
 # `rotbench run --count-instructions` under valgrind: counts that repeat and grow with the work.
 add_test(NAME cli_count

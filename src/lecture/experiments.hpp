@@ -1,5 +1,5 @@
 // `rotbench lecture`: the lecture's claims that are not throughput, measured on a device and
-// written as one JSON file (bench/lecture_report.py renders it) plus the fractal images:
+// written as one JSON file (rotbench-lecture-report renders it) plus the fractal images:
 // composition drift, interpolation paths and speeds, the gimbal-lock demonstration.
 #pragma once
 

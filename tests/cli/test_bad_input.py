@@ -16,10 +16,10 @@ import subprocess
 import sys
 import tempfile
 
+import fixtures  # tests/python, on PYTHONPATH (tests/CMakeLists.txt)
+
 HERE = os.path.dirname(os.path.abspath(__file__))
 REPO = os.path.dirname(os.path.dirname(HERE))
-sys.path.insert(0, os.path.join(REPO, "tests", "python"))
-import fixtures  # noqa: E402
 
 ROW = re.compile(r"^\|\s*(\d+)\s*\|\s*`(.+)`\s*\|\s*(\d+)\s*\|\s*(.+?)\s*\|\s*$")
 PROGRESS = re.compile(r"^\[\d+/\d+( done)?\] ")
@@ -129,8 +129,8 @@ def main():
                 env[key] = value
             program = {
                 "rotbench": [binary],
-                "compare": ["/usr/bin/python3", os.path.join(REPO, "bench", "compare.py")],
-                "report": ["/usr/bin/python3", os.path.join(REPO, "bench", "report.py")],
+                "compare": ["/usr/bin/python3", "-m", "rotbench_tools.compare"],
+                "report": ["/usr/bin/python3", "-m", "rotbench_tools.report"],
                 "worst_case": [os.path.join(os.path.dirname(binary), "rotbench_worst_case")],
             }[words[0]]
             try:

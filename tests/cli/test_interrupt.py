@@ -21,9 +21,8 @@ import sys
 import tempfile
 import time
 
-HERE = os.path.dirname(os.path.abspath(__file__))
-sys.path.insert(0, os.path.join(os.path.dirname(os.path.dirname(HERE)), "bench"))
-import rotbench_json as rj  # noqa: E402
+from rotbench_tools import rotbench_json as rj
+
 
 # Four cases, each a few seconds: a kill can land between and inside them.
 ARGS = ["run", "--kernels", "copy,quat_fast", "--layouts", "soa,padded", "--points", "64Ki"]

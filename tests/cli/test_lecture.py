@@ -1,4 +1,4 @@
-"""`rotbench lecture --quick` and bench/lecture_report.py end to end, with the validation layer
+"""`rotbench lecture --quick` and rotbench-lecture-report end to end, with the validation layer
 on: the lecture's claims hold in the measured numbers, and the report shows them.
 
 usage: test_lecture.py ROTBENCH_BINARY
@@ -84,7 +84,8 @@ class Lecture(unittest.TestCase):
         cls.jit = os.path.join(cls.out, "jit.json")
         run(
             "/usr/bin/python3",
-            os.path.join(REPO, "bench", "codegen.py"),
+            "-m",
+            "rotbench_tools.codegen",
             "--dump",
             dump_file,
             "--run",
@@ -97,7 +98,8 @@ class Lecture(unittest.TestCase):
             f.write(run(BINARY, "kernels", "--json").stdout)
         run(
             "/usr/bin/python3",
-            os.path.join(REPO, "bench", "lecture_report.py"),
+            "-m",
+            "rotbench_tools.lecture_report",
             cls.out,
             "--suite",
             cls.suite,

@@ -15,7 +15,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 REPO = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-BENCH = os.path.join(REPO, "bench")
+TOOLS = os.path.join(REPO, "tools")  # the package rotbench_tools (pyproject.toml)
 PYTHON = "/usr/bin/python3"
 
 KERNEL_DIM = {
@@ -171,7 +171,7 @@ def build(
     ("mat3", every family) or "family/kernel" ("gpu/mat3") to an extra factor for it; `noise`
     is the relative standard deviation of independent Gaussian noise on each repetition.
     With `processes` > 1 the repetitions come from that many processes, as
-    bench/merge_runs.py writes them (`process_index`), each process's throughput scaled by one
+    rotbench-merge-runs writes them (`process_index`), each process's throughput scaled by one
     factor exp(drift * N(0, 1)) for all its benchmarks: the drift between processes that a
     shared machine shows.
     """
@@ -226,7 +226,7 @@ def counts(specs, more=None, context=None):
 
 
 def jit_counts(specs, more=None, isa="avx512f"):
-    """A bench/codegen.py --dump document of the device cases of `specs`."""
+    """A rotbench-codegen --dump document of the device cases of `specs`."""
     more = more or {}
     cases = {
         f"{s.family}/{s.kernel}/{s.layout}/{s.points}": {
@@ -364,15 +364,31 @@ def write_journal(path, doc, arguments=("run",), cut=False):
     return path
 
 
-def run_script(script, *args, timeout=60):
-    """Run bench/<script> as a subprocess, as CI does; returns CompletedProcess."""
+def tool_env() -> dict:
+    """The environment a tool runs in from this checkout: rotbench_tools on the path, as
+    `pip install .` would put it."""
+    path = os.environ.get("PYTHONPATH")
+    return dict(
+        os.environ,
+        PYTHONPATH=TOOLS + (os.pathsep + path if path else ""),
+        PYTHONDONTWRITEBYTECODE="1",
+    )
+
+
+def tool_command(name: str) -> list:
+    """The console script rotbench-NAME, run from this checkout with Debian's Python."""
+    return [PYTHON, "-m", "rotbench_tools." + name.replace("-", "_")]
+
+
+def run_tool(name, *args, timeout=60):
+    """Run the tool rotbench-NAME as a subprocess, as CI does; returns CompletedProcess."""
     return subprocess.run(
-        [PYTHON, os.path.join(BENCH, script), *map(str, args)],
+        [*tool_command(name), *map(str, args)],
         capture_output=True,
         text=True,
         timeout=timeout,
         cwd=REPO,
-        env=dict(os.environ, PYTHONDONTWRITEBYTECODE="1"),
+        env=tool_env(),
     )
 
 

@@ -1,14 +1,11 @@
-"""bench/codegen.py's reading of a GALLIVM_DEBUG=asm dump: which function it counts and how
+"""rotbench-codegen's reading of a GALLIVM_DEBUG=asm dump: which function it counts and how
 it classifies instructions, on a hand-written dump in the disassembler's format."""
 from __future__ import annotations
 
-import sys
 import unittest
 
-import fixtures as fx
 
-sys.path.insert(0, fx.BENCH)
-import codegen  # noqa: E402
+from rotbench_tools import codegen
 
 # Two compute functions (the copy ceiling, then the kernel), with a sampler function between
 # them whose instructions must not be counted.

@@ -1,4 +1,4 @@
-"""bench/compare.py, run as CI runs it: a subprocess, real exit codes, real stderr."""
+"""rotbench-compare, run as CI runs it: a subprocess, real exit codes, real stderr."""
 from __future__ import annotations
 
 import copy
@@ -40,7 +40,7 @@ def change_of(cell: str) -> float:
 
 
 class CompareCase(unittest.TestCase):
-    """Writes fixture documents into a temp folder and runs compare.py on them."""
+    """Writes fixture documents into a temp folder and runs rotbench-compare on them."""
 
     def setUp(self):
         self.tmp = tempfile.TemporaryDirectory()
@@ -52,7 +52,7 @@ class CompareCase(unittest.TestCase):
     def compare(self, base_doc, new_doc, *args):
         base = fx.write(self.path("base.json"), base_doc)
         new = fx.write(self.path("new.json"), new_doc)
-        return fx.run_script("compare.py", base, new, *args)
+        return fx.run_tool("compare", base, new, *args)
 
     def assert_gate(self, result, status, slower=(), accuracy=(), raw=(), more=()):
         """Exit status and exactly the expected regressions: `slower` on the fraction, `raw`
@@ -445,8 +445,8 @@ class CountsAlone(CompareCase):
     def gate(self, specs, base_more=None, new_more=None, *extra):
         base = fx.write(self.path("base-counts.json"), fx.counts(specs, more=base_more))
         new = fx.write(self.path("new-counts.json"), fx.counts(specs, more=new_more))
-        return fx.run_script(
-            "compare.py", base, new, "--counts", base, new, "--checks", "counts,accuracy", *extra
+        return fx.run_tool(
+            "compare", base, new, "--counts", base, new, "--checks", "counts,accuracy", *extra
         )
 
     def test_more_instructions_fail_and_time_is_not_judged(self):
@@ -466,8 +466,8 @@ class CountsAlone(CompareCase):
             self.path("new-counts.json"),
             fx.counts(fx.modify(specs, "mat3", max_err=target.bound * 2)),
         )
-        result = fx.run_script(
-            "compare.py", base, new, "--counts", base, new, "--checks", "counts,accuracy"
+        result = fx.run_tool(
+            "compare", base, new, "--counts", base, new, "--checks", "counts,accuracy"
         )
         self.assert_gate(result, 1, accuracy={run_name("gpu", "mat3")})
 
@@ -561,7 +561,7 @@ class BadInput(CompareCase):
         for name, text in self.bad_documents().items():
             with self.subTest(name):
                 new = self.write_text(f"{name}.json", text)
-                result = fx.run_script("compare.py", base, new)
+                result = fx.run_tool("compare", base, new)
                 fx.assert_bad_input(self, result, new)
                 self.assertEqual(result.stdout, "")
 
@@ -570,11 +570,11 @@ class BadInput(CompareCase):
         missing = self.path("does-not-exist.json")
         for args in ((missing, good), (good, missing)):
             with self.subTest(args=args):
-                fx.assert_bad_input(self, fx.run_script("compare.py", *args), missing)
+                fx.assert_bad_input(self, fx.run_tool("compare", *args), missing)
 
     def test_directory_instead_of_file(self):
         good = fx.write(self.path("good.json"), self.good())
-        fx.assert_bad_input(self, fx.run_script("compare.py", self.tmp.name, good), self.tmp.name)
+        fx.assert_bad_input(self, fx.run_tool("compare", self.tmp.name, good), self.tmp.name)
 
     def test_missing_ceiling_in_baseline(self):
         good = self.good()
@@ -584,7 +584,7 @@ class BadInput(CompareCase):
         )
         base = fx.write(self.path("base.json"), broken)
         new = fx.write(self.path("new.json"), good)
-        fx.assert_bad_input(self, fx.run_script("compare.py", base, new), base)
+        fx.assert_bad_input(self, fx.run_tool("compare", base, new), base)
 
     def test_other_benchmark_sets_name_the_missing_ones(self):
         good = self.good()
@@ -592,12 +592,12 @@ class BadInput(CompareCase):
         fewer = dict(good, benchmarks=[e for e in good["benchmarks"] if e["run_name"] != name])
         base = fx.write(self.path("base.json"), good)
         new = fx.write(self.path("new.json"), fewer)
-        result = fx.run_script("compare.py", base, new)
+        result = fx.run_tool("compare", base, new)
         fx.assert_bad_input(self, result, new)
         self.assertIn(f"lacks 1 benchmark of {base}: {name}", result.stderr)
 
     def test_usage_error_is_one_line(self):
-        result = fx.run_script("compare.py", "only-one.json")
+        result = fx.run_tool("compare", "only-one.json")
         self.assertEqual(result.returncode, 2)
         self.assertEqual(len(result.stderr.splitlines()), 1, result.stderr)
 

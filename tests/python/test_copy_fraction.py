@@ -1,4 +1,4 @@
-"""bench/copy_fraction.py: each rotation's % of the copy kernel of its layout in the same process,
+"""rotbench-copy-fraction: each rotation's % of the copy kernel of its layout in the same process,
 as the median and range over the rounds, whether it reaches 95%, and the JIT counts beside it."""
 from __future__ import annotations
 
@@ -35,7 +35,7 @@ class CopyFraction(unittest.TestCase):
 
     def test_cells_are_medians_of_the_rounds_beside_the_jit_counts(self):
         out = os.path.join(self.tmp.name, "COPY-FRACTION.md")
-        result = fx.run_script("copy_fraction.py", *self.paths, "--jit", self.jit, "--out", out)
+        result = fx.run_tool("copy-fraction", *self.paths, "--jit", self.jit, "--out", out)
         self.assertEqual(result.returncode, 0, result.stderr)
         with open(out, encoding="utf-8") as handle:
             text = handle.read()
@@ -61,7 +61,7 @@ class CopyFraction(unittest.TestCase):
     def test_a_run_without_its_copy_case_is_bad_input(self):
         doc, _ = fx.build([s for s in SPECS if s.kernel != "copy"])
         path = fx.write(os.path.join(self.tmp.name, "no-copy.json"), doc)
-        result = fx.run_script("copy_fraction.py", path, "--out", os.path.join(self.tmp.name, "x"))
+        result = fx.run_tool("copy-fraction", path, "--out", os.path.join(self.tmp.name, "x"))
         fx.assert_bad_input(self, result, path)
 
 

@@ -1,4 +1,4 @@
-"""bench/drivers_report.py: one column per driver, throughput as the median of process medians
+"""rotbench-drivers-report: one column per driver, throughput as the median of process medians
 with their range, errors against bounds, and bad input refused in one line."""
 from __future__ import annotations
 
@@ -36,7 +36,7 @@ class DriversReport(unittest.TestCase):
     def test_one_column_per_driver_with_process_medians_and_their_range(self):
         slow, slow_samples = self.run_of("a.json", "Mesa 22.3.6", 0.5, 1)
         fast, _ = self.run_of("b.json", "Mesa 25.0.7", 1.0, 2)
-        result = fx.run_script("drivers_report.py", slow, fast, "--out", self.tmp.name)
+        result = fx.run_tool("drivers-report", slow, fast, "--out", self.tmp.name)
         self.assertEqual(result.returncode, 0, result.stderr)
         text = self.report()
         header = next(line for line in text.splitlines() if line.startswith("| kernel | Mesa"))
@@ -56,7 +56,7 @@ class DriversReport(unittest.TestCase):
         specs = fx.modify(SPECS, "mat3", max_err=9.0, bound=4.0)
         doc, _ = fx.build(specs, reps=3, context={"rotbench_driver_info": "Mesa 25.0.7"})
         path = fx.write(self.path("over.json"), doc)
-        result = fx.run_script("drivers_report.py", path, "--out", self.tmp.name)
+        result = fx.run_tool("drivers-report", path, "--out", self.tmp.name)
         self.assertEqual(result.returncode, 0, result.stderr)
         text = self.report()
         row = next(line for line in text.splitlines() if re.match(r"\| mat3 \| 4 \|", line))
@@ -65,7 +65,7 @@ class DriversReport(unittest.TestCase):
     def test_catalogue_runs_must_match_the_drivers_one_to_one(self):
         a, _ = self.run_of("a.json", "Mesa 22.3.6", 1.0, 1)
         b, _ = self.run_of("b.json", "Mesa 25.0.7", 1.0, 2)
-        result = fx.run_script("drivers_report.py", a, b, "--catalogue", a, "--out", self.tmp.name)
+        result = fx.run_tool("drivers-report", a, b, "--catalogue", a, "--out", self.tmp.name)
         fx.assert_bad_input(self, result, a)
 
 

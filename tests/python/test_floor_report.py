@@ -1,4 +1,4 @@
-"""bench/floor_report.py: each kernel's submit-to-fence time at a small point count over the
+"""rotbench-floor-report: each kernel's submit-to-fence time at a small point count over the
 submission floor measured in the same process, as the median and range over the rounds."""
 from __future__ import annotations
 
@@ -37,7 +37,7 @@ class FloorReport(unittest.TestCase):
 
     def test_cells_are_medians_of_the_rounds_and_ratios_within_a_process(self):
         out = os.path.join(self.tmp.name, "FLOOR.md")
-        result = fx.run_script("floor_report.py", *self.paths, "--out", out)
+        result = fx.run_tool("floor-report", *self.paths, "--out", out)
         self.assertEqual(result.returncode, 0, result.stderr)
         with open(out, encoding="utf-8") as handle:
             rows = {cells[2]: cells for cells in fx.table_rows(handle.read())}
@@ -61,7 +61,7 @@ class FloorReport(unittest.TestCase):
     def test_a_run_without_a_floor_is_bad_input(self):
         doc, _ = fx.build(fx.suite(kernels=("quat_fast",), points=(1024,)))
         path = fx.write(os.path.join(self.tmp.name, "no-floor.json"), doc)
-        result = fx.run_script("floor_report.py", path, "--out", os.path.join(self.tmp.name, "x"))
+        result = fx.run_tool("floor-report", path, "--out", os.path.join(self.tmp.name, "x"))
         fx.assert_bad_input(self, result, path)
 
 

@@ -1,4 +1,4 @@
-"""bench/gate_matrix.py on hand-made rounds: what it tallies as caught, by which verdict, and of
+"""rotbench-gate-matrix on hand-made rounds: what it tallies as caught, by which verdict, and of
 how many trials that made the verdict."""
 from __future__ import annotations
 
@@ -40,7 +40,7 @@ def table_row(markdown, name):
 
 
 class MatrixCase(unittest.TestCase):
-    """A temp folder of trials and gate_matrix.py run over it."""
+    """A temp folder of trials and rotbench-gate-matrix run over it."""
 
     def setUp(self):
         self.tmp = tempfile.TemporaryDirectory()
@@ -52,7 +52,7 @@ class MatrixCase(unittest.TestCase):
 
     def render(self):
         out = os.path.join(self.tmp.name, "DETECTION.md")
-        result = fx.run_script("gate_matrix.py", self.tmp.name, "--out", out)
+        result = fx.run_tool("gate-matrix", self.tmp.name, "--out", out)
         self.assertEqual(result.returncode, 0, result.stdout + result.stderr)
         with open(out) as f:
             return f.read()
@@ -96,7 +96,7 @@ class GateMatrix(MatrixCase):
         self.write("configs.json", CONFIGS)
         self.write("r1-unchanged.json", trial([]))
         out = os.path.join(self.tmp.name, "DETECTION.md")
-        result = fx.run_script("gate_matrix.py", self.tmp.name, "--out", out)
+        result = fx.run_tool("gate-matrix", self.tmp.name, "--out", out)
         fx.assert_bad_input(self, result, self.tmp.name)
         self.assertIn("no trials of kernel-5pct", result.stderr)
         self.assertFalse(os.path.exists(out))
@@ -147,9 +147,7 @@ class LandingScenarios(MatrixCase):
         with open(os.path.join(landings, "r10.json"), "w") as f:
             json.dump(landing_trial(third_refused=False), f)
         out = os.path.join(self.tmp.name, "DETECTION.md")
-        result = fx.run_script(
-            "gate_matrix.py", self.tmp.name, "--out", out, "--landings", landings
-        )
+        result = fx.run_tool("gate-matrix", self.tmp.name, "--out", out, "--landings", landings)
         self.assertEqual(result.returncode, 0, result.stdout + result.stderr)
         with open(out) as f:
             text = f.read()

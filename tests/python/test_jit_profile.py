@@ -1,16 +1,14 @@
-"""bench/jit_profile.py on a hand-written objdump listing: it picks the function the samples fall
+"""rotbench-jit-profile on a hand-written objdump listing: it picks the function the samples fall
 in, counts its instructions and its lane loops, and places the samples inside or outside them."""
 from __future__ import annotations
 
 import os
-import sys
 import tempfile
 import unittest
 
 import fixtures as fx
 
-sys.path.insert(0, fx.BENCH)
-import jit_profile  # noqa: E402
+from rotbench_tools import jit_profile
 
 # Two functions: a driver loop, then the kernel with one 3-instruction lane loop (0x110-0x118,
 # closed by the backward jae) among 6 instructions.
@@ -79,8 +77,8 @@ class JitProfile(unittest.TestCase):
     def test_samples_outside_the_code_are_bad_input(self):
         doc, _ = fx.build([fx.Spec("gpu", "copy")])
         run = fx.write(os.path.join(self.tmp.name, "run.json"), doc)
-        result = fx.run_script(
-            "jit_profile.py",
+        result = fx.run_tool(
+            "jit-profile",
             "--build",
             "x",
             self.dis,

@@ -1,4 +1,4 @@
-"""bench/landings.py: the gate's reference, held in a git history it verifies.
+"""rotbench-landings: the gate's reference, held in a git history it verifies.
 
 Each test builds a small git repository of its own, records landings in it as
 scripts/record-landing.sh does (on top of the landed commit, touching results/baseline/ only),
@@ -15,7 +15,6 @@ import unittest
 import fixtures as fx
 
 LEDGER = "results/baseline/landings.json"
-SCRIPT = os.path.join(fx.BENCH, "landings.py")
 GIT_ENV = {
     "GIT_AUTHOR_NAME": "t",
     "GIT_AUTHOR_EMAIL": "t@example.invalid",
@@ -86,16 +85,16 @@ class Repository(unittest.TestCase):
 
     def landings(self, *args):
         return subprocess.run(
-            [fx.PYTHON, SCRIPT, *map(str, args)],
+            [*fx.tool_command("landings"), *map(str, args)],
             cwd=self.root,
             capture_output=True,
             text=True,
-            env=dict(os.environ, PYTHONDONTWRITEBYTECODE="1", **GIT_ENV),
+            env=dict(fx.tool_env(), **GIT_ENV),
             timeout=60,
         )
 
     def record_only(self, commit, more=None, *extra):
-        """`landings.py record` of `commit`, gated against the newest landing with a verdict
+        """`rotbench-landings record` of `commit`, gated against the newest landing with a verdict
         of no regression, without committing the ledger it writes."""
         counts, jit = self.side(more)
         return self.landings(

@@ -1,4 +1,4 @@
-"""bench/levers.py: one row per setting over its rounds, a column per kernel, layout and point
+"""rotbench-levers: one row per setting over its rounds, a column per kernel, layout and point
 count, and rates from the device time or, with --e2e, from submit to fence."""
 from __future__ import annotations
 
@@ -31,7 +31,7 @@ class Levers(unittest.TestCase):
 
     def table(self, *flags):
         out = os.path.join(self.tmp.name, "LEVERS.md")
-        result = fx.run_script("levers.py", *self.paths, "--out", out, *flags)
+        result = fx.run_tool("levers", *self.paths, "--out", out, *flags)
         self.assertEqual(result.returncode, 0, result.stderr)
         with open(out, encoding="utf-8") as handle:
             text = handle.read()

@@ -1,9 +1,8 @@
-"""bench/merge_runs.py: a baseline merged from several processes keeps every repetition, keeps
+"""rotbench-merge-runs: a baseline merged from several processes keeps every repetition, keeps
 each kernel paired with its copy ceiling, and refuses runs that do not belong together."""
 from __future__ import annotations
 
 import os
-import sys
 import tempfile
 import unittest
 
@@ -11,8 +10,7 @@ import numpy as np
 
 import fixtures as fx
 
-sys.path.insert(0, fx.BENCH)
-import rotbench_json as rj  # noqa: E402
+from rotbench_tools import rotbench_json as rj
 
 SPECS = fx.suite(kernels=("mat3", "complex"), families=("gpu",), layouts=("soa",))
 
@@ -30,7 +28,7 @@ class MergeRuns(unittest.TestCase):
             SPECS, reps=4, seed=2, scale=0.7
         )
         paths = [fx.write(self.path("a.json"), doc_a), fx.write(self.path("b.json"), doc_b)]
-        result = fx.run_script("merge_runs.py", *paths, "--out", self.path("merged.json"))
+        result = fx.run_tool("merge-runs", *paths, "--out", self.path("merged.json"))
         self.assertEqual(result.returncode, 0, result.stderr)
         merged = rj.load_run(self.path("merged.json"))
         spec = fx.Spec("gpu", "mat3", "soa", 1 << 20)
@@ -46,11 +44,11 @@ class MergeRuns(unittest.TestCase):
     def test_each_repetition_names_its_process(self):
         docs = [fx.build(SPECS, reps=3, seed=k)[0] for k in range(3)]
         paths = [fx.write(self.path(f"{k}.json"), doc) for k, doc in enumerate(docs)]
-        result = fx.run_script("merge_runs.py", *paths[:2], "--out", self.path("ab.json"))
+        result = fx.run_tool("merge-runs", *paths[:2], "--out", self.path("ab.json"))
         self.assertEqual(result.returncode, 0, result.stderr)
         # A merged file merged again keeps its processes apart.
-        result = fx.run_script(
-            "merge_runs.py", self.path("ab.json"), paths[2], "--out", self.path("abc.json")
+        result = fx.run_tool(
+            "merge-runs", self.path("ab.json"), paths[2], "--out", self.path("abc.json")
         )
         self.assertEqual(result.returncode, 0, result.stderr)
         bench = rj.load_run(self.path("abc.json")).benchmarks[fx.Spec("gpu", "mat3").run_name]
@@ -66,7 +64,7 @@ class MergeRuns(unittest.TestCase):
             fx.suite(kernels=("mat3",), families=("gpu",), layouts=("soa",)), seed=2
         )
         paths = [fx.write(self.path("a.json"), doc_a), fx.write(self.path("b.json"), doc_b)]
-        result = fx.run_script("merge_runs.py", *paths, "--out", self.path("merged.json"))
+        result = fx.run_tool("merge-runs", *paths, "--out", self.path("merged.json"))
         fx.assert_bad_input(self, result, paths[1])
         self.assertFalse(os.path.exists(self.path("merged.json")))
 

@@ -2,7 +2,7 @@
 the rules of src/report/output.hpp): a FIFO gets the bytes and stays a FIFO, `-` and /dev/stdout
 send the data alone to stdout (what the tool prints goes to stderr), a file keeps its mode, a
 symlink to a file stays a link, and a folder is refused in one line. Through a real tool,
-bench/merge_runs.py, and bench/levers.py for a Markdown --out."""
+rotbench-merge-runs, and rotbench-levers for a Markdown --out."""
 from __future__ import annotations
 
 import json
@@ -25,7 +25,7 @@ class Outputs(unittest.TestCase):
         return os.path.join(self.tmp.name, name)
 
     def merge(self, out):
-        return fx.run_script("merge_runs.py", self.run_path, self.run_path, "--out", out)
+        return fx.run_tool("merge-runs", self.run_path, self.run_path, "--out", out)
 
     def assert_merged(self, text):
         names = {e["run_name"] for e in json.loads(text)["benchmarks"]}
@@ -70,9 +70,9 @@ class Outputs(unittest.TestCase):
             self.assert_merged(f.read())
 
     def test_a_markdown_page_to_stdout(self):
-        result = fx.run_script("levers.py", self.run_path, "--out", "-")
+        result = fx.run_tool("levers", self.run_path, "--out", "-")
         if result.returncode != 0:
-            self.skipTest(f"levers.py takes other input: {result.stderr.strip()[:120]}")
+            self.skipTest(f"rotbench-levers takes other input: {result.stderr.strip()[:120]}")
         self.assertTrue(result.stdout.startswith("# "), result.stdout[:80])
         self.assertIn("wrote -", result.stderr)  # what it prints, out of the page
 

@@ -1,4 +1,4 @@
-"""bench/plain_report.py: rotbench / plain per driver, kernel and layout, as the median and range
+"""rotbench-plain-report: rotbench / plain per driver, kernel and layout, as the median and range
 over the rounds of ratios of medians taken in one process, and the best build round by round."""
 from __future__ import annotations
 
@@ -43,7 +43,7 @@ class PlainReport(unittest.TestCase):
 
     def test_cells_are_medians_and_ranges_of_the_rounds(self):
         out = os.path.join(self.tmp.name, "PLAIN.md")
-        result = fx.run_script("plain_report.py", *self.paths, "--out", out)
+        result = fx.run_tool("plain-report", *self.paths, "--out", out)
         self.assertEqual(result.returncode, 0, result.stderr)
         with open(out, encoding="utf-8") as handle:
             text = handle.read()
@@ -63,7 +63,7 @@ class PlainReport(unittest.TestCase):
     def test_a_run_without_plain_cases_is_bad_input(self):
         doc, _ = fx.build(fx.suite(kernels=("quat_fast",)), context=variant("descriptors"))
         path = fx.write(os.path.join(self.tmp.name, "no-plain.json"), doc)
-        result = fx.run_script("plain_report.py", path, "--out", os.path.join(self.tmp.name, "x"))
+        result = fx.run_tool("plain-report", path, "--out", os.path.join(self.tmp.name, "x"))
         fx.assert_bad_input(self, result, path)
 
 

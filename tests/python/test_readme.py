@@ -1,4 +1,4 @@
-"""The README's headline numbers are the committed reference runs': bench/readme.py --check."""
+"""The README's headline numbers are the committed reference runs': rotbench-readme --check."""
 
 from __future__ import annotations
 
@@ -13,8 +13,8 @@ class Headline(unittest.TestCase):
     def test_the_readme_shows_what_the_reference_runs_give(self):
         runs = sorted(glob.glob(os.path.join(fx.REPO, "results", "runs", "*.json")))
         self.assertTrue(runs)
-        result = fx.run_script(
-            "readme.py", *runs, "--readme", os.path.join(fx.REPO, "README.md"), "--check"
+        result = fx.run_tool(
+            "readme", *runs, "--readme", os.path.join(fx.REPO, "README.md"), "--check"
         )
         self.assertEqual(result.returncode, 0, result.stderr)
 

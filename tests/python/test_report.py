@@ -1,11 +1,10 @@
-"""bench/report.py, run as a subprocess on synthetic runs; expected numbers come from the
+"""rotbench-report, run as a subprocess on synthetic runs; expected numbers come from the
 fixture's generated samples, computed here independently of the script."""
 from __future__ import annotations
 
 import glob
 import os
 import re
-import sys
 import tempfile
 import unittest
 
@@ -13,8 +12,7 @@ import numpy as np
 
 import fixtures as fx
 
-sys.path.insert(0, fx.BENCH)
-import report  # noqa: E402  (pure helpers only; behaviour is tested through the CLI)
+from rotbench_tools import grouping, markdown  # pure helpers; the reports are run as CLIs
 
 FAMILIES = ("gpu", "cpu_simd", "cpu_glm", "cpu_copy")
 KERNELS = ("mat3", "quat_fast", "complex")
@@ -69,7 +67,7 @@ class ReportCase(unittest.TestCase):
         return os.path.join(self.tmp.name, name)
 
     def report(self, *paths, extra=()):
-        return fx.run_script("report.py", *paths, "--out", self.out, *extra)
+        return fx.run_tool("report", *paths, "--out", self.out, *extra)
 
     def read(self, *parts):
         with open(os.path.join(self.out, *parts), encoding="utf-8") as handle:
@@ -85,7 +83,7 @@ class SingleDriver(ReportCase):
         cls.doc, cls.samples = fx.build(run_specs(), reps=5, noise=0.03, seed=5)
         cls.json = fx.write(os.path.join(cls.cls_tmp.name, "run.json"), cls.doc)
         cls.cls_out = os.path.join(cls.cls_tmp.name, "results")
-        cls.result = fx.run_script("report.py", cls.json, "--out", cls.cls_out)
+        cls.result = fx.run_tool("report", cls.json, "--out", cls.cls_out)
         with open(os.path.join(cls.cls_out, SLUG, "REPORT.md"), encoding="utf-8") as handle:
             cls.text = handle.read()
 
@@ -94,7 +92,7 @@ class SingleDriver(ReportCase):
         cls.cls_tmp.cleanup()
 
     def gpu_rows(self, layout="soa"):
-        tables = md_tables(self.text, f"### {layout}, {report.points_text(LARGEST)} points")
+        tables = md_tables(self.text, f"### {layout}, {markdown.points_text(LARGEST)} points")
         return {row["kernel"]: row for row in tables[0]}
 
     def test_succeeds_quietly(self):
@@ -237,7 +235,7 @@ class Behaviour(ReportCase):
         for slug in (SLUG, "llvmpipe-mesa-22.3.6"):
             self.assertIn("](../comparison/REPORT.md)", self.read(slug, "REPORT.md"))
             self.assertIn(f"](../{slug}/REPORT.md)", comparison)
-        rows = md_tables(comparison, f"### soa, {report.points_text(LARGEST)} points")[0]
+        rows = md_tables(comparison, f"### soa, {markdown.points_text(LARGEST)} points")[0]
         self.assertEqual({r["kernel"] for r in rows}, set(KERNELS) | {"copy", "copy2"})
         self.assertTrue(glob.glob(os.path.join(self.out, "comparison", "*.png")))
 
@@ -303,7 +301,7 @@ class Behaviour(ReportCase):
         result = self.report(fx.write(self.path("run.json"), doc))
         self.assertEqual(result.returncode, 0, result.stderr)
         text = self.read(SLUG, "REPORT.md")
-        points = report.points_text(specs[0].points)
+        points = markdown.points_text(specs[0].points)
         packed = {r["kernel"]: r for r in md_tables(text, f"### packed, {points} points")[0]}
         soa = {r["kernel"]: r for r in md_tables(text, f"### soa, {points} points")[0]}
         for kernel in ("mat3", "quat_fast"):
@@ -348,7 +346,7 @@ class JournalReport(unittest.TestCase):
         doc, _ = fx.build(specs)
         with tempfile.TemporaryDirectory() as tmp:
             journal = fx.write_journal(os.path.join(tmp, "run.json.partial"), doc, cut=True)
-            result = fx.run_script("report.py", journal, "--out", tmp)
+            result = fx.run_tool("report", journal, "--out", tmp)
             self.assertEqual(result.returncode, 0, result.stderr)
             text = open(glob.glob(os.path.join(tmp, "*", "REPORT.md"))[0]).read()
         cases = len({e["run_name"] for e in doc["benchmarks"]})
@@ -364,15 +362,15 @@ class JournalReport(unittest.TestCase):
         with tempfile.TemporaryDirectory() as tmp:
             journal = fx.write_journal(os.path.join(tmp, "run.json.partial"), doc)
             good = fx.write(os.path.join(tmp, "run.json"), doc)
-            result = fx.run_script("compare.py", journal, good)
+            result = fx.run_tool("compare", journal, good)
         fx.assert_bad_input(self, result, journal)
 
 
 class Slugs(unittest.TestCase):
     def test_slug_drops_parenthesised_detail_and_odd_characters(self):
-        group = report.Group("llvmpipe (LLVM 15.0.6, 256 bits)", "Mesa 25.0.7 (LLVM 15.0.6)")
-        nvidia = report.Group("NVIDIA GeForce RTX 4090", "550.54.14")
-        report.assign_slugs([group, nvidia])
+        group = grouping.Group("llvmpipe (LLVM 15.0.6, 256 bits)", "Mesa 25.0.7 (LLVM 15.0.6)")
+        nvidia = grouping.Group("NVIDIA GeForce RTX 4090", "550.54.14")
+        grouping.assign_slugs([group, nvidia])
         self.assertEqual(group.slug, SLUG)
         self.assertEqual(nvidia.slug, "nvidia-geforce-rtx-4090-550.54.14")
         for slug in (group.slug, nvidia.slug):
@@ -380,11 +378,11 @@ class Slugs(unittest.TestCase):
 
     def test_colliding_slugs_stay_distinct(self):
         groups = [
-            report.Group("llvmpipe (LLVM 15.0.6, 256 bits)", "Mesa 25.0.7"),
-            report.Group("llvmpipe (LLVM 19.1.7, 256 bits)", "Mesa 25.0.7"),
-            report.Group("../comparison", ""),
+            grouping.Group("llvmpipe (LLVM 15.0.6, 256 bits)", "Mesa 25.0.7"),
+            grouping.Group("llvmpipe (LLVM 19.1.7, 256 bits)", "Mesa 25.0.7"),
+            grouping.Group("../comparison", ""),
         ]
-        report.assign_slugs(groups)
+        grouping.assign_slugs(groups)
         slugs = [g.slug for g in groups]
         self.assertEqual(len(set(slugs)), 3)
         self.assertNotIn("comparison", slugs)

@@ -1,14 +1,13 @@
-#!/usr/bin/python3
 """Render `rotbench lecture` output and the lecture catalogue's benchmarks as LECTURE.md.
 
 Usage:
-    lecture_report.py LECTURE_DIR [--suite RUN.json ...] [--kernels KERNELS.json]
+    rotbench-lecture-report LECTURE_DIR [--suite RUN.json ...] [--kernels KERNELS.json]
                       [--jit JIT.json] [--command "the commands"]
 
 LECTURE_DIR holds lecture.json, mandelbrot.png and julia.png from `rotbench lecture --out
 LECTURE_DIR`. Each --suite file is `rotbench run --json` output; its `gpu/<kernel>/record/<n>`
 benchmarks (the lecture catalogue) give the storage table, the comparisons, the catalogue table
-and the rooflines; --jit (bench/codegen.py --dump of a run of the catalogue) its JIT code. Writes
+and the rooflines; --jit (rotbench-codegen --dump of a run of the catalogue) its JIT code. Writes
 LECTURE_DIR/LECTURE.md, drift.png and interpolation.png, each atomically. Bad input: one
 stderr line, exit status 2.
 """
@@ -16,13 +15,12 @@ from __future__ import annotations
 
 import math
 import os
-import sys
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-import report  # noqa: E402
-import rotbench_json as rj  # noqa: E402
+from rotbench_tools import markdown
+from rotbench_tools import plots
+from rotbench_tools import rotbench_json as rj
 
-PROG = "lecture_report.py"
+PROG = "rotbench-lecture-report"
 
 #: The per-point kernels, each with the representation its rotations are stored in; the bytes a
 #: rotation takes come from the kernel table (`rotbench kernels --json`: its second stream).
@@ -61,7 +59,7 @@ def parse_args(argv):
         "--jit",
         default=None,
         metavar="JIT.json",
-        help="bench/codegen.py --dump counts of the catalogue's JIT code",
+        help="rotbench-codegen --dump counts of the catalogue's JIT code",
     )
     parser.add_argument(
         "--jit-missing", default=None, metavar="WHY", help="why there are no JIT counts"
@@ -123,7 +121,7 @@ def pair_ratios(records: dict, compute: dict, a: str, b: str) -> dict | None:
 def storage_section(records: dict, table: dict, compute: dict) -> str:
     rows, rate = [], {}
     for kernel, label in STORED_AS.items():
-        stored = report.fmt(stored_bytes(table, kernel), ".0f")
+        stored = markdown.fmt(stored_bytes(table, kernel), ".0f")
         if kernel not in records:
             continue
         bench, _ = records[kernel]
@@ -134,17 +132,17 @@ def storage_section(records: dict, table: dict, compute: dict) -> str:
                 label,
                 stored,
                 int(bench.median("bytes_per_point")),
-                report.fmt(bench.median("points_per_second") * 1e-9, ".3f"),
-                report.fmt(bench.median("bytes_per_second") * 1e-9, ".2f"),
-                report.fmt(bench.median("fraction_of_copy") * 100, ".0f", "%"),
-                report.fmt_err(bench.worst("max_err_eps"), bench.worst("error_bound_eps")),
-                report.fmt(bench.worst("error_bound_eps"), ".3g"),
+                markdown.fmt(bench.median("points_per_second") * 1e-9, ".3f"),
+                markdown.fmt(bench.median("bytes_per_second") * 1e-9, ".2f"),
+                markdown.fmt(bench.median("fraction_of_copy") * 100, ".0f", "%"),
+                markdown.fmt_err(bench.worst("max_err_eps"), bench.worst("error_bound_eps")),
+                markdown.fmt(bench.worst("error_bound_eps"), ".3g"),
             ]
         )
     if not rows:
         return "No `pp_*` benchmarks in the --suite files.\n"
     text = [
-        report.md_table(
+        markdown.md_table(
             [
                 "kernel",
                 "rotation stored as",
@@ -194,15 +192,15 @@ def catalogue_section(records: dict) -> str:
         [
             f"`{kernel}`",
             int(bench.median("points")),
-            report.fmt(bench.median("points_per_second") * 1e-6, ".1f"),
-            report.fmt(bench.median("flops_per_second") * 1e-9, ".2f"),
-            report.fmt_err(bench.worst("bounded_err"), bench.worst("error_bound_eps")),
-            report.fmt(bench.worst("error_bound_eps"), ".3g"),
+            markdown.fmt(bench.median("points_per_second") * 1e-6, ".1f"),
+            markdown.fmt(bench.median("flops_per_second") * 1e-9, ".2f"),
+            markdown.fmt_err(bench.worst("bounded_err"), bench.worst("error_bound_eps")),
+            markdown.fmt(bench.worst("error_bound_eps"), ".3g"),
         ]
         for kernel, (bench, _) in sorted(records.items())
     ]
     return (
-        report.md_table(["kernel", "elements", "Melem/s", "GFLOP/s", "error", "bound"], rows)
+        markdown.md_table(["kernel", "elements", "Melem/s", "GFLOP/s", "error", "bound"], rows)
         + "\n\nErrors are in each kernel's unit (`rotbench kernels`): eps = 2^-23; chains per "
         "step; fractals the fraction of pixels whose escape count differs from float64.\n"
     )
@@ -227,21 +225,21 @@ def roofline_section(records: dict, compute: dict, table: dict) -> str:
             [
                 f"`{kernel}`",
                 int(bench.median("bytes_per_point")),
-                report.fmt(bench.median("flops_per_point"), ".0f"),
+                markdown.fmt(bench.median("flops_per_point"), ".0f"),
                 str(table.get(kernel, {}).get("transcendentals", "-")),
-                report.fmt(rate * 1e-6, ".1f"),
-                report.fmt(copy_rate * 1e-6, ".1f"),
-                report.fmt(arithmetic_rate * 1e-6, ".1f"),
+                markdown.fmt(rate * 1e-6, ".1f"),
+                markdown.fmt(copy_rate * 1e-6, ".1f"),
+                markdown.fmt(arithmetic_rate * 1e-6, ".1f"),
                 "bytes" if copy_rate <= arithmetic_rate else "arithmetic",
-                report.fmt(rate / bound * 100, ".0f", "%"),
-                report.fmt(serial * 1e-6, ".1f"),
-                report.fmt(rate / serial * 100, ".0f", "%"),
+                markdown.fmt(rate / bound * 100, ".0f", "%"),
+                markdown.fmt(serial * 1e-6, ".1f"),
+                markdown.fmt(rate / serial * 100, ".0f", "%"),
             ]
         )
     if not rows:
         return "No compute-only builds in the --suite files (`rotbench run --rooflines`).\n"
     return (
-        report.md_table(
+        markdown.md_table(
             [
                 "kernel",
                 "bytes/elem",
@@ -275,11 +273,11 @@ def roofline_section(records: dict, compute: dict, table: dict) -> str:
 
 
 def jit_section(records: dict, compute: dict, jit: dict | None, missing: str | None) -> str:
-    """Each catalogue kernel's JIT code beside its compute-only build's (bench/codegen.py
+    """Each catalogue kernel's JIT code beside its compute-only build's (rotbench-codegen
     --dump): what a kernel below its serial bound runs that its arithmetic does not."""
     if not jit:
         return (
-            "No JIT counts given (`lecture_report.py --jit`, from `bench/codegen.py --dump`)"
+            "No JIT counts given (`rotbench-lecture-report --jit`, from `rotbench-codegen --dump`)"
             + (f": {missing}" if missing else "")
             + ".\n"
         )
@@ -304,7 +302,7 @@ def jit_section(records: dict, compute: dict, jit: dict | None, missing: str | N
                 code.get("stack", "-"),
                 code["backward jumps"],
                 alone["total"] if alone else "-",
-                report.fmt(of_serial * 100, ".0f", "%"),
+                markdown.fmt(of_serial * 100, ".0f", "%"),
             ]
         )
         if alone:
@@ -326,7 +324,7 @@ def jit_section(records: dict, compute: dict, jit: dict | None, missing: str | N
     if not rows:
         return "The JIT counts name none of the --suite files' catalogue kernels.\n"
     text = [
-        report.md_table(
+        markdown.md_table(
             [
                 "kernel",
                 "instructions / 8 elem",
@@ -341,7 +339,7 @@ def jit_section(records: dict, compute: dict, jit: dict | None, missing: str | N
             rows,
         ),
         "x86 instructions of each kernel's compute function on this driver, counted from the "
-        "`GALLIVM_DEBUG=asm` disassembly by `bench/codegen.py --dump`, compiled at 256 "
+        "`GALLIVM_DEBUG=asm` disassembly by `rotbench-codegen --dump`, compiled at 256 "
         "invocations and one element per lane, so that a function is one 8-lane step and its "
         "static counts are per 8 elements (the timed runs take 4 elements per lane, the same "
         "step in a loop). Stack accesses are the spills and reloads, and the frame every "
@@ -398,7 +396,7 @@ def comparisons_section(records: dict, compute: dict, table: dict) -> str:
         def cost(k: str) -> str:
             entry = table.get(k, {})
             trig = entry.get("transcendentals", 0)
-            flops = report.fmt(records[k][0].median("flops_per_point"), ".0f")
+            flops = markdown.fmt(records[k][0].median("flops_per_point"), ".0f")
             return f"{int(records[k][0].median('bytes_per_point'))} B, {flops} + {trig}"
 
         slow = [
@@ -428,7 +426,7 @@ def comparisons_section(records: dict, compute: dict, table: dict) -> str:
     if not rows:
         return "No pair of compared kernels with compute-only builds in the --suite files.\n"
     return (
-        report.md_table(
+        markdown.md_table(
             [
                 "comparison",
                 "a / b",
@@ -484,7 +482,7 @@ def drift_section(lecture: dict, records: dict, table: dict) -> str:
         for every in everies:
             label = [f"`{kernel}`", "never" if every == 0 else f"every {every}"]
             cells = [
-                report.fmt(by[(kernel, every, k)]["angle_error_max_rad"], ".2e")
+                markdown.fmt(by[(kernel, every, k)]["angle_error_max_rad"], ".2e")
                 if (kernel, every, k) in by
                 else "-"
                 for k in steps
@@ -499,9 +497,9 @@ def drift_section(lecture: dict, records: dict, table: dict) -> str:
                 label
                 + [
                     f"{last:,}",
-                    report.fmt(r["scale_drift_max"], ".2e"),
-                    report.fmt(r["orthogonality_drift_max"], ".2e") if matrix else "-",
-                    report.fmt(r["det_drift_max"], ".2e") if matrix else "-",
+                    markdown.fmt(r["scale_drift_max"], ".2e"),
+                    markdown.fmt(r["orthogonality_drift_max"], ".2e") if matrix else "-",
+                    markdown.fmt(r["det_drift_max"], ".2e") if matrix else "-",
                 ]
             )
     skipped = "".join(f"\n\nSkipped `{s['kernel']}`: {s['reason']}." for s in drift["skipped"])
@@ -511,9 +509,9 @@ def drift_section(lecture: dict, records: dict, table: dict) -> str:
         "`mat3_renormalize` (Gram-Schmidt), `complex_renormalize` (2 / (1 + |z|^2)) in "
         "`shaders/lib/composition.glsl`). Max angle error against the exact K-fold rotation "
         "(the rotation by K times the step's angle), in radians:\n\n"
-        + report.md_table(["kernel", "renormalised"] + [f"K = {k:,}" for k in steps], angle_rows)
+        + markdown.md_table(["kernel", "renormalised"] + [f"K = {k:,}" for k in steps], angle_rows)
         + "\n\nHow far the result left the rotation group at the largest K (max over elements):\n\n"
-        + report.md_table(
+        + markdown.md_table(
             [
                 "kernel",
                 "renormalised",
@@ -531,7 +529,7 @@ def drift_section(lecture: dict, records: dict, table: dict) -> str:
 
 
 def plot_drift(lecture: dict) -> bytes:
-    plt = report.pyplot()
+    plt = plots.pyplot()
     fig, ax = plt.subplots(figsize=(7.5, 4.5))
     rows = lecture["composition_drift"]["rows"]
     for i, kernel in enumerate(sorted({r["kernel"] for r in rows})):
@@ -547,7 +545,7 @@ def plot_drift(lecture: dict) -> bytes:
                     [max(p[1], 1e-18) for p in pts],
                     style,
                     marker="o",
-                    color=report.series_colour(kernel, i),
+                    color=plots.series_colour(kernel, i),
                     label=f"{kernel} ("
                     f"{'renormalised every step' if every else 'never renormalised'})",
                 )
@@ -557,8 +555,8 @@ def plot_drift(lecture: dict) -> bytes:
     ax.set_ylabel("max angle error (rad)")
     ax.set_title("Composition drift on " + lecture["device"]["driver_info"])
     ax.grid(True, which="both", alpha=0.3)
-    report.legend_outside(ax)
-    return report.png_bytes(fig)
+    plots.legend_outside(ax)
+    return plots.png_bytes(fig)
 
 
 def interpolation_section(lecture: dict) -> str:
@@ -566,10 +564,10 @@ def interpolation_section(lecture: dict) -> str:
     rows = [
         [
             f"`{m['method']}`",
-            report.fmt(m["path_deviation_max_rad"], ".3g"),
-            report.fmt(m["path_deviation_median_rad"], ".3g"),
-            report.fmt(m["speed_unevenness_max"], ".3g"),
-            report.fmt(m["speed_unevenness_median"], ".3g"),
+            markdown.fmt(m["path_deviation_max_rad"], ".3g"),
+            markdown.fmt(m["path_deviation_median_rad"], ".3g"),
+            markdown.fmt(m["speed_unevenness_max"], ".3g"),
+            markdown.fmt(m["speed_unevenness_median"], ".3g"),
         ]
         for m in interp["methods"]
     ]
@@ -578,7 +576,7 @@ def interpolation_section(lecture: dict) -> str:
         "of t on the device. Path deviation: the largest angle between the method's rotation "
         "and the float64 SLERP at the same t. Speed unevenness: (max - min) / mean of the angle "
         "turned per step of t (0 is uniform speed).\n\n"
-        + report.md_table(
+        + markdown.md_table(
             ["method", "path deviation max (rad)", "median", "speed unevenness max", "median"], rows
         )
         + "\n"
@@ -586,37 +584,37 @@ def interpolation_section(lecture: dict) -> str:
 
 
 def plot_interpolation(lecture: dict) -> bytes:
-    plt = report.pyplot()
+    plt = plots.pyplot()
     fig, ax = plt.subplots(figsize=(6.5, 4.5))
     for i, m in enumerate(lecture["interpolation"]["methods"]):
         ys = m["example_fraction_of_angle"]
         ts = [j / (len(ys) - 1) for j in range(len(ys))]
-        ax.plot(ts, ys, marker=".", color=report.series_colour(m["method"], i), label=m["method"])
+        ax.plot(ts, ys, marker=".", color=plots.series_colour(m["method"], i), label=m["method"])
     ax.plot([0, 1], [0, 1], color="grey", linewidth=0.8, linestyle="--", label="uniform speed")
     ax.set_xlabel("t")
     ax.set_ylabel("angle from q0 / angle from q0 to q1")
     ax.set_title("One pair: how far along each method is at t")
     ax.grid(True, alpha=0.3)
-    report.legend_outside(ax)
-    return report.png_bytes(fig)
+    plots.legend_outside(ax)
+    return plots.png_bytes(fig)
 
 
 def gimbal_section(lecture: dict) -> str:
     g = lecture["gimbal_lock"]
     jac = [
         [
-            report.fmt(r["theta_y_degrees"], "g"),
-            report.fmt(r["det"], ".3g"),
-            report.fmt(r["angle_between_x_and_z_axes_degrees"], ".3g"),
+            markdown.fmt(r["theta_y_degrees"], "g"),
+            markdown.fmt(r["det"], ".3g"),
+            markdown.fmt(r["angle_between_x_and_z_axes_degrees"], ".3g"),
         ]
         for r in g["jacobian"]
     ]
     ext = [
         [
-            report.fmt(r["theta_y_offset_from_90_degrees_rad"], ".0e"),
+            markdown.fmt(r["theta_y_offset_from_90_degrees_rad"], ".0e"),
             ", ".join(f"{a:.6f}" for a in r["angles"]),
             "yes" if r["lock"] else "no",
-            report.fmt(r["matrix_error_eps"], ".3g"),
+            markdown.fmt(r["matrix_error_eps"], ".3g"),
         ]
         for r in g["extraction"]
     ]
@@ -625,14 +623,14 @@ def gimbal_section(lecture: dict) -> str:
         "about are e_x and Rx Ry e_z; the Jacobian of the rotation with respect to the three "
         "angles has determinant cos theta_y, and at theta_y = 90 degrees both angles turn about "
         "one axis: rank 2.\n\n"
-        + report.md_table(
+        + markdown.md_table(
             ["theta_y (deg)", "det J", "angle between the theta_x and theta_z axes (deg)"], jac
         )
         + "\n\nExtraction on the device (`mat3_to_euler`, Shepperd then Bernardes-Viollet) at "
         "theta_y = 90 degrees minus an offset: near the lock theta_x and theta_z drift apart "
         "individually (only their sum is determined), the lock is flagged with theta_z := 0, "
         "and the matrix of the returned angles stays within its bound of the input.\n\n"
-        + report.md_table(["offset (rad)", "angles returned", "lock", "matrix error (eps)"], ext)
+        + markdown.md_table(["offset (rad)", "angles returned", "lock", "matrix error (eps)"], ext)
         + "\n"
     )
 
@@ -669,13 +667,13 @@ def render(
     device = lecture["device"]
     head = [
         f"# The lecture, measured: {device['name']} ({device['driver_info']})",
-        "Generated by `bench/lecture_report.py` from `rotbench lecture` and the lecture "
+        "Generated by `rotbench-lecture-report` from `rotbench lecture` and the lecture "
         "catalogue's benchmarks in `rotbench run`.",
     ]
     if rj.partial_notes(runs):
         head.append(rj.partial_notes(runs))
     if command:
-        head.append("Reproduce with:\n\n" + report.code_block(command))
+        head.append("Reproduce with:\n\n" + markdown.code_block(command))
     sections = [
         ("Per-point rotations: storage and bandwidth", storage_section(records, table, compute)),
         ("The catalogue", catalogue_section(records) if records else "No --suite file given.\n"),
@@ -714,5 +712,7 @@ def main(argv) -> int:
     return 0
 
 
+run = rj.console_script(PROG, main)  # pyproject.toml's console script
+
 if __name__ == "__main__":
-    rj.run_main(PROG, main)
+    run()

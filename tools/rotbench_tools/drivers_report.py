@@ -1,11 +1,10 @@
-#!/usr/bin/python3
 """The Vulkan implementations side by side: results/drivers/DRIVERS.md.
 
 Usage:
-    drivers_report.py RUN.json [RUN.json ...] [--catalogue CAT.json ...] --out DIR
+    rotbench-drivers-report RUN.json [RUN.json ...] [--catalogue CAT.json ...] --out DIR
                       [--command "..."]
 
-Each RUN.json is one driver's runs merged by bench/merge_runs.py from interleaved rounds (one
+Each RUN.json is one driver's runs merged by rotbench-merge-runs from interleaved rounds (one
 process per driver per round), so that a drift of the shared machine falls on every driver
 alike. Per layout and kernel, the table gives each driver's throughput as the median of its
 process medians with their range, and its fraction of the copy kernel in the same process; the
@@ -18,15 +17,14 @@ from __future__ import annotations
 import math
 import os
 import re
-import sys
 
 import numpy as np
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-import report  # noqa: E402
-import rotbench_json as rj  # noqa: E402
+from rotbench_tools import grouping
+from rotbench_tools import markdown
+from rotbench_tools import rotbench_json as rj
 
-PROG = "drivers_report.py"
+PROG = "rotbench-drivers-report"
 
 
 def parse_args(argv):
@@ -40,7 +38,7 @@ def parse_args(argv):
 
 def driver_label(run: rj.Run) -> str:
     """`Mesa 25.0.7` (without the Debian revision), else the device's first word."""
-    mesa = re.match(r"Mesa \d+\.\d+\.\d+", report.driver_of(run))
+    mesa = re.match(r"Mesa \d+\.\d+\.\d+", grouping.driver_of(run))
     return mesa.group(0) if mesa else run.context_str("rotbench_device").split(" ")[0]
 
 
@@ -79,7 +77,7 @@ def throughput_section(runs: list, labels: list) -> str:
     out = []
     layouts = [
         lay
-        for lay in report.LAYOUT_ORDER
+        for lay in grouping.LAYOUT_ORDER
         if any(b.layout == lay for run in runs for b in run.benchmarks.values())
     ]
     for layout in layouts:
@@ -93,7 +91,7 @@ def throughput_section(runs: list, labels: list) -> str:
                 for b in run.benchmarks.values()
                 if b.layout == layout and b.points == points and b.family == "gpu"
             },
-            key=lambda dk: (-dk[0], dk[1] not in ("copy", "copy2"), report.natural_key(dk[1])),
+            key=lambda dk: (-dk[0], dk[1] not in ("copy", "copy2"), markdown.natural_key(dk[1])),
         )
         rows = []
         for dim, kernel in kernels:
@@ -105,8 +103,8 @@ def throughput_section(runs: list, labels: list) -> str:
                 if bench:
                     ranges[label] = bench.process_medians("points_per_second")
             rows.append(row + [clear_of_the_rest(ranges)])
-        out.append(f"### {layout}, {report.points_text(points)} points")
-        out.append(report.md_table(["kernel"] + labels + ["clear of the spread"], rows))
+        out.append(f"### {layout}, {markdown.points_text(points)} points")
+        out.append(markdown.md_table(["kernel"] + labels + ["clear of the spread"], rows))
     return "\n\n".join(out)
 
 
@@ -133,9 +131,9 @@ def accuracy_section(runs: list, catalogues: list, labels: list) -> str:
                 if b.kernel == kernel
             ]
             errors = [e for e in errors if math.isfinite(e)]
-            row.append(report.fmt_err(max(errors), bound) if errors else "")
+            row.append(markdown.fmt_err(max(errors), bound) if errors else "")
         rows.append(row)
-    return report.md_table(["kernel", "bound"] + labels, rows)
+    return markdown.md_table(["kernel", "bound"] + labels, rows)
 
 
 def driver_rows(runs: list, labels: list) -> list:
@@ -149,7 +147,7 @@ def driver_rows(runs: list, labels: list) -> list:
             [
                 label,
                 run.context_str("rotbench_device"),
-                report.driver_of(run) or "-",
+                grouping.driver_of(run) or "-",
                 run.context_str("rotbench_api_version") or "-",
                 str(processes),
             ]
@@ -169,7 +167,7 @@ def render(runs: list, catalogues: list, command) -> str:
         "where their ranges overlap. Errors are the largest "
         "measured over every layout, in the kernel's unit (docs/reference.md); for the fractals, "
         "the fraction of pixels whose escape count differs from float64.",
-        report.md_table(
+        markdown.md_table(
             ["driver", "device", "driver info", "Vulkan", "processes"], driver_rows(runs, labels)
         ),
         "## Throughput",
@@ -178,7 +176,7 @@ def render(runs: list, catalogues: list, command) -> str:
         accuracy_section(runs, catalogues, labels),
     ]
     if command:
-        parts.append("Made by:\n\n" + report.code_block(command))
+        parts.append("Made by:\n\n" + markdown.code_block(command))
     return "\n\n".join(part for part in parts if part) + "\n"
 
 
@@ -199,5 +197,7 @@ def main(argv) -> int:
     return 0
 
 
+run = rj.console_script(PROG, main)  # pyproject.toml's console script
+
 if __name__ == "__main__":
-    rj.run_main(PROG, main)
+    run()

@@ -1,4 +1,3 @@
-#!/usr/bin/python3
 """The CI gate's reference: the ledger of landed commits and their exact counts.
 
 results/baseline/landings.json lists, oldest first, each commit recorded as landed on main
@@ -8,12 +7,14 @@ instructions), the machine they were counted on, the gate's verdict against the 
 and, where a regression was let through, the acceptance and its reason.
 
 Usage:
-    landings.py reference [--ledger PATH] [--head REV]
-    landings.py record --commit SHA --counts C.json --jit J.json [--against SHA --verdict V.json]
-                       [--accept REASON] [--anchor REASON] [--ledger PATH]
-    landings.py creep --counts C.json --jit J.json [--threshold 0.02] [--ledger PATH] [--head REV]
-    landings.py check-reference --commit SHA --counts C.json --jit J.json [--ledger PATH]
-    landings.py plot --out PNG [--counts C.json --jit J.json] [--ledger PATH]
+    rotbench-landings reference [--ledger PATH] [--head REV]
+    rotbench-landings record --commit SHA --counts C.json --jit J.json
+                      [--against SHA --verdict V.json] [--accept REASON] [--anchor REASON]
+                      [--ledger PATH]
+    rotbench-landings creep --counts C.json --jit J.json [--threshold 0.02] [--ledger PATH]
+                      [--head REV]
+    rotbench-landings check-reference --commit SHA --counts C.json --jit J.json [--ledger PATH]
+    rotbench-landings plot --out PNG [--counts C.json --jit J.json] [--ledger PATH]
 
 reference        verifies the ledger as committed in HEAD's history and prints the commit the
                  gate holds the tree to: the newest landing. The rules (docs/ci-gate.md):
@@ -23,7 +24,7 @@ reference        verifies the ledger as committed in HEAD's history and prints t
                  gated against the one before it and passed, or carries an acceptance; and its
                  counts are no MORE than the landing before's, unless accepted.
 record           appends a landing to the working tree's ledger, refused when the gate's
-                 verdict (compare.py --json) or the creep check fails it, unless --accept.
+                 verdict (rotbench-compare --json) or the creep check fails it, unless --accept.
 creep            judges counts against the anchor, the newest landing that is the first
                  recorded, an accepted one or a release (--anchor): any count up by more than
                  --threshold (2%) since then fails, however small each landing's step was.
@@ -45,11 +46,10 @@ import subprocess
 import sys
 from typing import Optional
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-import compare  # noqa: E402
-import rotbench_json as rj  # noqa: E402
+from rotbench_tools import compare
+from rotbench_tools import rotbench_json as rj
 
-PROG = "landings.py"
+PROG = "rotbench-landings"
 LEDGER = "results/baseline/landings.json"
 RECORDING_ROOM = "results/baseline/"
 CREEP_THRESHOLD = 0.02
@@ -237,7 +237,7 @@ def cmd_record(args) -> int:
     path = args.ledger
     ledger = ledger_at("HEAD", path) or {
         "about": "The commits recorded as landed on main, oldest first, with their exact counts "
-        "(bench/landings.py, docs/ci-gate.md). Written by scripts/record-landing.sh only.",
+        "(rotbench-landings, docs/ci-gate.md). Written by scripts/record-landing.sh only.",
         "landings": [],
     }
     landings = ledger["landings"]
@@ -423,7 +423,7 @@ def parse_args(argv):
             help="`rotbench run --count-instructions` file",
         )
         sub.add_argument(
-            "--jit", required=required, metavar="J.json", help="bench/codegen.py --dump file"
+            "--jit", required=required, metavar="J.json", help="rotbench-codegen --dump file"
         )
 
     reference = command("reference", "verify the ledger and print the gate's reference")
@@ -432,7 +432,7 @@ def parse_args(argv):
     record.add_argument("--commit", required=True)
     side(record)
     record.add_argument("--against", help="the landing the gate held it to")
-    record.add_argument("--verdict", metavar="V.json", help="that gate's compare.py --json")
+    record.add_argument("--verdict", metavar="V.json", help="that gate's rotbench-compare --json")
     record.add_argument("--accept", metavar="REASON", help="record it despite a regression")
     record.add_argument("--anchor", metavar="REASON", help="make it the creep anchor (a release)")
     record.add_argument("--threshold", type=float, default=CREEP_THRESHOLD)
@@ -470,5 +470,7 @@ def main(argv) -> int:
     }[args.command](args)
 
 
+run = rj.console_script(PROG, main)  # pyproject.toml's console script
+
 if __name__ == "__main__":
-    rj.run_main(PROG, main)
+    run()

@@ -1,19 +1,18 @@
-#!/usr/bin/python3
 """What llvmpipe generates for rotbench's point kernels: x86 instruction counts per kernel.
 
 Usage:
-    codegen.py --rotbench build/release/rotbench --device "Mesa 25.0.7[,Mesa 26.2.6...]" \
+    rotbench-codegen --rotbench build/release/rotbench --device "Mesa 25.0.7[,Mesa 26.2.6...]" \
         --kernels copy,mat3,quat_fast --layouts padded,soa \
         [--addressing device-address,descriptors,subgroup-uniform] [--storage float32,float16] \
         --out results/levers/CODEGEN.md
-    codegen.py --dump STDERR.txt --run RUN.json --json JIT.json
+    rotbench-codegen --dump STDERR.txt --run RUN.json --json JIT.json
 
 The second form counts the JIT code of every case of one `rotbench run --json RUN.json`
 made with GALLIVM_DEBUG=asm and MESA_SHADER_CACHE_DISABLE=true, from its stderr: rotbench
 names each case's pipeline on a line of its own before llvmpipe compiles it, and each case's
 counts are those of the first compute function after that line, in the variant the run used.
 JIT.json holds the run's context and, per case, the counts by class: the static, exact cost
-measure of the CI gate (bench/compare.py --jit).
+measure of the CI gate (rotbench-compare --jit).
 
 For each build (each addressing over float32, and device addresses over float16 when --storage
 names it), kernel and layout it runs `rotbench run` on a few points with GALLIVM_DEBUG=asm (and
@@ -30,12 +29,10 @@ import json
 import os
 import re
 import subprocess
-import sys
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-import rotbench_json as rj  # noqa: E402
+from rotbench_tools import rotbench_json as rj
 
-PROG = "codegen.py"
+PROG = "rotbench-codegen"
 # The variant every kernel is compiled in, pinned so that every count is of the same step: one
 # point per lane, so that no loop over points per invocation is left for the count to miss
 # (gallivm unrolls some and not others) and the function's static count is per 8 points.
@@ -219,7 +216,7 @@ def render(rows: list, devices: list, command: str) -> str:
             f"# What llvmpipe generates: {', '.join(devices)}",
             "",
             "x86 instructions in each kernel's compute function per 8 points, counted from the "
-            "`GALLIVM_DEBUG=asm` disassembly by `bench/codegen.py`. The function (`cs_co_variant`) "
+            "`GALLIVM_DEBUG=asm` disassembly by `rotbench-codegen`. The function (`cs_co_variant`) "
             f"runs one 8-lane step of a {WORKGROUP_SIZE}-invocation workgroup at "
             f"{POINTS_PER_INVOCATION} point per lane (the kernels are compiled so for this count), "
             "so its static counts are per 8 points; the few instructions of its set-up and of "
@@ -319,5 +316,7 @@ def main(argv) -> int:
     return 0
 
 
+run = rj.console_script(PROG, main)  # pyproject.toml's console script
+
 if __name__ == "__main__":
-    rj.run_main(PROG, main)
+    run()

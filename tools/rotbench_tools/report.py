@@ -1,8 +1,7 @@
-#!/usr/bin/python3
 """Turn rotbench Google Benchmark JSON files into per-device Markdown reports with plots.
 
 Usage:
-    report.py RUN.json [RUN2.json ...] [--out results] [--command "the command line"]
+    rotbench-report RUN.json [RUN2.json ...] [--out results] [--command "the command line"]
 
 Runs are grouped by device and driver (context rotbench_device, rotbench_driver_info);
 each group gets results/<slug>/REPORT.md with PNG plots beside it. When one device name
@@ -15,163 +14,34 @@ run leaves existing reports intact. Bad input: one stderr line, exit status 2.
 """
 from __future__ import annotations
 
-import io
 import math
 import os
-import re
-import sys
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import Optional
 
-import numpy as np
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-import rotbench_json as rj  # noqa: E402
+from rotbench_tools import rotbench_json as rj
+from rotbench_tools.markdown import DASH, fmt, fmt_err, points_text, md_table, code_block, unique
+from rotbench_tools.plots import pyplot, png_bytes, legend_outside, plain_log_ticks, series_colour
+from rotbench_tools.grouping import (
+    COMPARISON_DIR,
+    FAMILY_ORDER,
+    CPU_REFERENCES,
+    LAYOUT_ORDER,
+    COPY_FAMILY_ORDER,
+    Group,
+    kernel_order,
+    short_name,
+    slugify,
+    group_runs,
+    comparison_sets,
+    pct_of_copy,
+)
 
-PROG = "report.py"
-DASH = "\u2014"
-COMPARISON_DIR = "comparison"
-FAMILY_ORDER = ("gpu", "cpu_simd", "cpu_glm", "cpu_copy", "cpu_gather")
-CPU_REFERENCES = ("cpu_simd", "cpu_glm")  # the families a device kernel is measured against
-LAYOUT_ORDER = ("padded", "packed", "soa")
-COPY_FAMILY_ORDER = ("gpu", "cpu_gather", "cpu_copy")  # the device, then the two CPU copies
+PROG = "rotbench-report"
 
 
 # --------------------------------------------------------------------------- grouping
-
-
-@dataclass
-class Group:
-    """The runs of one device + driver: they share one report folder."""
-
-    device: str
-    driver: str
-    runs: list = field(default_factory=list)
-    slug: str = ""
-
-    def entries(self) -> list:
-        """(benchmark, run) pairs; a run_name given by several files comes from the last."""
-        chosen = {}
-        for run in self.runs:
-            for name, bench in run.benchmarks.items():
-                chosen[name] = (bench, run)
-        return list(chosen.values())
-
-    def find(self, family, kernel, layout, points, dim, prefer: Optional[rj.Run] = None):
-        """A counterpart benchmark, preferring the same file (same process, same drift)."""
-        runs = ([prefer] if any(run is prefer for run in self.runs) else []) + self.runs[::-1]
-        for run in runs:
-            bench = run.find(family, kernel, layout, points, dim=dim)
-            if bench is not None:
-                return bench
-        return None
-
-    @property
-    def primary(self) -> str:
-        """The family the report is about: the device if it ran, else the best CPU one."""
-        families = {bench.family for bench, _ in self.entries()}
-        ranked = [f for f in FAMILY_ORDER if f in families] + sorted(families)
-        return ranked[0] if ranked else "gpu"
-
-    def layouts(self) -> list:
-        present = {bench.layout for bench, _ in self.entries()}
-        ordered = [layout for layout in LAYOUT_ORDER if layout in present]
-        return ordered + sorted(present - set(LAYOUT_ORDER))
-
-    def workload_points(self, layout: str) -> int:
-        """The largest point count of a layout, taken from the primary family if it has one."""
-        mine = [b.points for b, _ in self.entries() if b.layout == layout]
-        primary = [
-            b.points for b, _ in self.entries() if b.layout == layout and b.family == self.primary
-        ]
-        return max(primary or mine)
-
-    def ceiling(self, dim: int) -> str:
-        """The copy kernel of a dimension, as the group's runs name it."""
-        return self.runs[0].ceilings[dim]
-
-    def at(self, family: str, layout: str, points: Optional[int] = None) -> list:
-        """(benchmark, run) pairs of a family and layout (and points), in table order."""
-        pairs = [
-            (b, r)
-            for b, r in self.entries()
-            if b.family == family and b.layout == layout and (points is None or b.points == points)
-        ]
-        return sorted(pairs, key=lambda pair: kernel_order(pair[0]))
-
-
-def kernel_order(bench: rj.Benchmark):
-    """3D before 2D, each ceiling before its kernels, then by name."""
-    return (-bench.dim, not bench.is_ceiling, bench.kernel, bench.points, bench.run_name)
-
-
-def short_name(text: str) -> str:
-    """Drop parenthesised detail: 'llvmpipe (LLVM 15.0.6, 256 bits)' -> 'llvmpipe'."""
-    return re.sub(r"\s*\([^)]*\)", "", text).strip() or text.strip()
-
-
-def slugify(text: str) -> str:
-    """Lowercase [a-z0-9.-] only, no leading dots (no hidden folders, no '..')."""
-    slug = re.sub(r"[^a-z0-9.]+", "-", text.lower())
-    return re.sub(r"-{2,}", "-", slug).strip("-.") or "unknown"
-
-
-def driver_of(run: rj.Run) -> str:
-    return run.context_str("rotbench_driver_info") or run.context_str("rotbench_driver_name")
-
-
-def group_runs(runs: list) -> list:
-    """Group runs by (device, driver) in first-seen order and give each a unique slug."""
-    groups = {}
-    for run in runs:
-        device, driver = run.context_str("rotbench_device"), driver_of(run)
-        if not device:
-            raise rj.BadInput(run.path, "context has no rotbench_device (not a rotbench run?)")
-        if not driver:
-            raise rj.BadInput(
-                run.path, "context has no rotbench_driver_info or " "rotbench_driver_name"
-            )
-        groups.setdefault((device, driver), Group(device, driver)).runs.append(run)
-    assign_slugs(list(groups.values()))
-    return list(groups.values())
-
-
-def assign_slugs(groups: list) -> None:
-    """`<device>-<driver>` without parenthesised detail; fuller or numbered on collision."""
-    taken = {COMPARISON_DIR}
-    for group in groups:
-        candidates = [
-            slugify(f"{short_name(group.device)} {short_name(group.driver)}"),
-            slugify(f"{group.device} {group.driver}"),
-        ]
-        slug = next((c for c in candidates if c not in taken), None)
-        number = 2
-        while slug is None:
-            slug = f"{candidates[0]}-{number}" if f"{candidates[0]}-{number}" not in taken else None
-            number += 1
-        taken.add(slug)
-        group.slug = slug
-
-
-def comparison_sets(groups: list) -> list:
-    """(device short name, groups) for every device that ran under more than one driver."""
-    by_device = {}
-    for group in groups:
-        by_device.setdefault(short_name(group.device), []).append(group)
-    return [
-        (name, sorted(members, key=lambda g: natural_key(g.driver)))
-        for name, members in by_device.items()
-        if len(members) > 1
-    ]
-
-
-def natural_key(text: str):
-    """Sort 'Mesa 9.0' before 'Mesa 22.3.6' (numbers compared as numbers)."""
-    return [
-        (0, int(part), "") if part.isdigit() else (1, 0, part)
-        for part in re.split(r"(\d+)", text)
-        if part
-    ]
 
 
 # --------------------------------------------------------------------------- numbers
@@ -191,11 +61,6 @@ class Numbers:
     rms_err: float
     bound: float
     cv: float
-
-
-def pct_of_copy(bench: rj.Benchmark, run: rj.Run) -> float:
-    """Median of per-repetition bytes/s over the same-family copy ceiling, in percent."""
-    return float(np.median(rj.fraction_of_ceiling(bench, run.ceiling_of(bench)))) * 100.0
 
 
 def ratio_of_medians(bench: rj.Benchmark, other: Optional[rj.Benchmark], counter: str) -> float:
@@ -229,49 +94,6 @@ def numbers(group: Group, bench: rj.Benchmark, run: rj.Run) -> Numbers:
 
 
 # --------------------------------------------------------------------------- markdown
-
-
-def fmt(value: float, spec: str, suffix: str = "") -> str:
-    return DASH if value is None or not math.isfinite(value) else f"{value:{spec}}{suffix}"
-
-
-def fmt_err(value: float, bound: float) -> str:
-    """Errors above their declared bound are bold, so a broken kernel is hard to miss."""
-    text = fmt(value, ".3g")
-    over = math.isfinite(value) and math.isfinite(bound) and value > bound
-    return f"**{text}** (over bound)" if over else text
-
-
-def points_text(points: int) -> str:
-    exponent = points.bit_length() - 1
-    return f"{points:,} (2^{exponent})" if points > 1 and points == 1 << exponent else f"{points:,}"
-
-
-def md_table(header: list, rows: list) -> str:
-    def line(cells):
-        return "| " + " | ".join(str(c).replace("|", "\\|") for c in cells) + " |"
-
-    return "\n".join([line(header), line(["---"] * len(header))] + [line(r) for r in rows])
-
-
-def code_block(text: str) -> str:
-    fence = "`" * max(3, 1 + max((len(m) for m in re.findall(r"`+", text)), default=0))
-    return f"{fence}\n{text}\n{fence}"
-
-
-def round_of(run: rj.Run) -> str:
-    """The round of a run whose file name ends in -rN (the scripts that alternate settings)."""
-    found = re.search(r"-r(\d+)$", os.path.splitext(os.path.basename(run.path))[0])
-    return found.group(1) if found else "1"
-
-
-def write_markdown(prog: str, out: str, title: str, intro: str, command, body: list) -> None:
-    """A generated page: its title, what it holds, the command that made it, then `body`."""
-    lines = [f"# {title}", "", intro, ""]
-    if command:
-        lines += ["Reproduce with:", "", code_block(command), ""]
-    rj.write_atomic(out, ("\n".join(lines + body) + "\n").encode())
-    print(f"{prog}: wrote {out}")
 
 
 def result_table(group: Group, pairs: list, copy_header: str, with_family: bool) -> str:
@@ -560,14 +382,6 @@ def context_rows(group: Group) -> list:
     ]
 
 
-def unique(values) -> list:
-    seen = []
-    for value in values:
-        if value and value not in seen:
-            seen.append(value)
-    return seen
-
-
 def command_text(group: Group, command: Optional[str]) -> str:
     if command:
         return command
@@ -636,40 +450,6 @@ def failed_lines(group: Group) -> str:
 
 
 # --------------------------------------------------------------------------- plots
-
-
-def pyplot():
-    """Import matplotlib lazily with the file-only Agg backend (CI has no display)."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    return plt
-
-
-def png_bytes(fig) -> bytes:
-    buffer = io.BytesIO()
-    fig.savefig(buffer, format="png", dpi=110, bbox_inches="tight")
-    pyplot().close(fig)
-    return buffer.getvalue()
-
-
-def legend_outside(ax, title: Optional[str] = None) -> None:
-    """Legends right of the axes never hide a ceiling line, a bar or a bound marker."""
-    ax.legend(fontsize="small", title=title, loc="upper left", bbox_to_anchor=(1.01, 1.0))
-
-
-def plain_log_ticks(ax) -> None:
-    """Label log y ticks as 0.5 or 20, not 5x10^-1; minor ticks only at 2 and 5 per decade."""
-    from matplotlib.ticker import FuncFormatter
-
-    def minor(value, _pos):
-        mantissa = value / 10 ** math.floor(math.log10(value)) if value > 0 else 0
-        return f"{value:g}" if round(mantissa, 6) in (2.0, 5.0) else ""
-
-    ax.yaxis.set_major_formatter(FuncFormatter(lambda value, _pos: f"{value:g}"))
-    ax.yaxis.set_minor_formatter(FuncFormatter(minor))
 
 
 def series(pairs: list) -> tuple:
@@ -767,20 +547,6 @@ def grouped_bars(ax, labels: list, series_by_name: dict, log: bool) -> None:
         ax.set_yscale("log")
         plain_log_ticks(ax)
     ax.grid(True, axis="y", which="both", alpha=0.3)
-
-
-SERIES_COLOURS = {
-    "gpu": "tab:blue",
-    "cpu_simd": "tab:orange",
-    "cpu_glm": "tab:green",
-    "cpu_copy": "tab:grey",
-    "max err": "tab:purple",
-    "RMS err": "tab:cyan",
-}
-
-
-def series_colour(name: str, index: int) -> str:
-    return SERIES_COLOURS.get(name, f"C{index % 10}")
 
 
 def plot_device_vs_cpu(group: Group) -> Optional[bytes]:
@@ -1089,5 +855,7 @@ def main(argv) -> int:
     return 0
 
 
+run = rj.console_script(PROG, main)  # pyproject.toml's console script
+
 if __name__ == "__main__":
-    rj.run_main(PROG, main)
+    run()

@@ -1,7 +1,6 @@
-#!/usr/bin/python3
 """rotbench's own builds against the plain shaders, per driver and layout (scripts/plain-shader.sh).
 
-Usage: plain_report.py RUN.json [RUN.json ...] --out PLAIN.md [--command "..."]
+Usage: rotbench-plain-report RUN.json [RUN.json ...] --out PLAIN.md [--command "..."]
 
 Each run is one `rotbench run --plain` process: its gpu cases (the run's addressing, named in
 its context) and its gpu_plain cases (each kernel's plain shader, shaders/kernels/plain/) ran
@@ -12,17 +11,15 @@ line, exit status 2.
 """
 from __future__ import annotations
 
-import os
 import re
 import statistics
-import sys
 from collections import defaultdict
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-import report  # noqa: E402
-import rotbench_json as rj  # noqa: E402
+from rotbench_tools import grouping
+from rotbench_tools import markdown
+from rotbench_tools import rotbench_json as rj
 
-PROG = "plain_report.py"
+PROG = "rotbench-plain-report"
 PLAIN = "gpu_plain"
 
 
@@ -47,7 +44,7 @@ def ratios(runs: list) -> dict:
             if mine is None:
                 continue
             ratio = mine.median("points_per_second") / p.median("points_per_second")
-            out[(driver, p.kernel, p.layout)][addressing][report.round_of(run)] = (
+            out[(driver, p.kernel, p.layout)][addressing][grouping.round_of(run)] = (
                 ratio,
                 mine.median("points_per_second"),
                 p.median("points_per_second"),
@@ -57,7 +54,7 @@ def ratios(runs: list) -> dict:
 
 def cell(values: list) -> str:
     if not values:
-        return report.DASH
+        return markdown.DASH
     return f"{statistics.median(values):.2f} ({min(values):.2f}-{max(values):.2f})"
 
 
@@ -94,8 +91,8 @@ def render(runs: list, command: str | None) -> str:
                 "points per second: the median over the rounds, and their range in parentheses; "
                 "*best* takes, round by round, the faster of the builds. Above 1 rotbench is "
                 "faster.",
-                "Reproduce with:\n\n" + report.code_block(command) if command else "",
-                report.md_table(
+                "Reproduce with:\n\n" + markdown.code_block(command) if command else "",
+                markdown.md_table(
                     ["driver", "kernel", "layout", "plain Gpoint/s"]
                     + [f"{a} / plain" for a in addressings]
                     + ["best / plain"],
@@ -120,5 +117,7 @@ def main(argv) -> int:
     return 0
 
 
+run = rj.console_script(PROG, main)  # pyproject.toml's console script
+
 if __name__ == "__main__":
-    rj.run_main(PROG, main)
+    run()

@@ -1,8 +1,7 @@
-#!/usr/bin/python3
 """Generate docs/reference.md, the GPU math reference, from the kernel tables and results.
 
 Usage:
-    reference.py KERNELS.json [RUN.json ...] [--out docs/reference.md] [--command "..."]
+    rotbench-reference KERNELS.json [RUN.json ...] [--out docs/reference.md] [--command "..."]
                  [--worst-cases results/reference/worst-cases.json]
 
 KERNELS.json is `rotbench kernels --json`; each RUN.json is `rotbench run --json` output from one
@@ -18,13 +17,11 @@ import math
 import os
 import re
 import struct
-import sys
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-import report  # noqa: E402
-import rotbench_json as rj  # noqa: E402
+from rotbench_tools import markdown
+from rotbench_tools import rotbench_json as rj
 
-PROG = "reference.py"
+PROG = "rotbench-reference"
 REPO = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 LIB = os.path.join(REPO, "shaders", "lib")
 GROUP_TITLES = {
@@ -108,13 +105,13 @@ def measured(runs: list, kernel: str) -> list:
                     or run.path,
                     b.layout,
                     f"{b.points:,}",
-                    report.fmt(b.median("points_per_second") * 1e-9, ".3f"),
-                    report.fmt(b.median("bytes_per_second") * 1e-9, ".2f"),
-                    report.fmt(
+                    markdown.fmt(b.median("points_per_second") * 1e-9, ".3f"),
+                    markdown.fmt(b.median("bytes_per_second") * 1e-9, ".2f"),
+                    markdown.fmt(
                         b.worst("bounded_err") if b.layout == "record" else b.worst("max_err_eps"),
                         ".3g",
                     ),
-                    report.fmt(b.worst("rms_err_eps"), ".3g"),
+                    markdown.fmt(b.worst("rms_err_eps"), ".3g"),
                 ]
             )
     return rows
@@ -195,7 +192,7 @@ def worst_case_table(kernels: list, found: dict, driver: dict) -> list:
         "left out and rounds in a direction of its own, where each u of a bound may double, "
         "so the bound at most doubles; each run's `rotbench_rounding_mode` says which held.",
         "",
-        report.md_table(
+        markdown.md_table(
             [
                 "kernel",
                 "bound",
@@ -307,7 +304,7 @@ def kernel_entry(
     rows = measured(runs, k["name"])
     if rows:
         lines += [
-            report.md_table(
+            markdown.md_table(
                 ["device", "layout", "points", "Gpoint/s", "GB/s", f"{bound_of} err", "rms err"],
                 rows,
             ),
@@ -326,7 +323,7 @@ def render(kernels: list, runs: list, command: str | None, worst: dict | None = 
         "",
         "Every kernel rotbench runs, generated from its one declaration (the point kernels in "
         "`src/kernels/point_kernels.cpp`, the lecture catalogue in `src/catalogue/`, one file "
-        "per group) by `bench/reference.py`. Each GLSL function is written once in "
+        "per group) by `rotbench-reference`. Each GLSL function is written once in "
         "`shaders/lib/` in the common subset of GLSL and C++, so the same text is the shader "
         "and the float CPU reference; the float64 oracles are independent "
         "(`src/math/oracle.hpp`, and each group's file in `src/catalogue/`). eps = 2^-23. "
@@ -351,13 +348,13 @@ def render(kernels: list, runs: list, command: str | None, worst: dict | None = 
             "every CPU Vulkan device against the bound, and holds the worst conformant "
             "driver's, on its emulation, to the bound too. Found with:",
             "",
-            report.code_block(
+            markdown.code_block(
                 "build/release/" + worst["command"] + " --json results/reference/worst-cases.json"
             ),
             "",
         ]
     if command:
-        parts += ["Regenerate with:", "", report.code_block(command), ""]
+        parts += ["Regenerate with:", "", markdown.code_block(command), ""]
     if found:
         parts += worst_case_table(kernels, found, driver)
     for group, title in GROUP_TITLES.items():
@@ -383,5 +380,7 @@ def main(argv) -> int:
     return 0
 
 
+run = rj.console_script(PROG, main)  # pyproject.toml's console script
+
 if __name__ == "__main__":
-    rj.run_main(PROG, main)
+    run()

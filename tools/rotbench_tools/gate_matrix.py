@@ -1,10 +1,9 @@
-#!/usr/bin/python3
 """The CI gate's detection matrix: how often each injected regression was caught, and how.
 
-Usage: gate_matrix.py TRIALS_FOLDER --out DETECTION.md [--landings LANDING_TRIALS_FOLDER]
+Usage: rotbench-gate-matrix TRIALS_FOLDER --out DETECTION.md [--landings LANDING_TRIALS_FOLDER]
 
 TRIALS_FOLDER is what scripts/measure-gate.sh writes: configs.json (each new side's name, the
-kernel its injection affects, `*` for every kernel, and its flags), one `compare.py --json`
+kernel its injection affects, `*` for every kernel, and its flags), one `rotbench-compare --json`
 file per round and new side, r<round>-<name>.json, and rounds.json, the commit each round
 measured. A trial catches an injection when the gate
 fails with a regression on a case the injection affects; a regression on any other case is a
@@ -16,17 +15,15 @@ from __future__ import annotations
 import glob
 import os
 import re
-import sys
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-import rotbench_json as rj  # noqa: E402
+from rotbench_tools import rotbench_json as rj
 
-PROG = "gate_matrix.py"
+PROG = "rotbench-gate-matrix"
 VERDICTS = ("counts", "throughput", "fraction", "accuracy")
 COUNTS = ("instr", "cycles", "jit")
 
 
-SUITE_ROW = "all cases (geometric mean)"  # compare.py's row over every case
+SUITE_ROW = "all cases (geometric mean)"  # rotbench-compare's row over every case
 
 
 def affects(config: dict, row_name: str) -> bool:
@@ -43,7 +40,7 @@ def load(folder: str):
         match = re.match(r"^r(\d+)-(.+)\.json$", os.path.basename(path))
         doc = rj.read_json(path)
         if not match or not isinstance(doc, dict) or not isinstance(doc.get("rows"), list):
-            raise rj.BadInput(path, "not a compare.py --json file of a round")
+            raise rj.BadInput(path, "not a rotbench-compare --json file of a round")
         doc["round"] = f"r{match.group(1)}"
         trials.setdefault(match.group(2), []).append(doc)
         if "throughput" not in judged(doc):
@@ -192,7 +189,7 @@ def render(configs: dict, trials: dict) -> str:
         "",
         "Each trial is one round of the gate's measurements (`scripts/gate-lib.sh`) of this tree "
         "against itself: a count of each side and four timed processes of each, alternating, "
-        "judged by `bench/compare.py` at the gate's thresholds. A trial of counts "
+        "judged by `rotbench-compare` at the gate's thresholds. A trial of counts "
         "(`measure-gate.sh --timed`) has no timed processes of its new side and is judged on the "
         "counts and accuracy alone; the gate fails whenever either does, so its `gate failed` "
         "is what the gate would say or fewer. A trial catches an injection "
@@ -295,7 +292,7 @@ def render_landings(folder: str) -> str:
         "meets) committed, and the baseline remade from it and committed on top. creep: three "
         "landings of +0.8% each on `quat_fast` (`--slow-extra-work 0.008`, `0.016`, `0.024`), "
         "each gated against the one before and recorded in a scratch ledger by "
-        "`bench/landings.py`.",
+        "`rotbench-landings`.",
         "",
         "Reproduce with:",
         "",
@@ -338,5 +335,7 @@ def main(argv) -> int:
     return 0
 
 
+run = rj.console_script(PROG, main)  # pyproject.toml's console script
+
 if __name__ == "__main__":
-    rj.run_main(PROG, main)
+    run()

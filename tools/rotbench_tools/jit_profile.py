@@ -1,8 +1,7 @@
-#!/usr/bin/python3
 """Where a running llvmpipe kernel spends its time, from its JIT code and perf samples.
 
 Usage:
-    jit_profile.py --build NAME DISASSEMBLY SAMPLES RUN.json [--build ...] --out MESA22-JIT.md
+    rotbench-jit-profile --build NAME DISASSEMBLY SAMPLES RUN.json [--build ...] --out MESA22-JIT.md
                    [--command "..."] [--subject "a running soa copy"] [--points-per-lane 1]
 
 DISASSEMBLY is `objdump -D -b binary -m i386:x86-64 --adjust-vma=...` of the executable pages
@@ -20,14 +19,12 @@ from __future__ import annotations
 import collections
 import os
 import re
-import sys
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-import codegen  # noqa: E402
-import report  # noqa: E402
-import rotbench_json as rj  # noqa: E402
+from rotbench_tools import codegen
+from rotbench_tools import markdown
+from rotbench_tools import rotbench_json as rj
 
-PROG = "jit_profile.py"
+PROG = "rotbench-jit-profile"
 INSTRUCTION = re.compile(r"^\s*([0-9a-f]+):\s+(?:[0-9a-f]{2} )+\s*(\S+)\s*(.*)$")
 SHORT_LOOP_BYTES = 256
 LANES = 8  # llvmpipe's 256-bit vectors of 32-bit lanes
@@ -182,21 +179,21 @@ def render(builds: list, command: str, subject: str, points_per_lane: int) -> st
         "Mesa 22.3.6's release build prints no disassembly (`GALLIVM_DEBUG` needs a debug "
         f"build), so `scripts/mesa22-jit.sh` samples {subject} "
         "with `perf record -e cpu-clock`, dumps the JIT code pages with gdb and "
-        "disassembles them with objdump; `bench/jit_profile.py` takes the function that "
+        "disassembles them with objdump; `rotbench-jit-profile` takes the function that "
         "holds most samples (the kernel: one 8-lane step of "
         f"{points_per_lane} point{'s' if points_per_lane > 1 else ''} per lane), counts "
         "its instructions and where the samples fall; the rate is of a separate timed run of "
         "the same build (all cores), so the time of 8 points splits as the kernel's samples "
         "do. A short loop is a backward jump of "
         f"under {SHORT_LOOP_BYTES} bytes: gallivm's loops over the 8 lanes, one per load "
-        "or store. The instruction classes are `bench/codegen.py`'s; a stack access reads or "
+        "or store. The instruction classes are `rotbench-codegen`'s; a stack access reads or "
         "writes the frame: a spill, a reload, or an array kept in memory. See "
         "docs/performance.md.",
         "",
     ]
     if command:
-        lines += ["Reproduce with:", "", report.code_block(command), ""]
-    lines += [report.md_table(header, rows), ""]
+        lines += ["Reproduce with:", "", markdown.code_block(command), ""]
+    lines += [markdown.md_table(header, rows), ""]
     for name, p in builds:
         lines += [f"Instructions the most samples follow, {name}:", ""]
         lines += [f"- {n} samples: `{text}`" for n, text in p["top"]]
@@ -244,5 +241,7 @@ def main(argv) -> int:
     return 0
 
 
+run = rj.console_script(PROG, main)  # pyproject.toml's console script
+
 if __name__ == "__main__":
-    rj.run_main(PROG, main)
+    run()
