@@ -57,11 +57,14 @@ for driver in "${present[@]}"; do
   merged+=("$out/$s.json")
   catalogues+=("$out/$s-catalogue.json")
 done
+# The bounds the kernel tables of this code declare (a run's own, if another, is named beside).
+"$rotbench" kernels --json > "$work/kernels.json"
 rotbench_tool drivers-report "${merged[@]}" --catalogue "${catalogues[@]}" \
-  --out "$out" --command "bash scripts/driver-reports.sh"
+  --kernels "$work/kernels.json" --out "$out" --command "bash scripts/driver-reports.sh"
 [[ $catalogue_only == 1 ]] && exit 0
 # One report per implementation, with plots, and the lavapipes' comparison (rotbench-report).
-rotbench_tool report "${merged[@]}" --out "$out" --command "bash scripts/driver-reports.sh"
+rotbench_tool report "${merged[@]}" --out "$out" --kernels "$work/kernels.json" \
+  --command "bash scripts/driver-reports.sh"
 # What each lavapipe compiles: x86 instructions per 8 points of every point kernel
 # (GALLIVM_DEBUG=asm: not in Mesa 22.3.6's build, results/levers/MESA22-JIT.md; SwiftShader is
 # no llvmpipe).

@@ -20,6 +20,8 @@ for driver in "Mesa 22.3.6" "Mesa 25.0.7"; do
     --json "$json" "$@" "${resume[@]}"
   runs+=("$json")
 done
-rotbench_tool report "${runs[@]}" --out results \
+# The bounds the kernel tables of this code declare (a run's own, if another, is named beside).
+build/release/rotbench kernels --json > build/kernels.json
+rotbench_tool report "${runs[@]}" --out results --kernels build/kernels.json \
   --command "bash scripts/reference-reports.sh $*"
 rotbench_tool readme "${runs[@]}" --readme README.md

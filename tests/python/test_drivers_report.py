@@ -62,6 +62,26 @@ class DriversReport(unittest.TestCase):
         row = next(line for line in text.splitlines() if re.match(r"\| mat3 \| 4 \|", line))
         self.assertIn("**9** (over bound)", row)
 
+    def test_bounds_come_from_the_kernel_tables_and_a_different_recorded_one_is_named(self):
+        # The run recorded 4 for mat3; the tables of the code declare 8 (a bound derived again).
+        specs = fx.modify(SPECS, "mat3", max_err=6.0, bound=4.0)
+        doc, _ = fx.build(specs, reps=3, context={"rotbench_driver_info": "Mesa 25.0.7"})
+        path = fx.write(self.path("run.json"), doc)
+        bounds = {s.kernel: s.bound for s in specs}
+        table = [{"name": k, "error_bound": 8.0 if k == "mat3" else b} for k, b in bounds.items()]
+        kernels = fx.write(self.path("kernels.json"), table)
+        result = fx.run_tool("drivers-report", path, "--kernels", kernels, "--out", self.tmp.name)
+        self.assertEqual(result.returncode, 0, result.stderr)
+        text = self.report()
+        accuracy = text.split("## Accuracy", 1)[1].splitlines()
+        row = next(line for line in accuracy if line.startswith("| mat3 |"))
+        # Held to the declared 8, so 6 is within it; the run's own 4 is named beside it.
+        self.assertEqual(row.split("|")[2].strip(), "8 (run: 4)")
+        self.assertNotIn("over bound", row)
+        quat = next(line for line in accuracy if line.startswith("| quat_fast |"))
+        self.assertNotIn("(run:", quat)
+        self.assertIn("Made at commit", text.splitlines()[2])
+
     def test_catalogue_runs_must_match_the_drivers_one_to_one(self):
         a, _ = self.run_of("a.json", "Mesa 22.3.6", 1.0, 1)
         b, _ = self.run_of("b.json", "Mesa 25.0.7", 1.0, 2)

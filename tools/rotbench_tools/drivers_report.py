@@ -21,7 +21,7 @@ import re
 import numpy as np
 
 from rotbench_tools import grouping
-from rotbench_tools import markdown
+from rotbench_tools import kernel_table, markdown
 from rotbench_tools import rotbench_json as rj
 
 PROG = "rotbench-drivers-report"
@@ -33,6 +33,7 @@ def parse_args(argv):
     parser.add_argument("--catalogue", nargs="+", default=[], metavar="CAT.json")
     parser.add_argument("--out", required=True)
     parser.add_argument("--command", default=None)
+    parser.add_argument("--kernels", metavar="KERNELS.json", help=kernel_table.HELP)
     return parser.parse_args(argv)
 
 
@@ -115,14 +116,15 @@ def gpu_benchmarks(run: rj.Run, catalogue) -> list:
     return [b for b in benches if b.family == "gpu"]
 
 
-def accuracy_section(runs: list, catalogues: list, labels: list) -> str:
+def accuracy_section(runs: list, catalogues: list, labels: list, table: dict) -> str:
     names = {}
     for run, catalogue in zip(runs, catalogues):
         for bench in gpu_benchmarks(run, catalogue):
-            names.setdefault(bench.kernel, bench.median("error_bound_eps"))
+            names.setdefault(bench.kernel, bench)
     rows = []
-    for kernel, bound in names.items():
-        row = [kernel, f"{bound:.3g}"]
+    for kernel, first in names.items():
+        bound = kernel_table.bound(table, first)
+        row = [kernel, kernel_table.bound_text(table, first)]
         for run, catalogue in zip(runs, catalogues):
             # A record kernel's bounded statistic (its mean for the fractals' pixel fraction).
             errors = [
@@ -155,10 +157,11 @@ def driver_rows(runs: list, labels: list) -> list:
     return rows
 
 
-def render(runs: list, catalogues: list, command) -> str:
+def render(runs: list, catalogues: list, command, table: dict) -> str:
     labels = [driver_label(run) for run in runs]
     parts = [
         "# rotbench: the Vulkan implementations side by side",
+        markdown.made_by(command, [r for r in runs + catalogues if r is not None]),
         rj.partial_notes(runs + catalogues),
         "Each driver ran the same suite in interleaved rounds, one process per driver per "
         "round. Throughput is the median of the process medians in Gpoint/s, [their range], "
@@ -173,10 +176,8 @@ def render(runs: list, catalogues: list, command) -> str:
         "## Throughput",
         throughput_section(runs, labels),
         "## Accuracy",
-        accuracy_section(runs, catalogues, labels),
+        accuracy_section(runs, catalogues, labels, table),
     ]
-    if command:
-        parts.append("Made by:\n\n" + markdown.code_block(command))
     return "\n\n".join(part for part in parts if part) + "\n"
 
 
@@ -190,7 +191,7 @@ def main(argv) -> int:
     catalogues = (
         rj.load_runs(args.catalogue, journal_ok=True) if args.catalogue else [None] * len(runs)
     )
-    text = render(runs, catalogues, args.command)
+    text = render(runs, catalogues, args.command, kernel_table.load(args.kernels))
     os.makedirs(args.out, exist_ok=True)
     rj.write_atomic(os.path.join(args.out, "DRIVERS.md"), text.encode())
     print(f"{PROG}: wrote {os.path.join(args.out, 'DRIVERS.md')}")

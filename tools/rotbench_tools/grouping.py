@@ -35,6 +35,7 @@ class Group:
     driver: str
     runs: list = field(default_factory=list)
     slug: str = ""
+    table: dict = field(default_factory=dict)  # the kernel tables (kernel_table.load): bounds
 
     def entries(self) -> list:
         """(benchmark, run) pairs; a run_name given by several files comes from the last."""

@@ -62,3 +62,10 @@ def unique(values) -> list:
         if value and value not in seen:
             seen.append(value)
     return seen
+
+
+def made_by(command, runs: list) -> str:
+    """A report's first lines: the command that made it and the commits its runs name."""
+    commits = unique(run.context_str("rotbench_git_commit") for run in runs) or ["unknown"]
+    text = f"Made at commit {', '.join(commits)}"
+    return text + (" by:\n\n" + code_block(command) if command else ".")

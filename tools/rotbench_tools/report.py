@@ -20,6 +20,7 @@ from dataclasses import dataclass
 from typing import Optional
 
 
+from rotbench_tools import kernel_table
 from rotbench_tools import rotbench_json as rj
 from rotbench_tools.markdown import DASH, fmt, fmt_err, points_text, md_table, code_block, unique
 from rotbench_tools.plots import pyplot, png_bytes, legend_outside, plain_log_ticks, series_colour
@@ -88,7 +89,7 @@ def numbers(group: Group, bench: rj.Benchmark, run: rj.Run) -> Numbers:
         x_simd=ratio_of_medians(bench, counterpart("cpu_simd", bench.kernel), "points_per_second"),
         max_err=bench.worst("max_err_eps"),
         rms_err=bench.worst("rms_err_eps"),
-        bound=bench.worst("error_bound_eps"),
+        bound=kernel_table.bound(group.table, bench, run.context_str("rotbench_storage")),
         cv=bench.cv_percent("points_per_second"),
     )
 
@@ -125,7 +126,7 @@ def result_table(group: Group, pairs: list, copy_header: str, with_family: bool)
                 fmt(n.x_glm, ".2f", "\u00d7"),
                 fmt(n.x_simd, ".2f", "\u00d7"),
                 fmt_err(n.max_err, n.bound),
-                fmt(n.bound, ".3g"),
+                kernel_table.bound_text(group.table, bench, run.context_str("rotbench_storage")),
                 fmt(n.cv, ".1f"),
             ]
         )
@@ -612,7 +613,7 @@ def plot_accuracy(group: Group) -> Optional[bytes]:
             },
             log=True,
         )
-        draw_bounds(ax, [b.worst("error_bound_eps") for b in kernels])
+        draw_bounds(ax, [kernel_table.bound(group.table, b) for b in kernels])
         ax.set_title(f"{group.primary}, {layout}, {points:,} points")
         ax.set_ylabel("error (eps\u00b7|v|, eps = 2^-23, log)")
         ax.set_xlabel("kernel (bars missing where the error is 0)")
@@ -836,6 +837,7 @@ def parse_args(argv):
         default=None,
         help="command line to quote in the report (default: context " "rotbench_command)",
     )
+    parser.add_argument("--kernels", metavar="KERNELS.json", help=kernel_table.HELP)
     return parser.parse_args(argv)
 
 
@@ -845,6 +847,9 @@ def main(argv) -> int:
     for run in runs:
         run.require_ceilings(run.benchmarks.values())
     groups = group_runs(runs)
+    table = kernel_table.load(args.kernels)
+    for group in groups:
+        group.table = table
     files = plan(groups, args.out, args.command)
     for path, data in files:
         rj.write_atomic(path, data)
