@@ -1,6 +1,8 @@
 # Script mode (cmake -P), run on every build by the rotbench_git_commit target: writes OUT, a
 # header defining ROTBENCH_GIT_COMMIT as the commit the build's sources are (short hash, with
-# "-dirty" when tracked files under SOURCE_DIR differ from it), or COMMIT when given (a build
+# "-dirty" when tracked files under SOURCE_DIR differ from it, other than what runs write and
+# what documents them: results/, docs/, README.md and CHANGELOG.md, as scripts/committed-tree.sh
+# has it, so that remaking one report does not make the next one's commit dirty), or COMMIT when given (a build
 # from `git archive`, which has no history: scripts/ci-gate.sh), or "unknown". The file is
 # rewritten only when the text changes, so an unchanged commit recompiles nothing.
 if(COMMIT)
@@ -12,7 +14,8 @@ else()
   if(failed OR commit STREQUAL "")
     set(commit "unknown")
   else()
-    execute_process(COMMAND git status --porcelain --untracked-files=no
+    execute_process(COMMAND git status --porcelain --untracked-files=no -- .
+                            :!results :!docs :!README.md :!CHANGELOG.md
                     WORKING_DIRECTORY "${SOURCE_DIR}" OUTPUT_VARIABLE changes ERROR_QUIET)
     if(NOT changes STREQUAL "")
       string(APPEND commit "-dirty")

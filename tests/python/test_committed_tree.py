@@ -63,6 +63,19 @@ class CommittedTree(unittest.TestCase):
             handle.write("scratch\n")
         self.assertEqual(self.measure().returncode, 0)
 
+    def test_a_changed_output_or_document_is_not_a_change_of_the_code(self):
+        # What the report scripts rewrite as they go: the next script still measures.
+        for name in ("results/REPORT.md", "docs/reference.md", "README.md"):
+            os.makedirs(os.path.dirname(self.path(name)) or self.root, exist_ok=True)
+            with open(self.path(name), "w") as handle:
+                handle.write("made\n")
+        self.git("add", "-A")
+        self.git("commit", "-q", "-m", "outputs")
+        for name in ("results/REPORT.md", "docs/reference.md", "README.md"):
+            with open(self.path(name), "a") as handle:
+                handle.write("remade\n")
+        self.assertEqual(self.measure().returncode, 0, self.measure().stderr)
+
     def test_a_changed_file_is_refused_in_one_line(self):
         with open(self.path("kernel.glsl"), "a") as handle:
             handle.write("changed\n")

@@ -70,6 +70,15 @@ class Package(unittest.TestCase):
             self.assertEqual(script, "rotbench-" + module.split(".")[-1].replace("_", "-"))
             self.assertTrue(os.access(os.path.join(self.bin, script), os.X_OK), script)
 
+    def test_every_command_of_the_package_is_a_console_script(self):
+        folder = os.path.join(fx.TOOLS, "rotbench_tools")
+        commands = set()
+        for name in os.listdir(folder):
+            with open(os.path.join(folder, name), encoding="utf-8") as f:
+                if name.endswith(".py") and "\nrun = rj.console_script(" in f.read():
+                    commands.add(f"rotbench_tools.{name[:-3]}:run")
+        self.assertEqual(commands, set(self.project["scripts"].values()))
+
     def test_installed_compare_judges_as_the_checkout_does(self):
         specs = fx.suite(kernels=("mat3",), families=("gpu",), layouts=("soa",))
         base = fx.write(os.path.join(self.tmp.name, "base.json"), fx.build(specs, seed=1)[0])

@@ -1,0 +1,174 @@
+"""rotbench-index: a report is current while the files it measured are as at the clean commit
+its runs name and its Mesa package is the one setup.sh pins; stale otherwise, saying why; the
+plan orders reports after what they read. In a scratch git repository, through the CLI."""
+from __future__ import annotations
+
+import os
+import subprocess
+import tempfile
+import unittest
+
+import fixtures as fx
+
+GIT_ENV = {
+    "GIT_AUTHOR_NAME": "t",
+    "GIT_AUTHOR_EMAIL": "t@example.com",
+    "GIT_COMMITTER_NAME": "t",
+    "GIT_COMMITTER_EMAIL": "t@example.com",
+}
+
+REPORTS = """
+[measured]
+device = ["shaders", "src/kernels"]
+
+[[report]]
+name = "reference"
+pages = ["results/ref/REPORT.md"]
+question = "Which is fastest?"
+command = "bash scripts/reference-reports.sh"
+runs = ["results/ref/*.json"]
+measured = "device"
+minutes = 16
+
+[[report]]
+name = "lecture"
+pages = ["results/lecture/LECTURE.md"]
+question = "Does the lecture hold?"
+command = "bash scripts/lecture-reports.sh"
+runs = ["results/lecture/*.json"]
+measured = "device"
+after = ["reference"]
+minutes = 18
+
+[[report]]
+name = "old"
+archived = true
+pages = ["results/old/OLD.md"]
+question = "What did we try?"
+command = "bash scripts/old.sh"
+runs = ["results/old/*.json"]
+measured = "device"
+conclusion = "It did not pay."
+
+[[input]]
+path = "results/baseline/"
+what = "the gate's ledger"
+"""
+
+
+class Index(unittest.TestCase):
+    def setUp(self):
+        self.tmp = tempfile.TemporaryDirectory()
+        self.addCleanup(self.tmp.cleanup)
+        self.root = self.tmp.name
+        self.git("init", "-q")
+        for path, text in {
+            "shaders/a.comp": "void main() {}\n",
+            "src/kernels/table.cpp": "// table\n",
+            "docs/notes.md": "notes\n",
+            "scripts/setup.sh": 'fetch x "sid" "mesa-vulkan-drivers=26.2.6-1" 1\n',
+            "results/reports.toml": REPORTS,
+        }.items():
+            self.write(path, text)
+        self.commit("code")
+
+    def git(self, *args):
+        return subprocess.run(
+            ["git", *args],
+            cwd=self.root,
+            check=True,
+            capture_output=True,
+            text=True,
+            env=dict(os.environ, **GIT_ENV),
+        ).stdout.strip()
+
+    def write(self, path, text):
+        full = os.path.join(self.root, path)
+        os.makedirs(os.path.dirname(full), exist_ok=True)
+        with open(full, "w", encoding="utf-8") as f:
+            f.write(text)
+
+    def commit(self, message):
+        self.git("add", "-A")
+        self.git("commit", "-q", "-m", message)
+        return self.git("rev-parse", "--short=12", "HEAD")
+
+    def run_of(self, folder, commit, driver="Mesa 26.2.6-1 (LLVM 22.1.8)"):
+        specs = fx.suite(kernels=("mat3",), families=("gpu",), layouts=("soa",))
+        context = {"rotbench_git_commit": commit, "rotbench_driver_info": driver}
+        doc, _ = fx.build(specs, reps=3, context=context)
+        os.makedirs(os.path.join(self.root, "results", folder), exist_ok=True)
+        fx.write(os.path.join(self.root, "results", folder, "run.json"), doc)
+
+    def index(self, *args):
+        result = subprocess.run(
+            [*fx.tool_command("index"), *args],
+            cwd=self.root,
+            capture_output=True,
+            text=True,
+            env=dict(fx.tool_env(), **GIT_ENV),
+            timeout=60,
+        )
+        return result
+
+    def states(self):
+        result = self.index()
+        self.assertEqual(result.returncode, 0, result.stderr)
+        with open(os.path.join(self.root, "results", "README.md"), encoding="utf-8") as f:
+            rows = [line for line in f if line.startswith("| ") and ": [" in line]
+        return {row.split(":")[0][2:]: row.rstrip(" |\n").rsplit(" | ", 1)[1] for row in rows}
+
+    def test_current_then_stale_when_a_measured_file_changes(self):
+        code = self.git("rev-parse", "--short=12", "HEAD")
+        self.run_of("ref", code)
+        self.run_of("lecture", code)
+        self.commit("measure")
+        self.assertEqual(self.states(), {"reference": "current", "lecture": "current"})
+        self.write("docs/notes.md", "more notes\n")  # not measured: still current
+        self.commit("docs")
+        self.assertEqual(self.states()["reference"], "current")
+        self.write("shaders/a.comp", "void main() { }\n")
+        self.commit("shader")
+        self.assertEqual(self.states()["reference"], "stale: changed since: shaders")
+
+    def test_a_dirty_commit_and_another_mesa_package_are_stale(self):
+        code = self.git("rev-parse", "--short=12", "HEAD")
+        self.run_of("ref", code + "-dirty")
+        self.run_of("lecture", code, driver="Mesa 26.2.6-2 (LLVM 22.1.8)")
+        self.commit("measure")
+        states = self.states()
+        self.assertIn("uncommitted changes", states["reference"])
+        self.assertIn("ran on Mesa 26.2.6-2; scripts/setup.sh installs 26.2.6-1", states["lecture"])
+
+    def test_archived_reports_keep_their_conclusion_apart(self):
+        self.states()
+        with open(os.path.join(self.root, "results", "README.md"), encoding="utf-8") as f:
+            text = f.read()
+        self.assertIn("### old", text.split("## Archived experiments", 1)[1])
+        self.assertIn("It did not pay.", text)
+        self.assertIn("`results/baseline/`: the gate's ledger", text)
+
+    def test_check_fails_on_an_index_that_is_not_what_the_tree_gives(self):
+        code = self.git("rev-parse", "--short=12", "HEAD")
+        self.run_of("ref", code)
+        self.run_of("lecture", code)
+        self.states()
+        self.commit("measure and index")
+        self.assertEqual(self.index("--check").returncode, 0)
+        self.write("src/kernels/table.cpp", "// table, changed\n")
+        result = self.index("--check")
+        self.assertEqual(result.returncode, 1, result.stdout)
+        self.assertIn("stale reports: reference, lecture", result.stdout)
+
+    def test_plan_puts_each_report_after_what_it_reads(self):
+        result = self.index("--plan", "lecture", "reference")
+        self.assertEqual(result.returncode, 0, result.stderr)
+        names = [line.split("\t")[0] for line in result.stdout.splitlines()]
+        self.assertEqual(names, ["reference", "lecture"])
+        everything = self.index("--plan").stdout.splitlines()
+        self.assertEqual([line.split("\t")[0] for line in everything], ["reference", "lecture"])
+        fx.assert_bad_input(self, self.index("--plan", "nosuch"), "results/reports.toml")
+
+
+if __name__ == "__main__":
+    unittest.main()
