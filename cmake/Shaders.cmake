@@ -1,7 +1,7 @@
 # Build-time SPIR-V, read from the kernel tables: each kernel is compiled by glslangValidator,
 # checked by spirv-val and embedded as a uint32_t array in a generated header, so the binaries
-# read no file at run time. glslang's depfile makes an edit to a shader or to anything it
-# includes rebuild what uses it.
+# read no file at run time (cmake/rotbenchShader.cmake: the command line, which an installed
+# rotbench_add_shader shares).
 #
 # The tables (src/kernels/point_kernels.cpp, src/catalogue/*.cpp) declare every kernel once, with
 # designated initializers; this file reads three of their fields, in table order:
@@ -19,8 +19,9 @@
 # rotbench_spirv_registry() then writes rotbench/spirv/registry.h: every SPIR-V by name, which
 # src/kernels/spirv.cpp serves to the tables.
 
-find_program(GLSLANG_VALIDATOR glslangValidator REQUIRED)
-find_program(SPIRV_VAL spirv-val REQUIRED)
+# A user's build validates where spirv-val is installed; this one always does.
+find_program(ROTBENCH_SPIRV_VAL spirv-val REQUIRED)
+include(${CMAKE_CURRENT_LIST_DIR}/rotbenchShader.cmake)
 
 set(ROTBENCH_SPIRV_DIR ${CMAKE_BINARY_DIR}/generated/rotbench/spirv)
 set(ROTBENCH_SPIRV_HEADERS "")
@@ -32,33 +33,15 @@ function(rotbench_shader NAME SOURCE DEFINES)
   if(NOT EXISTS ${src})
     message(FATAL_ERROR "kernel ${NAME}: no shader shaders/kernels/${SOURCE}")
   endif()
-  set(spv ${ROTBENCH_SPIRV_DIR}/${NAME}.spv)
-  set(hdr ${ROTBENCH_SPIRV_DIR}/${NAME}.h)
-  set(defines "")
-  foreach(d IN LISTS DEFINES)
-    if(d)
-      list(APPEND defines -D${d})
-    endif()
-  endforeach()
   # The vector-descriptors build reads packed points as vec3 arrays of a 12-byte stride, which
   # scalar block layout allows (the device enables scalarBlockLayout: src/vk/context.cpp).
-  set(val_flags --target-env vulkan1.2)
+  set(val_flags "")
   if("ROTBENCH_VECTOR_DESCRIPTORS" IN_LIST DEFINES)
     list(APPEND val_flags --scalar-block-layout)
   endif()
-  set(glslang ${GLSLANG_VALIDATOR} --quiet --target-env vulkan1.2 -I${CMAKE_SOURCE_DIR}/shaders/lib ${defines})
-  add_custom_command(
-    OUTPUT ${hdr}
-    BYPRODUCTS ${spv}
-    COMMAND ${glslang} -o ${spv} ${src}
-    COMMAND ${SPIRV_VAL} ${val_flags} ${spv}
-    # The depfile comes from the command that writes the output, so that it names ${hdr}:
-    # naming the .spv left every header dirty and every build rebuilt all.
-    COMMAND ${glslang} --vn spirv_${NAME} --depfile ${hdr}.d -o ${hdr} ${src}
-    DEPENDS ${src}
-    DEPFILE ${hdr}.d
-    COMMENT "GLSL -> SPIR-V ${NAME}"
-    VERBATIM)
+  rotbench_compile_spirv(SOURCE ${src} NAME ${NAME} DIRECTORY ${ROTBENCH_SPIRV_DIR} HEADER
+                         INCLUDE_DIRECTORIES ${CMAKE_SOURCE_DIR}/shaders/lib DEFINES ${DEFINES}
+                         VALIDATOR_FLAGS ${val_flags} OUTPUT_VARIABLE hdr)
   set(ROTBENCH_SPIRV_HEADERS ${ROTBENCH_SPIRV_HEADERS} ${hdr} PARENT_SCOPE)
   set(ROTBENCH_SPIRV_NAMES ${ROTBENCH_SPIRV_NAMES} ${NAME} PARENT_SCOPE)
 endfunction()
