@@ -52,6 +52,8 @@ add_custom_target(rotbench_git_commit
 
 add_subdirectory(src)
 add_subdirectory(bench)
+# cmake --install, the CMake package rotbench::glsl, cpack -G DEB.
+include(cmake/Install.cmake)
 if(ROTBENCH_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

@@ -66,7 +66,7 @@ std::vector<std::string> driver_command(const vk::Driver& d, const std::vector<s
 
 std::vector<std::string> driver_environment(const vk::Driver& d) {
   return {"ROTBENCH_DRIVER=" + d.name, "VK_DRIVER_FILES=" + d.icd.string(),
-          "ROTBENCH_SELF=" + self_path()};
+          "ROTBENCH_SELF=" + self_path(), "ROTBENCH_DRIVERS=" + vk::drivers_file().string()};
 }
 
 struct Captured {

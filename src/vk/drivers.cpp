@@ -9,12 +9,21 @@
 
 namespace rotbench::vk {
 
-namespace {
-
 std::filesystem::path drivers_file() {
-  const char* env = std::getenv("ROTBENCH_DRIVERS");
-  return env != nullptr ? env : ROTBENCH_DRIVERS;
+  if (const char* env = std::getenv("ROTBENCH_DRIVERS")) return env;
+  // An installed program has its data folder beside its bin/ (cmake/Install.cmake); one in the
+  // build tree, or copied from it, has none there and reads the checkout's list. A driver's own
+  // process is started under the driver's loader, which /proc/self/exe then names: its parent
+  // passes the list it read (bench/driver_process.cpp).
+  std::error_code ec;
+  const std::filesystem::path self = std::filesystem::read_symlink("/proc/self/exe", ec);
+  const std::filesystem::path data =
+      (self.parent_path() / ROTBENCH_INSTALLED_DATA).lexically_normal();
+  if (!ec && std::filesystem::is_directory(data, ec)) return data / "drivers.json";
+  return ROTBENCH_DRIVERS;
 }
+
+namespace {
 
 std::vector<Driver> read_drivers() {
   const std::filesystem::path path = drivers_file();

@@ -21,8 +21,12 @@ struct Driver {
   bool own_process() const { return !loader.empty(); }
 };
 
-// What .deps/drivers.json lists (ROTBENCH_DRIVERS names another file): nothing when there is
-// none. A file that cannot be read is an Error.
+// The driver list this process reads: the file ROTBENCH_DRIVERS names (empty: none); else, for
+// an installed rotbench, <prefix>/share/rotbench/drivers.json; else the checkout's
+// .deps/drivers.json (the ROTBENCH_DRIVERS cache variable of the build).
+std::filesystem::path drivers_file();
+
+// What drivers_file() lists: nothing when there is none. A file that cannot be read is an Error.
 const std::vector<Driver>& installed_drivers();
 
 // Inside a process started for one driver (ROTBENCH_DRIVER names it), that driver.
