@@ -42,12 +42,14 @@ rotbench_kernel_table(KIND record FILES ${ROTBENCH_CATALOGUE_GROUPS})
 rotbench_spirv_registry()
 add_custom_target(rotbench_shaders DEPENDS ${ROTBENCH_SPIRV_HEADERS})
 
-# The commit in every JSON context is the one built, not the one configured (cmake/GitCommit.cmake).
+# The commit in every JSON context is the one built, not the one configured (cmake/GitCommit.cmake);
+# beside it the version, the project()'s above: `rotbench --version` prints both.
 set(ROTBENCH_GIT_COMMIT "" CACHE STRING "commit to report when the sources have no git history")
 set(ROTBENCH_GIT_COMMIT_HEADER ${CMAKE_BINARY_DIR}/generated/rotbench_git_commit.hpp)
 add_custom_target(rotbench_git_commit
   COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_SOURCE_DIR} -DOUT=${ROTBENCH_GIT_COMMIT_HEADER}
-          -DCOMMIT=${ROTBENCH_GIT_COMMIT} -P ${CMAKE_SOURCE_DIR}/cmake/GitCommit.cmake
+          -DCOMMIT=${ROTBENCH_GIT_COMMIT} -DVERSION=${PROJECT_VERSION}
+          -P ${CMAKE_SOURCE_DIR}/cmake/GitCommit.cmake
   BYPRODUCTS ${ROTBENCH_GIT_COMMIT_HEADER})
 
 add_subdirectory(src)

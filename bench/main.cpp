@@ -29,6 +29,7 @@
 #include "progress.hpp"
 #include "report/output.hpp"
 #include "results_table.hpp"
+#include "rotbench_git_commit.hpp"
 #include "run_reporter.hpp"
 #include "suite.hpp"
 
@@ -595,6 +596,8 @@ std::vector<std::string> names_of(const Values& values) {
 int main_impl(int argc, char** argv) {
   CLI::App app{"rotbench: rotations on Vulkan compute, measured against native CPU references"};
   app.require_subcommand(1);
+  app.set_version_flag("--version",
+                       "rotbench " ROTBENCH_VERSION " (commit " ROTBENCH_GIT_COMMIT ")");
   CLI::App* devices_cmd = app.add_subcommand(
       "devices", "list the Vulkan devices of every driver rotbench can run (.deps/drivers.json)");
   bool devices_as_json = false;

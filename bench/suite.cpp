@@ -766,6 +766,7 @@ void Suite::register_benchmarks(const std::set<std::string>& finished) {
   benchmark::AddCustomContext("rotbench_cpu_caches", cache_sizes());
   benchmark::AddCustomContext("rotbench_compiler", "g++ " __VERSION__);
   benchmark::AddCustomContext("rotbench_build_type", ROTBENCH_BUILD_TYPE);
+  benchmark::AddCustomContext("rotbench_version", ROTBENCH_VERSION);
   benchmark::AddCustomContext("rotbench_git_commit", ROTBENCH_GIT_COMMIT);
   benchmark::AddCustomContext("rotbench_timing", d.timestamps ? "timestamp queries" : "host clock");
   const RunOptions& run = options_.run;

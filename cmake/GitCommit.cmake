@@ -3,8 +3,9 @@
 # "-dirty" when tracked files under SOURCE_DIR differ from it, other than what runs write and
 # what documents them: results/, docs/, README.md and CHANGELOG.md, as scripts/committed-tree.sh
 # has it, so that remaking one report does not make the next one's commit dirty), or COMMIT when given (a build
-# from `git archive`, which has no history: scripts/ci-gate.sh), or "unknown". The file is
-# rewritten only when the text changes, so an unchanged commit recompiles nothing.
+# from `git archive`, which has no history: scripts/ci-gate.sh), or "unknown"; and
+# ROTBENCH_VERSION as VERSION, the project's. The file is rewritten only when the text changes,
+# so an unchanged commit recompiles nothing.
 if(COMMIT)
   set(commit "${COMMIT}")
 else()
@@ -22,7 +23,7 @@ else()
     endif()
   endif()
 endif()
-set(text "#pragma once\n#define ROTBENCH_GIT_COMMIT \"${commit}\"\n")
+set(text "#pragma once\n#define ROTBENCH_GIT_COMMIT \"${commit}\"\n#define ROTBENCH_VERSION \"${VERSION}\"\n")
 if(EXISTS "${OUT}")
   file(READ "${OUT}" old)
 endif()
