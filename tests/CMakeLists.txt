@@ -88,3 +88,12 @@ set_tests_properties(cli_lecture PROPERTIES COST 60 TIMEOUT 600
 add_test(NAME cli_count
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_count.py $<TARGET_FILE:rotbench>)
 set_tests_properties(cli_count PROPERTIES COST 30 TIMEOUT 600 ENVIRONMENT "XDG_RUNTIME_DIR=/tmp")
+
+# rotbench as a dependency: this build installed into a temporary prefix, and tests/consumer/, a
+# project outside this build, configured against that prefix, built and run on lavapipe with the
+# validation layer on, its results held to the bounds the installed docs state.
+add_test(NAME install_consumer
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/consumer/test_consumer.py
+                 ${CMAKE_BINARY_DIR} ${PROJECT_VERSION} ${CMAKE_GENERATOR} ${ROTBENCH_DRIVERS})
+set_tests_properties(install_consumer PROPERTIES COST 40 TIMEOUT 600
+                                                 ENVIRONMENT "XDG_RUNTIME_DIR=/tmp")
