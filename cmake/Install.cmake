@@ -53,3 +53,29 @@ install(FILES ${PROJECT_BINARY_DIR}/rotbenchConfig.cmake
               ${PROJECT_BINARY_DIR}/rotbenchConfigVersion.cmake
               ${PROJECT_SOURCE_DIR}/cmake/rotbenchShader.cmake
         DESTINATION ${ROTBENCH_INSTALL_CMAKEDIR})
+
+# The Debian package (scripts/package.sh): the same files under /usr. Depends: what the
+# binaries link (dpkg-shlibdeps: libbenchmark, the C and C++ runtimes); the Vulkan loader, which
+# Vulkan-Hpp's raii::Context opens with dlopen, so no link names it; the system's lavapipe they
+# run on by default; and glslangValidator, which rotbench_add_shader runs.
+# Recommends: the validation layer (--validation), spirv-val (rotbench_add_shader validates with
+# it when present), valgrind (--count-instructions).
+set(CPACK_GENERATOR DEB)
+set(CPACK_PACKAGE_NAME rotbench)
+set(CPACK_PACKAGE_VENDOR rotbench)
+set(CPACK_PACKAGE_CONTACT "rotbench maintainers <maintainers@rotbench.invalid>")
+set(CPACK_PACKAGE_DESCRIPTION_SUMMARY
+    "Vulkan compute benchmark of rotations and a GLSL library of bounded rotation and trig")
+set(CPACK_PACKAGE_DESCRIPTION
+    "rotbench rotates points on Vulkan compute (lavapipe by default) beside native CPU
+references, each checked against a float64 oracle. The package also installs its GLSL
+library (portable sin, cos, atan2 and every rotation formula, each with a derived error bound)
+with a CMake package: find_package(rotbench) gives rotbench::glsl and rotbench_add_shader().")
+set(CPACK_PACKAGING_INSTALL_PREFIX /usr)
+set(CPACK_STRIP_FILES ON)
+set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
+set(CPACK_DEBIAN_PACKAGE_SECTION science)
+set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
+set(CPACK_DEBIAN_PACKAGE_DEPENDS "libvulkan1, mesa-vulkan-drivers, glslang-tools")
+set(CPACK_DEBIAN_PACKAGE_RECOMMENDS "vulkan-validationlayers, spirv-tools, valgrind")
+include(CPack)

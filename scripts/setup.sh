@@ -3,7 +3,9 @@
 # present), and four more CPU Vulkan implementations unpacked into .deps/ beside the system's
 # Mesa 22.3.6 (Mesa 25.0.7, 26.1.6 and 26.2.6's lavapipe, and SwiftShader), listed in
 # .deps/drivers.json.
-# --lint also installs clang-format, clang-tidy, black and flake8 (scripts/lint.sh).
+# --lint also installs clang-format, clang-tidy, black and flake8 (scripts/lint.sh); --package
+# dpkg-dev and file, which cpack's DEB generator runs, and leaves the other drivers out: the
+# package runs on the system's (scripts/package.sh).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -13,10 +15,12 @@ packages=(cmake ninja-build g++ pkg-config git
   libcli11-dev nlohmann-json3-dev libstb-dev python3-matplotlib python3-numpy python3-scipy
   python3-pytest python3-venv python3-pip python3-setuptools
   valgrind)
+drivers=1
 case "${1:-}" in
   "") ;;
   --lint) packages+=(clang-format clang-tidy black flake8) ;;
-  *) echo "setup: unknown argument '$1' (the one option is --lint)" >&2; exit 2 ;;
+  --package) packages+=(dpkg-dev file); drivers=0 ;;
+  *) echo "setup: unknown argument '$1' (the options are --lint and --package)" >&2; exit 2 ;;
 esac
 
 missing=()
@@ -38,6 +42,8 @@ if [ ${#missing[@]} -gt 0 ]; then
   as_root apt-get update -qq
   as_root env DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
 fi
+
+[ "$drivers" = 1 ] || exit 0
 
 # The URI this system's apt sources fetch Debian's bookworm suite from: the other suites come
 # from the same mirror, whichever it is.
