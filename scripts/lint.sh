@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # The repository's style and static checks: clang-format (.clang-format) must leave every tracked
-# C++ file unchanged, black (pyproject.toml) every Python file, flake8 (.flake8) must report
-# nothing, and clang-tidy (.clang-tidy, on the release build's compile_commands.json) must report
-# nothing. Exits 1 on any finding. --quick leaves out clang-tidy, which takes about 5 minutes on
+# C++ file unchanged, black (pyproject.toml) every Python file, flake8 (.flake8) and actionlint
+# (the GitHub workflows: scripts/actionlint.cjs) must report nothing, and clang-tidy (.clang-tidy,
+# on the release build's compile_commands.json) must report nothing. Exits 1 on any finding. --quick leaves out clang-tidy, which takes about 5 minutes on
 # two cores: the rest takes seconds, and CI runs it (.ci/run).
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -28,6 +28,11 @@ if ! flake8 "${python[@]}"; then
   echo "lint: flake8 findings above" >&2
   status=1
 fi
+mapfile -t workflows < <(git ls-files '.github/workflows/*.yml')
+if [ ${#workflows[@]} -gt 0 ] && ! node scripts/actionlint.cjs "${workflows[@]}"; then
+  echo "lint: actionlint findings above" >&2
+  status=1
+fi
 if [ "$quick" = 0 ]; then
   cmake --preset release >/dev/null
   cmake --build --preset release  # the generated SPIR-V headers the sources include
@@ -40,5 +45,5 @@ if [ "$quick" = 0 ]; then
     status=1
   fi
 fi
-[ "$status" = 0 ] && echo "lint: clean (${#files[@]} C++ files, ${#python[@]} Python files$([ "$quick" = 1 ] && echo ", clang-tidy left out"))"
+[ "$status" = 0 ] && echo "lint: clean (${#files[@]} C++ files, ${#python[@]} Python files, ${#workflows[@]} workflows$([ "$quick" = 1 ] && echo ", clang-tidy left out"))"
 exit "$status"

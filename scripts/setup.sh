@@ -3,9 +3,9 @@
 # present), and four more CPU Vulkan implementations unpacked into .deps/ beside the system's
 # Mesa 22.3.6 (Mesa 25.0.7, 26.1.6 and 26.2.6's lavapipe, and SwiftShader), listed in
 # .deps/drivers.json.
-# --lint also installs clang-format, clang-tidy, black and flake8 (scripts/lint.sh); --package
-# dpkg-dev and file, which cpack's DEB generator runs, and leaves the other drivers out: the
-# package runs on the system's (scripts/package.sh).
+# --lint also installs clang-format, clang-tidy, black and flake8, and actionlint from npm into
+# .deps/npm (scripts/lint.sh); --package dpkg-dev and file, which cpack's DEB generator runs, and
+# leaves the other drivers out: the package runs on the system's (scripts/package.sh).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -15,10 +15,16 @@ packages=(cmake ninja-build g++ pkg-config git
   libcli11-dev nlohmann-json3-dev libstb-dev python3-matplotlib python3-numpy python3-scipy
   python3-pytest python3-venv python3-pip python3-setuptools
   valgrind)
+lint=0
 drivers=1
 case "${1:-}" in
   "") ;;
-  --lint) packages+=(clang-format clang-tidy black flake8) ;;
+  --lint)
+    lint=1
+    packages+=(clang-format clang-tidy black flake8)
+    # A node of the system's own (here NodeSource's, which brings npm) is kept.
+    command -v npm >/dev/null || packages+=(nodejs npm)
+    ;;
   --package) packages+=(dpkg-dev file); drivers=0 ;;
   *) echo "setup: unknown argument '$1' (the options are --lint and --package)" >&2; exit 2 ;;
 esac
@@ -43,6 +49,14 @@ if [ ${#missing[@]} -gt 0 ]; then
   as_root env DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
 fi
 
+# actionlint, compiled to WebAssembly (scripts/actionlint.cjs runs it): the version is pinned so
+# that a check passes or fails the same on every machine.
+actionlint_version=2.0.6
+if [ "$lint" = 1 ] && ! grep -qs "\"version\": \"$actionlint_version\"" \
+    .deps/npm/node_modules/actionlint/package.json; then
+  mkdir -p .deps/npm
+  npm install --prefix .deps/npm --no-audit --no-fund --silent "actionlint@$actionlint_version"
+fi
 [ "$drivers" = 1 ] || exit 0
 
 # The URI this system's apt sources fetch Debian's bookworm suite from: the other suites come
