@@ -61,6 +61,25 @@ class InstalledPrefix(unittest.TestCase):
         out = run(self.installed("bin/rotbench"), "--version")
         self.assertRegex(out, rf"^rotbench {VERSION.replace('.', '[.]')} \(commit [0-9a-z-]+\)$")
 
+    def test_version_file_takes_only_the_same_minor_version(self):
+        def configure(wanted):
+            project = os.path.join(self.tmp.name, f"wants-{wanted}")
+            os.makedirs(project, exist_ok=True)
+            with open(os.path.join(project, "CMakeLists.txt"), "w") as f:
+                f.write(
+                    "cmake_minimum_required(VERSION 3.25)\nproject(wants NONE)\n"
+                    f"find_package(rotbench {wanted} REQUIRED)\n"
+                )
+            command = ["cmake", "-S", project, "-B", os.path.join(project, "build")]
+            command.append(f"-DCMAKE_PREFIX_PATH={self.prefix}")
+            return subprocess.run(command, capture_output=True, text=True)
+
+        major, minor, _ = VERSION.split(".")
+        self.assertEqual(configure(f"{major}.{minor}").returncode, 0)
+        later = configure(f"{major}.{int(minor) + 1}")
+        self.assertNotEqual(later.returncode, 0)
+        self.assertIn(f"version: {VERSION}", later.stderr)
+
     def devices(self, drivers):
         """The installed rotbench's `devices --json`, ROTBENCH_DRIVERS set to `drivers` (None:
         unset)."""
@@ -81,8 +100,11 @@ class InstalledPrefix(unittest.TestCase):
         alone = self.device_count(None)
         self.assertGreater(alone, 0)
         self.assertEqual(alone, self.device_count(""))
-        if os.path.isfile(DRIVERS) and json.load(open(DRIVERS)):
-            self.assertGreater(self.device_count(DRIVERS), alone)
+        if os.path.isfile(DRIVERS):
+            with open(DRIVERS) as f:
+                listed = json.load(f)
+            if listed:
+                self.assertGreater(self.device_count(DRIVERS), alone)
         # The list it reads: the one ROTBENCH_DRIVERS names, else the prefix's. A list it
         # cannot parse shows which it read.
         broken = os.path.join(self.tmp.name, "broken.json")
