@@ -4,8 +4,9 @@
 # order rotated each round, so that the shared machine's drift falls on every driver alike),
 # then the lecture catalogue once per driver for its accuracy; merged per driver by
 # rotbench-merge-runs, tabled by rotbench-drivers-report (DRIVERS.md) and reported per driver by
-# rotbench-report (<driver>/REPORT.md, comparison/REPORT.md). A driver this machine lacks is named
-# and left out.
+# rotbench-report (<driver>/REPORT.md, comparison/REPORT.md); the README's headline from the
+# same runs (rotbench-readme). The drivers are every one rotbench lists on this machine
+# (rotbench-devices; scripts/setup.sh installs five).
 #   DRIVER_ROUNDS  processes per driver (default 4)
 #   DRIVER_POINTS  the point kernels' point count (default 1Mi)
 #   DRIVER_CATALOGUE_ONLY=1  runs the catalogue again and rewrites DRIVERS.md, keeping the
@@ -22,14 +23,9 @@ points=${DRIVER_POINTS:-1Mi}
 out=results/drivers
 work=build/drivers
 rm -rf "$work" && mkdir -p "$work" "$out"
-present=()
-for driver in "Mesa 22.3.6" "Mesa 25.0.7" "Mesa 26.1.6" "Mesa 26.2.6" "SwiftShader"; do
-  if "$rotbench" devices 2>/dev/null | grep -q "$driver"; then
-    present+=("$driver")
-  else
-    echo "driver-reports: no device of '$driver' here (scripts/setup.sh); left out" >&2
-  fi
-done
+# Every CPU driver of this machine, as rotbench lists them (scripts/setup.sh installs five).
+mapfile -t present < <(rotbench_tool devices "$rotbench")
+echo "driver-reports: ${present[*]}" >&2
 point_kernels=$("$rotbench" kernels --names points)
 catalogue="copy,$("$rotbench" kernels --names records)"
 slug() { echo "${1// /-}"; }
@@ -65,6 +61,8 @@ rotbench_tool drivers-report "${merged[@]}" --catalogue "${catalogues[@]}" \
 # One report per implementation, with plots, and the lavapipes' comparison (rotbench-report).
 rotbench_tool report "${merged[@]}" --out "$out" --kernels "$work/kernels.json" \
   --command "bash scripts/driver-reports.sh"
+# The README's headline: every point kernel on every driver, at one commit.
+rotbench_tool readme "${merged[@]}" --readme README.md --command "bash scripts/driver-reports.sh"
 # What each lavapipe compiles: x86 instructions per 8 points of every point kernel
 # (GALLIVM_DEBUG=asm: not in Mesa 22.3.6's build, results/levers/MESA22-JIT.md; SwiftShader is
 # no llvmpipe).

@@ -97,3 +97,9 @@ add_test(NAME install_consumer
                  ${CMAKE_BINARY_DIR} ${PROJECT_VERSION} ${CMAKE_GENERATOR} ${ROTBENCH_DRIVERS})
 set_tests_properties(install_consumer PROPERTIES COST 40 TIMEOUT 600
                                                  ENVIRONMENT "XDG_RUNTIME_DIR=/tmp")
+
+# Every command of the README's "Using it" block does what its comment says (at 1Ki points).
+add_test(NAME cli_readme_commands
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_readme_commands.py
+                 $<TARGET_FILE:rotbench> ${CMAKE_SOURCE_DIR}/README.md)
+set_tests_properties(cli_readme_commands PROPERTIES COST 60 TIMEOUT 900 ENVIRONMENT "XDG_RUNTIME_DIR=/tmp")

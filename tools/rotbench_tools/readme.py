@@ -1,11 +1,12 @@
-"""The README's headline table, from the reference runs: one source for its numbers.
+"""The README's headline table, from the drivers' runs: one source for its numbers.
 
 Usage: rotbench-readme RUN.json [RUN.json ...] --readme README.md [--check]
 
-For each device and driver of the runs and each point kernel on the device: its fastest layout at
-the largest point count the runs share, its Gpoint/s there with its percent of that layout's copy
-kernel in the same run, and its largest error against the float64 oracle with its bound. Written
-between the README's `<!-- headline: ... -->` markers, with the command that made the runs. With
+For each point kernel, on each device and driver of the runs: its fastest layout at the largest
+point count the runs share, its Gpoint/s there with its percent of that layout's copy kernel in
+the same run; then its bound and its largest error against the float64 oracle on any of them.
+Written between the README's `<!-- headline: ... -->` markers, with the commands that made the
+runs and their commit. With
 --check the README is left alone and the exit status is 1 when its block differs from what the
 runs give (tests/python/test_readme.py). Bad input: one stderr line, exit status 2.
 """
@@ -14,7 +15,7 @@ from __future__ import annotations
 import os
 import sys
 
-from rotbench_tools import grouping
+from rotbench_tools import devices, grouping
 from rotbench_tools import markdown
 from rotbench_tools import rotbench_json as rj
 
@@ -33,15 +34,14 @@ def kernels_of(groups: list) -> list:
     return [b.kernel for b in sorted(seen.values(), key=grouping.kernel_order)]
 
 
-def headline(groups: list, paths: list) -> str:
+def headline(groups: list, paths: list, command: str = "") -> str:
     points = min(max(b.points for b, _ in g.entries() if b.family == "gpu") for g in groups)
     header = ["kernel", "bound"]
-    for group in groups:
-        name = grouping.short_name(group.driver)
-        header += [f"{name}: Gpoint/s (layout, % of copy)", f"{name}: max err"]
+    header += [devices.of_run(g.runs[0]) for g in groups]
+    header += ["max err"]
     rows = []
     for kernel in kernels_of(groups):
-        row = [f"`{kernel}`", None]
+        row, errors, bound = [f"`{kernel}`"], [], None
         for group in groups:
             pairs = [
                 (b, r)
@@ -49,24 +49,36 @@ def headline(groups: list, paths: list) -> str:
                 if b.family == "gpu" and b.kernel == kernel and b.points == points
             ]
             if not pairs:
-                row += [markdown.DASH, markdown.DASH]
+                row.append(markdown.DASH)
                 continue
             bench, run = max(pairs, key=lambda pair: pair[0].median("points_per_second"))
-            row[1] = row[1] or markdown.fmt(bench.worst("error_bound_eps"), ".3g")
+            bound = bound if bound is not None else bench.worst("error_bound_eps")
+            errors += [b.worst("max_err_eps") for b, _ in pairs]
             pct = grouping.pct_of_copy(bench, run)
-            row += [
+            row.append(
                 f"{bench.median('points_per_second') * 1e-9:.3f} ({bench.layout}, "
-                f"{markdown.fmt(pct, '.0f', '%')})",
-                markdown.fmt(bench.worst("max_err_eps"), ".3g"),
-            ]
-        rows.append(row)
-    commands = markdown.unique(
-        run.context_str("rotbench_command") for g in groups for run in g.runs
+                f"{markdown.fmt(pct, '.0f', '%')})"
+            )
+        worst = max(errors) if errors else float("nan")
+        rows.append([row[0], markdown.fmt(bound, ".3g")] + row[1:] + [markdown.fmt(worst, ".3g")])
+    commands = (
+        [command]
+        if command
+        else markdown.unique(run.context_str("rotbench_command") for g in groups for run in g.runs)
     )
-    sources = ", ".join(f"`{path}`" for path in paths)
+    commits = markdown.unique(
+        run.context_str("rotbench_git_commit") for g in groups for run in g.runs
+    )
+    folders = {os.path.dirname(path) for path in paths}
+    if len(folders) == 1:
+        names = ", ".join(os.path.basename(path) for path in paths)
+        sources = f"`{folders.pop()}/` {names}"
+    else:
+        sources = ", ".join(f"`{path}`" for path in paths)
     return "\n".join(
         [
-            f"At {points:,} points; from {sources}, made by:",
+            f"Gpoint/s (fastest layout, % of its copy) at {points:,} points, commit "
+            f"{', '.join(commits)}; from {sources}, made by:",
             "",
             markdown.code_block("\n".join(commands)),
             "",
@@ -87,6 +99,7 @@ def main(argv) -> int:
     parser = rj.OneLineArgumentParser(prog=PROG, description=__doc__.splitlines()[0])
     parser.add_argument("runs", nargs="+", metavar="RUN.json")
     parser.add_argument("--readme", required=True)
+    parser.add_argument("--command", default="", help="what made the runs (default: their own)")
     parser.add_argument(
         "--check",
         action="store_true",
@@ -103,7 +116,7 @@ def main(argv) -> int:
             text = handle.read()
     except OSError as err:
         raise rj.BadInput(args.readme, f"cannot read: {err.strerror or err}") from None
-    updated = splice(text, headline(groups, paths), args.readme)
+    updated = splice(text, headline(groups, paths, args.command), args.readme)
     if args.check:
         if updated != text:
             print(
