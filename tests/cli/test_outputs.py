@@ -241,13 +241,22 @@ def wait_for_journal(path, lines, process):
 def two_runs(binary, tmp, user, who):
     """The race, on purpose; then a kill -9 and a --resume that needs no help."""
     path = os.path.join(tmp, "race.json")
-    first = start(binary, SLOW + ["--json", path], user)
+    # The first run's stderr is kept: if the second is not refused, whether the first was still
+    # running, and how it ended, tell a lock that failed from a first run that ended early.
+    first_log = tempfile.TemporaryFile()
+    first = start(binary, SLOW + ["--json", path], user, stderr=first_log)
     wait_for_journal(path, 0, first)
+    running = first.poll() is None
     second = rotbench(binary, ["run", "--kernels", "mat3", "--points", "64", "--json", path], user)
     lines = said(second.stderr)
     ok = second.returncode == 2 and len(lines) == 1 and f"pid {first.pid}" in lines[0]
-    check(f"{who}: a second run on the same --json: refused, naming the first", "" if ok else lines)
     first.wait(300)
+    first_log.seek(0)
+    first_said = said(first_log.read())[-5:]
+    first_log.close()
+    why = {"second said": lines, "first running when the second started": running}
+    why.update({"first exit": first.returncode, "first said": first_said})
+    check(f"{who}: a second run on the same --json: refused, naming the first", "" if ok else why)
     names = benchmarks(open(path).read())
     only = first.returncode == 0 and isinstance(names, list) and not any("mat3" in n for n in names)
     check(f"{who}: the file holds the first run's cases only", "" if only else names)
