@@ -12,14 +12,15 @@ import numpy as np
 
 import fixtures as fx
 
-from rotbench_tools import grouping, markdown  # pure helpers; the reports are run as CLIs
+from rotbench_tools import grouping, markdown
+from rotbench_tools import rotbench_json as rj  # pure helpers; the reports are run as CLIs
 
 FAMILIES = ("gpu", "cpu_simd", "cpu_glm", "cpu_copy")
 KERNELS = ("mat3", "quat_fast", "complex")
 LAYOUTS = ("padded", "soa")
 POINTS = (1 << 16, 1 << 20)
 LARGEST = max(POINTS)
-SLUG = "llvmpipe-mesa-25.0.7"
+SLUG = "Mesa-25.0.7"  # the folder of a run on it: the device as rotbench-devices spells it
 OLD_DRIVER = {
     "rotbench_device": "llvmpipe (LLVM 14.0.6, 256 bits)",
     "rotbench_driver_info": "Mesa 22.3.6 (LLVM 14.0.6)",
@@ -232,7 +233,7 @@ class Behaviour(ReportCase):
         result = self.report(new, old)
         self.assertEqual(result.returncode, 0, result.stderr)
         comparison = self.read("comparison", "REPORT.md")
-        for slug in (SLUG, "llvmpipe-mesa-22.3.6"):
+        for slug in (SLUG, "Mesa-22.3.6"):
             self.assertIn("](../comparison/REPORT.md)", self.read(slug, "REPORT.md"))
             self.assertIn(f"](../{slug}/REPORT.md)", comparison)
         rows = md_tables(comparison, f"### soa, {markdown.points_text(LARGEST)} points")[0]
@@ -370,11 +371,22 @@ class Slugs(unittest.TestCase):
     def test_slug_drops_parenthesised_detail_and_odd_characters(self):
         group = grouping.Group("llvmpipe (LLVM 15.0.6, 256 bits)", "Mesa 25.0.7 (LLVM 15.0.6)")
         nvidia = grouping.Group("NVIDIA GeForce RTX 4090", "550.54.14")
-        grouping.assign_slugs([group, nvidia])
-        self.assertEqual(group.slug, SLUG)
+        grouping.assign_slugs([group, nvidia])  # groups with no run to spell the device from
+        self.assertEqual(group.slug, "llvmpipe-mesa-25.0.7")
         self.assertEqual(nvidia.slug, "nvidia-geforce-rtx-4090-550.54.14")
         for slug in (group.slug, nvidia.slug):
             self.assertRegex(slug, r"^[a-z0-9][a-z0-9.-]*$")
+
+    def test_a_run_is_filed_under_its_device_as_rotbench_devices_spells_it(self):
+        specs = fx.suite(kernels=("mat3",), families=("gpu",), layouts=("soa",))
+        with tempfile.TemporaryDirectory() as tmp:
+            paths = []
+            for bits in (256, 512):  # one Mesa, two devices (LP_NATIVE_VECTOR_WIDTH)
+                context = {"rotbench_device": f"llvmpipe (LLVM 15.0.6, {bits} bits)"}
+                doc, _ = fx.build(specs, context=context)
+                paths.append(fx.write(os.path.join(tmp, f"{bits}.json"), doc))
+            groups = grouping.group_runs(rj.load_runs(paths))
+        self.assertEqual([g.slug for g in groups], ["Mesa-25.0.7", "llvmpipe-mesa-25.0.7"])
 
     def test_colliding_slugs_stay_distinct(self):
         groups = [

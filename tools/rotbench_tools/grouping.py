@@ -10,6 +10,7 @@ from typing import Optional
 import numpy as np
 
 from rotbench_tools import rotbench_json as rj
+from rotbench_tools import devices
 from rotbench_tools.markdown import natural_key
 
 COMPARISON_DIR = "comparison"
@@ -125,10 +126,13 @@ def group_runs(runs: list) -> list:
 
 
 def assign_slugs(groups: list) -> None:
-    """`<device>-<driver>` without parenthesised detail; fuller or numbered on collision."""
+    """The device as rotbench-devices spells it ("Mesa-26.2.6", the spelling of every path of
+    results/); `<device>-<driver>` without parenthesised detail where two groups share it or a
+    group has no run to read it from; fuller or numbered on collision."""
     taken = {COMPARISON_DIR}
     for group in groups:
-        candidates = [
+        spelled = [devices.path_spelling(devices.of_run(group.runs[0]))] if group.runs else []
+        candidates = spelled + [
             slugify(f"{short_name(group.device)} {short_name(group.driver)}"),
             slugify(f"{group.device} {group.driver}"),
         ]
