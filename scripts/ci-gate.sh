@@ -79,9 +79,7 @@ if [ -n "$edited" ]; then
 fi
 
 # Build the reference's commit unless nothing its binary is built from differs from this tree.
-code=(src shaders cmake CMakeLists.txt CMakePresets.json bench/CMakeLists.txt 'bench/*.cpp'
-      'bench/*.hpp')
-if git diff --quiet "$base_commit" -- "${code[@]}"; then
+if git diff --quiet "$base_commit" -- "${gate_program_sources[@]}"; then
   base_bin=$new_bin
 else
   base_bin=$(gate_build "$base_commit")

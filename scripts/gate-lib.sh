@@ -3,6 +3,12 @@
 # a rotbench binary; its files go to $GATE_DIR/<name>-*.
 source "$(dirname "${BASH_SOURCE[0]}")/tools.sh"
 
+# What the rotbench binary is built from, as folders and files (bench/CMakeLists.txt): the
+# library and the suite (src/), the shaders, the build, and the program's own folders. The search
+# programs (bench/search/) and the Python tools are not part of it.
+gate_program_sources=(src shaders cmake CMakeLists.txt CMakePresets.json bench/CMakeLists.txt
+                      bench/cli bench/output)
+
 # gate_kernels NEW_BINARY BASE_BINARY: the point kernels both sides have, of those the new side's
 # table has the gate measure (`rotbench kernels --names points`: all but the diagnostic builds).
 # A kernel the baseline lacks is gated from the next baseline on.

@@ -36,7 +36,7 @@ fi
 if [ "$quick" = 0 ]; then
   cmake --preset release >/dev/null
   cmake --build --preset release  # the generated SPIR-V headers the sources include
-  mapfile -t units < <(git ls-files 'src/*.cpp' 'bench/*.cpp' 'tests/*.cpp')
+  mapfile -t units < <(git ls-files '*.cpp')  # every translation unit: the program, the searches, the tests
   findings=$(run-clang-tidy -quiet -p build/release -j "$(nproc)" "${units[@]}" 2>/dev/null |
     sed 's/\x1b\[[0-9;]*m//g' | grep -E "^$PWD/.*: (warning|error):" | sort -u || true)
   if [ -n "$findings" ]; then

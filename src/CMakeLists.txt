@@ -8,6 +8,7 @@
 #   runner/    one kernel run on a device
 #   lecture/   the `rotbench lecture` experiments
 #   report/    .npy files, and where every output goes (output.hpp)
+# and above it rotbench_suite (suite/): the benchmark suite on Google Benchmark.
 add_library(rotbench_core STATIC
   accuracy/error_stats.cpp
   accuracy/inputs.cpp
@@ -34,6 +35,7 @@ add_library(rotbench_core STATIC
   vk/buffer.cpp
   vk/context.cpp
   vk/device_array.cpp
+  vk/driver_process.cpp
   vk/drivers.cpp
   vk/memory_types.cpp
   vk/pipeline.cpp
@@ -47,3 +49,23 @@ target_compile_definitions(rotbench_core PUBLIC
   GLM_FORCE_XYZW_ONLY
   ROTBENCH_DRIVERS="${ROTBENCH_DRIVERS}")
 target_link_libraries(rotbench_core PUBLIC Vulkan::Vulkan glm::glm nlohmann_json::nlohmann_json)
+
+# The benchmark suite on Google Benchmark (suite/): for one device, every case of the kernels
+# chosen, their inputs, timing loops, instruction counts and counters, and the JSON context.
+add_library(rotbench_suite STATIC
+  suite/context.cpp
+  suite/counters.cpp
+  suite/counting.cpp
+  suite/dump.cpp
+  suite/injection.cpp
+  suite/inputs.cpp
+  suite/instruction_count.cpp
+  suite/memory.cpp
+  suite/point_cases.cpp
+  suite/record_cases.cpp
+  suite/registration.cpp
+  suite/suite.cpp)
+target_include_directories(rotbench_suite PRIVATE ${CMAKE_BINARY_DIR}/generated)
+add_dependencies(rotbench_suite rotbench_git_commit)
+target_compile_definitions(rotbench_suite PRIVATE ROTBENCH_BUILD_TYPE="${CMAKE_BUILD_TYPE}")
+target_link_libraries(rotbench_suite PUBLIC rotbench_core benchmark::benchmark Threads::Threads)

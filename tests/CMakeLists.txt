@@ -5,7 +5,7 @@ include(GoogleTest)
 add_executable(rotbench_math_tests test_declarations.cpp test_defaults.cpp test_identities.cpp test_inputs.cpp
                                   test_lecture.cpp test_memory_types.cpp test_points_parsing.cpp
                                   test_rules_float.cpp)
-target_link_libraries(rotbench_math_tests PRIVATE rotbench_suite GTest::gtest_main)
+target_link_libraries(rotbench_math_tests PRIVATE rotbench_cli GTest::gtest_main)
 gtest_discover_tests(rotbench_math_tests DISCOVERY_TIMEOUT 60)
 
 # Every kernel on lavapipe (every CPU Vulkan device present), with the validation layer on.

@@ -1,6 +1,6 @@
 #include <gtest/gtest.h>
 
-#include "arguments.hpp"
+#include "cli/arguments.hpp"
 #include "common/error.hpp"
 
 namespace rotbench {

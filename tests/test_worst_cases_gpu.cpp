@@ -1,6 +1,6 @@
-// The worst inputs found by bench/worst_case.cpp (results/reference/worst-cases.json) as fixed
-// cases: each reproduces its recorded error on the float CPU reference, which it was found on,
-// and stays within its kernel's bound on every CPU Vulkan device, validation on. Each device's
+// The worst inputs found by bench/search/worst_case.cpp (results/reference/worst-cases.json) as
+// fixed cases: each reproduces its recorded error on the float CPU reference, which it was found
+// on, and stays within its kernel's bound on every CPU Vulkan device, validation on. Each device's
 // error at the input is printed beside the CPU's.
 #include <gtest/gtest.h>
 

@@ -1,6 +1,6 @@
 // Shared wording of the kernels' error bounds: why a derived bound may stand more than twice above
-// the worst case the search finds (bench/worst_case.cpp), for the kernels whose error_bound_gap
-// gives that reason.
+// the worst case the search finds (bench/search/worst_case.cpp), for the kernels whose
+// error_bound_gap gives that reason.
 #pragma once
 
 // A first-order bound (Higham, Accuracy and Stability, 3.1) takes every rounding at its largest,

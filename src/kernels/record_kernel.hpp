@@ -85,8 +85,8 @@ struct RecordKernel {
   std::string_view variant_of{};
   // Its params 0-2 are an Euler axis order (XYZ by default): the tests run all 24 conventions.
   bool euler_order = false;
-  // The worst-case search (bench/worst_case.cpp) may step in0 (in1) by ulps: any float there is
-  // an input of the kernel's domain, which the oracle reads as it is (a point, angles, a vector,
+  // The worst-case search (bench/search/worst_case.cpp) may step in0 (in1) by ulps: any float there
+  // is an input of the kernel's domain, which the oracle reads as it is (a point, angles, a vector,
   // an interpolation parameter).
   bool steppable_in0 = false;
   bool steppable_in1 = false;

@@ -273,7 +273,7 @@ Context::Context(const ContextOptions& options)
   ::vk::raii::PhysicalDevices devices(instance_);
   std::vector<DeviceInfo> infos;
   for (std::uint32_t i = 0; i < devices.size(); ++i) infos.push_back(describe(devices[i], i));
-  // A process started for one driver (bench/driver_process.cpp) is told which of its devices.
+  // A process started for one driver (vk/driver_process.cpp) is told which of its devices.
   const char* local = std::getenv("ROTBENCH_DEVICE");
   const std::uint32_t chosen = choose_device(infos, local != nullptr ? local : options.device);
   physical_device_ = std::move(devices[chosen]);

@@ -2,7 +2,7 @@
 // and listed them in .deps/drivers.json (scripts/drivers.py). One built against this system's C
 // library joins the loader's drivers in this process (add_in_process_drivers). One built against
 // a newer C library cannot be loaded here: a process of its own runs it, started under the dynamic
-// loader it brings (bench/driver_process.hpp).
+// loader it brings (vk/driver_process.hpp).
 #pragma once
 
 #include <filesystem>

@@ -4,8 +4,8 @@ finished, and `--resume` completes it into the file an uninterrupted run would h
 usage: test_interrupt.py ROTBENCH_BINARY
 
 rotbench writes --json FILE.tmp and renames it over FILE only when the run completes, and keeps
-each finished case in FILE.partial as it finishes (bench/journal.hpp). So a kill must leave FILE
-byte for byte as it was and FILE.partial readable, and `run ... --resume` must then write FILE
+each finished case in FILE.partial as it finishes (bench/output/journal.hpp). So a kill must leave
+FILE byte for byte as it was and FILE.partial readable, and `run ... --resume` must then write FILE
 with the same entries, in the same order, with the same accuracy, as an uninterrupted run; only
 the timings may differ. The kill lands while the device is being opened, while a case runs
 (once the journal holds one case, and three), and in the middle of a journal line (the test hook

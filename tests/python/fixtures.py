@@ -137,7 +137,7 @@ def suite(
 
 
 def registered(specs):
-    """Only the benchmarks rotbench registers (bench/suite.cpp): scalar GLM on the packed
+    """Only the benchmarks rotbench registers (src/suite/registration.cpp): scalar GLM on the packed
     3D / padded 2D layout, SIMD on soa, the CPU copy pass on every layout, no 2D packed."""
 
     def wanted(spec):
@@ -342,7 +342,7 @@ def write(path, doc):
 
 
 def write_journal(path, doc, arguments=("run",), cut=False):
-    """Write `doc` as the journal of an unfinished `rotbench run --json` (bench/journal.hpp):
+    """Write `doc` as the journal of an unfinished `rotbench run --json` (bench/output/journal.hpp):
     the identity line, then one line per case; with `cut`, the last case's line is cut halfway,
     as a kill during its write leaves it."""
     head = json.dumps({"context": doc["context"]})[:-1] + ', "benchmarks": [\n'

@@ -343,7 +343,7 @@ def render(kernels: list, runs: list, command: str | None, worst: dict | None = 
             "shaders/lib text, by random restarts of the kernel's own inputs, then local steps "
             "from the worst: a few ulps on each input the oracle reads as it is, and turns of a "
             "few 2^-24 rad about each axis of the exact rotation an element is made from, the "
-            "element made from it again (`bench/worst_case.cpp`); "
+            "element made from it again (`bench/search/worst_case.cpp`); "
             "`tests/test_worst_cases_gpu.cpp` reproduces each one, runs the CPU reference's on "
             "every CPU Vulkan device against the bound, and holds the worst conformant "
             "driver's, on its emulation, to the bound too. Found with:",

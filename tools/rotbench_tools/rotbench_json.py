@@ -23,7 +23,7 @@ import numpy as np
 
 #: The context key naming each dimension's copy kernel, the memory-bandwidth ceiling of the
 #: benchmarks of that `dim`: a JSON object {"3": "copy", "2": "copy2"} the suite writes from its
-#: kernel table (bench/suite.cpp), so that no tool restates which kernel is a ceiling.
+#: kernel table (src/suite/context.cpp), so that no tool restates which kernel is a ceiling.
 CEILINGS_KEY = "rotbench_ceilings"
 
 #: Counters every iteration entry must carry: throughput, shape and the accuracy verdict.
@@ -330,7 +330,7 @@ def _describe_json_error(text: str, err: json.JSONDecodeError) -> str:
 
 
 def read_journal(path: str, text: str) -> Optional[tuple]:
-    """A `rotbench run --json FILE` journal (FILE.partial, bench/journal.hpp) as (document,
+    """A `rotbench run --json FILE` journal (FILE.partial, bench/output/journal.hpp) as (document,
     description), or None when the text is not one. Its last line may be cut by a kill."""
     first, _, rest = text.partition("\n")
     try:

@@ -1,10 +1,10 @@
-#include "run_reporter.hpp"
+#include "output/run_reporter.hpp"
 
 #include <algorithm>
 #include <cstdio>
 
-#include "gb_json.hpp"
-#include "interrupt.hpp"
+#include "output/gb_json.hpp"
+#include "output/interrupt.hpp"
 
 namespace rotbench {
 

@@ -14,10 +14,10 @@
 
 #include <benchmark/benchmark.h>
 
-#include "journal.hpp"
-#include "progress.hpp"
+#include "output/journal.hpp"
+#include "output/progress.hpp"
+#include "output/results_table.hpp"
 #include "report/output.hpp"
-#include "results_table.hpp"
 
 namespace rotbench {
 

@@ -1,4 +1,4 @@
-#include "driver_process.hpp"
+#include "vk/driver_process.hpp"
 
 #include <fcntl.h>
 #include <spawn.h>

@@ -1,7 +1,10 @@
 // The benchmark suite on Google Benchmark: from the kernel table it registers, for one device,
 // every kernel x layout x point count on the device, and the same work on native CPU references
 // in the same process, so every report has its ceilings measured beside it
-// (docs/benchmark-json.md lists the names and counters).
+// (docs/benchmark-json.md lists the names and counters). One job per unit: registration.cpp
+// plans and registers the cases, point_cases.cpp and record_cases.cpp run them, inputs.cpp makes
+// their inputs, memory.cpp keeps them within the machine, measure.hpp and counters.cpp time,
+// count and report them, counting.cpp sets up a count run, context.cpp fills the JSON context.
 #pragma once
 
 #include <cstdint>
@@ -20,6 +23,7 @@
 #include "accuracy/error_stats.hpp"
 #include "runner/kernel_run.hpp"
 #include "runner/record_run.hpp"
+#include "suite/injection.hpp"
 #include "vk/context.hpp"
 
 namespace rotbench {
@@ -47,11 +51,7 @@ struct SuiteOptions {
   std::optional<glm::dquat> rotation;
   std::optional<double> angle;
   std::optional<std::filesystem::path> dump;  // write each case's arrays as .npy here
-  // Test hooks for the regression gate (README "CI regression gate"); the shared-path ones are
-  // run.frame_repeat_every and run.extra_submits.
-  std::string slow_kernel;  // this kernel gets run.extra_work more work
-  double slow_extra_work = 0;
-  std::string inexact_kernel;  // this kernel's rotation loses its low 8 mantissa bits
+  Injection injection;  // the regression gate's test hooks: none in an ordinary run
 };
 
 class Suite {
@@ -93,18 +93,35 @@ class Suite {
   // The layouts a kernel's cases run in: those it has, filtered by options_.layouts.
   std::vector<Layout> case_layouts(const Kernel& kernel) const;
   void prepare_counts(std::size_t n);
+  void enter_point_count(std::size_t n);
   void gpu_case(benchmark::State& state, const std::string& name, const std::string& family,
                 const Kernel& kernel, Layout layout, std::size_t n);
   void cpu_case(benchmark::State& state, const std::string& name, const std::string& family,
                 const Kernel& kernel, Layout layout, std::size_t n);
+  // The memory policy (suite/memory.cpp): the point counts refused up front, the cases released
+  // when the run moves to another point count, and the cache emptied before it outgrows its
+  // budget.
+  void check_memory() const;
   void release_all_but(std::size_t n);
+  void make_room_for_run(const Kernel& kernel, Layout layout, std::size_t n);
+  void make_room_for_records(const RecordKernel& kernel, std::size_t elements);
+  // The run's cases in order (suite/registration.cpp).
+  struct PlannedCase;
+  void plan_point_cases(std::vector<PlannedCase>& plan, std::size_t n);
+  void plan_device_case(std::vector<PlannedCase>& plan, const std::string& family, const Kernel* k,
+                        Layout layout, std::size_t n);
+  void plan_cpu_cases(std::vector<PlannedCase>& plan, const Kernel* k, Layout layout,
+                      std::size_t n);
+  void plan_record_cases(std::vector<PlannedCase>& plan, std::size_t n);
   void started(const std::string& name);
   void set_ceiling_fractions(benchmark::State& state, const std::string& family,
                              const Kernel& kernel, Layout layout, StorageFormat format,
                              std::size_t n, double seconds);
   void fail(benchmark::State& state, const std::string& name, const std::string& why);
-  template <typename Body>
-  void guard_device_case(benchmark::State& state, const std::string& name, Body&& body);
+  // A device case's body: a case that fails is skipped with its error, a fence timeout ends the
+  // process.
+  void guard_device_case(benchmark::State& state, const std::string& name,
+                         const std::function<void()>& body);
   void record_case(benchmark::State& state, const std::string& name, const RecordKernel& kernel,
                    std::size_t n);
   void compute_only_case(benchmark::State& state, const std::string& name,
@@ -131,12 +148,6 @@ class Suite {
   std::vector<std::pair<const RecordKernel*, std::size_t>> registered_records_;
   std::size_t counted_points_ = 0;  // the point count prepare_counts() last set up
 };
-
-// The test hooks in effect, as "flag=value ..." (empty when none): the JSON context says them.
-std::string test_hooks(const SuiteOptions& options);
-
-// The parameters a case's kernel applies, after the test hooks.
-PointParams case_params(const Kernel& kernel, const Transform& transform, bool inexact);
 
 // Elements of a record kernel's case of n points: the per-point, conversion, map and
 // interpolation kernels take one element per point; a chain element is K = 1000 steps and a

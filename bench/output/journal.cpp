@@ -1,4 +1,4 @@
-#include "journal.hpp"
+#include "output/journal.hpp"
 
 #include <fcntl.h>
 #include <unistd.h>
@@ -13,8 +13,8 @@
 #include <nlohmann/json.hpp>
 
 #include "common/error.hpp"
-#include "driver_process.hpp"
 #include "rotbench_git_commit.hpp"
+#include "vk/driver_process.hpp"
 
 namespace rotbench {
 

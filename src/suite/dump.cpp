@@ -1,4 +1,4 @@
-#include "dump.hpp"
+#include "suite/dump.hpp"
 
 #include <algorithm>
 #include <array>

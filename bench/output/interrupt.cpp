@@ -1,4 +1,4 @@
-#include "interrupt.hpp"
+#include "output/interrupt.hpp"
 
 #include <pthread.h>
 #include <unistd.h>

@@ -1,4 +1,4 @@
-#include "results_table.hpp"
+#include "output/results_table.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -7,7 +7,7 @@
 #include <limits>
 #include <sstream>
 
-#include "gb_json.hpp"
+#include "output/gb_json.hpp"
 
 namespace rotbench {
 

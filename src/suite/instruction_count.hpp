@@ -2,7 +2,7 @@
 // counted by callgrind, not timed.
 //
 // `rotbench run --count-instructions ...` starts the same command under
-// `valgrind --tool=callgrind --instr-atstart=no` (run_under_callgrind). In that process every
+// `valgrind --tool=callgrind --instr-atstart=no` (bench/cli/counting.hpp). In that process every
 // case counts one run of its work (count_instructions): callgrind's statistics are zeroed before
 // it and dumped after (callgrind.h), and the dump is read back. What is counted is everything
 // that executes in between on every thread: the host's submission and fence wait, the driver,
@@ -14,12 +14,25 @@
 // exact for that code, and the context names the instruction set (instruction_set()).
 #pragma once
 
+#include <array>
 #include <functional>
 #include <string>
 #include <string_view>
 #include <vector>
 
 namespace rotbench {
+
+// The directory the callgrind process dumps into: set for it by the process that starts it.
+inline constexpr const char* kCallgrindDirVariable = "ROTBENCH_CALLGRIND_DIR";
+
+// A fixed cache model, so that the estimate depends on the code and not on the cache sizes
+// valgrind would read from this machine's cpuid: 32 KiB 8-way L1s and an 8 MiB 16-way last
+// level, 64-byte lines. The last level is well below every working set at 2^20 points (16-32
+// MiB: each line streams in once) and far above those at 2^10. At 32 MiB it held the padded
+// copy's 32 MiB exactly, and its hits then depended on where the buffers landed: estimated
+// cycles 96.77-97.51 per point over six processes, where 8 MiB gives 110.31-110.32.
+inline constexpr std::array kCallgrindCacheModel{"--I1=32768,8,64", "--D1=32768,8,64",
+                                                 "--LL=8388608,16,64"};
 
 struct InstructionCount {
   double instructions = 0;  // callgrind's Ir
@@ -28,7 +41,7 @@ struct InstructionCount {
   double estimated_cycles = 0;
 };
 
-// True inside the callgrind process that run_under_callgrind started.
+// True inside the callgrind process that `rotbench run --count-instructions` started.
 bool counting_instructions();
 
 // Switches callgrind's instrumentation on or off for the whole process (it starts off). Every
@@ -46,9 +59,5 @@ std::string instruction_counter();
 // The vector instruction set this process sees through cpuid, which is what llvmpipe compiles
 // for and which CPU-reference clone runs: "avx512f", "avx2" or "sse4.2".
 std::string instruction_set();
-
-// Runs `args` (this program's own arguments, after argv[0]) under callgrind and returns its exit
-// status. Refuses with a one-line Error (exit 2) when valgrind is not on PATH.
-int run_under_callgrind(const std::vector<std::string>& args);
 
 }  // namespace rotbench

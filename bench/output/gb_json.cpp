@@ -1,4 +1,4 @@
-#include "gb_json.hpp"
+#include "output/gb_json.hpp"
 
 #include <sstream>
 

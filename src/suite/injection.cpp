@@ -1,0 +1,48 @@
+#include "suite/injection.hpp"
+
+#include <bit>
+
+#include "common/error.hpp"
+
+namespace rotbench {
+
+void Injection::check() const {
+  for (const std::string* hook : {&slow_kernel, &inexact_kernel}) {
+    if (!hook->empty() && find_kernel(*hook) == nullptr) {
+      throw Error(ExitCode::usage, "unknown kernel '" + *hook + "' in a test hook flag");
+    }
+  }
+}
+
+std::string Injection::text() const {
+  std::string hooks;
+  const auto add = [&](const std::string& t) { hooks += (hooks.empty() ? "" : " ") + t; };
+  if (!slow_kernel.empty()) {
+    add("slow-kernel=" + slow_kernel + " slow-extra-work=" + std::to_string(slow_extra_work));
+  }
+  if (!inexact_kernel.empty()) add("inexact-kernel=" + inexact_kernel);
+  if (slow_frame_every > 0) add("slow-frame-every=" + std::to_string(slow_frame_every));
+  if (slow_submits > 0) add("slow-submits=" + std::to_string(slow_submits));
+  return hooks;
+}
+
+RunOptions Injection::run_options(const Kernel& kernel, RunOptions options) const {
+  if (kernel.name == slow_kernel) options.extra_work = slow_extra_work;
+  options.frame_repeat_every = slow_frame_every;
+  options.extra_submits = slow_submits;
+  return options;
+}
+
+PointParams Injection::params(const Kernel& kernel, const Transform& transform) const {
+  PointParams p = kernel.params(transform);
+  if (kernel.name == inexact_kernel) {
+    for (glm::vec4& v : p) {
+      for (int c = 0; c < 4; ++c) {
+        v[c] = std::bit_cast<float>(std::bit_cast<std::uint32_t>(v[c]) & 0xffffff00U);
+      }
+    }
+  }
+  return p;
+}
+
+}  // namespace rotbench
