@@ -53,7 +53,7 @@ TEST(Declarations, CountsTheTrigCallsOfHandCountedKernels) {
 // kernel declares RoundingModeRTE for the width of its arithmetic (shaders/lib/rounding.glsl).
 TEST(Declarations, EveryBuildDeclaresRoundToNearestForItsWidth) {
   using Widths = std::vector<std::uint32_t>;
-  for (const Kernel& k : kernels()) {
+  for (const PointKernel& k : kernels()) {
     for (const PointBuild& b : kPointBuilds) {
       SCOPED_TRACE(std::string(k.name) + " " + std::string(to_string(b.addressing)));
       EXPECT_EQ(vk::declared_rte_widths(k.spirv(b.addressing, b.storage)), Widths{32});
@@ -144,7 +144,7 @@ TEST(Declarations, EveryDerivationAccountsForItsShadersInexactOperations) {
     }
   }
   // The point kernels' parameters are made on the host: their shaders round correctly only.
-  for (const Kernel& k : kernels()) {
+  for (const PointKernel& k : kernels()) {
     SCOPED_TRACE(std::string(k.name));
     const ShaderOps ops = shader_ops(k.spirv(Addressing::device_address, StorageFormat::float32));
     EXPECT_EQ(precision_rules(ops).size(), 2U);

@@ -92,7 +92,7 @@ TEST(ErrorStats, TranslationsCountInTheUnit) {
 }
 
 TEST(KernelTable, NamesAreUniqueAndCeilingsExist) {
-  for (const Kernel& k : kernels()) {
+  for (const PointKernel& k : kernels()) {
     EXPECT_EQ(find_kernel(k.name), &k);
     EXPECT_TRUE(ceiling_of(k).is_copy());
     EXPECT_EQ(ceiling_of(k).dim, k.dim);
@@ -112,7 +112,7 @@ TEST(KernelTable, NamesAreUniqueAndCeilingsExist) {
 // The float CPU reference of every kernel against the float64 oracle, within its bound, on
 // every transform case and the special points.
 TEST(KernelTable, CpuReferencesMeetTheirBounds) {
-  for (const Kernel& k : kernels()) {
+  for (const PointKernel& k : kernels()) {
     auto points = random_points(20000, k.dim, 3);
     const auto special = special_points(k.dim);
     points.insert(points.end(), special.begin(), special.end());
@@ -160,7 +160,7 @@ TEST(Float16Points, AreFloat16ValuesInTheBoundedRange) {
   EXPECT_EQ(glm::length(glm::dvec3(to_float16_points(special_points(3))[0])), 0.0);
 }
 
-// The float16 bound's derivation (Kernel::error_bound_for), checked on the host: each kernel's
+// The float16 bound's derivation (PointKernel::error_bound_for), checked on the host: each kernel's
 // float CPU reference on float16 inputs, its output narrowed to float16 by either neighbour
 // (rounded to nearest, and truncated toward zero: the two a Vulkan driver may pick).
 TEST(KernelTable, Float16StorageMeetsItsBound) {
@@ -171,7 +171,7 @@ TEST(KernelTable, Float16StorageMeetsItsBound) {
     const std::uint16_t bits = glm::packHalf1x16(r);
     return glm::unpackHalf1x16(static_cast<std::uint16_t>(bits - 1));
   };
-  for (const Kernel& k : kernels()) {
+  for (const PointKernel& k : kernels()) {
     auto points = random_points(20000, k.dim, 6);
     const auto special = special_points(k.dim);
     points.insert(points.end(), special.begin(), special.end());

@@ -24,7 +24,7 @@ using test::context_for;
 using test::default_context;
 
 struct Case {
-  const Kernel* kernel;
+  const PointKernel* kernel;
   Layout layout;
   Addressing addressing;
   StorageFormat storage = StorageFormat::float32;
@@ -40,7 +40,7 @@ void PrintTo(const Case& c, std::ostream* os) {
 std::vector<Case> all_cases() {
   std::vector<Case> cases;
   for (const PointBuild& b : kPointBuilds) {
-    for (const Kernel& k : kernels()) {
+    for (const PointKernel& k : kernels()) {
       for (Layout l : layouts_for(k.dim)) cases.push_back({&k, l, b.addressing, b.storage});
     }
   }
@@ -55,7 +55,7 @@ RunOptions with(Addressing addressing, StorageFormat storage = StorageFormat::fl
 }
 
 // Runs the kernel on `points` for every transform case and checks each output.
-void check_kernel(vk::Context& context, const Kernel& kernel, Layout layout,
+void check_kernel(vk::Context& context, const PointKernel& kernel, Layout layout,
                   const std::vector<glm::vec3>& points, const RunOptions& options,
                   const std::vector<TransformCase>& rotations) {
   KernelRun run(context, kernel, layout, points.size(), options);
@@ -139,7 +139,7 @@ TEST(Smoke, EveryPointKernelInEveryLayout) {
   for (std::uint32_t device : devices) {
     vk::Context& context = context_for(device);
     SCOPED_TRACE(context.info().name + " " + context.info().driver_info);
-    for (const Kernel& k : kernels()) {
+    for (const PointKernel& k : kernels()) {
       for (Layout layout : layouts_for(k.dim)) {
         SCOPED_TRACE(std::string(k.name) + " " + std::string(to_string(layout)));
         check_kernel(context, k, layout, points_with_specials(1000, k.dim), {},
@@ -160,7 +160,7 @@ TEST(Smoke, PlainShadersMatchTheOracleInEveryLayoutAndShape) {
   for (std::uint32_t device : devices) {
     vk::Context& context = context_for(device);
     SCOPED_TRACE(context.info().name + " " + context.info().driver_info);
-    for (const Kernel& k : kernels()) {
+    for (const PointKernel& k : kernels()) {
       if (k.plain_shader.empty()) continue;
       ++plain;
       for (Layout layout : layouts_for(k.dim)) {
@@ -237,7 +237,7 @@ TEST(KernelRun, ChunkedDispatchesAndSegmentsGiveTheSameResult) {
 }
 
 TEST(KernelRun, StagedMemoryGivesTheSameBitsAsMapped) {
-  const Kernel& k = *find_kernel("quat_sandwich");
+  const PointKernel& k = *find_kernel("quat_sandwich");
   const Transform q = transform_cases(3, 8)[7].transform;
   for (StorageFormat storage : kStorageFormats) {
     SCOPED_TRACE(std::string(to_string(storage)));
@@ -267,7 +267,7 @@ TEST(KernelRun, StagedMemoryGivesTheSameBitsAsMapped) {
 // fractional period.
 TEST(KernelRun, DeviceTimeIsInTicksOfTheDevicesTimestampPeriod) {
   if (!default_context().info().timestamps) GTEST_SKIP() << "the device has no timestamps";
-  const Kernel& k = *find_kernel("quat_fast");
+  const PointKernel& k = *find_kernel("quat_fast");
   const auto points = points_with_specials(1 << 20, 3);
   for (const char* period : {"40", "83.333"}) {
     SCOPED_TRACE(std::string("period ") + period + " ns");
@@ -346,14 +346,14 @@ TEST(KernelRun, ExtraWorkLeavesResultsUnchanged) {
 // Past maxStorageBufferRange (128 MiB): 20M padded points are 320 MiB per array, 64M are 1 GiB.
 // The descriptor build splits them into dispatches that each bind at most that range.
 TEST(KernelRun, TwentyMillionPointsEveryKernel) {
-  for (const Kernel& k : kernels()) {
+  for (const PointKernel& k : kernels()) {
     SCOPED_TRACE(std::string(k.name));
     check_kernel(default_context(), k, Layout::padded, points_with_specials(20000000, k.dim), {},
                  {transform_cases(k.dim, 5, k.translates).back()});
   }
   for (const char* name : {"copy", "quat_fast"}) {
     SCOPED_TRACE(std::string(name) + " descriptors");
-    const Kernel& k = *find_kernel(name);
+    const PointKernel& k = *find_kernel(name);
     const auto points = points_with_specials(20000000, 3);
     KernelRun probe(default_context(), k, Layout::padded, points.size(),
                     with(Addressing::descriptors));
@@ -400,7 +400,7 @@ namespace {
 TEST(KernelRun, PreciseVariantIsAtLeastAsCloseToTheFormulaAsWritten) {
   const auto points = random_points(100003, 3, 21);
   const Transform q = transform_cases(3, 22).back().transform;
-  const Kernel& fast = *find_kernel("quat_fast");
+  const PointKernel& fast = *find_kernel("quat_fast");
   const PointParams params = fast.params(q);
   std::vector<float> cpu(points.size() * 3);
   for (std::size_t i = 0; i < points.size(); ++i) {

@@ -71,7 +71,7 @@ void check_record(const RecordKernel& k, const nlohmann::json& c) {
   }
 }
 
-void check_point(const Kernel& k, const nlohmann::json& c) {
+void check_point(const PointKernel& k, const nlohmann::json& c) {
   const auto q = c["input"]["rotation_xyzw"].get<std::vector<double>>();
   const auto v = c["input"]["point"].get<std::vector<float>>();
   const Transform t{glm::dquat(q[3], q[0], q[1], q[2]), glm::dvec3(0)};
@@ -104,7 +104,7 @@ TEST(WorstCases, ReproduceOnTheCpuAndStayWithinBoundOnEveryDevice) {
   for (const nlohmann::json& c : cases) {
     const std::string name = c["kernel"];
     SCOPED_TRACE(name);
-    if (const Kernel* k = find_kernel(name)) {
+    if (const PointKernel* k = find_kernel(name)) {
       check_point(*k, c);
     } else {
       const RecordKernel* rk = find_record_kernel(name);
@@ -153,7 +153,7 @@ TEST(WorstCases, EachBoundMoreThanTwiceItsWorstExplainsTheGap) {
     SCOPED_TRACE(name);
     double bound = 0;
     std::string_view gap;
-    if (const Kernel* k = find_kernel(name)) {
+    if (const PointKernel* k = find_kernel(name)) {
       bound = k->error_bound_eps;
       gap = k->error_bound_gap;
     } else {

@@ -51,7 +51,7 @@ int kernels_json_command() {
   for (const PointBuild& b : kPointBuilds) {
     builds.push_back({to_string(b.addressing), to_string(b.storage)});
   }
-  for (const Kernel& k : kernels()) {
+  for (const PointKernel& k : kernels()) {
     out.push_back({{"name", k.name},
                    {"table", "points"},
                    {"group", k.is_copy() ? "ceiling" : "uniform"},
@@ -112,7 +112,7 @@ int kernel_names_command(const std::string& table) {
     names += name;
   };
   if (table == "points") {
-    for (const Kernel& k : kernels()) {
+    for (const PointKernel& k : kernels()) {
       if (!k.diagnostic) add(k.name);
     }
   } else {
@@ -125,7 +125,7 @@ int kernel_names_command(const std::string& table) {
 int kernels_command() {
   std::printf("Point kernels: one transform of every point (bound in eps (|v| + |t|)):\n");
   std::printf("%-18s %-3s %-6s %-9s %s\n", "kernel", "dim", "FLOPs", "bound", "formula");
-  for (const Kernel& k : kernels()) {
+  for (const PointKernel& k : kernels()) {
     std::printf("%-18s %-3d %-6d %-9.2f %s\n", std::string(k.name).c_str(), k.dim,
                 k.flops_per_point, k.error_bound_eps, std::string(k.formula).c_str());
   }

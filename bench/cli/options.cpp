@@ -179,14 +179,14 @@ void add_hook_flags(CLI::App& run, Injection& hooks) {
 // measured in the same run), in table order so that each ceiling runs beside its kernels.
 void select_kernels(RunRequest& r) {
   std::vector<std::string> known;
-  for (const Kernel& k : kernels()) known.emplace_back(k.name);
+  for (const PointKernel& k : kernels()) known.emplace_back(k.name);
   for (const RecordKernel& k : record_kernels()) known.emplace_back(k.name);
   for (const std::string& name : match_names(r.kernels_given, known, "kernel")) {
     if (const RecordKernel* record = find_record_kernel(name)) {
       r.record_kernels.push_back(record);
       continue;
     }
-    for (const Kernel* k : {find_kernel(name), &ceiling_of(*find_kernel(name))}) {
+    for (const PointKernel* k : {find_kernel(name), &ceiling_of(*find_kernel(name))}) {
       if (std::find(r.kernels.begin(), r.kernels.end(), k) == r.kernels.end()) {
         r.kernels.push_back(k);
       }
@@ -204,7 +204,7 @@ void select_layouts(RunRequest& r, const std::string& given) {
   if (!r.record_kernels.empty()) return;
   std::string have;
   bool any = false;
-  for (const Kernel* k : r.kernels) {
+  for (const PointKernel* k : r.kernels) {
     have += std::string(have.empty() ? "" : "; ") + std::string(k->name) + ":";
     for (Layout layout : layouts_for(k->dim)) {
       have += " " + std::string(to_string(layout));
@@ -229,13 +229,13 @@ void check_extra_families(const RunRequest& r) {
     throw Error(ExitCode::usage, "--rooflines times the compute-only builds; count without it");
   }
   // The copy kernels come with any selection, as the ceilings: the rotations asked for decide.
-  const auto rotation = [](const Kernel* k) { return !k->is_copy(); };
+  const auto rotation = [](const PointKernel* k) { return !k->is_copy(); };
   const bool rotations = std::any_of(r.kernels.begin(), r.kernels.end(), rotation);
-  if (r.plain && std::none_of(r.kernels.begin(), r.kernels.end(), [&](const Kernel* k) {
+  if (r.plain && std::none_of(r.kernels.begin(), r.kernels.end(), [&](const PointKernel* k) {
         return !k->plain_shader.empty() && (rotation(k) || !rotations);
       })) {
     std::string have;
-    for (const Kernel& k : kernels()) {
+    for (const PointKernel& k : kernels()) {
       if (!k.plain_shader.empty())
         have += std::string(have.empty() ? "" : ", ") + std::string(k.name);
     }

@@ -63,7 +63,7 @@ struct RunRequest {
   bool validation = false;
   std::string kernels_given;  // --kernels as given, for messages
   // The point kernels selected, each with its copy ceiling, in table order; the catalogue's.
-  std::vector<const Kernel*> kernels;
+  std::vector<const PointKernel*> kernels;
   std::vector<const RecordKernel*> record_kernels;
   std::vector<Layout> layouts;  // empty: every layout each kernel has
   // The point counts --points names (16Mi when absent); --quick and --sweep have their own.

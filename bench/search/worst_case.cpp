@@ -247,7 +247,7 @@ Found search_record(const RecordKernel& k, const Options& o, bool rules) {
 
 // A point kernel's error at one point and rotation: its params built from the rotation as a case
 // builds them, its reference against the oracle, in eps |v|.
-Found search_point(const Kernel& k, const Options& o) {
+Found search_point(const PointKernel& k, const Options& o) {
   Best best(o.keep);
   Found f;
   std::vector<glm::vec3> special = special_points(k.dim);
@@ -302,7 +302,7 @@ nlohmann::ordered_json record_json(const RecordKernel& k, const Found& f, bool r
   return out;
 }
 
-nlohmann::ordered_json point_json(const Kernel& k, const Found& f) {
+nlohmann::ordered_json point_json(const PointKernel& k, const Found& f) {
   const glm::dquat& q = f.worst.rotation;
   const glm::vec3& v = f.worst.point;
   return {{"kernel", k.name},
@@ -321,7 +321,7 @@ nlohmann::ordered_json point_json(const Kernel& k, const Found& f) {
 // builds, whose CPU reference is their base kernel's.
 std::vector<std::string> default_kernels() {
   std::vector<std::string> out;
-  for (const Kernel& k : kernels()) {
+  for (const PointKernel& k : kernels()) {
     if (!k.is_copy() && !k.diagnostic) out.emplace_back(k.name);
   }
   for (const RecordKernel& k : record_kernels()) {
@@ -358,7 +358,7 @@ int run(int argc, char** argv) {
     }
   }
   for (const std::string& name : selected) {
-    const Kernel* pk = find_kernel(name);
+    const PointKernel* pk = find_kernel(name);
     const RecordKernel* rk = find_record_kernel(name);
     if ((pk == nullptr && rk == nullptr) || (pk != nullptr && pk->is_copy()) ||
         (rk != nullptr && rk->bound_on_mean)) {
@@ -418,7 +418,7 @@ int run(int argc, char** argv) {
         i = next++;
       }
       const Job& job = jobs[i];
-      if (const Kernel* pk = find_kernel(job.name)) {
+      if (const PointKernel* pk = find_kernel(job.name)) {
         results[i] = point_json(*pk, search_point(*pk, o));
       } else {
         const RecordKernel& rk = *find_record_kernel(job.name);

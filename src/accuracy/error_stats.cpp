@@ -47,7 +47,7 @@ ErrorStats measure_output(Layout layout, int dim, std::span<const glm::vec3> inp
   return acc.result();
 }
 
-double reference_error(const Kernel& k, const glm::dquat& q, const glm::vec3& v) {
+double reference_error(const PointKernel& k, const glm::dquat& q, const glm::vec3& v) {
   const Transform t{q, glm::dvec3(0)};
   ErrorAccumulator acc;
   acc.add(glm::dvec3(v), glm::dvec3(0), math::oracle_rotate(q, glm::dvec3(v)),

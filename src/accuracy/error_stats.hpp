@@ -46,6 +46,6 @@ ErrorStats measure_output(Layout layout, int dim, std::span<const glm::vec3> inp
 
 // The error of kernel k's float CPU reference on one point rotated by q (no translation), in
 // eps |v|: what the worst-case search maximises and its replay reproduces.
-double reference_error(const Kernel& k, const glm::dquat& q, const glm::vec3& v);
+double reference_error(const PointKernel& k, const glm::dquat& q, const glm::vec3& v);
 
 }  // namespace rotbench

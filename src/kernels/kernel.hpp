@@ -65,7 +65,7 @@ inline constexpr std::array kPointBuilds{
     PointBuild{Addressing::device_address, StorageFormat::float16}};
 bool is_built(Addressing addressing, StorageFormat storage);
 
-struct Kernel {
+struct PointKernel {
   std::string_view name{};
   int dim = 3;                 // 3: points are vec3; 2: vec2 (the oracle sees (x, y, 0))
   std::string_view formula{};  // as the lecture writes it
@@ -119,10 +119,10 @@ struct Kernel {
 std::string_view to_string(Addressing addressing);  // device-address, descriptors, subgroup-uniform
 std::optional<Addressing> parse_addressing(std::string_view name);
 
-std::span<const Kernel> kernels();
+std::span<const PointKernel> kernels();
 // nullptr when no kernel has that name.
-const Kernel* find_kernel(std::string_view name);
+const PointKernel* find_kernel(std::string_view name);
 // The copy kernel that moves the same bytes: the ceiling this kernel is measured against.
-const Kernel& ceiling_of(const Kernel& kernel);
+const PointKernel& ceiling_of(const PointKernel& kernel);
 
 }  // namespace rotbench

@@ -43,9 +43,9 @@ inline std::size_t element_bytes(StorageFormat format) {
   return format == StorageFormat::float16 ? 2 : 4;
 }
 
-// The lengths |v| over which float16 storage's error bound holds (Kernel::error_bound_for): from
-// 2^-6, so that float16's subnormal spacing (2^-24) stays within 2^-18 |v|, to 2^15, far from its
-// largest finite value (65504) after any rotation.
+// The lengths |v| over which float16 storage's error bound holds (PointKernel::error_bound_for):
+// from 2^-6, so that float16's subnormal spacing (2^-24) stays within 2^-18 |v|, to 2^15, far from
+// its largest finite value (65504) after any rotation.
 inline constexpr double kFloat16MinLength = 0x1p-6;
 inline constexpr double kFloat16MaxLength = 0x1p15;
 

@@ -112,129 +112,134 @@ constexpr std::string_view kFastBound =
 // each by at most u relatively; a length-n dot product in float errs by at most gamma_n ~ n u
 // times the sum of |terms| (Higham, Accuracy and Stability, 3.1). Bounds are first order in u.
 constexpr std::array kKernels{
-    Kernel{.name = "copy",
-           .formula = "v' = v",
-           .glsl = "-",
-           .shader = "copy.comp",
-           .defines = "POINT_DIM=3",
-           .plain_shader = "plain/copy.comp",
-           .error_bound_why = kNoArithmetic,
-           .params = no_params,
-           .reference = copy_reference,
-           .batch = apply_batch<copy_reference>},
-    Kernel{.name = "mat3",
-           .formula = "v' = R v",
-           .glsl = "mat3 * vec3",
-           .shader = "mat3.comp",
-           .flops_per_point = 15,
-           .error_bound_eps = 3.5,
-           .error_bound_why = "per row (gamma_3 + u) sum_j |R_ij||v_j| <= 4u |v|; over 3 rows "
-                              "4u || |R| ||_2 |v| <= 4u sqrt(3) |v| = 3.46 eps |v|",
-           .error_bound_gap = ROTBENCH_MATRIX_GAP,
-           .params = matrix_params,
-           .reference = matrix_reference,
-           .batch = apply_batch<matrix_reference>},
-    Kernel{.name = "mat4",
-           .formula = "v' = M (v, 1), M = [R t; 0 1]",
-           .glsl = "mat4_transform_point",
-           .shader = "mat4.comp",
-           .flops_per_point = 21,
-           .error_bound_eps = 4.5,
-           .error_bound_why =
-               "per row a 4-term dot product (gamma_4) of entries rounded to float (u): "
-               "5u (sum_j |R_ij||v_j| + |t_i|); over 3 rows 5u (sqrt(3) |v| + |t|) <= "
-               "5 sqrt(3) u (|v| + |t|) = 4.33 eps (|v| + |t|)",
-           .error_bound_gap =
-               "the search turns the rotation and steps the point with no translation, where "
-               "adding t_i = 0 is exact and mat4 computes mat3's very numbers (the same worst "
-               "case): the fifth u per row is a translation's sum; beyond it, " ROTBENCH_MATRIX_GAP,
-           .params = affine_params,
-           .reference = affine_reference,
-           .batch = apply_batch<affine_reference>,
-           .translates = true},
-    Kernel{.name = "quat_sandwich",
-           .formula = "v' = q (0, v) q*",
-           .glsl = "quat_rotate_sandwich",
-           .shader = "quat_sandwich.comp",
-           .flops_per_point = 56,
-           .error_bound_eps = 10.0,
-           .error_bound_why =
-               "each Hamilton product errs by <= (gamma_4 + ...) ~ 4u |p||q| per component, two "
-               "products and |q|^2 = 1 +- 2u from rounding q: ~20u |v| = 10 eps |v|",
-           .error_bound_gap =
-               "two Hamilton products of 4-term sums and the scale of q: " ROTBENCH_FIRST_ORDER_GAP,
-           .params = quaternion_params,
-           .reference = sandwich_reference,
-           .batch = apply_batch<sandwich_reference>},
-    Kernel{.name = "quat_fast",
-           .formula = "t = 2 u x v; v' = v + w t + u x t",
-           .glsl = "quat_rotate_fast",
-           .shader = "quat_fast.comp",
-           .plain_shader = "plain/quat_fast.comp",
-           .flops_per_point = 30,
-           .error_bound_eps = 8.0,
-           .error_bound_why = kFastBound,
-           .params = quaternion_params,
-           .reference = fast_reference,
-           .batch = apply_batch<fast_reference>},
-    Kernel{.name = "quat_fast_precise",
-           .formula = "t = 2 u x v; v' = v + w t + u x t",
-           .glsl = "quat_rotate_fast",
-           .shader = "quat_fast.comp",
-           .defines = "ROTBENCH_PRECISE",
-           .flops_per_point = 30,
-           .error_bound_eps = 8.0,
-           .error_bound_why = "as quat_fast, evaluated as written (GLSL precise: no reassociation, "
-                              "no FMA)",
-           .params = quaternion_params,
-           .reference = fast_reference,
-           .batch = apply_batch<fast_reference>,
-           .diagnostic = true},
-    Kernel{.name = "axis_angle",
-           .formula = "v' = v cos t + (k x v) sin t + k (k.v)(1 - cos t)",
-           .glsl = "rodrigues_rotate",
-           .shader = "axis_angle.comp",
-           .flops_per_point = 31,
-           .error_bound_eps = 8.0,
-           .error_bound_why =
-               "rounding k, cos t, sin t moves the map by <= 5u |v|; the three terms err by <= "
-               "3u, 4u, 4u of |v| and their sums 2u |v|: 16u |v| = 8 eps |v|",
-           .params = axis_angle_params,
-           .reference = rodrigues_reference,
-           .batch = apply_batch<rodrigues_reference>},
-    Kernel{.name = "copy2",
-           .dim = 2,
-           .formula = "v' = v",
-           .glsl = "-",
-           .shader = "copy.comp",
-           .defines = "POINT_DIM=2",
-           .error_bound_why = kNoArithmetic,
-           .params = no_params,
-           .reference = copy_reference,
-           .batch = apply_batch<copy_reference>},
-    Kernel{.name = "mat2",
-           .dim = 2,
-           .formula = "v' = [c -s; s c] v",
-           .glsl = "mat2 * vec2",
-           .shader = "mat2.comp",
-           .flops_per_point = 6,
-           .error_bound_eps = 2.2,
-           .error_bound_why = "per row (gamma_2 + u)(|c||x| + |s||y|); over 2 rows 3u || |M| ||_2 "
-                              "|v| <= 3u sqrt(2) |v| = 2.12 eps |v|",
-           .params = matrix2_params,
-           .reference = matrix2_reference,
-           .batch = apply_batch<matrix2_reference>},
-    Kernel{.name = "complex",
-           .dim = 2,
-           .formula = "v' = (c + is)(x + iy) = (cx - sy) + (sx + cy)i",
-           .glsl = "complex_multiply",
-           .shader = "complex.comp",
-           .flops_per_point = 6,
-           .error_bound_eps = 2.2,
-           .error_bound_why = "the same products and sums as mat2: 2.12 eps |v|",
-           .params = complex_params,
-           .reference = complex_reference,
-           .batch = apply_batch<complex_reference>},
+    PointKernel{.name = "copy",
+                .formula = "v' = v",
+                .glsl = "-",
+                .shader = "copy.comp",
+                .defines = "POINT_DIM=3",
+                .plain_shader = "plain/copy.comp",
+                .error_bound_why = kNoArithmetic,
+                .params = no_params,
+                .reference = copy_reference,
+                .batch = apply_batch<copy_reference>},
+    PointKernel{.name = "mat3",
+                .formula = "v' = R v",
+                .glsl = "mat3 * vec3",
+                .shader = "mat3.comp",
+                .flops_per_point = 15,
+                .error_bound_eps = 3.5,
+                .error_bound_why = "per row (gamma_3 + u) sum_j |R_ij||v_j| <= 4u |v|; over 3 rows "
+                                   "4u || |R| ||_2 |v| <= 4u sqrt(3) |v| = 3.46 eps |v|",
+                .error_bound_gap = ROTBENCH_MATRIX_GAP,
+                .params = matrix_params,
+                .reference = matrix_reference,
+                .batch = apply_batch<matrix_reference>},
+    PointKernel{
+        .name = "mat4",
+        .formula = "v' = M (v, 1), M = [R t; 0 1]",
+        .glsl = "mat4_transform_point",
+        .shader = "mat4.comp",
+        .flops_per_point = 21,
+        .error_bound_eps = 4.5,
+        .error_bound_why =
+            "per row a 4-term dot product (gamma_4) of entries rounded to float (u): "
+            "5u (sum_j |R_ij||v_j| + |t_i|); over 3 rows 5u (sqrt(3) |v| + |t|) <= "
+            "5 sqrt(3) u (|v| + |t|) = 4.33 eps (|v| + |t|)",
+        .error_bound_gap =
+            "the search turns the rotation and steps the point with no translation, where "
+            "adding t_i = 0 is exact and mat4 computes mat3's very numbers (the same worst "
+            "case): the fifth u per row is a translation's sum; beyond it, " ROTBENCH_MATRIX_GAP,
+        .params = affine_params,
+        .reference = affine_reference,
+        .batch = apply_batch<affine_reference>,
+        .translates = true},
+    PointKernel{
+        .name = "quat_sandwich",
+        .formula = "v' = q (0, v) q*",
+        .glsl = "quat_rotate_sandwich",
+        .shader = "quat_sandwich.comp",
+        .flops_per_point = 56,
+        .error_bound_eps = 10.0,
+        .error_bound_why =
+            "each Hamilton product errs by <= (gamma_4 + ...) ~ 4u |p||q| per component, two "
+            "products and |q|^2 = 1 +- 2u from rounding q: ~20u |v| = 10 eps |v|",
+        .error_bound_gap =
+            "two Hamilton products of 4-term sums and the scale of q: " ROTBENCH_FIRST_ORDER_GAP,
+        .params = quaternion_params,
+        .reference = sandwich_reference,
+        .batch = apply_batch<sandwich_reference>},
+    PointKernel{.name = "quat_fast",
+                .formula = "t = 2 u x v; v' = v + w t + u x t",
+                .glsl = "quat_rotate_fast",
+                .shader = "quat_fast.comp",
+                .plain_shader = "plain/quat_fast.comp",
+                .flops_per_point = 30,
+                .error_bound_eps = 8.0,
+                .error_bound_why = kFastBound,
+                .params = quaternion_params,
+                .reference = fast_reference,
+                .batch = apply_batch<fast_reference>},
+    PointKernel{.name = "quat_fast_precise",
+                .formula = "t = 2 u x v; v' = v + w t + u x t",
+                .glsl = "quat_rotate_fast",
+                .shader = "quat_fast.comp",
+                .defines = "ROTBENCH_PRECISE",
+                .flops_per_point = 30,
+                .error_bound_eps = 8.0,
+                .error_bound_why =
+                    "as quat_fast, evaluated as written (GLSL precise: no reassociation, "
+                    "no FMA)",
+                .params = quaternion_params,
+                .reference = fast_reference,
+                .batch = apply_batch<fast_reference>,
+                .diagnostic = true},
+    PointKernel{
+        .name = "axis_angle",
+        .formula = "v' = v cos t + (k x v) sin t + k (k.v)(1 - cos t)",
+        .glsl = "rodrigues_rotate",
+        .shader = "axis_angle.comp",
+        .flops_per_point = 31,
+        .error_bound_eps = 8.0,
+        .error_bound_why =
+            "rounding k, cos t, sin t moves the map by <= 5u |v|; the three terms err by <= "
+            "3u, 4u, 4u of |v| and their sums 2u |v|: 16u |v| = 8 eps |v|",
+        .params = axis_angle_params,
+        .reference = rodrigues_reference,
+        .batch = apply_batch<rodrigues_reference>},
+    PointKernel{.name = "copy2",
+                .dim = 2,
+                .formula = "v' = v",
+                .glsl = "-",
+                .shader = "copy.comp",
+                .defines = "POINT_DIM=2",
+                .error_bound_why = kNoArithmetic,
+                .params = no_params,
+                .reference = copy_reference,
+                .batch = apply_batch<copy_reference>},
+    PointKernel{.name = "mat2",
+                .dim = 2,
+                .formula = "v' = [c -s; s c] v",
+                .glsl = "mat2 * vec2",
+                .shader = "mat2.comp",
+                .flops_per_point = 6,
+                .error_bound_eps = 2.2,
+                .error_bound_why =
+                    "per row (gamma_2 + u)(|c||x| + |s||y|); over 2 rows 3u || |M| ||_2 "
+                    "|v| <= 3u sqrt(2) |v| = 2.12 eps |v|",
+                .params = matrix2_params,
+                .reference = matrix2_reference,
+                .batch = apply_batch<matrix2_reference>},
+    PointKernel{.name = "complex",
+                .dim = 2,
+                .formula = "v' = (c + is)(x + iy) = (cx - sy) + (sx + cy)i",
+                .glsl = "complex_multiply",
+                .shader = "complex.comp",
+                .flops_per_point = 6,
+                .error_bound_eps = 2.2,
+                .error_bound_why = "the same products and sums as mat2: 2.12 eps |v|",
+                .params = complex_params,
+                .reference = complex_reference,
+                .batch = apply_batch<complex_reference>},
 };
 
 }  // namespace
@@ -268,7 +273,8 @@ bool is_built(Addressing addressing, StorageFormat storage) {
 
 // The build's SPIR-V is named after the kernel and, for the other builds, the addressing or the
 // storage format with '-' as '_' (cmake/Shaders.cmake: ROTBENCH_POINT_BUILDS).
-std::span<const std::uint32_t> Kernel::spirv(Addressing addressing, StorageFormat storage) const {
+std::span<const std::uint32_t> PointKernel::spirv(Addressing addressing,
+                                                  StorageFormat storage) const {
   std::string build(name);
   if (storage != StorageFormat::float32) {
     build.append("_").append(to_string(storage));
@@ -280,11 +286,11 @@ std::span<const std::uint32_t> Kernel::spirv(Addressing addressing, StorageForma
   return spirv_named(build);
 }
 
-std::span<const std::uint32_t> Kernel::plain_spirv() const {
+std::span<const std::uint32_t> PointKernel::plain_spirv() const {
   return spirv_named(std::string(name) + "_plain");
 }
 
-double Kernel::error_bound_for(StorageFormat format) const {
+double PointKernel::error_bound_for(StorageFormat format) const {
   if (format == StorageFormat::float32 || is_copy()) return error_bound_eps;
   constexpr double eps = 0x1p-23;
   constexpr double ulp_over_value = 0x1p-10;  // a normal float16's ulp, relative
@@ -294,16 +300,16 @@ double Kernel::error_bound_for(StorageFormat format) const {
          std::sqrt(3.0) * subnormal_ulp / (eps * kFloat16MinLength);
 }
 
-std::span<const Kernel> kernels() { return kKernels; }
+std::span<const PointKernel> kernels() { return kKernels; }
 
-const Kernel* find_kernel(std::string_view name) {
-  for (const Kernel& k : kKernels) {
+const PointKernel* find_kernel(std::string_view name) {
+  for (const PointKernel& k : kKernels) {
     if (k.name == name) return &k;
   }
   return nullptr;
 }
 
-const Kernel& ceiling_of(const Kernel& kernel) {
+const PointKernel& ceiling_of(const PointKernel& kernel) {
   return *find_kernel(kernel.dim == 3 ? "copy" : "copy2");
 }
 

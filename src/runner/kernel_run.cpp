@@ -12,15 +12,15 @@ namespace rotbench {
 
 namespace {
 
-std::string case_name(const Kernel& kernel, Layout layout, std::size_t count) {
+std::string case_name(const PointKernel& kernel, Layout layout, std::size_t count) {
   return std::string(kernel.name) + "/" + std::string(to_string(layout)) + "/" +
          std::to_string(count);
 }
 
 // The kernel's pipeline in the run's addressing (options resolved), after the checks its build
 // needs.
-vk::ComputePipeline point_pipeline(const vk::Context& context, const Kernel& kernel, Layout layout,
-                                   const RunOptions& options) {
+vk::ComputePipeline point_pipeline(const vk::Context& context, const PointKernel& kernel,
+                                   Layout layout, const RunOptions& options) {
   const vk::DeviceInfo& info = context.info();
   check_build(info, options);
   if (options.plain && kernel.plain_shader.empty()) {
@@ -96,7 +96,7 @@ void check_build(const vk::DeviceInfo& info, const RunOptions& options) {
   }
 }
 
-KernelRun::KernelRun(const vk::Context& context, const Kernel& kernel, Layout layout,
+KernelRun::KernelRun(const vk::Context& context, const PointKernel& kernel, Layout layout,
                      std::size_t count, const RunOptions& options)
     : context_(context),
       kernel_(kernel),

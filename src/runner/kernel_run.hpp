@@ -46,8 +46,8 @@ struct RunOptions {
   // each repeat ordered after the last by a barrier, so one submission and one fence wait serve
   // them all; run() reports the time per repeat.
   std::uint32_t runs_per_submit = 1;
-  // Run the kernel's plain shader (Kernel::plain_shader) in place of its rotbench build, through
-  // the descriptor path its bindings need: the suite's gpu_plain reference family.
+  // Run the kernel's plain shader (PointKernel::plain_shader) in place of its rotbench build,
+  // through the descriptor path its bindings need: the suite's gpu_plain reference family.
   bool plain = false;
   // Record the run's command buffer without its dispatches (uploads, timestamps and barriers
   // kept): the submission floor under the run, the suite's gpu_submit reference family.
@@ -100,10 +100,10 @@ std::size_t max_descriptor_points(const vk::Context& context, std::size_t point_
 
 class KernelRun {
  public:
-  KernelRun(const vk::Context& context, const Kernel& kernel, Layout layout, std::size_t count,
+  KernelRun(const vk::Context& context, const PointKernel& kernel, Layout layout, std::size_t count,
             const RunOptions& options = {});
 
-  const Kernel& kernel() const { return kernel_; }
+  const PointKernel& kernel() const { return kernel_; }
   Layout layout() const { return layout_; }
   std::size_t count() const { return count_; }
   std::size_t dispatches() const { return dispatches_; }
@@ -125,7 +125,7 @@ class KernelRun {
   void bind_ranges(std::span<const Dispatch> dispatches);
 
   const vk::Context& context_;
-  const Kernel& kernel_;
+  const PointKernel& kernel_;
   Layout layout_;
   std::size_t count_;
   RunOptions options_;

@@ -102,7 +102,7 @@ void add_context(const vk::DeviceInfo& d, const SuiteOptions& options) {
   // For the tools that read the JSON (bench/rotbench_json.py): each dimension's copy kernel, the
   // ceiling its benchmarks are measured against, and how the point kernels store coordinates.
   nlohmann::json ceilings = nlohmann::json::object();
-  for (const Kernel& k : kernels()) {
+  for (const PointKernel& k : kernels()) {
     if (k.is_copy()) ceilings[std::to_string(k.dim)] = k.name;
   }
   benchmark::AddCustomContext("rotbench_ceilings", ceilings.dump());

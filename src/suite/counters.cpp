@@ -5,7 +5,7 @@
 
 namespace rotbench {
 
-void set_counters(benchmark::State& state, const Kernel& kernel, Layout layout,
+void set_counters(benchmark::State& state, const PointKernel& kernel, Layout layout,
                   StorageFormat format, std::size_t n, const ErrorStats& e) {
   using benchmark::Counter;
   const auto points = static_cast<double>(n);

@@ -37,7 +37,7 @@ std::string axis_order(const RecordParams& params) {
 }  // namespace
 
 void dump_point_case(const std::filesystem::path& dir, const std::string& name,
-                     const Kernel& kernel, Layout layout, std::span<const glm::vec3> points,
+                     const PointKernel& kernel, Layout layout, std::span<const glm::vec3> points,
                      const Transform& transform, const PointParams& params,
                      std::span<const float> output) {
   const std::filesystem::path d = case_folder(dir, name);

@@ -18,7 +18,7 @@ namespace rotbench {
 // transform applied in double), rotation_xyzw.npy, translation.npy and params.npy (the push
 // constants, 4 x 4 float32).
 void dump_point_case(const std::filesystem::path& dir, const std::string& name,
-                     const Kernel& kernel, Layout layout, std::span<const glm::vec3> points,
+                     const PointKernel& kernel, Layout layout, std::span<const glm::vec3> points,
                      const Transform& transform, const PointParams& params,
                      std::span<const float> output);
 

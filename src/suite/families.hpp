@@ -45,7 +45,7 @@ inline constexpr std::size_t kSubmissionBoundPoints = std::size_t{1} << 16;
 
 // Bytes read + written per point: the input and the output array in the layout and format (the
 // CPU families work on float arrays).
-inline std::size_t bytes_per_point(const Kernel& k, Layout layout, StorageFormat format) {
+inline std::size_t bytes_per_point(const PointKernel& k, Layout layout, StorageFormat format) {
   return std::size_t{2} * shape_of(layout, k.dim).floats_per_point * element_bytes(format);
 }
 

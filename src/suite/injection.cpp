@@ -26,14 +26,14 @@ std::string Injection::text() const {
   return hooks;
 }
 
-RunOptions Injection::run_options(const Kernel& kernel, RunOptions options) const {
+RunOptions Injection::run_options(const PointKernel& kernel, RunOptions options) const {
   if (kernel.name == slow_kernel) options.extra_work = slow_extra_work;
   options.frame_repeat_every = slow_frame_every;
   options.extra_submits = slow_submits;
   return options;
 }
 
-PointParams Injection::params(const Kernel& kernel, const Transform& transform) const {
+PointParams Injection::params(const PointKernel& kernel, const Transform& transform) const {
   PointParams p = kernel.params(transform);
   if (kernel.name == inexact_kernel) {
     for (glm::vec4& v : p) {

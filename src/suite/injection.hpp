@@ -27,9 +27,9 @@ struct Injection {
   // The hooks in effect, as "flag=value ..." (empty when none): the JSON context says them.
   std::string text() const;
   // A point kernel's run options with the slowdowns that apply to it.
-  RunOptions run_options(const Kernel& kernel, RunOptions options) const;
+  RunOptions run_options(const PointKernel& kernel, RunOptions options) const;
   // The parameters a point kernel's case applies, after the hooks.
-  PointParams params(const Kernel& kernel, const Transform& transform) const;
+  PointParams params(const PointKernel& kernel, const Transform& transform) const;
 };
 
 }  // namespace rotbench

@@ -63,7 +63,7 @@ void count_work(benchmark::State& state, const std::string& name, double points,
 }
 
 // A point kernel's counters: rates, sizes and its errors against the oracle.
-void set_counters(benchmark::State& state, const Kernel& kernel, Layout layout,
+void set_counters(benchmark::State& state, const PointKernel& kernel, Layout layout,
                   StorageFormat format, std::size_t n, const ErrorStats& e);
 
 // Why a point case's checked run failed, or "" when it did not.

@@ -20,7 +20,7 @@ constexpr std::size_t kCacheBytes = std::size_t{6} << 30;
 // large point counts (the quick suite's submission-bound cases) does not set them up again.
 constexpr std::size_t kKeptPoints = std::size_t{1} << 16;
 
-std::size_t device_bytes(const Kernel& k, Layout layout, StorageFormat format, std::size_t n) {
+std::size_t device_bytes(const PointKernel& k, Layout layout, StorageFormat format, std::size_t n) {
   return n * bytes_per_point(k, layout, format);
 }
 
@@ -66,7 +66,7 @@ void Suite::release_all_but(std::size_t n) {
   std::erase_if(inputs_, [&](const auto& i) { return released(i.first.second); });
 }
 
-void Suite::make_room_for_run(const Kernel& kernel, Layout layout, std::size_t n) {
+void Suite::make_room_for_run(const PointKernel& kernel, Layout layout, std::size_t n) {
   std::size_t cached = 0;
   for (const auto& [key, run] : runs_) {
     if (run)

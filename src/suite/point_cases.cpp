@@ -30,7 +30,7 @@ void parallel_for(std::size_t n, F&& f) {
 
 }  // namespace
 
-KernelRun& Suite::kernel_run(const std::string& family, const Kernel& kernel, Layout layout,
+KernelRun& Suite::kernel_run(const std::string& family, const PointKernel& kernel, Layout layout,
                              std::size_t n) {
   auto& slot = runs_[{family, kernel.name, layout, n}];
   if (slot) return *slot;
@@ -55,8 +55,8 @@ KernelRun& Suite::kernel_run(const std::string& family, const Kernel& kernel, La
   return *fresh;
 }
 
-Suite::CheckedRun Suite::checked_run(const std::string& family, const Kernel& kernel, Layout layout,
-                                     std::size_t n) {
+Suite::CheckedRun Suite::checked_run(const std::string& family, const PointKernel& kernel,
+                                     Layout layout, std::size_t n) {
   KernelRun& run = kernel_run(family, kernel, layout, n);
   const auto key = std::make_tuple(family, kernel.name, layout, n);
   if (const auto found = errors_.find(key); found != errors_.end()) {
@@ -77,7 +77,7 @@ Suite::CheckedRun Suite::checked_run(const std::string& family, const Kernel& ke
   return {run, errors_.emplace(key, e).first->second, true};
 }
 
-std::vector<Layout> Suite::case_layouts(const Kernel& kernel) const {
+std::vector<Layout> Suite::case_layouts(const PointKernel& kernel) const {
   std::vector<Layout> out;
   for (Layout layout : layouts_for(kernel.dim)) {
     if (options_.layouts.empty() || std::find(options_.layouts.begin(), options_.layouts.end(),
@@ -93,7 +93,7 @@ std::vector<Layout> Suite::case_layouts(const Kernel& kernel) const {
 // that ceiling has run (the first repetitions of an interleaved run). bench/compare.py pairs
 // repetitions itself; these counters put the same ratio in every JSON entry.
 void Suite::set_ceiling_fractions(benchmark::State& state, const std::string& family,
-                                  const Kernel& kernel, Layout layout, StorageFormat format,
+                                  const PointKernel& kernel, Layout layout, StorageFormat format,
                                   std::size_t n, double seconds) {
   if (seconds <= 0) return;
   const auto bytes = static_cast<double>(bytes_per_point(kernel, layout, format));
@@ -109,7 +109,7 @@ void Suite::set_ceiling_fractions(benchmark::State& state, const std::string& fa
 }
 
 void Suite::gpu_case(benchmark::State& state, const std::string& name, const std::string& family,
-                     const Kernel& kernel, Layout layout, std::size_t n) {
+                     const PointKernel& kernel, Layout layout, std::size_t n) {
   started(name);
   guard_device_case(state, name, [&] {
     enter_point_count(n);
@@ -136,7 +136,7 @@ void Suite::gpu_case(benchmark::State& state, const std::string& name, const std
 }
 
 void Suite::cpu_case(benchmark::State& state, const std::string& name, const std::string& family,
-                     const Kernel& kernel, Layout layout, std::size_t n) {
+                     const PointKernel& kernel, Layout layout, std::size_t n) {
   started(name);
   release_all_but(n);
   Inputs& in = inputs(kernel.dim, n);

@@ -26,7 +26,7 @@ std::string ceiling(const std::string& family, Layout layout, std::size_t n, int
 // A point case's ceilings: a copy kernel's case measures one, any other is judged by its
 // family's and cpu_copy's.
 std::pair<std::string, std::vector<std::string>> point_ceilings(const std::string& family,
-                                                                const Kernel& k, Layout layout,
+                                                                const PointKernel& k, Layout layout,
                                                                 std::size_t n) {
   if (k.is_copy()) return {ceiling(family, layout, n, k.dim), {}};
   return {"", {ceiling(family, layout, n, k.dim), ceiling(kCpuCopy, layout, n, k.dim)}};
@@ -44,7 +44,7 @@ struct Suite::PlannedCase {
 
 // A device family's case of a point kernel: gpu (the run's build), gpu_submit or gpu_plain.
 void Suite::plan_device_case(std::vector<PlannedCase>& plan, const std::string& family,
-                             const Kernel* k, Layout layout, std::size_t n) {
+                             const PointKernel* k, Layout layout, std::size_t n) {
   const bool submission_bound = n == options_.submission_points;
   const std::string name = case_name(family, k->name, to_string(layout), n);
   const auto [measures, judged] = point_ceilings(family, *k, layout, n);
@@ -67,7 +67,7 @@ void Suite::plan_device_case(std::vector<PlannedCase>& plan, const std::string& 
 // The CPU families run where their layout is natural: the reference loop on packed points, the
 // vectorised loop on soa; the copy passes over the bytes of every layout (the gather/scatter one
 // where the CPU has AVX-512).
-void Suite::plan_cpu_cases(std::vector<PlannedCase>& plan, const Kernel* k, Layout layout,
+void Suite::plan_cpu_cases(std::vector<PlannedCase>& plan, const PointKernel* k, Layout layout,
                            std::size_t n) {
   const Layout packed = k->dim == 3 ? Layout::packed : Layout::padded;
   const std::vector<std::pair<const std::string*, bool>> cpu_families{
@@ -95,7 +95,7 @@ void Suite::plan_cpu_cases(std::vector<PlannedCase>& plan, const Kernel* k, Layo
 
 void Suite::plan_point_cases(std::vector<PlannedCase>& plan, std::size_t n) {
   const bool submission_bound = n == options_.submission_points;
-  for (const Kernel* k : options_.kernels) {
+  for (const PointKernel* k : options_.kernels) {
     if (submission_bound && !k->is_copy()) continue;
     for (Layout layout : case_layouts(*k)) {
       plan_device_case(plan, kGpu, k, layout, n);

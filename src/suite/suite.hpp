@@ -30,7 +30,7 @@ namespace rotbench {
 
 struct SuiteOptions {
   vk::ContextOptions context;
-  std::vector<const Kernel*> kernels;               // in table order
+  std::vector<const PointKernel*> kernels;          // in table order
   std::vector<const RecordKernel*> record_kernels;  // the lecture catalogue, in table order
   std::vector<Layout> layouts;                      // empty: every layout each kernel has
   std::vector<std::size_t> points;
@@ -80,7 +80,7 @@ class Suite {
   RecordCase& record_setup(const RecordKernel& kernel, std::size_t n);
   Inputs& inputs(int dim, std::size_t n);
   // A device family's run of a point kernel: gpu (the run's build), gpu_plain or gpu_submit.
-  KernelRun& kernel_run(const std::string& family, const Kernel& kernel, Layout layout,
+  KernelRun& kernel_run(const std::string& family, const PointKernel& kernel, Layout layout,
                         std::size_t n);
   // A point case's run and the errors of its first, checked run; fresh: checked by this call.
   struct CheckedRun {
@@ -88,34 +88,34 @@ class Suite {
     const ErrorStats& errors;
     bool fresh;
   };
-  CheckedRun checked_run(const std::string& family, const Kernel& kernel, Layout layout,
+  CheckedRun checked_run(const std::string& family, const PointKernel& kernel, Layout layout,
                          std::size_t n);
   // The layouts a kernel's cases run in: those it has, filtered by options_.layouts.
-  std::vector<Layout> case_layouts(const Kernel& kernel) const;
+  std::vector<Layout> case_layouts(const PointKernel& kernel) const;
   void prepare_counts(std::size_t n);
   void enter_point_count(std::size_t n);
   void gpu_case(benchmark::State& state, const std::string& name, const std::string& family,
-                const Kernel& kernel, Layout layout, std::size_t n);
+                const PointKernel& kernel, Layout layout, std::size_t n);
   void cpu_case(benchmark::State& state, const std::string& name, const std::string& family,
-                const Kernel& kernel, Layout layout, std::size_t n);
+                const PointKernel& kernel, Layout layout, std::size_t n);
   // The memory policy (suite/memory.cpp): the point counts refused up front, the cases released
   // when the run moves to another point count, and the cache emptied before it outgrows its
   // budget.
   void check_memory() const;
   void release_all_but(std::size_t n);
-  void make_room_for_run(const Kernel& kernel, Layout layout, std::size_t n);
+  void make_room_for_run(const PointKernel& kernel, Layout layout, std::size_t n);
   void make_room_for_records(const RecordKernel& kernel, std::size_t elements);
   // The run's cases in order (suite/registration.cpp).
   struct PlannedCase;
   void plan_point_cases(std::vector<PlannedCase>& plan, std::size_t n);
-  void plan_device_case(std::vector<PlannedCase>& plan, const std::string& family, const Kernel* k,
-                        Layout layout, std::size_t n);
-  void plan_cpu_cases(std::vector<PlannedCase>& plan, const Kernel* k, Layout layout,
+  void plan_device_case(std::vector<PlannedCase>& plan, const std::string& family,
+                        const PointKernel* k, Layout layout, std::size_t n);
+  void plan_cpu_cases(std::vector<PlannedCase>& plan, const PointKernel* k, Layout layout,
                       std::size_t n);
   void plan_record_cases(std::vector<PlannedCase>& plan, std::size_t n);
   void started(const std::string& name);
   void set_ceiling_fractions(benchmark::State& state, const std::string& family,
-                             const Kernel& kernel, Layout layout, StorageFormat format,
+                             const PointKernel& kernel, Layout layout, StorageFormat format,
                              std::size_t n, double seconds);
   void fail(benchmark::State& state, const std::string& name, const std::string& why);
   // A device case's body: a case that fails is skipped with its error, a fence timeout ends the
@@ -144,7 +144,7 @@ class Suite {
   std::function<void(const std::string&)> case_started_;
   std::set<std::string> started_;
   // The device cases registered, for prepare_counts().
-  std::vector<std::tuple<std::string, const Kernel*, Layout, std::size_t>> registered_points_;
+  std::vector<std::tuple<std::string, const PointKernel*, Layout, std::size_t>> registered_points_;
   std::vector<std::pair<const RecordKernel*, std::size_t>> registered_records_;
   std::size_t counted_points_ = 0;  // the point count prepare_counts() last set up
 };

@@ -295,7 +295,7 @@ def kernel_entry(
                 " (float16 values are copied exactly)."
                 if k["group"] == "ceiling"
                 else ": the float bound plus the one narrowing of each output coordinate to "
-                "either float16 neighbour (`Kernel::error_bound_for`, "
+                "either float16 neighbour (`PointKernel::error_bound_for`, "
                 "`src/kernels/kernel.hpp`)."
             ),
             "",
