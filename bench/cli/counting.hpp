@@ -12,6 +12,6 @@ namespace rotbench {
 // Refuses a device whose work callgrind cannot count (a GPU, or SwiftShader's JIT code), then
 // runs argv (the command line as given, the program's name first) under callgrind and returns
 // its exit status.
-int count_under_callgrind(const vk::ContextOptions& device, const std::vector<std::string>& argv);
+int count_under_callgrind(const vk::ContextOptions& options, const std::vector<std::string>& argv);
 
 }  // namespace rotbench

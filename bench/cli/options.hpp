@@ -60,7 +60,6 @@ struct RunRequest {
   std::vector<std::string> argv;         // the command line as given, the program's name first
   std::vector<std::string> passthrough;  // the --benchmark_* flags, for Google Benchmark
   std::string device;
-  bool validation = false;
   std::string kernels_given;  // --kernels as given, for messages
   // The point kernels selected, each with its copy ceiling, in table order; the catalogue's.
   std::vector<const PointKernel*> kernels;
@@ -68,28 +67,29 @@ struct RunRequest {
   std::vector<Layout> layouts;  // empty: every layout each kernel has
   // The point counts --points names (16Mi when absent); --quick and --sweep have their own.
   std::vector<std::size_t> points;
-  bool quick = false;
-  bool sweep = false;
-  int repetitions = 5;
-  bool repetitions_given = false;
   std::string json;  // --json FILE, empty without
-  bool resume = false;
   std::optional<std::filesystem::path> dump;
+  Injection injection;
+  std::optional<glm::dquat> rotation;  // from --rotation or --matrix
+  std::optional<double> angle;
+  std::int64_t fence_timeout_ms = 60000;
+  std::uint64_t seed = 1;
+  int repetitions = 5;
   vk::MemoryMode memory = vk::MemoryMode::automatic;
-  std::optional<Addressing> addressing;
-  StorageFormat storage = StorageFormat::float32;
   std::uint32_t workgroup_size = 0;
   std::uint32_t points_per_invocation = 0;
   std::uint32_t runs_per_submit = 1;
-  std::int64_t fence_timeout_ms = 60000;
-  std::uint64_t seed = 1;
-  std::optional<glm::dquat> rotation;  // from --rotation or --matrix
-  std::optional<double> angle;
+  std::optional<Addressing> addressing;
+  StorageFormat storage = StorageFormat::float32;
+  bool validation = false;
+  bool quick = false;
+  bool sweep = false;
+  bool repetitions_given = false;
+  bool resume = false;
   bool cpu = true;
   bool count_instructions = false;
   bool rooflines = false;
   bool plain = false;
-  Injection injection;
 };
 
 // After CLI11 has parsed `run`: the request, or one-line Error(usage) naming the first flag that
