@@ -99,7 +99,9 @@ TEST(Declarations, EveryLooselyBoundedOperationHasTheWorstConformantDriversRefer
     const ShaderOps ops = shader_ops(k.spirv());
     const int loose =
         ops.divisions + ops.square_roots + ops.inverse_sqrts + ops.lengths + ops.normalizes;
-    if (loose > 0) EXPECT_NE(k.rules_reference, nullptr);
+    if (loose > 0) {
+      EXPECT_NE(k.rules_reference, nullptr);
+    }
   }
 }
 
