@@ -103,3 +103,9 @@ add_test(NAME cli_readme_commands
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_readme_commands.py
                  $<TARGET_FILE:rotbench> ${CMAKE_SOURCE_DIR}/README.md)
 set_tests_properties(cli_readme_commands PROPERTIES COST 60 TIMEOUT 900 ENVIRONMENT "XDG_RUNTIME_DIR=/tmp")
+
+# `rotbench devices --json` marks the device a run without --device takes, as scripts read it.
+add_test(NAME cli_devices
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_devices.py $<TARGET_FILE:rotbench>)
+set_tests_properties(cli_devices PROPERTIES COST 10 TIMEOUT 300
+                     ENVIRONMENT "XDG_RUNTIME_DIR=/tmp;${ROTBENCH_TOOLS_PATH}")

@@ -2,6 +2,7 @@
 
 #include <cstdio>
 #include <filesystem>
+#include <optional>
 
 #include <nlohmann/json.hpp>
 
@@ -24,7 +25,11 @@ int devices_command(bool json) {
   if (json) {
     std::vector<vk::DeviceInfo> infos;
     for (const Device& d : list.devices) infos.push_back(d.info);
-    std::printf("%s\n", devices_json(infos).c_str());
+    // A driver's own process lists its devices for its parent, which alone knows them all.
+    const bool whole_list = !vk::this_process_driver() && !list.devices.empty();
+    const std::optional<std::uint32_t> chosen =
+        whole_list ? std::optional(choose(list, "").info.index) : std::nullopt;
+    std::printf("%s\n", devices_json(infos, chosen).c_str());
     return 0;
   }
   for (const std::string& line : list.unavailable)

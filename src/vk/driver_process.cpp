@@ -140,7 +140,8 @@ vk::DeviceInfo info_from_json(const nlohmann::json& j) {
 
 }  // namespace
 
-std::string devices_json(const std::vector<vk::DeviceInfo>& devices) {
+std::string devices_json(const std::vector<vk::DeviceInfo>& devices,
+                         std::optional<std::uint32_t> default_index) {
   nlohmann::json out = nlohmann::json::array();
   for (const vk::DeviceInfo& d : devices) {
     out.push_back({{"index", d.index},
@@ -150,6 +151,7 @@ std::string devices_json(const std::vector<vk::DeviceInfo>& devices) {
                    {"driver_info", d.driver_info},
                    {"api_version", d.api_version},
                    {"api_version_raw", d.api_version_raw}});
+    if (default_index) out.back()["default"] = d.index == *default_index;
   }
   return out.dump(2);
 }

@@ -28,8 +28,11 @@ struct DeviceList {
 // devices.
 DeviceList all_devices();
 
-// `rotbench devices --json`: how a driver's process tells its devices to the one that started it.
-std::string devices_json(const std::vector<vk::DeviceInfo>& devices);
+// `rotbench devices --json`: how a driver's process tells its devices to the one that started it,
+// and the list scripts read (tools/rotbench_tools/devices.py). `default_index`, where given, is
+// marked "default": true, the device `rotbench run` takes without --device.
+std::string devices_json(const std::vector<vk::DeviceInfo>& devices,
+                         std::optional<std::uint32_t> default_index = std::nullopt);
 
 // The device `wanted` names among all of them (vk::choose_device's rules over the whole list).
 const Device& choose(const DeviceList& list, const std::string& wanted);
