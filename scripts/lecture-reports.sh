@@ -1,10 +1,10 @@
 #!/usr/bin/env bash
-# The committed lecture results and the GPU math reference: on both lavapipes of this machine,
-# `rotbench lecture` (drift, interpolation, gimbal lock, fractals) and the lecture catalogue's
-# benchmarks and their JIT code, rendered as results/lecture/<driver>/LECTURE.md; then
-# docs/reference.md from the kernel tables, these runs, the reference runs of
-# scripts/reference-reports.sh and the catalogue runs of scripts/driver-reports.sh (every
-# kernel's error on each of the five drivers).
+# The committed lecture results and the GPU math reference: on the default device (or those
+# LECTURE_DRIVERS names), `rotbench lecture` (drift, interpolation, gimbal lock, fractals) and
+# the lecture catalogue's benchmarks and their JIT code, rendered as
+# results/lecture/<device>/LECTURE.md; then docs/reference.md from the kernel tables, these runs,
+# the reference run of scripts/reference-reports.sh and the catalogue runs of
+# scripts/driver-reports.sh (every kernel's error on each driver).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 source scripts/tools.sh
@@ -15,12 +15,16 @@ rotbench=build/release/rotbench
 # The catalogue, and the copy kernel its bandwidth is measured against.
 catalogue="copy,$("$rotbench" kernels --names records)"
 command="bash scripts/lecture-reports.sh"
-# LECTURE_DRIVERS="Mesa 22.3.6" measures one again; docs/reference.md reads every driver's.
-IFS=, read -r -a drivers <<< "${LECTURE_DRIVERS:-Mesa 22.3.6,Mesa 25.0.7}"
+# The default device (rotbench-devices); LECTURE_DRIVERS="Mesa 22.3.6,..." measures others.
+# docs/reference.md also reads every driver's catalogue run (scripts/driver-reports.sh).
+default=$(rotbench_tool devices "$rotbench" --default)
+IFS=, read -r -a drivers <<< "${LECTURE_DRIVERS:-$default}"
 mkdir -p results/lecture
 "$rotbench" kernels --json > results/lecture/kernels.json
+catalogues=()
 for driver in "${drivers[@]}"; do
-  out="results/lecture/lavapipe-${driver// /-}"
+  out="results/lecture/${driver// /-}"
+  catalogues+=("$out/catalogue.json")
   mkdir -p "$out"
   "$rotbench" lecture --device "$driver" --out "$out"
   resume=()  # an interrupted run kept its finished cases in catalogue.json.partial
@@ -46,6 +50,6 @@ for driver in "${drivers[@]}"; do
   rotbench_tool lecture-report "$out" --suite "$out/catalogue.json" \
     --kernels results/lecture/kernels.json "${jit[@]}" --command "$command"
 done
-rotbench_tool reference results/lecture/kernels.json results/runs/lavapipe-Mesa-*.json \
-  results/lecture/lavapipe-*/catalogue.json results/drivers/*-catalogue.json --out docs/reference.md \
+rotbench_tool reference results/lecture/kernels.json "results/runs/${default// /-}.json" \
+  "${catalogues[@]}" results/drivers/*-catalogue.json --out docs/reference.md \
   --command "bash scripts/driver-reports.sh; $command"

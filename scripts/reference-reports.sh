@@ -1,27 +1,24 @@
 #!/usr/bin/env bash
-# The committed reference reports: the main benchmark on both lavapipes of this machine (Mesa
-# 22.3.6 from Debian 12, Mesa 25.0.7 from bookworm-backports), then one report per driver and
-# their comparison under results/, and the README's headline (rotbench-readme). Extra arguments
-# go to both `rotbench run`s.
+# The reference report: the main benchmark on the default device (the newest lavapipe, the one
+# `bash scripts/run-benchmark.sh` and `rotbench run` take), every point kernel in every layout
+# beside the CPU references at 2^16, 2^20 and 2^24 points, as results/runs/<device>.json and
+# results/<device>/REPORT.md (rotbench-report), the device spelled as rotbench-devices spells it.
+# The README's headline is the drivers' (scripts/driver-reports.sh). Extra arguments go to the run.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 source scripts/tools.sh
 source scripts/committed-tree.sh "$@"
 set -- "${script_args[@]}"
 export XDG_RUNTIME_DIR=${XDG_RUNTIME_DIR:-/tmp}
+rotbench=build/release/rotbench
+device=$(rotbench_tool devices "$rotbench" --default --paths)
 mkdir -p results/runs
-runs=()
-point_kernels=$(build/release/rotbench kernels --names points)  # all but the diagnostic builds
-for driver in "Mesa 22.3.6" "Mesa 25.0.7"; do
-  json="results/runs/lavapipe-${driver// /-}.json"
-  resume=()  # an interrupted run kept its finished cases in $json.partial: go on with it
-  [[ -e "$json.partial" ]] && resume=(--resume)
-  build/release/rotbench run --device "$driver" --kernels "$point_kernels" --points 64Ki,1Mi,16Mi --repetitions 5 \
-    --json "$json" "$@" "${resume[@]}"
-  runs+=("$json")
-done
+json="results/runs/$device.json"
+resume=()  # an interrupted run kept its finished cases in $json.partial: go on with it
+[[ -e "$json.partial" ]] && resume=(--resume)
+"$rotbench" run --kernels "$("$rotbench" kernels --names points)" --points 64Ki,1Mi,16Mi \
+  --repetitions 5 --json "$json" "$@" "${resume[@]}"
 # The bounds the kernel tables of this code declare (a run's own, if another, is named beside).
-build/release/rotbench kernels --json > build/kernels.json
-rotbench_tool report "${runs[@]}" --out results --kernels build/kernels.json \
+"$rotbench" kernels --json > build/kernels.json
+rotbench_tool report "$json" --out results --kernels build/kernels.json \
   --command "bash scripts/reference-reports.sh $*"
-rotbench_tool readme "${runs[@]}" --readme README.md
