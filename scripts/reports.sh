@@ -13,6 +13,9 @@ source scripts/tools.sh
 source scripts/committed-tree.sh "$@"
 set -- "${script_args[@]}"
 plan=$(rotbench_tool index --plan "$@")
+# The binary every report runs is this commit's, so that the commit its runs name is this one.
+cmake --preset release >/dev/null
+cmake --build --preset release >/dev/null
 minutes=$(awk -F'\t' '{m += $2} END {print m}' <<<"$plan")
 echo "reports: $(cut -f1 <<<"$plan" | paste -sd' ') in this order, about $minutes minutes" >&2
 finished=build/reports/$(git rev-parse --short=12 HEAD)
