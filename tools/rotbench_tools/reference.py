@@ -22,8 +22,9 @@ from rotbench_tools import markdown
 from rotbench_tools import rotbench_json as rj
 
 PROG = "rotbench-reference"
-REPO = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-LIB = os.path.join(REPO, "shaders", "lib")
+# The checkout the reference describes: its shaders/lib, docs/ and results/ (--repo, default the
+# current folder, where the scripts run it).
+LIB = os.path.join("shaders", "lib")
 GROUP_TITLES = {
     "ceiling": "Copy ceilings",
     "uniform": "One rotation applied to many points",
@@ -40,14 +41,20 @@ def parse_args(argv):
     parser = rj.OneLineArgumentParser(prog=PROG, description="Generate the GPU math reference.")
     parser.add_argument("kernels", metavar="KERNELS.json")
     parser.add_argument("runs", nargs="*", metavar="RUN.json")
-    parser.add_argument("--out", default=os.path.join(REPO, "docs", "reference.md"))
+    parser.add_argument("--repo", default=".", help="the rotbench checkout (default: .)")
+    parser.add_argument("--out", default=None, help="default: REPO/docs/reference.md")
     parser.add_argument("--command", default=None)
     parser.add_argument(
         "--worst-cases",
-        default=os.path.join(REPO, "results", "reference", "worst-cases.json"),
-        help="rotbench_worst_case --json output",
+        default=None,
+        help="rotbench_worst_case --json output (default: REPO/results/reference/worst-cases.json)",
     )
-    return parser.parse_args(argv)
+    args = parser.parse_args(argv)
+    args.out = args.out or os.path.join(args.repo, "docs", "reference.md")
+    args.worst_cases = args.worst_cases or os.path.join(
+        args.repo, "results", "reference", "worst-cases.json"
+    )
+    return args
 
 
 def function_text(lines: list, start: int) -> str:
@@ -61,12 +68,15 @@ def function_text(lines: list, start: int) -> str:
     return "\n".join(out)
 
 
-def glsl_definitions() -> dict:
+def glsl_definitions(repo: str) -> dict:
     """function name -> (relative path, line, the comment block above it, its text) in
-    shaders/lib."""
+    REPO/shaders/lib."""
     out = {}
-    for name in sorted(os.listdir(LIB)):
-        path = os.path.join(LIB, name)
+    lib = os.path.join(repo, LIB)
+    if not os.path.isdir(lib):
+        raise rj.BadInput(lib, "no such folder: --repo names no rotbench checkout")
+    for name in sorted(os.listdir(lib)):
+        path = os.path.join(lib, name)
         with open(path) as f:
             lines = f.read().splitlines()
         for i, line in enumerate(lines):
@@ -313,9 +323,11 @@ def kernel_entry(
     return "\n".join(lines)
 
 
-def render(kernels: list, runs: list, command: str | None, worst: dict | None = None) -> str:
-    """worst: the rotbench_worst_case --json document, or None."""
-    defs = glsl_definitions()
+def render(
+    kernels: list, runs: list, command: str | None, worst: dict | None = None, repo: str = "."
+) -> str:
+    """worst: the rotbench_worst_case --json document, or None; repo: the checkout."""
+    defs = glsl_definitions(repo)
     found = {w["kernel"]: w for w in worst["kernels"]} if worst else {}
     driver = {w["kernel"]: w for w in worst.get("worst_conformant_driver", [])} if worst else {}
     parts = [
@@ -375,7 +387,7 @@ def main(argv) -> int:
         raise rj.BadInput(args.kernels, "not `rotbench kernels --json` output")
     runs = rj.load_runs(args.runs)
     worst = rj.read_json(args.worst_cases) if os.path.exists(args.worst_cases) else None
-    rj.write_atomic(args.out, render(doc, runs, args.command, worst).encode())
+    rj.write_atomic(args.out, render(doc, runs, args.command, worst, args.repo).encode())
     print(f"{PROG}: wrote {args.out}")
     return 0
 
