@@ -174,7 +174,8 @@ def link(page: str) -> str:
     return f"[{os.path.basename(page)}]({os.path.relpath(page, 'results')})"
 
 
-def render(reports: list, inputs: list) -> str:
+def render(reports: list, inputs: list) -> tuple:
+    """The page, and the names of the stale reports it lists."""
     pins = pinned_mesa()
     rows, archived, stale = [], [], []
     for r in reports:
@@ -228,7 +229,7 @@ def render(reports: list, inputs: list) -> str:
         ]
     lines += ["## Inputs of CI and the tests", ""]
     lines += [f"- `{i['path']}`: {i['what']}" for i in inputs]
-    return "\n".join(lines) + "\n"
+    return "\n".join(lines) + "\n", stale
 
 
 def plan(reports: list, names: list) -> list:
@@ -272,14 +273,13 @@ def main(argv) -> int:
         for r in plan(reports, args.names):
             print(f"{r.name}\t{r.minutes}\t{r.command}")
         return 0
-    text = render(reports, inputs)
+    text, stale = render(reports, inputs)
     if args.check:
         try:
             with open(args.out, encoding="utf-8") as f:
                 committed = f.read()
         except OSError:
             committed = ""
-        stale = re.findall(r"^\| (\S+):.*\| stale: ", text, flags=re.M)
         print(f"{PROG}: stale reports: {', '.join(stale) if stale else 'none'}")
         if committed != text:
             print(
