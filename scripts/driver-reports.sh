@@ -22,7 +22,7 @@ rounds=${DRIVER_ROUNDS:-4}
 points=${DRIVER_POINTS:-1Mi}
 out=results/drivers
 work=build/drivers
-rm -rf "$work" && mkdir -p "$work" "$out"
+mkdir -p "$work" "$out"
 # Every CPU driver of this machine, as rotbench lists them (scripts/setup.sh installs five).
 mapfile -t present < <(rotbench_tool devices "$rotbench")
 echo "driver-reports: ${present[*]}" >&2
@@ -31,21 +31,16 @@ catalogue="copy,$("$rotbench" kernels --names records)"
 slug() { echo "${1// /-}"; }
 catalogue_only=${DRIVER_CATALOGUE_ONLY:-0}
 [[ $catalogue_only == 1 ]] && rounds=0
-for round in $(seq 1 "$rounds"); do
-  n=${#present[@]}
-  for k in $(seq 0 $((n - 1))); do
-    driver=${present[$(((k + round - 1) % n))]}
-    echo "driver-reports: round $round/$rounds: $driver" >&2
-    "$rotbench" run --device "$driver" --kernels "$point_kernels" --points "$points" --no-cpu \
-      --repetitions 3 --benchmark_min_time=0.1 --json "$work/$(slug "$driver")-$round.json" >/dev/null
-  done
-done
+if [[ $catalogue_only != 1 ]]; then
+  rotbench_tool sweep scripts/sweeps/drivers.toml --rotbench "$rotbench" --out "$work" \
+    --rounds "$rounds" --set points="$points"
+fi
 merged=()
 catalogues=()
 for driver in "${present[@]}"; do
   s=$(slug "$driver")
   if [[ $catalogue_only != 1 ]]; then
-    rotbench_tool merge-runs $(seq -f "$work/$s-%g.json" 1 "$rounds") \
+    rotbench_tool merge-runs $(seq -f "$work/$s-r%g.json" 1 "$rounds") \
       --out "$out/$s.json" >/dev/null
   fi
   "$rotbench" run --device "$driver" --kernels "$catalogue" --layouts packed --no-cpu \
@@ -64,10 +59,8 @@ rotbench_tool report "${merged[@]}" --out "$out" --kernels "$work/kernels.json" 
 # The README's headline: every point kernel on every driver, at one commit.
 rotbench_tool readme "${merged[@]}" --readme README.md --command "bash scripts/driver-reports.sh"
 # What each lavapipe compiles: x86 instructions per 8 points of every point kernel
-# (GALLIVM_DEBUG=asm: not in Mesa 22.3.6's build, results/levers/MESA22-JIT.md; SwiftShader is
-# no llvmpipe).
-lavapipes=()
-for driver in "${present[@]}"; do [[ $driver == Mesa* && $driver != "Mesa 22.3.6" ]] && lavapipes+=("$driver"); done
-rotbench_tool codegen --rotbench "$rotbench" --device "$(IFS=,; echo "${lavapipes[*]}")" \
+# (GALLIVM_DEBUG=asm; a lavapipe whose build prints none is named under the table).
+lavapipes=$(rotbench_tool devices "$rotbench" --lavapipes | paste -sd,)
+rotbench_tool codegen --rotbench "$rotbench" --device "$lavapipes" \
   --kernels "$point_kernels" --layouts padded,packed,soa --addressing device-address \
   --out "$out/CODEGEN.md" --command "bash scripts/driver-reports.sh"

@@ -31,22 +31,19 @@ for driver in "${drivers[@]}"; do
   [[ -e "$out/catalogue.json.partial" ]] && resume=(--resume)
   "$rotbench" run --device "$driver" --kernels "$catalogue" --layouts packed --no-cpu \
     --points 1Mi,4Mi --repetitions 5 --rooflines --json "$out/catalogue.json" "${resume[@]}"
-  # The JIT code of each kernel and its compute-only build, at one element per lane so that a
-  # function is one 8-lane step (rotbench-codegen --dump); its run's timings are not kept.
-  jit_run=$(mktemp --suffix=.json) jit_dump=$(mktemp)
-  GALLIVM_DEBUG=asm MESA_SHADER_CACHE_DISABLE=true "$rotbench" run --device "$driver" \
-    --kernels "$catalogue" --layouts packed --no-cpu --points 4Ki --repetitions 1 --rooflines \
-    --workgroup-size 256 --points-per-invocation 1 --json "$jit_run" 2> "$jit_dump" > /dev/null
-  # A release llvmpipe built without GALLIVM_DEBUG support (Mesa 22.3.6) prints no code.
-  if grep -q '^cs_co_variant:\|^cs_variant:' "$jit_dump"; then
-    rotbench_tool codegen --dump "$jit_dump" --run "$jit_run" --json "$out/jit.json"
+  # The JIT code of each kernel and its compute-only build, counted by rotbench-codegen at one
+  # element per lane, so that a function is one 8-lane step.
+  jit_json=$(mktemp -u "$out/.jit-XXXXXX.json")  # beside the committed one, which it replaces
+  rotbench_tool codegen --rotbench "$rotbench" --capture "$jit_json" --missing-ok -- \
+    --device "$driver" --kernels "$catalogue" --layouts packed --rooflines >/dev/null
+  if [[ -e $jit_json ]]; then
+    mv "$jit_json" "$out/jit.json"
     jit=(--jit "$out/jit.json")
   else
     rm -f "$out/jit.json"
     jit=(--jit-missing "this build of $driver prints no JIT code under GALLIVM_DEBUG=asm \
 (results/levers/MESA22-JIT.md reads it from memory instead)")
   fi
-  rm -f "$jit_run" "$jit_dump"
   rotbench_tool lecture-report "$out" --suite "$out/catalogue.json" \
     --kernels results/lecture/kernels.json "${jit[@]}" --command "$command"
 done

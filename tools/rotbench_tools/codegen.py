@@ -6,13 +6,17 @@ Usage:
         [--addressing device-address,descriptors,subgroup-uniform] [--storage float32,float16] \
         --out results/levers/CODEGEN.md
     rotbench-codegen --dump STDERR.txt --run RUN.json --json JIT.json
+    rotbench-codegen --rotbench build/release/rotbench --capture JIT.json [--missing-ok] \
+        -- --device "Mesa 26.2.6" --kernels copy,quat_fast [RUN-ARGUMENTS...]
 
 The second form counts the JIT code of every case of one `rotbench run --json RUN.json`
 made with GALLIVM_DEBUG=asm and MESA_SHADER_CACHE_DISABLE=true, from its stderr: rotbench
 names each case's pipeline on a line of its own before llvmpipe compiles it, and each case's
 counts are those of the first compute function after that line, in the variant the run used.
 JIT.json holds the run's context and, per case, the counts by class: the static, exact cost
-measure of the CI gate (rotbench-compare --jit).
+measure of the CI gate (rotbench-compare --jit). The third form makes that run itself (in the
+variant of the first form, below) and writes its counts; where the driver prints no code (Mesa
+22.3.6's release build), --missing-ok says so and writes nothing.
 
 For each build (each addressing over float32, and device addresses over float16 when --storage
 names it), kernel and layout it runs `rotbench run` on a few points with GALLIVM_DEBUG=asm (and
@@ -29,6 +33,8 @@ import json
 import os
 import re
 import subprocess
+import sys
+import tempfile
 
 from rotbench_tools import rotbench_json as rj
 
@@ -156,39 +162,52 @@ def builds(built: list, addressings: str, storages: str) -> list:
     return out
 
 
-def kernel_counts(rotbench: str, device: str, build: tuple, kernel: str, layout: str) -> dict:
-    env = dict(os.environ, GALLIVM_DEBUG="asm", MESA_SHADER_CACHE_DISABLE="true")
+def capture(rotbench: str, run_args: list, env: dict = None) -> str:
+    """The stderr of `rotbench run RUN_ARGS` compiled for counting: GALLIVM_DEBUG=asm with the
+    shader cache off (every shader compiled and printed), POINTS points at one point per lane,
+    one repetition, no CPU families. BadInput when the run fails."""
+    env = dict(os.environ if env is None else env, GALLIVM_DEBUG="asm")
+    env.update(MESA_SHADER_CACHE_DISABLE="true")
     env.setdefault("XDG_RUNTIME_DIR", "/tmp")
-    addressing, storage = build
-    cmd = [
-        rotbench,
-        "run",
-        "--device",
-        device,
-        "--addressing",
-        addressing,
-        "--storage",
-        storage,
-        "--kernels",
-        kernel,
-        "--layouts",
-        layout,
-        "--workgroup-size",
-        str(WORKGROUP_SIZE),
-        "--points-per-invocation",
-        str(POINTS_PER_INVOCATION),
-        "--points",
-        str(POINTS),
-        "--repetitions",
-        "1",
-        "--no-cpu",
-    ]
-    proc = subprocess.run(cmd, env=env, capture_output=True, text=True, timeout=300, check=False)
+    cmd = [rotbench, "run", *run_args, "--workgroup-size", str(WORKGROUP_SIZE)]
+    cmd += ["--points-per-invocation", str(POINTS_PER_INVOCATION), "--points", str(POINTS)]
+    cmd += ["--repetitions", "1", "--no-cpu"]
+    proc = subprocess.run(
+        cmd,
+        env=env,
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.PIPE,
+        text=True,
+        errors="replace",
+        timeout=600,
+        check=False,
+    )
     if proc.returncode != 0:
         last = (proc.stderr.strip().splitlines() or ["no output"])[-1]
         raise rj.BadInput(rotbench, f"'{' '.join(cmd)}' failed: {last}")
+    return proc.stderr
+
+
+# A release llvmpipe built without GALLIVM_DEBUG support (Mesa 22.3.6) prints no code.
+NO_CODE = (
+    "printed no JIT code under GALLIVM_DEBUG=asm (no llvmpipe, or a release build without it, as "
+    "Mesa 22.3.6's: results/levers/MESA22-JIT.md reads that one's code from memory instead)"
+)
+
+
+def has_code(dump: str) -> bool:
+    return re.search(rf"^(?:{FUNCTION}|{PLAIN_FUNCTION}):", dump, re.MULTILINE) is not None
+
+
+def kernel_counts(rotbench: str, device: str, build: tuple, kernel: str, layout: str):
+    """The counts of one kernel's compute function; None where the driver prints no code."""
+    addressing, storage = build
+    args = ["--device", device, "--addressing", addressing, "--storage", storage]
+    dump = capture(rotbench, args + ["--kernels", kernel, "--layouts", layout])
+    if not has_code(dump):
+        return None
     case = f"gpu/{kernel}/{layout}/{POINTS}"
-    body = functions_by_case(proc.stderr).get(case)
+    body = functions_by_case(dump).get(case)
     if body is None:
         raise rj.BadInput(
             rotbench,
@@ -198,7 +217,7 @@ def kernel_counts(rotbench: str, device: str, build: tuple, kernel: str, layout:
     return count(body)
 
 
-def render(rows: list, devices: list, command: str) -> str:
+def render(rows: list, devices: list, command: str, silent: list = ()) -> str:
     """One row per (device, build, kernel, layout); a device column when there are several."""
     columns = [name for name, _ in CLASSES] + ["other", "total", "backward jumps"]
     first = ["device"] if len(devices) > 1 else []
@@ -235,18 +254,13 @@ def render(rows: list, devices: list, command: str) -> str:
             "",
             *lines,
             "",
+            *[f"{device} {NO_CODE}.\n" for device in silent],
         ]
     )
 
 
-def dump_counts(dump_path: str, run_path: str) -> dict:
-    """The --dump form's document: the run's context and each of its device cases' counts."""
-    try:
-        with open(dump_path, encoding="utf-8", errors="replace") as handle:
-            dump = handle.read()
-    except OSError as err:
-        raise rj.BadInput(dump_path, f"cannot read: {err.strerror or err}") from None
-    run = rj.load_run(run_path)
+def counts_of(dump: str, run: rj.Run, where: str) -> dict:
+    """The counts document of one run: its context and each of its device cases' counts."""
     bodies = functions_by_case(dump)
     cases = {}
     for name in sorted(list(run.benchmarks) + list(run.records)):
@@ -255,18 +269,46 @@ def dump_counts(dump_path: str, run_path: str) -> dict:
             continue
         if case not in bodies:
             raise rj.BadInput(
-                dump_path,
+                where,
                 f"no {FUNCTION} after a 'rotbench: pipeline {case}' "
                 "line (run with GALLIVM_DEBUG=asm and "
                 "MESA_SHADER_CACHE_DISABLE=true on llvmpipe)",
             )
         cases[case] = count(bodies[case])
     if not cases:
-        raise rj.BadInput(run_path, "no device cases")
+        raise rj.BadInput(run.path, "no device cases")
     return {"context": run.context, "cases": cases}
 
 
+def dump_counts(dump_path: str, run_path: str) -> dict:
+    """The --dump form's document, from a run's stderr and its JSON."""
+    try:
+        with open(dump_path, encoding="utf-8", errors="replace") as handle:
+            dump = handle.read()
+    except OSError as err:
+        raise rj.BadInput(dump_path, f"cannot read: {err.strerror or err}") from None
+    return counts_of(dump, rj.load_run(run_path), dump_path)
+
+
+def capture_counts(rotbench: str, run_args: list, out: str, missing_ok: bool) -> int:
+    """The --capture form: run, count, write OUT; or, where the driver prints no code, say so
+    and write nothing (an error unless missing_ok)."""
+    with tempfile.TemporaryDirectory() as scratch:
+        run_json = os.path.join(scratch, "run.json")
+        dump = capture(rotbench, run_args + ["--json", run_json])
+        if not has_code(dump):
+            if not missing_ok:
+                raise rj.BadInput(rotbench, f"the device {NO_CODE}")
+            print(f"{PROG}: the device {NO_CODE}; {out} not written", file=sys.stderr)
+            return 0
+        doc = counts_of(dump, rj.load_run(run_json), " ".join(run_args))
+    rj.write_atomic(out, (json.dumps(doc, indent=1) + "\n").encode())
+    print(out)
+    return 0
+
+
 def main(argv) -> int:
+    argv, run_args = rj.split_run_arguments(argv)
     parser = rj.OneLineArgumentParser(prog=PROG, description=__doc__.splitlines()[0])
     parser.add_argument("--rotbench")
     parser.add_argument("--device")
@@ -279,7 +321,15 @@ def main(argv) -> int:
     parser.add_argument("--dump", help="a run's stderr with GALLIVM_DEBUG=asm (second form)")
     parser.add_argument("--run", help="that run's --json file")
     parser.add_argument("--json", help="where the second form writes its counts")
+    parser.add_argument("--capture", metavar="JIT.json", help="the third form: run and count")
+    parser.add_argument(
+        "--missing-ok", action="store_true", help="with --capture: no code is no error"
+    )
     args = parser.parse_args(argv)
+    if args.capture is not None:
+        if args.rotbench is None or not run_args:
+            parser.error("--capture needs --rotbench and the run's arguments after --")
+        return capture_counts(args.rotbench, run_args, args.capture, args.missing_ok)
     if args.dump is not None:
         for name in ("run", "json"):
             if getattr(args, name) is None:
@@ -300,18 +350,29 @@ def main(argv) -> int:
     dims = {k["name"]: k["dim"] for k in points}
     rows = []
     devices = args.device.split(",")
+    for kernel in args.kernels.split(","):
+        if kernel not in dims:
+            raise rj.BadInput(args.rotbench, f"'{kernel}' is not a point kernel")
+    cells = [
+        (build, kernel, layout)
+        for build in builds([tuple(b) for b in points[0]["builds"]], args.addressing, args.storage)
+        for kernel in args.kernels.split(",")
+        for layout in args.layouts.split(",")
+        if not (layout == "packed" and dims[kernel] == 2)  # 2D points: packed is padded
+    ]
+    silent = []  # the devices that print no code: named under the table
     for device in devices:
-        for build in builds([tuple(b) for b in points[0]["builds"]], args.addressing, args.storage):
-            for kernel in args.kernels.split(","):
-                if kernel not in dims:
-                    raise rj.BadInput(args.rotbench, f"'{kernel}' is not a point kernel")
-                for layout in args.layouts.split(","):
-                    if layout == "packed" and dims[kernel] == 2:
-                        continue  # 2D points have no packed layout distinct from padded
-                    counts = kernel_counts(args.rotbench, device, build, kernel, layout)
-                    rows.append((device, build, kernel, layout, counts))
+        for build, kernel, layout in cells:
+            counts = kernel_counts(args.rotbench, device, build, kernel, layout)
+            if counts is None:
+                silent.append(device)
+                break
+            rows.append((device, build, kernel, layout, counts))
+    printing = [d for d in devices if d not in silent]
+    if not printing:
+        raise rj.BadInput(args.rotbench, f"{', '.join(devices)} {NO_CODE}")
     command = args.command or " ".join([PROG] + argv)
-    rj.write_atomic(args.out, render(rows, devices, command).encode())
+    rj.write_atomic(args.out, render(rows, printing, command, silent).encode())
     print(args.out)
     return 0
 

@@ -724,6 +724,14 @@ class OneLineArgumentParser(argparse.ArgumentParser):
         self.exit(2, f"{self.prog}: {message} (see --help)\n")
 
 
+def split_run_arguments(argv: Sequence[str]) -> tuple:
+    """A tool's own arguments and, after `--`, those it hands to `rotbench run` as they are."""
+    if "--" not in argv:
+        return list(argv), []
+    cut = list(argv).index("--")
+    return list(argv[:cut]), list(argv[cut + 1 :])
+
+
 def parse_families(text: Optional[str]) -> Optional[list]:
     """`gpu,cpu_simd` -> ['gpu', 'cpu_simd']; None means every family."""
     if text is None:
