@@ -240,6 +240,14 @@ class Behaviour(ReportCase):
         self.assertEqual({r["kernel"] for r in rows}, set(KERNELS) | {"copy", "copy2"})
         self.assertTrue(glob.glob(os.path.join(self.out, "comparison", "*.png")))
 
+    def test_context_names_the_version_that_made_the_run(self):
+        doc = fx.build(fx.suite(), seed=1)[0]
+        doc["context"]["rotbench_version"] = "0.1.0"
+        run = fx.write(self.path("run.json"), doc)
+        result = self.report(run)
+        self.assertEqual(result.returncode, 0, result.stderr)
+        self.assertIn("| rotbench version | 0.1.0 |", self.read(SLUG, "REPORT.md"))
+
     def test_command_option_overrides_context(self):
         run = fx.write(self.path("run.json"), fx.build(fx.suite(), seed=1)[0])
         result = self.report(run, extra=("--command", "rotbench run --only gpu"))

@@ -369,6 +369,7 @@ def context_rows(group: Group) -> list:
         ("Compiler", "rotbench_compiler"),
         ("Build type", "rotbench_build_type"),
         ("Git commit", "rotbench_git_commit"),
+        ("rotbench version", "rotbench_version"),
         ("Point-kernel variant", "rotbench_variant"),
         ("Timing", "rotbench_timing"),
         ("Timestamp period (ns)", "rotbench_timestamp_period_ns"),
