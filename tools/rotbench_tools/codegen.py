@@ -290,18 +290,26 @@ def dump_counts(dump_path: str, run_path: str) -> dict:
     return counts_of(dump, rj.load_run(run_path), dump_path)
 
 
+def captured_counts(rotbench: str, run_args: list, where: str, env: dict = None):
+    """The counts document of `rotbench run RUN_ARGS` made by capture(); None where the driver
+    prints no code."""
+    with tempfile.TemporaryDirectory() as scratch:
+        run_json = os.path.join(scratch, "run.json")
+        dump = capture(rotbench, run_args + ["--json", run_json], env)
+        if not has_code(dump):
+            return None
+        return counts_of(dump, rj.load_run(run_json), where)
+
+
 def capture_counts(rotbench: str, run_args: list, out: str, missing_ok: bool) -> int:
     """The --capture form: run, count, write OUT; or, where the driver prints no code, say so
     and write nothing (an error unless missing_ok)."""
-    with tempfile.TemporaryDirectory() as scratch:
-        run_json = os.path.join(scratch, "run.json")
-        dump = capture(rotbench, run_args + ["--json", run_json])
-        if not has_code(dump):
-            if not missing_ok:
-                raise rj.BadInput(rotbench, f"the device {NO_CODE}")
-            print(f"{PROG}: the device {NO_CODE}; {out} not written", file=sys.stderr)
-            return 0
-        doc = counts_of(dump, rj.load_run(run_json), " ".join(run_args))
+    doc = captured_counts(rotbench, run_args, " ".join(run_args))
+    if doc is None:
+        if not missing_ok:
+            raise rj.BadInput(rotbench, f"the device {NO_CODE}")
+        print(f"{PROG}: the device {NO_CODE}; {out} not written", file=sys.stderr)
+        return 0
     rj.write_atomic(out, (json.dumps(doc, indent=1) + "\n").encode())
     print(out)
     return 0

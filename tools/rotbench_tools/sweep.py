@@ -48,7 +48,6 @@ import shutil
 import string
 import subprocess
 import sys
-import tempfile
 import tomllib
 
 from rotbench_tools import codegen
@@ -315,15 +314,10 @@ def execute(rotbench: str, job: Job, partial: str, extra: list) -> None:
     env.setdefault("XDG_RUNTIME_DIR", "/tmp")
     env.update(job.env)
     if job.jit:
-        with tempfile.TemporaryDirectory() as scratch:
-            run_json = os.path.join(scratch, "run.json")
-            dump = codegen.capture(rotbench, list(job.argv) + ["--json", run_json], env)
-            if not codegen.has_code(dump):
-                print(
-                    f"{PROG}: {job.path} not written: the device {codegen.NO_CODE}", file=sys.stderr
-                )
-                return
-            doc = codegen.counts_of(dump, rj.load_run(run_json), job.path)
+        doc = codegen.captured_counts(rotbench, list(job.argv), job.path, env)
+        if doc is None:
+            print(f"{PROG}: {job.path} not written: the device {codegen.NO_CODE}", file=sys.stderr)
+            return
         rj.write_atomic(target, (json.dumps(doc, indent=1) + "\n").encode())
         return
     cmd = [rotbench, "run", *job.argv, "--json", target, *extra]
