@@ -54,6 +54,18 @@ def listed(binary: str) -> list:
         raise rj.BadInput(binary, "devices --json printed no JSON") from None
 
 
+def described(binary: str) -> list:
+    """(spelling, default?, lavapipe?) of every device BINARY lists, in its order."""
+    return [
+        (
+            spelling(d.get("driver_info", ""), d.get("driver_name", "")),
+            bool(d.get("default")),
+            d.get("driver_name") == "llvmpipe",
+        )
+        for d in listed(binary)
+    ]
+
+
 def main(argv) -> int:
     parser = rj.OneLineArgumentParser(prog=PROG, description=__doc__.splitlines()[0])
     parser.add_argument("binary", metavar="ROTBENCH")
@@ -62,13 +74,9 @@ def main(argv) -> int:
     which.add_argument("--lavapipes", action="store_true", help="the Mesa CPU devices only")
     parser.add_argument("--paths", action="store_true", help="spelled for a path")
     args = parser.parse_args(argv)
-    devices = listed(args.binary)
-    if args.default:
-        devices = [d for d in devices if d.get("default")]
-    if args.lavapipes:
-        devices = [d for d in devices if d.get("driver_name") == "llvmpipe"]
-    for d in devices:
-        text = spelling(d.get("driver_info", ""), d.get("driver_name", ""))
+    for text, default, lavapipe in described(args.binary):
+        if (args.default and not default) or (args.lavapipes and not lavapipe):
+            continue
         print(path_spelling(text) if args.paths else text)
     return 0
 

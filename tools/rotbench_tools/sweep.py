@@ -121,16 +121,9 @@ class Sweep:
         return rounds
 
     def devices(self) -> list:
-        """(spelling, default?) of every device the binary lists, in its order."""
+        """(spelling, default?, lavapipe?) of every device the binary lists, in its order."""
         if self._devices is None:
-            self._devices = [
-                (
-                    device_list.spelling(d.get("driver_info", ""), d.get("driver_name", "")),
-                    bool(d.get("default")),
-                    d.get("driver_name") == "llvmpipe",
-                )
-                for d in device_list.listed(self.rotbench)
-            ]
+            self._devices = device_list.described(self.rotbench)
         return self._devices
 
     def select(self, where: str, selector) -> list:
