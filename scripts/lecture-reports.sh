@@ -19,8 +19,8 @@ command="bash scripts/lecture-reports.sh"
 # docs/reference.md also reads every driver's catalogue run (scripts/driver-reports.sh).
 default=$(rotbench_tool devices "$rotbench" --default)
 IFS=, read -r -a drivers <<< "${LECTURE_DRIVERS:-$default}"
-mkdir -p results/lecture
-"$rotbench" kernels --json > results/lecture/kernels.json
+mkdir -p results/lecture results/inputs
+"$rotbench" kernels --json > results/inputs/kernels.json
 catalogues=()
 for driver in "${drivers[@]}"; do
   out="results/lecture/${driver// /-}"
@@ -42,11 +42,11 @@ for driver in "${drivers[@]}"; do
   else
     rm -f "$out/jit.json"
     jit=(--jit-missing "this build of $driver prints no JIT code under GALLIVM_DEBUG=asm \
-(results/levers/MESA22-JIT.md reads it from memory instead)")
+(results/archive/levers/MESA22-JIT.md reads it from memory instead)")
   fi
   rotbench_tool lecture-report "$out" --suite "$out/catalogue.json" \
-    --kernels results/lecture/kernels.json "${jit[@]}" --command "$command"
+    --kernels results/inputs/kernels.json "${jit[@]}" --command "$command"
 done
-rotbench_tool reference results/lecture/kernels.json "results/runs/${default// /-}.json" \
+rotbench_tool reference results/inputs/kernels.json "results/reference/${default// /-}.json" \
   "${catalogues[@]}" results/drivers/*-catalogue.json --out docs/reference.md \
   --command "bash scripts/driver-reports.sh; $command"

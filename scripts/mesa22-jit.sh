@@ -1,14 +1,14 @@
 #!/usr/bin/env bash
 # What Mesa 22.3.6 generates for a kernel, which its release build will not print (GALLIVM_DEBUG
-# needs a debug build): each build runs, perf samples it, gdb dumps the executable anonymous
-# pages (llvmpipe's JIT code) and objdump disassembles them; rotbench-jit-profile then reads
-# where the samples fall, beside a timed run of each build.
+# needs a debug build): each build runs, perf samples it, gdb dumps the executable anonymous pages
+# (llvmpipe's JIT code) and objdump disassembles them; rotbench-jit-profile then reads where the
+# samples fall, beside a timed run of each build.
 #
 # Usage: mesa22-jit.sh [--kernels K1,K2,... --layout LAYOUT --shape WGxPPI --out FILE]
 # Without arguments the builds are the soa copy's two buffer accesses at 256 x 1, into
-# results/levers/MESA22-JIT.md. With --kernels each build is one kernel in LAYOUT (default soa)
-# at SHAPE (default 512x16, soa's default), in the default addressing.
-# Needs perf (linux-perf), gdb and objdump (binutils); run it on an otherwise idle machine.
+# results/archive/levers/MESA22-JIT.md. With --kernels each build is one kernel in LAYOUT (default
+# soa) at SHAPE (default 512x16, soa's default), in the default addressing. Needs perf (linux-perf),
+# gdb and objdump (binutils); run it on an otherwise idle machine.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 source scripts/tools.sh
@@ -19,7 +19,7 @@ for tool in perf gdb objdump; do
 done
 export XDG_RUNTIME_DIR=${XDG_RUNTIME_DIR:-/tmp}
 command="bash scripts/mesa22-jit.sh${*:+ $*}"
-kernels= layout=soa shape=512x16 out=results/levers/MESA22-JIT.md
+kernels= layout=soa shape=512x16 out=results/archive/levers/MESA22-JIT.md
 while [ $# -gt 0 ]; do
   case $1 in
     --kernels|--layout|--shape|--out)

@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # The reference report: the main benchmark on the default device (the newest lavapipe, the one
 # `bash scripts/run-benchmark.sh` and `rotbench run` take), every point kernel in every layout
-# beside the CPU references at 2^16, 2^20 and 2^24 points, as results/runs/<device>.json and
-# results/<device>/REPORT.md (rotbench-report), the device spelled as rotbench-devices spells it.
+# beside the CPU references at 2^16, 2^20 and 2^24 points, as results/reference/<device>.json and
+# results/reference/<device>/REPORT.md (rotbench-report), the device spelled as rotbench-devices
+# spells it.
 # The README's headline is the drivers' (scripts/driver-reports.sh). Extra arguments go to the run.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -12,13 +13,13 @@ set -- "${script_args[@]}"
 export XDG_RUNTIME_DIR=${XDG_RUNTIME_DIR:-/tmp}
 rotbench=build/release/rotbench
 device=$(rotbench_tool devices "$rotbench" --default --paths)
-mkdir -p results/runs
-json="results/runs/$device.json"
+mkdir -p results/reference
+json="results/reference/$device.json"
 resume=()  # an interrupted run kept its finished cases in $json.partial: go on with it
 [[ -e "$json.partial" ]] && resume=(--resume)
 "$rotbench" run --kernels "$("$rotbench" kernels --names points)" --points 64Ki,1Mi,16Mi \
   --repetitions 5 --json "$json" "$@" "${resume[@]}"
 # The bounds the kernel tables of this code declare (a run's own, if another, is named beside).
 "$rotbench" kernels --json > build/kernels.json
-rotbench_tool report "$json" --out results --kernels build/kernels.json \
+rotbench_tool report "$json" --out results/reference --kernels build/kernels.json \
   --command "bash scripts/reference-reports.sh $*"

@@ -21,7 +21,7 @@ rotbench_in_process_lavapipes(ROTBENCH_TEST_ICDS)
 # ENVIRONMENT: gtest_discover_tests splits a longer one's entries into properties).
 target_compile_definitions(rotbench_gpu_tests PRIVATE
                            ROTBENCH_TEST_DRIVER_FILES="${ROTBENCH_TEST_ICDS}"
-                           ROTBENCH_WORST_CASES="${CMAKE_SOURCE_DIR}/results/reference/worst-cases.json")
+                           ROTBENCH_WORST_CASES="${CMAKE_SOURCE_DIR}/results/inputs/worst-cases.json")
 gtest_discover_tests(rotbench_gpu_tests DISCOVERY_TIMEOUT 120
                      PROPERTIES ENVIRONMENT "ROTBENCH_VALIDATION=1" TIMEOUT 900)
 # Each unpacked driver of .deps/drivers.json, alone, in the process it runs in.

@@ -1,4 +1,4 @@
-// The worst inputs found by bench/search/worst_case.cpp (results/reference/worst-cases.json) as
+// The worst inputs found by bench/search/worst_case.cpp (results/inputs/worst-cases.json) as
 // fixed cases: each reproduces its recorded error on the float CPU reference, which it was found
 // on, and stays within its kernel's bound on every CPU Vulkan device, validation on. Each device's
 // error at the input is printed beside the CPU's.

@@ -1,8 +1,8 @@
 // llvmpipe's memory access, run natively: a copy that moves every 32-bit element as one lane of
 // an 8-lane gather with 64-bit addresses (vpgatherqd) and one lane of a scatter (vpscatterqd),
 // the instructions lavapipe emits for every load and store of a compute kernel
-// (results/levers/CODEGEN.md). Its throughput, the suite's cpu_gather family, is the rate of that
-// instruction class on this CPU next to memcpy's: a reference, not a bound, since code that
+// (results/archive/levers/CODEGEN.md). Its throughput, the suite's cpu_gather family, is the rate
+// of that instruction class on this CPU next to memcpy's: a reference, not a bound, since code that
 // overlaps more gathers (llvmpipe's, 16 points per invocation) runs faster (docs/performance.md).
 #pragma once
 

@@ -81,7 +81,7 @@ struct PointKernel {
   // Bound on max |out - oracle| / (eps (|v| + |t|)), eps = 2^-23, t the translation (0 but for a
   // translating kernel), for every finite input with no intermediate overflow or underflow;
   // error_bound_why gives the derivation, and error_bound_gap why the bound is more than twice
-  // the worst case the search found (results/reference/worst-cases.json), where it is.
+  // the worst case the search found (results/inputs/worst-cases.json), where it is.
   double error_bound_eps = 0;
   std::string_view error_bound_why{};
   std::string_view error_bound_gap{};

@@ -76,7 +76,7 @@ struct RecordKernel {
   std::string_view error_unit{};
   std::string_view error_bound_why{};
   // Why the bound is more than twice the worst case the search found
-  // (results/reference/worst-cases.json), where it is; empty where it is not.
+  // (results/inputs/worst-cases.json), where it is; empty where it is not.
   std::string_view error_bound_gap{};
   bool bound_on_mean = false;
   RecordParams default_params{};

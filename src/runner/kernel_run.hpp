@@ -21,19 +21,18 @@ struct Variant {
   std::uint32_t points_per_invocation = 0;
 };
 
-// The defaults are the fastest settings on lavapipe (results/levers/LEVERS.md, three rounds of
-// each, ranges apart): planar arrays (soa) run 512 invocations x 16 points per workgroup, 1.4x
-// the copy rate of 256 x 4; interleaved points and records 256 x 4, where 16 points per
-// invocation is slower. A device with smaller workgroups (SwiftShader: 256) gets its largest.
+// The defaults are the fastest settings the levers experiment found on lavapipe, three rounds of
+// each with the ranges apart (results/archive/levers/LEVERS.md): planar arrays (soa) run 512
+// invocations x 16 points per workgroup; interleaved points and records 256 x 4, where 16 points
+// per invocation is slower. A device with smaller workgroups (SwiftShader: 256) gets its largest.
 Variant default_variant(const vk::DeviceInfo& device, bool planar);
 
-// The fastest addressing on each lavapipe (results/vector-access/VECTOR-ACCESS.md, three rounds,
-// every round of every padded and packed kernel at 1.05x or more): with LLVM 15, llvmpipe moves
-// a vector-typed descriptor's points with scalar loads and stores, which beat the gathers and
-// scatters it emits for device addresses (1.1-2.2x); with LLVM 19 and 22 both are gathers, and
-// device addresses are level or faster (0.87-1.37x the other way round). Planar arrays keep their
-// scalar planes in either build, float16 storage is built with device addresses only, and every
-// other device takes device addresses.
+// The fastest addressing on each lavapipe, every round of every padded and packed kernel
+// (results/archive/vector-access/VECTOR-ACCESS.md): with LLVM 15, llvmpipe moves a vector-typed
+// descriptor's points with scalar loads and stores, which beat the gathers and scatters it emits
+// for device addresses; with LLVM 19 and 22 both are gathers, and device addresses are level or
+// faster. Planar arrays keep their scalar planes in either build, float16 storage is built with
+// device addresses only, and every other device takes device addresses.
 Addressing default_addressing(const vk::DeviceInfo& device, bool planar, StorageFormat storage);
 
 struct RunOptions {

@@ -37,8 +37,8 @@ inline const std::string kGpuPlain = "gpu_plain";
 // The copy kernel's own submission with its dispatches left out, at submission-bound point
 // counts: the floor under a small run (uploads, barriers, submit and fence wait).
 inline const std::string kGpuSubmit = "gpu_submit";
-// Up to here a run costs about its submission (results/small-runs/SMALL-N.md: copy soa at 2^14
-// points moves under half its 2^18 rate). The suite measures the floor beside such a run, and
+// Up to here a run costs about its submission, not its work
+// (results/archive/small-runs/SMALL-N.md). The suite measures the floor beside such a run, and
 // times both by the host clock (no timestamps): a timestamp query costs more on lavapipe than
 // the run's work.
 inline constexpr std::size_t kSubmissionBoundPoints = std::size_t{1} << 16;

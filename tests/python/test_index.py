@@ -43,10 +43,10 @@ minutes = 18
 [[report]]
 name = "old"
 archived = true
-pages = ["results/old/OLD.md"]
+pages = ["results/archive/old/OLD.md"]
 question = "What did we try?"
 command = "bash scripts/old.sh"
-runs = ["results/old/*.json"]
+runs = ["results/archive/old/*.json"]
 measured = "device"
 conclusion = "It did not pay."
 
@@ -159,6 +159,15 @@ class Index(unittest.TestCase):
         result = self.index("--check")
         self.assertEqual(result.returncode, 1, result.stdout)
         self.assertIn("stale reports: reference, lecture", result.stdout)
+
+    def test_a_report_outside_its_place_in_the_layout_is_refused(self):
+        for old, new, named in [
+            ('"results/archive/old/OLD.md"', '"results/old/OLD.md"', "results/old/OLD.md"),
+            ('"results/ref/REPORT.md"', '"results/archive/ref/REPORT.md"', "archive/ref"),
+            ('path = "results/baseline/"', 'path = "results/worst.json"', "results/worst.json"),
+        ]:
+            self.write("results/reports.toml", REPORTS.replace(old, new))
+            fx.assert_bad_input(self, self.index(), named)
 
     def test_plan_puts_each_report_after_what_it_reads(self):
         result = self.index("--plan", "lecture", "reference")

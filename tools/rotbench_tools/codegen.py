@@ -4,7 +4,7 @@ Usage:
     rotbench-codegen --rotbench build/release/rotbench --device "Mesa 25.0.7[,Mesa 26.2.6...]" \
         --kernels copy,mat3,quat_fast --layouts padded,soa \
         [--addressing device-address,descriptors,subgroup-uniform] [--storage float32,float16] \
-        --out results/levers/CODEGEN.md
+        --out results/archive/levers/CODEGEN.md
     rotbench-codegen --dump STDERR.txt --run RUN.json --json JIT.json
     rotbench-codegen --rotbench build/release/rotbench --capture JIT.json [--missing-ok] \
         -- --device "Mesa 26.2.6" --kernels copy,quat_fast [RUN-ARGUMENTS...]
@@ -191,7 +191,7 @@ def capture(rotbench: str, run_args: list, env: dict = None) -> str:
 # A release llvmpipe built without GALLIVM_DEBUG support (Mesa 22.3.6) prints no code.
 NO_CODE = (
     "printed no JIT code under GALLIVM_DEBUG=asm (no llvmpipe, or a release build without it, as "
-    "Mesa 22.3.6's: results/levers/MESA22-JIT.md reads that one's code from memory instead)"
+    "Mesa 22.3.6's: results/archive/levers/MESA22-JIT.md reads that one's code from memory instead)"
 )
 
 

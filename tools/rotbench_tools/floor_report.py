@@ -5,7 +5,7 @@ Usage: rotbench-floor-report RUN.json [RUN.json ...] --out FLOOR.md [--command "
 
 Each run is one `rotbench run` process at a submission-bound point count: its gpu cases and,
 beside each copy case, the gpu_submit case (the copy's own submission with its dispatches left
-out; results/small-runs/NOTES.md). Every time is the host's submit to fence; a ratio is a
+out; results/archive/small-runs/NOTES.md). Every time is the host's submit to fence; a ratio is a
 kernel's time over the floor measured in the same process. A file's name ends in -rN for the
 Nth round; a cell gives the median over the rounds and the range. Bad input: one stderr line,
 exit status 2.

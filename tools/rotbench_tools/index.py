@@ -33,6 +33,10 @@ from rotbench_tools.markdown import md_table, unique
 
 PROG = "rotbench-index"
 SETUP = "scripts/setup.sh"
+# The layout of results/: a folder per report, archived experiments under ARCHIVE, and the
+# inputs of CI and the tests under INPUTS (the gate's ledger in results/baseline/).
+ARCHIVE = "results/archive/"
+INPUTS = ("results/inputs/", "results/baseline/")
 
 
 @dataclass
@@ -78,6 +82,8 @@ def load(path: str) -> tuple:
             reports.append(Report(**entry))
         except TypeError as err:
             raise rj.BadInput(path, f"report '{name}': {err}")
+    inputs = doc.get("input", [])
+    check_layout(path, reports, inputs)
     names = {r.name for r in reports}
     for r in reports:
         for a in r.after:
@@ -85,7 +91,19 @@ def load(path: str) -> tuple:
                 raise rj.BadInput(
                     path, f"report '{r.name}' comes after '{a}', which is not a report"
                 )
-    return reports, doc.get("input", [])
+    return reports, inputs
+
+
+def check_layout(path: str, reports: list, inputs: list) -> None:
+    """An archived report's files lie under ARCHIVE and no other's do; inputs lie under INPUTS."""
+    for r in reports:
+        for p in r.pages + r.runs:
+            if p.startswith("results/") and p.startswith(ARCHIVE) != r.archived:
+                where = "under" if r.archived else "outside"
+                raise rj.BadInput(path, f"report '{r.name}': {p} belongs {where} {ARCHIVE}")
+    for i in inputs:
+        if not i.get("path", "").startswith(INPUTS):
+            raise rj.BadInput(path, f"input {i.get('path')} belongs under {' or '.join(INPUTS)}")
 
 
 def git(*args: str) -> str:
@@ -205,6 +223,10 @@ def render(reports: list, inputs: list) -> tuple:
         "scripts/setup.sh installs; *stale* says what differs. `bash scripts/reports.sh "
         "[NAME ...]` remakes them; `rotbench_tool index` (scripts/tools.sh) remakes this page "
         "and CI checks it (`--check`).",
+        "",
+        f"Each report has a folder of its own under results/, an archived experiment one under "
+        f"{ARCHIVE}, and the inputs of CI and the tests lie under {' and '.join(INPUTS)}; "
+        "paths spell a device as `rotbench devices --json` does.",
         "",
         "## Reports",
         "",

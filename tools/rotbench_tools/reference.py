@@ -2,7 +2,7 @@
 
 Usage:
     rotbench-reference KERNELS.json [RUN.json ...] [--out docs/reference.md] [--command "..."]
-                 [--worst-cases results/reference/worst-cases.json]
+                 [--worst-cases results/inputs/worst-cases.json]
 
 KERNELS.json is `rotbench kernels --json`; each RUN.json is `rotbench run --json` output from one
 device. For every kernel the reference gives its formula, the shaders/lib function to read and
@@ -47,7 +47,7 @@ def parse_args(argv):
     parser.add_argument(
         "--worst-cases",
         default=None,
-        help="rotbench_worst_case --json output (default: REPO/results/reference/worst-cases.json)",
+        help="rotbench_worst_case --json output (default: REPO/results/inputs/worst-cases.json)",
     )
     args = parser.parse_args(argv)
     args.out = args.out or os.path.join(args.repo, "docs", "reference.md")
@@ -361,7 +361,7 @@ def render(
             "driver's, on its emulation, to the bound too. Found with:",
             "",
             markdown.code_block(
-                "build/release/" + worst["command"] + " --json results/reference/worst-cases.json"
+                "build/release/" + worst["command"] + " --json results/inputs/worst-cases.json"
             ),
             "",
         ]

@@ -6,7 +6,7 @@ Usage:
 Runs are grouped by device and driver (context rotbench_device, rotbench_driver_info);
 each group gets results/<slug>/REPORT.md with PNG plots beside it. When one device name
 appears with more than one driver (say lavapipe on Mesa 22.3.6 and on Mesa 25.0.7),
-results/comparison/REPORT.md compares them and every report links to it.
+results/archive/reference-llvm15/comparison/REPORT.md compares them and every report links to it.
 
 All inputs are validated before anything is written, and every file is written to a
 temporary file in its final folder and renamed into place, so a failed or interrupted
