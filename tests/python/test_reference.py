@@ -10,7 +10,7 @@ import unittest
 
 import fixtures as fx
 
-KERNELS = os.path.join(fx.REPO, "results", "lecture", "kernels.json")
+KERNELS = os.path.join(fx.REPO, "results", "inputs", "kernels.json")
 
 
 class Reference(unittest.TestCase):

@@ -52,7 +52,7 @@ def parse_args(argv):
     args = parser.parse_args(argv)
     args.out = args.out or os.path.join(args.repo, "docs", "reference.md")
     args.worst_cases = args.worst_cases or os.path.join(
-        args.repo, "results", "reference", "worst-cases.json"
+        args.repo, "results", "inputs", "worst-cases.json"
     )
     return args
 
