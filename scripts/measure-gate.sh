@@ -42,7 +42,7 @@ configs=(
   "kernel-5pct|quat_fast|--slow-kernel quat_fast --slow-extra-work 0.05"
   "kernel-10pct|quat_fast|--slow-kernel quat_fast --slow-extra-work 0.10"
   "kernel-2x|quat_fast|--slow-kernel quat_fast --slow-extra-work 1.0"
-  "frame-10pct|*|--slow-frame-every 10"
+  "every-kernel-10pct|*|--slow-kernel all --slow-extra-work 0.10"
   "worse-variant|*|--workgroup-size 64 --points-per-invocation 1"
   "host-submit|*|--slow-submits 1"
   "accuracy|quat_fast|--inexact-kernel quat_fast"

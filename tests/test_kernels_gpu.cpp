@@ -336,9 +336,9 @@ TEST(KernelRun, RunsPerSubmitRepeatsTheDispatches) {
                transform_cases(3, 3));
 }
 
-TEST(KernelRun, ExtraWorkLeavesResultsUnchanged) {
+TEST(KernelRun, InjectedFaultsLeaveResultsUnchanged) {
   RunOptions options;
-  options.extra_work = 1.0;
+  options.faults = {.extra_work = 1.0, .extra_submits = 2};
   check_kernel(default_context(), *find_kernel("mat3"), Layout::padded,
                points_with_specials(70001, 3), options, transform_cases(3, 3));
 }

@@ -156,15 +156,11 @@ void add_measure_flags(CLI::App& run, RunFlags& f) {
 void add_hook_flags(CLI::App& run, Injection& hooks) {
   const std::string hidden;
   run.add_option("--slow-kernel", hooks.slow_kernel,
-                 "test hook: give this kernel --slow-extra-work more work")
+                 "test hook: give this kernel (or all) --slow-extra-work more work")
       ->group(hidden);
   run.add_option("--slow-extra-work", hooks.slow_extra_work,
                  "fraction of the points dispatched again (1 = twice)")
       ->check(CLI::Range(0.0, 10.0))
-      ->group(hidden);
-  run.add_option("--slow-frame-every", hooks.slow_frame_every,
-                 "test hook: every K-th workgroup of every point kernel does its work twice")
-      ->check(CLI::Range(1, 1 << 20))
       ->group(hidden);
   run.add_option("--slow-submits", hooks.slow_submits,
                  "test hook: this many empty submissions before every point-kernel run")

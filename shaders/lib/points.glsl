@@ -73,15 +73,12 @@
 
 // Specialization constants (src/vk/pipeline.hpp: Specialization): workgroup size, points per
 // invocation, floats between consecutive points (3D: 4 padded vec4, 3 packed; 2D: 2; soa: 1),
-// the device's subgroup size (read by the subgroup-uniform build, whose pipeline requires full
-// subgroups of that size), and the regression gate's test hook FRAME_REPEAT_EVERY: when K > 0,
-// every K-th workgroup processes its points twice, 1/K more work for every kernel (whole
-// workgroups, so that no SIMD lane runs masked work); 0, the default, folds it away.
+// and the device's subgroup size (read by the subgroup-uniform build, whose pipeline requires
+// full subgroups of that size).
 layout(local_size_x_id = 0) in;
 layout(constant_id = 1) const uint POINTS_PER_INVOCATION = 4;
 layout(constant_id = 2) const uint POINT_STRIDE = 4;
 layout(constant_id = 3) const uint SUBGROUP_SIZE = 8;
-layout(constant_id = 4) const uint FRAME_REPEAT_EVERY = 0;
 
 layout(buffer_reference, std430, buffer_reference_align = ELEMENT_ALIGN) readonly buffer Source { element_t f[]; };
 layout(buffer_reference, std430, buffer_reference_align = ELEMENT_ALIGN) writeonly buffer Destination { element_t f[]; };
@@ -187,15 +184,12 @@ void store_point(uint i, point_t v, float w) {
 // "Against a plain shader".
 void main() {
   uint first = gl_WorkGroupID.x * gl_WorkGroupSize.x * POINTS_PER_INVOCATION + gl_LocalInvocationID.x;
-  uint passes = FRAME_REPEAT_EVERY != 0u && gl_WorkGroupID.x % FRAME_REPEAT_EVERY == 0u ? 2u : 1u;
-  for (uint pass = 0u; pass < passes; ++pass) {
-    [[unroll]] for (uint j = 0u; j < POINTS_PER_INVOCATION; ++j) {
-      uint i = first + j * gl_WorkGroupSize.x;
-      if (i >= pc.count) break;
-      float w;
-      point_t v = load_point(i, w);
-      store_point(i, rotate_point(v), w);
-    }
+  [[unroll]] for (uint j = 0u; j < POINTS_PER_INVOCATION; ++j) {
+    uint i = first + j * gl_WorkGroupSize.x;
+    if (i >= pc.count) break;
+    float w;
+    point_t v = load_point(i, w);
+    store_point(i, rotate_point(v), w);
   }
 }
 #else

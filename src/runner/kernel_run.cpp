@@ -26,9 +26,9 @@ vk::ComputePipeline point_pipeline(const vk::Context& context, const PointKernel
   if (options.plain && kernel.plain_shader.empty()) {
     throw Error(ExitCode::usage, "kernel '" + std::string(kernel.name) + "' has no plain shader");
   }
-  const vk::Specialization specialization{
-      options.variant.workgroup_size, options.variant.points_per_invocation,
-      shape_of(layout, kernel.dim).stride, info.subgroup_size, options.frame_repeat_every};
+  const vk::Specialization specialization{options.variant.workgroup_size,
+                                          options.variant.points_per_invocation,
+                                          shape_of(layout, kernel.dim).stride, info.subgroup_size};
   return {context,
           options.plain ? kernel.plain_spirv() : kernel.spirv(*options.addressing, options.storage),
           specialization,
@@ -114,7 +114,7 @@ KernelRun::KernelRun(const vk::Context& context, const PointKernel& kernel, Layo
   if (count == 0) throw Error(ExitCode::usage, "a kernel run needs at least one point");
   if (options.runs_per_submit == 0)
     throw Error(ExitCode::usage, "runs per submission must be >= 1");
-  if (options.extra_submits > 0) {
+  if (options.faults.extra_submits > 0) {
     empty_commands_ = allocate_commands(context);
     empty_commands_.begin(::vk::CommandBufferBeginInfo());
     empty_commands_.end();
@@ -202,10 +202,7 @@ void KernelRun::record() {
   for (std::uint32_t r = 1; r < options_.runs_per_submit; ++r) {
     for (std::size_t d = 0; d < one_run; ++d) dispatches.push_back(dispatches[d]);
   }
-  if (options_.extra_work > 0) {
-    const double extra = options_.extra_work * static_cast<double>(count_);
-    split(0, std::min(count_, static_cast<std::size_t>(std::llround(extra))));
-  }
+  if (options_.faults.extra_work > 0) split(0, injected_points());
   const ::vk::raii::CommandBuffer& cmd = commands_;
   cmd.reset();  // before its descriptor sets are replaced
   if (descriptors) bind_ranges(dispatches);
@@ -269,18 +266,26 @@ void KernelRun::bind_ranges(std::span<const Dispatch> dispatches) {
   }
 }
 
+std::size_t KernelRun::injected_points() const {
+  const double extra = options_.faults.extra_work * static_cast<double>(count_);
+  return std::min(count_, static_cast<std::size_t>(std::llround(extra)));
+}
+
+double KernelRun::submit_injected() {
+  const auto start = std::chrono::steady_clock::now();
+  for (std::uint32_t k = 0; k < options_.faults.extra_submits; ++k) {
+    submit_and_wait(context_, fence_, empty_commands_, options_.fence_timeout,
+                    "in an injected submission", case_name(kernel_, layout_, count_));
+  }
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
 Timing KernelRun::run() {
   if (!recorded_) record();
-  const std::string name = case_name(kernel_, layout_, count_);
-  const auto start = std::chrono::steady_clock::now();
-  for (std::uint32_t k = 0; k < options_.extra_submits; ++k) {
-    submit_and_wait(context_, fence_, empty_commands_, options_.fence_timeout,
-                    "in an extra submission", name);
-  }
-  const double extra_seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  Timing t = timed_submit(context_, fence_, commands_, queries_, options_.fence_timeout, name);
-  t.host_seconds += extra_seconds;
+  const double injected_seconds = options_.faults.extra_submits > 0 ? submit_injected() : 0.0;
+  Timing t = timed_submit(context_, fence_, commands_, queries_, options_.fence_timeout,
+                          case_name(kernel_, layout_, count_));
+  t.host_seconds += injected_seconds;
   const double repeats = options_.runs_per_submit;
   if (t.device_seconds) *t.device_seconds /= repeats;
   t.host_seconds /= repeats;

@@ -35,6 +35,18 @@ Variant default_variant(const vk::DeviceInfo& device, bool planar);
 // device addresses only, and every other device takes device addresses.
 Addressing default_addressing(const vk::DeviceInfo& device, bool planar, StorageFormat storage);
 
+// The slowdowns the regression gate's detection matrix injects into a run (suite/injection.hpp
+// makes them from `rotbench run`'s test hook flags). Zero in every ordinary run, which then
+// enters none of their code; the results are the same either way.
+struct InjectedFaults {
+  // This fraction of the points dispatched again after the real work (1.0 does the work twice,
+  // 0.1 adds 10%): device work slowed.
+  double extra_work = 0.0;
+  // This many empty submissions, each waited for, before the run's own: the host's submission
+  // path slowed, inside the host time the run reports.
+  std::uint32_t extra_submits = 0;
+};
+
 struct RunOptions {
   Variant variant;
   std::optional<Addressing> addressing;  // none: default_addressing of the device and layout
@@ -56,17 +68,7 @@ struct RunOptions {
   // more than a run of 2^10 points costs without them (docs/performance.md, "Small point
   // counts").
   bool timestamps = true;
-  // Test hooks for the regression gate (README, "CI regression gate"); results are unchanged.
-  // extra_work: dispatch this fraction of the points again after the real work (1.0 does the
-  // work twice, 0.1 adds 10%): one kernel's device work slowed.
-  double extra_work = 0.0;
-  // frame_repeat_every: in the kernel frame, every K-th workgroup processes its points twice
-  // (shaders/lib/points.glsl, FRAME_REPEAT_EVERY), 1/K more device work for every kernel the
-  // copy included: a slowdown of the shared path. 0 is off.
-  std::uint32_t frame_repeat_every = 0;
-  // extra_submits: this many empty submissions, each waited for, before every run's own: a
-  // slowdown of the host's submission path, inside the host time a run reports.
-  std::uint32_t extra_submits = 0;
+  InjectedFaults faults;  // none in an ordinary run
   // Test hooks that force the large-run paths at small sizes: 0 keeps the device's limits
   // (maxComputeWorkGroupCount, maxMemoryAllocationSize).
   std::size_t max_points_per_dispatch = 0;
@@ -122,6 +124,10 @@ class KernelRun {
   int coordinate(int c) const { return std::min(c, kernel_.dim - 1); }
   // Descriptor build: one set per dispatch, binding its ranges of the input and output.
   void bind_ranges(std::span<const Dispatch> dispatches);
+  // The injected faults (options_.faults): the points dispatched again, and the injected
+  // submissions, returning the seconds they took.
+  std::size_t injected_points() const;
+  double submit_injected();
 
   const vk::Context& context_;
   const PointKernel& kernel_;
@@ -135,7 +141,7 @@ class KernelRun {
   ::vk::raii::DescriptorPool descriptor_pool_{nullptr};
   std::vector<::vk::raii::DescriptorSet> descriptor_sets_;
   ::vk::raii::CommandBuffer commands_;
-  ::vk::raii::CommandBuffer empty_commands_{nullptr};  // for options_.extra_submits
+  ::vk::raii::CommandBuffer empty_commands_{nullptr};  // for options_.faults.extra_submits
   ::vk::raii::QueryPool queries_;
   ::vk::raii::Fence fence_;
   bool recorded_ = false;

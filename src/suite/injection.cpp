@@ -8,6 +8,7 @@ namespace rotbench {
 
 void Injection::check() const {
   for (const std::string* hook : {&slow_kernel, &inexact_kernel}) {
+    if (hook == &slow_kernel && *hook == kAllKernels) continue;
     if (!hook->empty() && find_kernel(*hook) == nullptr) {
       throw Error(ExitCode::usage, "unknown kernel '" + *hook + "' in a test hook flag");
     }
@@ -21,15 +22,15 @@ std::string Injection::text() const {
     add("slow-kernel=" + slow_kernel + " slow-extra-work=" + std::to_string(slow_extra_work));
   }
   if (!inexact_kernel.empty()) add("inexact-kernel=" + inexact_kernel);
-  if (slow_frame_every > 0) add("slow-frame-every=" + std::to_string(slow_frame_every));
   if (slow_submits > 0) add("slow-submits=" + std::to_string(slow_submits));
   return hooks;
 }
 
 RunOptions Injection::run_options(const PointKernel& kernel, RunOptions options) const {
-  if (kernel.name == slow_kernel) options.extra_work = slow_extra_work;
-  options.frame_repeat_every = slow_frame_every;
-  options.extra_submits = slow_submits;
+  if (slow_kernel == kAllKernels || kernel.name == slow_kernel) {
+    options.faults.extra_work = slow_extra_work;
+  }
+  options.faults.extra_submits = slow_submits;
   return options;
 }
 

@@ -44,8 +44,6 @@ namespace {
                                    sizeof(std::uint32_t)),
       ::vk::SpecializationMapEntry(3, offsetof(Specialization, subgroup_size),
                                    sizeof(std::uint32_t)),
-      ::vk::SpecializationMapEntry(4, offsetof(Specialization, frame_repeat_every),
-                                   sizeof(std::uint32_t)),
       ::vk::SpecializationMapEntry(5, offsetof(Specialization, euler_axes), sizeof(std::uint32_t)),
       ::vk::SpecializationMapEntry(6, offsetof(Specialization, euler_axes) + 4,
                                    sizeof(std::uint32_t)),

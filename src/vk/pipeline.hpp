@@ -39,7 +39,6 @@ struct Specialization {
   std::uint32_t points_per_invocation = 4;  // id 1
   std::uint32_t point_stride = 4;           // id 2
   std::uint32_t subgroup_size = 8;          // id 3: read by the subgroup-uniform build only
-  std::uint32_t frame_repeat_every = 0;     // id 4: the point frame's test hook, 0 = off
   std::array<std::uint32_t, 3> euler_axes{0, 1, 2};  // ids 5-7: records.glsl's Euler axis order
 };
 

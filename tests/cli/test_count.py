@@ -6,8 +6,8 @@ The same command counted in two processes gives the same instructions per point 
 and the same estimated cycles to within 1% (callgrind counts, it does not time). Dispatching every
 point twice (the gate's --slow-extra-work 1.0 hook) adds the device work again: the count grows by
 at least half (the device work is most of a run at 2^16 points) and at most doubles (the host's
-part of a run is not repeated). The frame hook (every 2nd workgroup twice) adds half the device
-work.
+part of a run is not repeated). Half the points again for every kernel (--slow-kernel all) adds
+half the device work.
 """
 import json
 import os
@@ -62,7 +62,7 @@ class CountInstructions(unittest.TestCase):
                 ("first", ()),
                 ("second", ()),
                 ("twice", ("--slow-kernel", "copy", "--slow-extra-work", "1.0")),
-                ("frame", ("--slow-frame-every", "2")),
+                ("all", ("--slow-kernel", "all", "--slow-extra-work", "0.5")),
             )
         }
 
@@ -94,8 +94,8 @@ class CountInstructions(unittest.TestCase):
         self.assertGreater(ratio, 1.5)
         self.assertLess(ratio, 2.05)
 
-    def test_the_frame_hook_adds_half_the_device_work(self):
-        ratio = self.counts("frame")[0] / self.counts("first")[0]
+    def test_half_again_for_every_kernel_adds_half_the_device_work(self):
+        ratio = self.counts("all")[0] / self.counts("first")[0]
         self.assertGreater(ratio, 1.25)
         self.assertLess(ratio, 1.55)
 
