@@ -4,9 +4,9 @@ Usage:
     rotbench-report RUN.json [RUN2.json ...] [--out results] [--command "the command line"]
 
 Runs are grouped by device and driver (context rotbench_device, rotbench_driver_info);
-each group gets results/<slug>/REPORT.md with PNG plots beside it. When one device name
-appears with more than one driver (say lavapipe on Mesa 22.3.6 and on Mesa 25.0.7),
-results/archive/reference-llvm15/comparison/REPORT.md compares them and every report links to it.
+each group gets OUT/<slug>/REPORT.md with PNG plots beside it (OUT is --out). When one device
+name appears with more than one driver (say lavapipe on Mesa 22.3.6 and on Mesa 25.0.7),
+OUT/comparison/REPORT.md compares them and every report links to it.
 
 All inputs are validated before anything is written, and every file is written to a
 temporary file in its final folder and renamed into place, so a failed or interrupted
