@@ -34,7 +34,7 @@ set(ROTBENCH_DRIVERS "${CMAKE_SOURCE_DIR}/.deps/drivers.json" CACHE FILEPATH
     "the list of unpacked Vulkan drivers (scripts/drivers.py)")
 
 # Every kernel's SPIR-V, from the kernel tables (cmake/Shaders.cmake reads their .name, .shader
-# and .defines fields): the point kernels in each of their builds, the lecture catalogue by group.
+# and .defines fields): the point kernels in each of their builds, the catalogue by group.
 include(cmake/Shaders.cmake)
 rotbench_kernel_table(KIND point FILES ${CMAKE_SOURCE_DIR}/src/kernels/point_kernels.cpp)
 file(GLOB ROTBENCH_CATALOGUE_GROUPS CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/catalogue/*.cpp)

@@ -2,7 +2,7 @@
 # The Vulkan implementations side by side (results/drivers/DRIVERS.md): every point kernel on
 # each CPU driver of this machine in interleaved rounds (one process per driver per round, the
 # order rotated each round, so that the shared machine's drift falls on every driver alike),
-# then the lecture catalogue once per driver for its accuracy; merged per driver by
+# then the catalogue once per driver for its accuracy; merged per driver by
 # rotbench-merge-runs, tabled by rotbench-drivers-report (DRIVERS.md) and reported per driver by
 # rotbench-report (<driver>/REPORT.md, comparison/REPORT.md); the README's headline from the
 # same runs (rotbench-readme). The drivers are every one rotbench lists on this machine
@@ -13,11 +13,8 @@
 #                  committed point-kernel runs (results/drivers/<driver>.json) and reports
 set -euo pipefail
 cd "$(dirname "$0")/.."
-source scripts/tools.sh
-source scripts/committed-tree.sh "$@"
+source scripts/report-env.sh "$@"
 set -- "${script_args[@]}"
-export XDG_RUNTIME_DIR=${XDG_RUNTIME_DIR:-/tmp}
-rotbench=build/release/rotbench
 rounds=${DRIVER_ROUNDS:-4}
 points=${DRIVER_POINTS:-1Mi}
 out=results/drivers

@@ -16,8 +16,8 @@
 #        timeout_s: 600
 # What comes back, at most 7 files: gpu-run.log (every stage's command, output, exit status and
 # time, then a check of each JSON), one JSON per `rotbench run` stage (points-16Mi,
-# catalogue-4Mi, memory-16Mi, points-256Mi), lecture.tar.gz (`rotbench lecture --out`) and,
-# when a stage ran out of time, partial.tar.gz: its journal FILE.partial with the cases it
+# catalogue-4Mi, memory-16Mi, points-256Mi), claims.tar.gz (`rotbench claims --out`)
+# and, when a stage ran out of time, partial.tar.gz: its journal FILE.partial with the cases it
 # finished (`rotbench run ... --resume` goes on from it).
 #
 # .gpu/ holds: bin/rotbench (stripped; its SPIR-V is compiled in), lib/ (the shared libraries
@@ -231,11 +231,12 @@ runner() {
   points "points-$small" 150 --kernels "$point_kernels" --points "$small" \
     --repetitions "$reps"
   # The catalogue with the copy its bandwidth is measured against and its compute-only builds,
-  # as scripts/lecture-reports.sh runs it, and `rotbench lecture`: LECTURE.md's two inputs.
+  # as scripts/catalogue-reports.sh runs it, and `rotbench claims`: CATALOGUE.md's two
+  # inputs.
   points "catalogue-$records" 120 --kernels "copy,$catalogue" --layouts packed --rooflines \
     --points "$records" --repetitions "$record_reps"
-  stage lecture 30 "$bin" lecture ${device:+--device "$device"} --out "$work/lecture" &&
-    tar -C "$work" -czf "$OUT/lecture.tar.gz" lecture
+  stage claims 30 "$bin" claims ${device:+--device "$device"} --out "$work/claims" &&
+    tar -C "$work" -czf "$OUT/claims.tar.gz" claims
   # The memory path the default did not take: mapped host memory on a discrete GPU (read by the
   # kernels over PCIe), staged on unified memory.
   local memory=mapped

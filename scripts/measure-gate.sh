@@ -7,8 +7,8 @@
 # rotbench-compare as scripts/ci-gate.sh does (gate-lib.sh). Rounds accumulate in MATRIX_DIR
 # (default build/matrix), measured with one copy of the binary, so that a matrix can be measured
 # in parts; rotbench-gate-matrix then tabulates every round there: how often each injection was
-# caught, by which verdict, and what else was flagged. About 18 minutes a round on this 2-core
-# machine.
+# caught, by which verdict, and what else was flagged. A round that times every side takes 20 to
+# 35 minutes on this 2-core machine; one that counts them and times fewer (--timed), less.
 #
 # Usage: measure-gate.sh [ROUNDS] [--timed NAME,...]
 # --timed names the new sides that are also timed (default: all). The others are judged on their

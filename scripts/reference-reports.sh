@@ -7,11 +7,8 @@
 # The README's headline is the drivers' (scripts/driver-reports.sh). Extra arguments go to the run.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-source scripts/tools.sh
-source scripts/committed-tree.sh "$@"
+source scripts/report-env.sh "$@"
 set -- "${script_args[@]}"
-export XDG_RUNTIME_DIR=${XDG_RUNTIME_DIR:-/tmp}
-rotbench=build/release/rotbench
 device=$(rotbench_tool devices "$rotbench" --default --paths)
 mkdir -p results/reference
 json="results/reference/$device.json"

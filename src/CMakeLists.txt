@@ -4,9 +4,9 @@
 #   vk/        the Vulkan host (Vulkan-Hpp RAII)
 #   kernels/   data layouts, the point kernel table, the record kernel type, the SPIR-V
 #   accuracy/  seeded inputs and error statistics against the oracles
-#   catalogue/ the lecture catalogue: one file per group of record kernels
+#   catalogue/ the catalogue: one file per group of record kernels
 #   runner/    one kernel run on a device
-#   lecture/   the `rotbench lecture` experiments
+#   claims/    `rotbench claims`: the lecture's claims that are not throughput
 #   report/    .npy files, and where every output goes (output.hpp)
 # and above it rotbench_suite (suite/): the benchmark suite on Google Benchmark.
 add_library(rotbench_core STATIC
@@ -26,7 +26,7 @@ add_library(rotbench_core STATIC
   kernels/point_kernels.cpp
   kernels/shader_ops.cpp
   kernels/spirv.cpp
-  lecture/experiments.cpp
+  claims/claims.cpp
   report/npy.cpp
   report/output.cpp
   runner/kernel_run.cpp

@@ -78,10 +78,10 @@ add_test(NAME python_tools
          WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
 set_tests_properties(python_tools PROPERTIES COST 80 TIMEOUT 600)
 
-# `rotbench lecture --quick` and its report: the lecture's claims in the measured numbers.
-add_test(NAME cli_lecture
-         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_lecture.py $<TARGET_FILE:rotbench>)
-set_tests_properties(cli_lecture PROPERTIES COST 60 TIMEOUT 600
+# `rotbench claims --quick` and its report: the lecture's claims in the measured numbers.
+add_test(NAME cli_claims
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_claims.py $<TARGET_FILE:rotbench>)
+set_tests_properties(cli_claims PROPERTIES COST 60 TIMEOUT 600
                      ENVIRONMENT "XDG_RUNTIME_DIR=/tmp;${ROTBENCH_TOOLS_PATH}")
 
 # `rotbench run --count-instructions` under valgrind: counts that repeat and grow with the work.

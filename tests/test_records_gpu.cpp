@@ -1,4 +1,4 @@
-// Every record kernel (the lecture catalogue) on every CPU Vulkan device, with the validation
+// Every record kernel (the catalogue) on every CPU Vulkan device, with the validation
 // layer on: the output poisoned first and every value checked written, the error against the
 // float64 oracle within the kernel's declared bound (but where a known driver defect applies,
 // which must still show), the float CPU reference within the same bound, and the Euler kernels

@@ -7,11 +7,11 @@
 #include <nlohmann/json.hpp>
 
 #include "catalogue/catalogue.hpp"
+#include "claims/claims.hpp"
 #include "cli/device.hpp"
 #include "common/error.hpp"
 #include "kernels/kernel.hpp"
 #include "kernels/shader_ops.hpp"
-#include "lecture/experiments.hpp"
 #include "report/output.hpp"
 #include "vk/driver_process.hpp"
 
@@ -135,8 +135,8 @@ int kernels_command() {
                 k.flops_per_point, k.error_bound_eps, std::string(k.formula).c_str());
   }
   std::printf(
-      "\nThe lecture catalogue (per element; chains per step, fractals per iteration; trig: sin, "
-      "cos and atan2 calls, apart from the FLOPs):\n");
+      "\nRecord kernels, the catalogue (per element; chains per step, fractals per iteration; "
+      "trig: sin, cos and atan2 calls, apart from the FLOPs):\n");
   std::printf("%-19s %-13s %-5s %-6s %-6s %-5s %-26s %s\n", "kernel", "group", "prec", "bytes",
               "FLOPs", "trig", "bound", "formula");
   for (const RecordKernel& k : record_kernels()) {
@@ -150,16 +150,16 @@ int kernels_command() {
   return 0;
 }
 
-int lecture_command(const LectureFlags& f, const std::vector<std::string>& argv) {
+int claims_command(const ClaimsFlags& f, const std::vector<std::string>& argv) {
   std::error_code ec;
   std::filesystem::create_directories(f.out, ec);
   if (ec) throw Error(ExitCode::usage, "cannot create '" + f.out + "': " + ec.message());
-  const OutputLock lock(f.out, "lecture --out '" + f.out + "'");
+  const OutputLock lock(f.out, "claims --out '" + f.out + "'");
   const vk::Context context({device_in_this_process(f.device, argv), f.validation});
   std::printf("rotbench: device %s (%s)\n", context.info().name.c_str(),
               context.info().driver_info.c_str());
-  lecture::run_all(context, {f.out, f.quick, f.seed});
-  std::printf("rotbench: wrote %s/lecture.json, mandelbrot.png, julia.png\n", f.out.c_str());
+  claims::run_all(context, {f.out, f.quick, f.seed});
+  std::printf("rotbench: wrote %s/claims.json, mandelbrot.png, julia.png\n", f.out.c_str());
   if (context.validation() && context.validation_messages() > 0) {
     throw Error(ExitCode::failure,
                 std::to_string(context.validation_messages()) + " validation messages");

@@ -1,4 +1,5 @@
-// The commands other than `run`: `devices`, `kernels` and `lecture`. Each returns the exit status.
+// The commands other than `run`: `devices`, `kernels` and `claims`. Each returns the exit
+// status.
 #pragma once
 
 #include <cstdint>
@@ -16,9 +17,9 @@ int kernels_command();
 int kernels_json_command();
 int kernel_names_command(const std::string& table);
 
-// `rotbench lecture`'s flags.
-struct LectureFlags {
-  std::string out = "results/lecture";
+// `rotbench claims`'s flags.
+struct ClaimsFlags {
+  std::string out = "results/claims";
   std::string device;
   bool validation = false;
   bool quick = false;
@@ -26,6 +27,6 @@ struct LectureFlags {
 };
 
 // Composition drift, interpolation paths, gimbal lock and the fractals, written to f.out.
-int lecture_command(const LectureFlags& f, const std::vector<std::string>& argv);
+int claims_command(const ClaimsFlags& f, const std::vector<std::string>& argv);
 
 }  // namespace rotbench

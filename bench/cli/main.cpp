@@ -1,7 +1,8 @@
-// rotbench: `devices` lists the Vulkan devices, `kernels` the kernel tables, `lecture` measures
-// the lecture's experiments, and `run` benchmarks kernels on a device beside native CPU
-// references (Google Benchmark underneath: every --benchmark_* flag passes through). A run goes
-// one way: options.hpp parses and checks its flags, plan.hpp plans its cases, run.hpp runs them.
+// rotbench: `devices` lists the Vulkan devices, `kernels` the kernel tables, `claims`
+// measures the lecture's claims that are not throughput, and `run` benchmarks kernels on a device
+// beside native CPU references (Google Benchmark underneath: every --benchmark_* flag passes
+// through). A run goes one way: options.hpp parses and checks its flags, plan.hpp plans its
+// cases, run.hpp runs them.
 #include <iostream>
 
 #include <CLI/CLI.hpp>
@@ -17,19 +18,20 @@
 namespace rotbench {
 namespace {
 
-// `rotbench lecture`'s flags, bound to `f`.
-CLI::App* add_lecture(CLI::App& app, LectureFlags& f) {
-  CLI::App* lecture = app.add_subcommand(
-      "lecture",
-      "measure composition drift, interpolation paths and gimbal lock, render the fractals");
-  lecture->add_option("--out", f.out,
-                      "folder for lecture.json and the PNGs (default results/lecture; one run "
-                      "per folder at a time)");
-  lecture->add_option("--device", f.device, "device index or name/driver substring");
-  lecture->add_flag("--validation", f.validation, "enable the Khronos validation layer");
-  lecture->add_flag("--quick", f.quick, "chains to 1000 steps, small images");
-  lecture->add_option("--seed", f.seed);
-  return lecture;
+// `rotbench claims`'s flags, bound to `f`.
+CLI::App* add_claims(CLI::App& app, ClaimsFlags& f) {
+  CLI::App* claims = app.add_subcommand(
+      "claims",
+      "measure the lecture's claims (composition drift, interpolation paths, gimbal lock) and "
+      "render its fractals");
+  claims->add_option("--out", f.out,
+                     "folder for claims.json and the PNGs (default results/claims; one run per "
+                     "folder at a time)");
+  claims->add_option("--device", f.device, "device index or name/driver substring");
+  claims->add_flag("--validation", f.validation, "enable the Khronos validation layer");
+  claims->add_flag("--quick", f.quick, "chains to 1000 steps, small images");
+  claims->add_option("--seed", f.seed);
+  return claims;
 }
 
 // `rotbench kernels`'s flags.
@@ -62,8 +64,8 @@ int main_impl(int argc, char** argv) {
       ->add_flag("--json", devices_json, "as JSON");
   KernelsFlags kernels;
   add_kernels(app, kernels);
-  LectureFlags lecture;
-  add_lecture(app, lecture);
+  ClaimsFlags claims;
+  add_claims(app, claims);
   CLI::App* run = app.add_subcommand(
       "run", "benchmark kernels on a device (Google Benchmark --benchmark_* flags pass through)");
   run->allow_extras();
@@ -71,9 +73,9 @@ int main_impl(int argc, char** argv) {
   add_run_flags(*run, flags);
   const std::string first = argc > 1 ? argv[1] : "";
   if (!first.empty() && first[0] != '-' && first != "devices" && first != "kernels" &&
-      first != "run" && first != "lecture") {
+      first != "run" && first != "claims") {
     throw Error(ExitCode::usage,
-                std::string("unknown command '") + argv[1] + "' (devices, kernels, run, lecture)");
+                std::string("unknown command '") + argv[1] + "' (devices, kernels, run, claims)");
   }
   try {
     app.parse(argc, argv);
@@ -87,7 +89,7 @@ int main_impl(int argc, char** argv) {
     if (!kernels.names.empty()) return kernel_names_command(kernels.names);
     return kernels.json ? kernels_json_command() : kernels_command();
   }
-  if (app.got_subcommand("lecture")) return lecture_command(lecture, args);
+  if (app.got_subcommand("claims")) return claims_command(claims, args);
   return run_plan(plan_run(run_request(*run, flags, args, run->remaining())));
 }
 

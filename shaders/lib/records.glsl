@@ -1,5 +1,5 @@
 // rotbench record kernel frame: main() and the record accessors shared by the kernels of the
-// lecture catalogue (src/catalogue/), which map element i's input records to its
+// catalogue (src/catalogue/), which map element i's input records to its
 // output record: a per-point rotation reads a point and its own rotation, a conversion reads one
 // representation and writes another, a chain reads one step and writes the composed rotation.
 //

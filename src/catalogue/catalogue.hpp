@@ -1,4 +1,4 @@
-// The lecture catalogue: every record kernel (kernels/record_kernel.hpp), declared in one file per
+// The catalogue: every record kernel (kernels/record_kernel.hpp), declared in one file per
 // group (per_point.cpp, conversions.cpp, maps.cpp, interpolation.cpp, chains.cpp, fractals.cpp),
 // and the parameters and oracles that other code uses beside the tables.
 #pragma once

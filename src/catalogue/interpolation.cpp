@@ -1,6 +1,6 @@
 // Interpolation between two rotations: SLERP, NLERP, the lerp of Euler angles and the lerp of
-// matrices re-orthonormalised, each against the same method in double; how far the methods leave
-// SLERP's path is `rotbench lecture`'s (lecture/experiments.cpp).
+// matrices re-orthonormalised, each against the same method in double. How far the methods leave
+// SLERP's path, `rotbench claims` measures (claims/claims.cpp).
 #include <array>
 
 #include <glm/gtx/orthonormalize.hpp>
@@ -212,7 +212,7 @@ const std::array kKernels{
                      "relative to pi) and euler_to_quat (10 eps, from its six sines and "
                      "cosines: " ROTBENCH_SINCOS_ACCURACY
                      "): ~12 eps. Its distance from the SLERP path is "
-                     "the method's, reported by `rotbench lecture`",
+                     "the method's, reported by `rotbench claims`",
                  .error_bound_gap = "euler_to_quat's 10 eps is most of it, with that kernel's "
                                     "gap: " ROTBENCH_SINCOS_GAP,
                  .steppable_in0 = true,

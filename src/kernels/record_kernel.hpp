@@ -1,4 +1,4 @@
-// A record kernel, the lecture catalogue's kind: it maps each element's input records to one
+// A record kernel, the catalogue's kind: it maps each element's input records to one
 // output record (shaders/lib/records.glsl). A per-point rotation reads a point and that point's
 // own rotation in its natural storage; a conversion reads one representation and writes another;
 // an exp/log map, an interpolation, a composition chain and a fractal iteration likewise. Each

@@ -13,7 +13,7 @@
 namespace rotbench {
 
 // A case's benchmark name: <family>/<kernel>/<layout>/<points> (docs/benchmark-json.md); the
-// lecture catalogue's layout is "record".
+// catalogue's layout is "record".
 inline std::string case_name(std::string_view family, std::string_view kernel,
                              std::string_view layout, std::size_t n) {
   std::string name(family);

@@ -6,13 +6,23 @@
 
 namespace rotbench {
 
-void Injection::check() const {
-  for (const std::string* hook : {&slow_kernel, &inexact_kernel}) {
-    if (hook == &slow_kernel && *hook == kAllKernels) continue;
-    if (!hook->empty() && find_kernel(*hook) == nullptr) {
-      throw Error(ExitCode::usage, "unknown kernel '" + *hook + "' in a test hook flag");
-    }
+namespace {
+
+void require_point_kernel(const std::string& name) {
+  if (find_kernel(name) == nullptr) {
+    throw Error(ExitCode::usage, "unknown kernel '" + name + "' in a test hook flag");
   }
+}
+
+}  // namespace
+
+void Injection::check() const {
+  if (!slow_kernel.empty() && slow_kernel != kAllKernels) require_point_kernel(slow_kernel);
+  if (!inexact_kernel.empty()) require_point_kernel(inexact_kernel);
+}
+
+bool Injection::slows(const PointKernel& kernel) const {
+  return slow_kernel == kAllKernels || kernel.name == slow_kernel;
 }
 
 std::string Injection::text() const {
@@ -27,9 +37,7 @@ std::string Injection::text() const {
 }
 
 RunOptions Injection::run_options(const PointKernel& kernel, RunOptions options) const {
-  if (slow_kernel == kAllKernels || kernel.name == slow_kernel) {
-    options.faults.extra_work = slow_extra_work;
-  }
+  if (slows(kernel)) options.faults.extra_work = slow_extra_work;
   options.faults.extra_submits = slow_submits;
   return options;
 }

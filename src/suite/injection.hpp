@@ -28,6 +28,8 @@ struct Injection {
   void check() const;
   // The hooks in effect, as "flag=value ..." (empty when none): the JSON context says them.
   std::string text() const;
+  // Whether slow_kernel names this point kernel, or all.
+  bool slows(const PointKernel& kernel) const;
   // A point kernel's run options with the slowdowns that apply to it.
   RunOptions run_options(const PointKernel& kernel, RunOptions options) const;
   // The parameters a point kernel's case applies, after the hooks.

@@ -1,4 +1,4 @@
-// The lecture catalogue's cases: each record kernel's checked run and timed loop, and its
+// The catalogue's cases: each record kernel's checked run and timed loop, and its
 // compute-only build (--rooflines).
 #include <algorithm>
 
@@ -59,7 +59,7 @@ Suite::RecordCase& Suite::record_setup(const RecordKernel& kernel, std::size_t n
   return *fresh;
 }
 
-// A record kernel (the lecture catalogue): one checked run when its case is set up, then the
+// A record kernel (the catalogue): one checked run when its case is set up, then the
 // timed loop. A kernel the device cannot run is skipped with the reason, not failed.
 void Suite::record_case(benchmark::State& state, const std::string& name,
                         const RecordKernel& kernel, std::size_t n) {

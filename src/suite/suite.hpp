@@ -31,7 +31,7 @@ namespace rotbench {
 struct SuiteOptions {
   vk::ContextOptions context;
   std::vector<const PointKernel*> kernels;          // in table order
-  std::vector<const RecordKernel*> record_kernels;  // the lecture catalogue, in table order
+  std::vector<const RecordKernel*> record_kernels;  // the catalogue, in table order
   std::vector<Layout> layouts;                      // empty: every layout each kernel has
   std::vector<std::size_t> points;
   // When not 0, the copy kernels also run at this point count, where a run costs what its

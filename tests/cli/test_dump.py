@@ -23,7 +23,7 @@ POINTS = 1000
 KERNELS = ("copy", "mat3", "mat4", "quat_fast", "copy2", "complex")
 RECORD_KERNELS = ("quat_to_mat3", "so2_exp", "mat3_to_euler", "slerp")
 LAYOUTS = ("padded", "soa")
-# The validation layer's own allocations outlive exit under LeakSanitizer (test_lecture.py).
+# The validation layer's own allocations outlive exit under LeakSanitizer (test_claims.py).
 LAYER_ENV = dict(os.environ, ASAN_OPTIONS="detect_leaks=0")
 
 

@@ -20,7 +20,7 @@ BINARY = sys.argv.pop(1) if len(sys.argv) > 1 else "build/release/rotbench"
 # Not a multiple of any workgroup's points; point kernels in every layout and two catalogue ones.
 POINTS = 10007
 KERNELS = ("copy", "quat_sandwich", "mat4", "copy2", "complex", "quat_to_mat3", "slerp")
-# The validation layer's own allocations outlive exit under LeakSanitizer (test_lecture.py).
+# The validation layer's own allocations outlive exit under LeakSanitizer (test_claims.py).
 LAYER_ENV = dict(os.environ, ASAN_OPTIONS="detect_leaks=0")
 
 

@@ -41,7 +41,7 @@ def readme_commands(readme):
 def small(args, tmp):
     """The command at a small size, its outputs in `tmp`."""
     out = list(args)
-    for flag, name in (("--json", "out.json"), ("--dump", "dump"), ("--out", "lecture")):
+    for flag, name in (("--json", "out.json"), ("--dump", "dump"), ("--out", "claims")):
         if flag in out:
             out[out.index(flag) + 1] = os.path.join(tmp, name)
     if "--quick" in out and "--kernels" not in out:
@@ -52,7 +52,7 @@ def small(args, tmp):
         else:
             out += ["--points", SMALL]
         out += ["--repetitions", "1", "--benchmark_min_time=0.01"]
-    if out[0] == "lecture":
+    if out[0] == "claims":
         out.append("--quick")
     return out
 
@@ -80,16 +80,16 @@ def what_it_says(args, comment, r, tmp):
     if args[0] == "kernels":
         need = ("mat3", "quat_fast", "slerp", "FLOPs")
         return "" if all(n in text for n in need) else f"not both tables: {need}"
-    if args[0] == "lecture":
-        folder = os.path.join(tmp, "lecture")
-        want = ("lecture.json", "mandelbrot.png", "julia.png")
+    if args[0] == "claims":
+        folder = os.path.join(tmp, "claims")
+        want = ("claims.json", "mandelbrot.png", "julia.png")
         missing = [w for w in want if not os.path.exists(os.path.join(folder, w))]
         if missing:
             return f"no {missing}"
-        with open(os.path.join(folder, "lecture.json")) as f:
+        with open(os.path.join(folder, "claims.json")) as f:
             doc = json.load(f)
         keys = ("composition_drift", "interpolation", "gimbal_lock")
-        return "" if all(k in doc for k in keys) else "lecture.json lacks drift/SLERP/gimbal lock"
+        return "" if all(k in doc for k in keys) else "claims.json lacks drift/SLERP/gimbal lock"
     if "--json" in args:
         with open(os.path.join(tmp, "out.json")) as f:
             doc = json.load(f)

@@ -31,11 +31,11 @@ measured = "device"
 minutes = 16
 
 [[report]]
-name = "lecture"
-pages = ["results/lecture/LECTURE.md"]
-question = "Does the lecture hold?"
-command = "bash scripts/lecture-reports.sh"
-runs = ["results/lecture/*.json"]
+name = "catalogue"
+pages = ["results/catalogue/CATALOGUE.md"]
+question = "Does the catalogue hold its bounds?"
+command = "bash scripts/catalogue-reports.sh"
+runs = ["results/catalogue/*.json"]
 measured = "device"
 after = ["reference"]
 minutes = 18
@@ -121,9 +121,9 @@ class Index(unittest.TestCase):
     def test_current_then_stale_when_a_measured_file_changes(self):
         code = self.git("rev-parse", "--short=12", "HEAD")
         self.run_of("ref", code)
-        self.run_of("lecture", code)
+        self.run_of("catalogue", code)
         self.commit("measure")
-        self.assertEqual(self.states(), {"reference": "current", "lecture": "current"})
+        self.assertEqual(self.states(), {"reference": "current", "catalogue": "current"})
         self.write("docs/notes.md", "more notes\n")  # not measured: still current
         self.commit("docs")
         self.assertEqual(self.states()["reference"], "current")
@@ -134,11 +134,13 @@ class Index(unittest.TestCase):
     def test_a_dirty_commit_and_another_mesa_package_are_stale(self):
         code = self.git("rev-parse", "--short=12", "HEAD")
         self.run_of("ref", code + "-dirty")
-        self.run_of("lecture", code, driver="Mesa 26.2.6-2 (LLVM 22.1.8)")
+        self.run_of("catalogue", code, driver="Mesa 26.2.6-2 (LLVM 22.1.8)")
         self.commit("measure")
         states = self.states()
         self.assertIn("uncommitted changes", states["reference"])
-        self.assertIn("ran on Mesa 26.2.6-2; scripts/setup.sh installs 26.2.6-1", states["lecture"])
+        self.assertIn(
+            "ran on Mesa 26.2.6-2; scripts/setup.sh installs 26.2.6-1", states["catalogue"]
+        )
 
     def test_archived_reports_keep_their_conclusion_apart(self):
         self.states()
@@ -151,14 +153,14 @@ class Index(unittest.TestCase):
     def test_check_fails_on_an_index_that_is_not_what_the_tree_gives(self):
         code = self.git("rev-parse", "--short=12", "HEAD")
         self.run_of("ref", code)
-        self.run_of("lecture", code)
+        self.run_of("catalogue", code)
         self.states()
         self.commit("measure and index")
         self.assertEqual(self.index("--check").returncode, 0)
         self.write("src/kernels/table.cpp", "// table, changed\n")
         result = self.index("--check")
         self.assertEqual(result.returncode, 1, result.stdout)
-        self.assertIn("stale reports: reference, lecture", result.stdout)
+        self.assertIn("stale reports: reference, catalogue", result.stdout)
 
     def test_a_report_outside_its_place_in_the_layout_is_refused(self):
         for old, new, named in [
@@ -170,12 +172,12 @@ class Index(unittest.TestCase):
             fx.assert_bad_input(self, self.index(), named)
 
     def test_plan_puts_each_report_after_what_it_reads(self):
-        result = self.index("--plan", "lecture", "reference")
+        result = self.index("--plan", "catalogue", "reference")
         self.assertEqual(result.returncode, 0, result.stderr)
         names = [line.split("\t")[0] for line in result.stdout.splitlines()]
-        self.assertEqual(names, ["reference", "lecture"])
+        self.assertEqual(names, ["reference", "catalogue"])
         everything = self.index("--plan").stdout.splitlines()
-        self.assertEqual([line.split("\t")[0] for line in everything], ["reference", "lecture"])
+        self.assertEqual([line.split("\t")[0] for line in everything], ["reference", "catalogue"])
         fx.assert_bad_input(self, self.index("--plan", "nosuch"), "results/reports.toml")
 
 

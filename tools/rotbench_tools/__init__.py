@@ -2,7 +2,7 @@
 
 The commands (console scripts of pyproject.toml, docs/tools.md): the CI gate's judge and ledger
 (compare, landings, merge_runs, gate_matrix), the reports (report, drivers_report,
-lecture_report, reference, readme and the experiments' reports), and the JIT code analysis
+catalogue_report, reference, readme and the experiments' reports), and the JIT code analysis
 (codegen, jit_profile). The libraries they share: rotbench_json (the JSON, validated),
 grouping (runs by device and driver), markdown and plots.
 """

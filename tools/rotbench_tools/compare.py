@@ -170,7 +170,7 @@ def parse_args(argv):
     parser.add_argument(
         "--same-device",
         action="store_true",
-        help="refuse files whose device or driver differ (two builds " "measured on one machine)",
+        help="refuse files whose device or driver differ (two builds measured on one machine)",
     )
     parser.add_argument(
         "--checks",

@@ -9,7 +9,7 @@ process per driver per round), so that a drift of the shared machine falls on ev
 alike. Per layout and kernel, the table gives each driver's throughput as the median of its
 process medians with their range, and its fraction of the copy kernel in the same process; the
 accuracy table gives each driver's max error against the kernel's bound: the point kernels
-from the RUN files, the lecture catalogue from the CAT files (one per driver, in the same
+from the RUN files, the catalogue from the CAT files (one per driver, in the same
 order). Written atomically; bad input: one stderr line, exit status 2.
 """
 from __future__ import annotations

@@ -118,7 +118,7 @@ def group_runs(runs: list) -> list:
             raise rj.BadInput(run.path, "context has no rotbench_device (not a rotbench run?)")
         if not driver:
             raise rj.BadInput(
-                run.path, "context has no rotbench_driver_info or " "rotbench_driver_name"
+                run.path, "context has no rotbench_driver_info or rotbench_driver_name"
             )
         groups.setdefault((device, driver), Group(device, driver)).runs.append(run)
     assign_slugs(list(groups.values()))

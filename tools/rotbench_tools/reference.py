@@ -334,7 +334,7 @@ def render(
         "# rotbench GPU math reference",
         "",
         "Every kernel rotbench runs, generated from its one declaration (the point kernels in "
-        "`src/kernels/point_kernels.cpp`, the lecture catalogue in `src/catalogue/`, one file "
+        "`src/kernels/point_kernels.cpp`, the catalogue in `src/catalogue/`, one file "
         "per group) by `rotbench-reference`. Each GLSL function is written once in "
         "`shaders/lib/` in the common subset of GLSL and C++, so the same text is the shader "
         "and the float CPU reference; the float64 oracles are independent "

@@ -836,7 +836,7 @@ def parse_args(argv):
     parser.add_argument(
         "--command",
         default=None,
-        help="command line to quote in the report (default: context " "rotbench_command)",
+        help="command line to quote in the report (default: context rotbench_command)",
     )
     parser.add_argument("--kernels", metavar="KERNELS.json", help=kernel_table.HELP)
     return parser.parse_args(argv)

@@ -38,7 +38,7 @@ REQUIRED_COUNTERS = (
     "error_bound_eps",
 )
 
-#: The layout field of the lecture catalogue's benchmarks (`gpu/<kernel>/record/<points>`):
+#: The layout field of the catalogue's benchmarks (`gpu/<kernel>/record/<points>`):
 #: per-element kernels with no copy ceiling of their own, kept apart in Run.records so that the
 #: gate and the point-kernel report never pair them with one.
 RECORD_LAYOUT = "record"
@@ -202,7 +202,7 @@ class Run:
     context: dict
     benchmarks: dict  # run_name -> Benchmark
     failed: dict  # Key -> (run_name, error_message), benchmarks that called SkipWithError
-    records: dict = field(default_factory=dict)  # run_name -> Benchmark, the lecture catalogue
+    records: dict = field(default_factory=dict)  # run_name -> Benchmark, the catalogue
     ceilings: dict = field(default_factory=dict)  # dim -> the copy kernel of that dimension
     # A journal (FILE.partial) of a run that did not complete: what it holds, in words.
     partial: Optional[str] = None
@@ -551,7 +551,7 @@ def _add_repetition(path: str, bench: Benchmark, entry: dict) -> None:
     index = entry.get("repetition_index", len(bench.reps))
     if isinstance(index, bool) or not isinstance(index, int) or index < 0:
         raise BadInput(
-            path, f"{bench.run_name}: repetition_index {index!r} is not a " "non-negative integer"
+            path, f"{bench.run_name}: repetition_index {index!r} is not a non-negative integer"
         )
     if index in bench.reps:
         raise BadInput(path, f"{bench.run_name}: repetition_index {index} appears twice")
@@ -584,7 +584,7 @@ def _counters(path: str, run_name: str, entry: dict, required: Sequence[str]) ->
         if not (math.isfinite(counters[name]) and counters[name] > 0):
             raise BadInput(
                 path,
-                f"{run_name}: {name} is {counters[name]!r}, expected a " "positive finite rate",
+                f"{run_name}: {name} is {counters[name]!r}, expected a positive finite rate",
             )
     if required is REQUIRED_COUNTERS and counters["dim"] not in (2.0, 3.0):
         raise BadInput(path, f"{run_name}: dim is {counters['dim']!r}, expected 2 or 3")

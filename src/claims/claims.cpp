@@ -1,4 +1,4 @@
-#include "lecture/experiments.hpp"
+#include "claims/claims.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -17,7 +17,7 @@
 #include "report/npy.hpp"
 #include "runner/record_run.hpp"
 
-namespace rotbench::lecture {
+namespace rotbench::claims {
 
 namespace {
 
@@ -276,8 +276,8 @@ void run_all(const vk::Context& context, const Options& options) {
   j["interpolation"] = interpolation_paths(context, options);
   j["gimbal_lock"] = gimbal_lock(context);
   j["fractals"] = fractal_images(context, options);
-  write_file_atomically(options.out / "lecture.json",
+  write_file_atomically(options.out / "claims.json",
                         [&](std::ostream& os) { os << j.dump(2) << "\n"; });
 }
 
-}  // namespace rotbench::lecture
+}  // namespace rotbench::claims

@@ -1,5 +1,5 @@
-// `rotbench lecture`: the lecture's claims that are not throughput, measured on a device and
-// written as one JSON file (rotbench-lecture-report renders it) plus the fractal images:
+// `rotbench claims`: the lecture's claims that are not throughput, measured on a device and
+// written as one JSON file (rotbench-catalogue-report renders it) plus the fractal images:
 // composition drift, interpolation paths and speeds, the gimbal-lock demonstration.
 #pragma once
 
@@ -10,22 +10,22 @@
 
 #include "vk/context.hpp"
 
-namespace rotbench::lecture {
+namespace rotbench::claims {
 
 struct Options {
-  std::filesystem::path out;  // lecture.json, mandelbrot.png, julia.png go here
+  std::filesystem::path out;  // claims.json, mandelbrot.png, julia.png go here
   bool quick = false;         // chains to K = 1000 and small images (the CI and test size)
   std::uint64_t seed = 1;
 };
 
-// Each returns its section of lecture.json.
+// Each returns its section of claims.json.
 nlohmann::json composition_drift(const vk::Context& context, const Options& options);
 nlohmann::json interpolation_paths(const vk::Context& context, const Options& options);
 nlohmann::json gimbal_lock(const vk::Context& context);
 // Renders both fractals on the device into out/<name>.png.
 nlohmann::json fractal_images(const vk::Context& context, const Options& options);
 
-// All of the above into out/lecture.json (written atomically).
+// All of the above into out/claims.json (written atomically).
 void run_all(const vk::Context& context, const Options& options);
 
-}  // namespace rotbench::lecture
+}  // namespace rotbench::claims

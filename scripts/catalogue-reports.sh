@@ -1,32 +1,29 @@
 #!/usr/bin/env bash
-# The committed lecture results and the GPU math reference: on the default device (or those
-# LECTURE_DRIVERS names), `rotbench lecture` (drift, interpolation, gimbal lock, fractals) and
-# the lecture catalogue's benchmarks and their JIT code, rendered as
-# results/lecture/<device>/LECTURE.md; then docs/reference.md from the kernel tables, these runs,
+# The catalogue's report and the GPU math reference: on the default device (or those
+# CATALOGUE_DRIVERS names), the catalogue's benchmarks and their JIT code and
+# `rotbench claims` (drift, interpolation, gimbal lock, fractals), rendered as
+# results/catalogue/<device>/CATALOGUE.md; then docs/reference.md from the kernel tables, these runs,
 # the reference run of scripts/reference-reports.sh and the catalogue runs of
 # scripts/driver-reports.sh (every kernel's error on each driver).
 set -euo pipefail
 cd "$(dirname "$0")/.."
-source scripts/tools.sh
-source scripts/committed-tree.sh "$@"
+source scripts/report-env.sh "$@"
 set -- "${script_args[@]}"
-export XDG_RUNTIME_DIR=${XDG_RUNTIME_DIR:-/tmp}
-rotbench=build/release/rotbench
 # The catalogue, and the copy kernel its bandwidth is measured against.
 catalogue="copy,$("$rotbench" kernels --names records)"
-command="bash scripts/lecture-reports.sh"
-# The default device (rotbench-devices); LECTURE_DRIVERS="Mesa 22.3.6,..." measures others.
+command="bash scripts/catalogue-reports.sh"
+# The default device (rotbench-devices); CATALOGUE_DRIVERS="Mesa 22.3.6,..." measures others.
 # docs/reference.md also reads every driver's catalogue run (scripts/driver-reports.sh).
 default=$(rotbench_tool devices "$rotbench" --default)
-IFS=, read -r -a drivers <<< "${LECTURE_DRIVERS:-$default}"
-mkdir -p results/lecture results/inputs
+IFS=, read -r -a drivers <<< "${CATALOGUE_DRIVERS:-$default}"
+mkdir -p results/catalogue results/inputs
 "$rotbench" kernels --json > results/inputs/kernels.json
 catalogues=()
 for driver in "${drivers[@]}"; do
-  out="results/lecture/${driver// /-}"
+  out="results/catalogue/${driver// /-}"
   catalogues+=("$out/catalogue.json")
   mkdir -p "$out"
-  "$rotbench" lecture --device "$driver" --out "$out"
+  "$rotbench" claims --device "$driver" --out "$out"
   resume=()  # an interrupted run kept its finished cases in catalogue.json.partial
   [[ -e "$out/catalogue.json.partial" ]] && resume=(--resume)
   "$rotbench" run --device "$driver" --kernels "$catalogue" --layouts packed --no-cpu \
@@ -44,7 +41,7 @@ for driver in "${drivers[@]}"; do
     jit=(--jit-missing "this build of $driver prints no JIT code under GALLIVM_DEBUG=asm \
 (results/archive/levers/MESA22-JIT.md reads it from memory instead)")
   fi
-  rotbench_tool lecture-report "$out" --suite "$out/catalogue.json" \
+  rotbench_tool catalogue-report "$out" --suite "$out/catalogue.json" \
     --kernels results/inputs/kernels.json "${jit[@]}" --command "$command"
 done
 rotbench_tool reference results/inputs/kernels.json "results/reference/${default// /-}.json" \

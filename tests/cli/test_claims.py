@@ -1,7 +1,7 @@
-"""`rotbench lecture --quick` and rotbench-lecture-report end to end, with the validation layer
+"""`rotbench claims --quick` and rotbench-catalogue-report end to end, with the validation layer
 on: the lecture's claims hold in the measured numbers, and the report shows them.
 
-usage: test_lecture.py ROTBENCH_BINARY
+usage: test_claims.py ROTBENCH_BINARY
 """
 import json
 import os
@@ -28,13 +28,13 @@ def run(*args, env=None):
     return r
 
 
-class Lecture(unittest.TestCase):
+class CatalogueReport(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
         cls.tmp = tempfile.TemporaryDirectory()
         cls.out = cls.tmp.name
-        run(BINARY, "lecture", "--quick", "--out", os.path.join(cls.out, "leak-checked"))
-        run(BINARY, "lecture", "--quick", "--validation", "--out", cls.out, env=LAYER_ENV)
+        run(BINARY, "claims", "--quick", "--out", os.path.join(cls.out, "leak-checked"))
+        run(BINARY, "claims", "--quick", "--validation", "--out", cls.out, env=LAYER_ENV)
         cls.suite = os.path.join(cls.out, "suite.json")
         run(
             BINARY,
@@ -54,7 +54,7 @@ class Lecture(unittest.TestCase):
             cls.suite,
             env=LAYER_ENV,
         )
-        # The JIT code of two of them and their compute-only builds, as lecture-reports.sh
+        # The JIT code of two of them and their compute-only builds, as catalogue-reports.sh
         # counts it (one element per lane, the shader cache off so that each is printed).
         jit_run = os.path.join(cls.out, "jit-run.json")
         dump = run(
@@ -99,7 +99,7 @@ class Lecture(unittest.TestCase):
         run(
             "/usr/bin/python3",
             "-m",
-            "rotbench_tools.lecture_report",
+            "rotbench_tools.catalogue_report",
             cls.out,
             "--suite",
             cls.suite,
@@ -108,11 +108,11 @@ class Lecture(unittest.TestCase):
             "--jit",
             cls.jit,
             "--command",
-            "rotbench lecture --quick",
+            "rotbench claims --quick",
         )
-        with open(os.path.join(cls.out, "lecture.json")) as f:
+        with open(os.path.join(cls.out, "claims.json")) as f:
             cls.j = json.load(f)
-        with open(os.path.join(cls.out, "LECTURE.md")) as f:
+        with open(os.path.join(cls.out, "CATALOGUE.md")) as f:
             cls.md = f.read()
 
     @classmethod
@@ -237,7 +237,7 @@ class Lecture(unittest.TestCase):
             self.assertIn("## " + heading, self.md)
         self.assertIn("`pp_quat` runs at", self.md)
         self.assertRegex(self.md, r"At their rooflines \(below\) it would run at [0-9.]+x by bytes")
-        self.assertIn("rotbench lecture --quick", self.md)
+        self.assertIn("rotbench claims --quick", self.md)
         for png in ("drift.png", "interpolation.png"):
             with open(os.path.join(self.out, png), "rb") as f:
                 self.assertEqual(f.read(8), PNG_MAGIC)

@@ -1,14 +1,14 @@
-"""Render `rotbench lecture` output and the lecture catalogue's benchmarks as LECTURE.md.
+"""Render the catalogue's benchmarks and `rotbench claims` output as CATALOGUE.md.
 
 Usage:
-    rotbench-lecture-report LECTURE_DIR [--suite RUN.json ...] [--kernels KERNELS.json]
-                      [--jit JIT.json] [--command "the commands"]
+    rotbench-catalogue-report DIR [--suite RUN.json ...] [--kernels KERNELS.json]
+                              [--jit JIT.json] [--command "the commands"]
 
-LECTURE_DIR holds lecture.json, mandelbrot.png and julia.png from `rotbench lecture --out
-LECTURE_DIR`. Each --suite file is `rotbench run --json` output; its `gpu/<kernel>/record/<n>`
-benchmarks (the lecture catalogue) give the storage table, the comparisons, the catalogue table
-and the rooflines; --jit (rotbench-codegen --dump of a run of the catalogue) its JIT code. Writes
-LECTURE_DIR/LECTURE.md, drift.png and interpolation.png, each atomically. Bad input: one
+DIR holds claims.json, mandelbrot.png and julia.png from `rotbench claims --out DIR`. Each
+--suite file is `rotbench run --json` output; its `gpu/<kernel>/record/<n>` benchmarks (the
+catalogue) give the storage table, the comparisons, the catalogue table and the rooflines; --jit
+(rotbench-codegen --dump of a run of the catalogue) its JIT code. Writes DIR/CATALOGUE.md,
+drift.png and interpolation.png, each atomically. Bad input: one
 stderr line, exit status 2.
 """
 from __future__ import annotations
@@ -20,7 +20,7 @@ from rotbench_tools import kernel_table, markdown
 from rotbench_tools import plots
 from rotbench_tools import rotbench_json as rj
 
-PROG = "rotbench-lecture-report"
+PROG = "rotbench-catalogue-report"
 
 #: The per-point kernels, each with the representation its rotations are stored in; the bytes a
 #: rotation takes come from the kernel table (`rotbench kernels --json`: its second stream).
@@ -43,8 +43,8 @@ def stored_bytes(table: dict, kernel: str) -> float:
 
 
 def parse_args(argv):
-    parser = rj.OneLineArgumentParser(prog=PROG, description="Render rotbench lecture results.")
-    parser.add_argument("folder", metavar="LECTURE_DIR")
+    parser = rj.OneLineArgumentParser(prog=PROG, description="Render the catalogue's report.")
+    parser.add_argument("folder", metavar="DIR")
     parser.add_argument("--suite", action="append", default=[], metavar="RUN.json")
     parser.add_argument(
         "--command", default=None, help="the command lines that produced the inputs"
@@ -53,7 +53,7 @@ def parse_args(argv):
         "--kernels",
         default=None,
         metavar="KERNELS.json",
-        help="`rotbench kernels --json`: bytes per stored rotation, FLOPs per " "composition",
+        help="`rotbench kernels --json`: bytes per stored rotation, FLOPs per composition",
     )
     parser.add_argument(
         "--jit",
@@ -67,12 +67,12 @@ def parse_args(argv):
     return parser.parse_args(argv)
 
 
-def load_lecture(folder: str) -> dict:
-    path = os.path.join(folder, "lecture.json")
+def load_claims(folder: str) -> dict:
+    path = os.path.join(folder, "claims.json")
     doc = rj.read_json(path)
     for key in ("device", "composition_drift", "interpolation", "gimbal_lock", "fractals"):
         if not isinstance(doc, dict) or key not in doc:
-            raise rj.BadInput(path, f"no {key!r} section (not `rotbench lecture` output)")
+            raise rj.BadInput(path, f"no {key!r} section (not `rotbench claims` output)")
     return doc
 
 
@@ -277,9 +277,8 @@ def jit_section(records: dict, compute: dict, jit: dict | None, missing: str | N
     --dump): what a kernel below its serial bound runs that its arithmetic does not."""
     if not jit:
         return (
-            "No JIT counts given (`rotbench-lecture-report --jit`, from `rotbench-codegen --dump`)"
-            + (f": {missing}" if missing else "")
-            + ".\n"
+            "No JIT counts given (`rotbench-catalogue-report --jit`, from "
+            "`rotbench-codegen --dump`)" + (f": {missing}" if missing else "") + ".\n"
         )
     frame = jit.get("gpu/copy/packed/4096", {}).get("stack")
     rows, below, unlike, widest = [], [], [], (0.0, "")
@@ -470,8 +469,8 @@ def composition_cost(records: dict, table: dict) -> str:
     )
 
 
-def drift_section(lecture: dict, records: dict, table: dict) -> str:
-    drift = lecture["composition_drift"]
+def drift_section(claims: dict, records: dict, table: dict) -> str:
+    drift = claims["composition_drift"]
     rows = drift["rows"]
     steps = sorted({r["steps"] for r in rows})
     everies = sorted({r["renormalize_every"] for r in rows})
@@ -528,10 +527,10 @@ def drift_section(lecture: dict, records: dict, table: dict) -> str:
     )
 
 
-def plot_drift(lecture: dict) -> bytes:
+def plot_drift(claims: dict) -> bytes:
     plt = plots.pyplot()
     fig, ax = plt.subplots(figsize=(7.5, 4.5))
-    rows = lecture["composition_drift"]["rows"]
+    rows = claims["composition_drift"]["rows"]
     for i, kernel in enumerate(sorted({r["kernel"] for r in rows})):
         for every, style in ((0, "-"), (1, ":")):
             pts = sorted(
@@ -553,14 +552,14 @@ def plot_drift(lecture: dict) -> bytes:
     ax.set_yscale("log")
     ax.set_xlabel("compositions K")
     ax.set_ylabel("max angle error (rad)")
-    ax.set_title("Composition drift on " + lecture["device"]["driver_info"])
+    ax.set_title("Composition drift on " + claims["device"]["driver_info"])
     ax.grid(True, which="both", alpha=0.3)
     plots.legend_outside(ax)
     return plots.png_bytes(fig)
 
 
-def interpolation_section(lecture: dict) -> str:
-    interp = lecture["interpolation"]
+def interpolation_section(claims: dict) -> str:
+    interp = claims["interpolation"]
     rows = [
         [
             f"`{m['method']}`",
@@ -583,10 +582,10 @@ def interpolation_section(lecture: dict) -> str:
     )
 
 
-def plot_interpolation(lecture: dict) -> bytes:
+def plot_interpolation(claims: dict) -> bytes:
     plt = plots.pyplot()
     fig, ax = plt.subplots(figsize=(6.5, 4.5))
-    for i, m in enumerate(lecture["interpolation"]["methods"]):
+    for i, m in enumerate(claims["interpolation"]["methods"]):
         ys = m["example_fraction_of_angle"]
         ts = [j / (len(ys) - 1) for j in range(len(ys))]
         ax.plot(ts, ys, marker=".", color=plots.series_colour(m["method"], i), label=m["method"])
@@ -599,8 +598,8 @@ def plot_interpolation(lecture: dict) -> bytes:
     return plots.png_bytes(fig)
 
 
-def gimbal_section(lecture: dict) -> str:
-    g = lecture["gimbal_lock"]
+def gimbal_section(claims: dict) -> str:
+    g = claims["gimbal_lock"]
     jac = [
         [
             markdown.fmt(r["theta_y_degrees"], "g"),
@@ -635,9 +634,9 @@ def gimbal_section(lecture: dict) -> str:
     )
 
 
-def fractal_section(lecture: dict, records: dict) -> str:
+def fractal_section(claims: dict, records: dict) -> str:
     parts = []
-    for f in lecture["fractals"]:
+    for f in claims["fractals"]:
         rate = ""
         if f["kernel"] in records:
             bench = records[f["kernel"]][0]
@@ -655,7 +654,7 @@ def fractal_section(lecture: dict, records: dict) -> str:
 
 
 def render(
-    lecture: dict,
+    claims: dict,
     runs: list,
     command: str | None,
     table: dict,
@@ -664,11 +663,11 @@ def render(
 ) -> str:
     records = records_of(runs)
     compute = records_of(runs, rj.COMPUTE_ONLY_FAMILY)
-    device = lecture["device"]
+    device = claims["device"]
     head = [
-        f"# The lecture, measured: {device['name']} ({device['driver_info']})",
-        "Generated by `rotbench-lecture-report` from `rotbench lecture` and the lecture "
-        "catalogue's benchmarks in `rotbench run`.",
+        f"# The catalogue, measured: {device['name']} ({device['driver_info']})",
+        "Generated by `rotbench-catalogue-report` from the catalogue's benchmarks in "
+        "`rotbench run` and from `rotbench claims`.",
     ]
     head.append(markdown.made_by(command, runs))
     if rj.partial_notes(runs):
@@ -682,13 +681,13 @@ def render(
         ("Comparisons and their basis", comparisons_section(records, compute, table)),
         ("Rooflines", roofline_section(records, compute, table)),
         ("What llvmpipe compiled", jit_section(records, compute, jit, jit_missing)),
-        ("Composition drift", drift_section(lecture, records, table) + "\n![drift](drift.png)\n"),
+        ("Composition drift", drift_section(claims, records, table) + "\n![drift](drift.png)\n"),
         (
             "Interpolation",
-            interpolation_section(lecture) + "\n![interpolation](interpolation.png)\n",
+            interpolation_section(claims) + "\n![interpolation](interpolation.png)\n",
         ),
-        ("Gimbal lock", gimbal_section(lecture)),
-        ("Complex iteration", fractal_section(lecture, records)),
+        ("Gimbal lock", gimbal_section(claims)),
+        ("Complex iteration", fractal_section(claims, records)),
     ]
     return (
         "\n\n".join(head) + "\n\n" + "\n".join(f"## {title}\n\n{body}" for title, body in sections)
@@ -697,15 +696,15 @@ def render(
 
 def main(argv) -> int:
     args = parse_args(argv)
-    lecture = load_lecture(args.folder)
+    claims = load_claims(args.folder)
     runs = rj.load_runs(args.suite, journal_ok=True)
     table = kernel_table.load(args.kernels)
     jit = rj.load_jit_counts(args.jit).cases if args.jit else None
-    text = render(lecture, runs, args.command, table, jit, args.jit_missing)
-    rj.write_atomic(os.path.join(args.folder, "drift.png"), plot_drift(lecture))
-    rj.write_atomic(os.path.join(args.folder, "interpolation.png"), plot_interpolation(lecture))
-    rj.write_atomic(os.path.join(args.folder, "LECTURE.md"), text.encode())
-    print(f"{PROG}: wrote {os.path.join(args.folder, 'LECTURE.md')}")
+    text = render(claims, runs, args.command, table, jit, args.jit_missing)
+    rj.write_atomic(os.path.join(args.folder, "drift.png"), plot_drift(claims))
+    rj.write_atomic(os.path.join(args.folder, "interpolation.png"), plot_interpolation(claims))
+    rj.write_atomic(os.path.join(args.folder, "CATALOGUE.md"), text.encode())
+    print(f"{PROG}: wrote {os.path.join(args.folder, 'CATALOGUE.md')}")
     return 0
 
 
