@@ -703,8 +703,9 @@ def main(argv) -> int:
     text = render(claims, runs, args.command, table, jit, args.jit_missing)
     rj.write_atomic(os.path.join(args.folder, "drift.png"), plot_drift(claims))
     rj.write_atomic(os.path.join(args.folder, "interpolation.png"), plot_interpolation(claims))
-    rj.write_atomic(os.path.join(args.folder, "CATALOGUE.md"), text.encode())
-    print(f"{PROG}: wrote {os.path.join(args.folder, 'CATALOGUE.md')}")
+    page = os.path.join(args.folder, "CATALOGUE.md")
+    rj.write_atomic(page, text.encode())
+    print(f"{PROG}: wrote {page}")
     return 0
 
 

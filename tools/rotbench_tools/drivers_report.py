@@ -193,8 +193,9 @@ def main(argv) -> int:
     )
     text = render(runs, catalogues, args.command, kernel_table.load(args.kernels))
     os.makedirs(args.out, exist_ok=True)
-    rj.write_atomic(os.path.join(args.out, "DRIVERS.md"), text.encode())
-    print(f"{PROG}: wrote {os.path.join(args.out, 'DRIVERS.md')}")
+    page = os.path.join(args.out, "DRIVERS.md")
+    rj.write_atomic(page, text.encode())
+    print(f"{PROG}: wrote {page}")
     return 0
 
 
