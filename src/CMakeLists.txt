@@ -8,6 +8,7 @@
 #   runner/    one kernel run on a device
 #   claims/    `rotbench claims`: the lecture's claims that are not throughput
 #   report/    .npy files, and where every output goes (output.hpp)
+#   sanitizer/ the sanitized build only: which leaks LeakSanitizer leaves unreported, and why
 # and above it rotbench_suite (suite/): the benchmark suite on Google Benchmark.
 add_library(rotbench_core STATIC
   accuracy/error_stats.cpp
@@ -49,6 +50,16 @@ target_compile_definitions(rotbench_core PUBLIC
   GLM_FORCE_XYZW_ONLY
   ROTBENCH_DRIVERS="${ROTBENCH_DRIVERS}")
 target_link_libraries(rotbench_core PUBLIC Vulkan::Vulkan glm::glm nlohmann_json::nlohmann_json)
+# The sanitized build's runtime settings (sanitizer/runtime.cpp: the modules kept loaded, the
+# suppressions), in every program that links the library: nothing calls it, so the linker is told
+# to take it, and to export the two names the loader and LeakSanitizer look up.
+if(ROTBENCH_SANITIZE)
+  target_sources(rotbench_core PRIVATE sanitizer/runtime.cpp)
+  target_link_options(rotbench_core INTERFACE
+    "LINKER:--undefined=rotbench_sanitizer_runtime"
+    "LINKER:--export-dynamic-symbol=dlclose"
+    "LINKER:--export-dynamic-symbol=__lsan_default_suppressions")
+endif()
 
 # The benchmark suite on Google Benchmark (suite/): for one device, every case of the kernels
 # chosen, their inputs, timing loops, instruction counts and counters, and the JSON context.

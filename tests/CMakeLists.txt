@@ -104,6 +104,14 @@ add_test(NAME cli_readme_commands
                  $<TARGET_FILE:rotbench> ${CMAKE_SOURCE_DIR}/README.md)
 set_tests_properties(cli_readme_commands PROPERTIES COST 60 TIMEOUT 900 ENVIRONMENT "XDG_RUNTIME_DIR=/tmp")
 
+# The sanitized build only: no leak reported with the validation layer and every driver loaded,
+# and a leak of rotbench's own code reported under the same suppressions (src/sanitizer/).
+if(ROTBENCH_SANITIZE)
+  add_test(NAME sanitizer_leaks
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_sanitizers.py $<TARGET_FILE:rotbench>)
+  set_tests_properties(sanitizer_leaks PROPERTIES COST 15 TIMEOUT 600 ENVIRONMENT "XDG_RUNTIME_DIR=/tmp")
+endif()
+
 # `rotbench devices --json` marks the device a run without --device takes, as scripts read it.
 add_test(NAME cli_devices
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_devices.py $<TARGET_FILE:rotbench>)

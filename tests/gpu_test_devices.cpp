@@ -7,13 +7,6 @@
 #include <memory>
 #include <string>
 
-// Under AddressSanitizer, LeakSanitizer reports allocations that the validation layer and
-// lavapipe make from modules the loader has unloaded by exit ("<unknown module>" frames, none of
-// rotbench's). Leak detection stays on for the CLI tests, which run rotbench's own code paths
-// without the layer.
-// NOLINTNEXTLINE(bugprone-reserved-identifier): the name AddressSanitizer calls
-extern "C" const char* __asan_default_options() { return "detect_leaks=0"; }
-
 namespace rotbench::test {
 
 namespace {

@@ -15,12 +15,6 @@ BINARY = sys.argv.pop(1) if len(sys.argv) > 1 else "build/release/rotbench"
 PNG_MAGIC = b"\x89PNG\r\n\x1a\n"
 
 
-# Under the sanitizer build, LeakSanitizer reports what the validation layer allocates from
-# modules unloaded by exit ("<unknown module>" frames); the runs with the layer turn it off, and
-# one run without the layer keeps rotbench's own code leak-checked.
-LAYER_ENV = dict(os.environ, ASAN_OPTIONS="detect_leaks=0")
-
-
 def run(*args, env=None):
     r = subprocess.run(list(args), capture_output=True, text=True, timeout=600, env=env)
     if r.returncode != 0:
@@ -33,8 +27,7 @@ class CatalogueReport(unittest.TestCase):
     def setUpClass(cls):
         cls.tmp = tempfile.TemporaryDirectory()
         cls.out = cls.tmp.name
-        run(BINARY, "claims", "--quick", "--out", os.path.join(cls.out, "leak-checked"))
-        run(BINARY, "claims", "--quick", "--validation", "--out", cls.out, env=LAYER_ENV)
+        run(BINARY, "claims", "--quick", "--validation", "--out", cls.out)
         cls.suite = os.path.join(cls.out, "suite.json")
         run(
             BINARY,
@@ -52,7 +45,6 @@ class CatalogueReport(unittest.TestCase):
             "--validation",
             "--json",
             cls.suite,
-            env=LAYER_ENV,
         )
         # The JIT code of two of them and their compute-only builds, as catalogue-reports.sh
         # counts it (one element per lane, the shader cache off so that each is printed).

@@ -23,8 +23,6 @@ POINTS = 1000
 KERNELS = ("copy", "mat3", "mat4", "quat_fast", "copy2", "complex")
 RECORD_KERNELS = ("quat_to_mat3", "so2_exp", "mat3_to_euler", "slerp")
 LAYOUTS = ("padded", "soa")
-# The validation layer's own allocations outlive exit under LeakSanitizer (test_claims.py).
-LAYER_ENV = dict(os.environ, ASAN_OPTIONS="detect_leaks=0")
 
 
 def rotation_matrix(x, y, z, w):
@@ -47,7 +45,6 @@ def dump(folder, kernels, *flags):
         capture_output=True,
         text=True,
         timeout=600,
-        env=LAYER_ENV,
     )
     assert run.returncode == 0, run.stderr[-2000:]
     table = subprocess.run(

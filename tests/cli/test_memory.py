@@ -20,8 +20,6 @@ BINARY = sys.argv.pop(1) if len(sys.argv) > 1 else "build/release/rotbench"
 # Not a multiple of any workgroup's points; point kernels in every layout and two catalogue ones.
 POINTS = 10007
 KERNELS = ("copy", "quat_sandwich", "mat4", "copy2", "complex", "quat_to_mat3", "slerp")
-# The validation layer's own allocations outlive exit under LeakSanitizer (test_claims.py).
-LAYER_ENV = dict(os.environ, ASAN_OPTIONS="detect_leaks=0")
 
 
 def run(folder, memory):
@@ -35,7 +33,6 @@ def run(folder, memory):
         capture_output=True,
         text=True,
         timeout=600,
-        env=LAYER_ENV,
     )
     assert result.returncode == 0, result.stderr[-2000:]
     with open(out, encoding="utf-8") as handle:
