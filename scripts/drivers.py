@@ -8,7 +8,8 @@ find the ICD manifest it unpacked, write DEPS_DIR/<name>/icd.json with the libra
 path (the packaged manifests name it relative to a system folder, or to their own), and list the
 driver in DEPS_DIR/drivers.json:
 
-    [{"name": "Mesa 26.2.6", "package": "26.2.6-1", "icd": "/abs/.deps/mesa-26.2.6/icd.json",
+    [{"name": "Mesa 26.2.6", "deb": "mesa-vulkan-drivers", "package": "26.2.6-1",
+      "icd": "/abs/.deps/mesa-26.2.6/icd.json",
       "loader": "/abs/.deps/mesa-26.2.6/root/usr/lib64/ld-linux-x86-64.so.2",
       "library_path": "/abs/.deps/mesa-26.2.6/root/usr/lib/x86_64-linux-gnu:..."}, ...]
 
@@ -27,6 +28,15 @@ import sys
 MANIFESTS = ("usr/share/vulkan/icd.d/lvp_icd*.json", "usr/lib/chromium/vk_swiftshader_icd.json")
 LOADER = "usr/lib64/ld-linux-x86-64.so.2"
 SYSTEM_LIBRARIES = ("/lib/x86_64-linux-gnu", "/usr/lib/x86_64-linux-gnu")
+
+
+# The Debian package each kind of folder is unpacked from (scripts/setup.sh).
+DEBS = {"mesa-": "mesa-vulkan-drivers", "swiftshader": "chromium-common"}
+
+
+def deb_name(folder: str) -> str:
+    base = os.path.basename(folder)
+    return next((deb for prefix, deb in DEBS.items() if base.startswith(prefix)), "")
 
 
 def driver_name(folder: str) -> str:
@@ -70,6 +80,7 @@ def describe(folder: str):
         package = handle.read().strip()
     return {
         "name": driver_name(folder),
+        "deb": deb_name(folder),
         "package": package,
         "icd": icd,
         "loader": os.path.abspath(loader) if own_libc else "",

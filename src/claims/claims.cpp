@@ -16,6 +16,7 @@
 #include "math/glsl.hpp"
 #include "report/npy.hpp"
 #include "runner/record_run.hpp"
+#include "vk/drivers.hpp"
 
 namespace rotbench::claims {
 
@@ -271,6 +272,7 @@ void run_all(const vk::Context& context, const Options& options) {
   nlohmann::json j;
   j["device"] = {{"name", context.info().name},
                  {"driver_info", context.info().driver_info},
+                 {"driver_package", vk::driver_package(context.info())},
                  {"api_version", context.info().api_version}};
   j["composition_drift"] = composition_drift(context, options);
   j["interpolation"] = interpolation_paths(context, options);

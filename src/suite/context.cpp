@@ -13,6 +13,7 @@
 #include "rotbench_git_commit.hpp"
 #include "suite/instruction_count.hpp"
 #include "vk/device_array.hpp"
+#include "vk/drivers.hpp"
 #include "vk/rounding_mode.hpp"
 
 #ifndef ROTBENCH_BUILD_TYPE
@@ -69,6 +70,9 @@ void add_context(const vk::DeviceInfo& d, const SuiteOptions& options) {
   benchmark::AddCustomContext("rotbench_device_type", d.type);
   benchmark::AddCustomContext("rotbench_driver_name", d.driver_name);
   benchmark::AddCustomContext("rotbench_driver_info", d.driver_info);
+  if (const std::string package = vk::driver_package(d); !package.empty()) {
+    benchmark::AddCustomContext("rotbench_driver_package", package);
+  }
   benchmark::AddCustomContext("rotbench_api_version", d.api_version);
   benchmark::AddCustomContext("rotbench_subgroup_size", std::to_string(d.subgroup_size));
   benchmark::AddCustomContext("rotbench_float_controls", d.float_controls);

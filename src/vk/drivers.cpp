@@ -1,11 +1,15 @@
 #include "vk/drivers.hpp"
 
+#include <array>
+#include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <memory>
 
 #include <nlohmann/json.hpp>
 
 #include "common/error.hpp"
+#include "vk/context.hpp"
 
 namespace rotbench::vk {
 
@@ -33,8 +37,9 @@ std::vector<Driver> read_drivers() {
   std::vector<Driver> out;
   try {
     for (const auto& d : nlohmann::json::parse(in)) {
-      out.push_back({d.at("name"), d.at("package"), d.at("icd").get<std::string>(),
-                     d.at("loader").get<std::string>(), d.at("library_path")});
+      out.push_back({d.at("name"), d.value("deb", ""), d.at("package"),
+                     d.at("icd").get<std::string>(), d.at("loader").get<std::string>(),
+                     d.at("library_path")});
     }
   } catch (const nlohmann::json::exception& e) {
     throw Error(ExitCode::usage, "cannot read the driver list '" + path.string() +
@@ -43,7 +48,35 @@ std::vector<Driver> read_drivers() {
   return out;
 }
 
+// The installed version of a Debian package, from dpkg; empty where there is none (or no dpkg).
+std::string installed_version(const std::string& deb) {
+  const std::string command = "dpkg-query -W -f='${Version}' " + deb + " 2>/dev/null";
+  const std::unique_ptr<FILE, int (*)(FILE*)> pipe(::popen(command.c_str(), "r"), ::pclose);
+  if (!pipe) return "";
+  std::string version;
+  std::array<char, 256> chunk{};
+  while (std::fgets(chunk.data(), chunk.size(), pipe.get()) != nullptr) version += chunk.data();
+  return version;
+}
+
+bool starts_with(const std::string& text, const std::string& prefix) {
+  return !prefix.empty() && text.starts_with(prefix);
+}
+
 }  // namespace
+
+std::string driver_package(const DeviceInfo& device) {
+  for (const Driver& d : installed_drivers()) {
+    // "Mesa 26.2.6" begins its driver_info; "SwiftShader" its device name.
+    if (starts_with(device.driver_info, d.name) || starts_with(device.name, d.name)) {
+      return d.deb.empty() ? d.package : d.deb + " " + d.package;
+    }
+  }
+  // A Mesa the list does not have is the system's: its driver_info has no Debian revision.
+  if (!device.driver_info.starts_with("Mesa ")) return "";
+  const std::string version = installed_version("mesa-vulkan-drivers");
+  return version.empty() ? "" : "mesa-vulkan-drivers " + version;
+}
 
 const std::vector<Driver>& installed_drivers() {
   static const std::vector<Driver> drivers = read_drivers();

@@ -12,9 +12,12 @@
 
 namespace rotbench::vk {
 
+struct DeviceInfo;
+
 struct Driver {
   std::string name;     // "Mesa 26.2.6", "SwiftShader"
-  std::string package;  // the Debian package version it was unpacked from
+  std::string deb;      // the Debian package it was unpacked from: "mesa-vulkan-drivers"
+  std::string package;  // that package's version: "26.2.6-1"
   std::filesystem::path icd;
   std::filesystem::path loader;  // empty: this process can load it
   std::string library_path;      // the loader's --library-path
@@ -31,6 +34,11 @@ const std::vector<Driver>& installed_drivers();
 
 // Inside a process started for one driver (ROTBENCH_DRIVER names it), that driver.
 std::optional<Driver> this_process_driver();
+
+// The Debian package and version of the driver `device` runs on, as "mesa-vulkan-drivers
+// 22.3.6-1+deb12u2": an unpacked driver's from the list, the system's Mesa from dpkg; empty for
+// a driver that no Debian package rotbench knows of brought (its driver_info names its version).
+std::string driver_package(const DeviceInfo& device);
 
 // Whether the user chose the loader's drivers (VK_DRIVER_FILES, VK_ICD_FILENAMES): then rotbench
 // adds none and starts no driver process of its own.

@@ -1,7 +1,8 @@
 """`rotbench devices --json` marks the device `rotbench run` takes without --device, and
 rotbench-devices spells it as the run's context names it: one default, the newest CPU device by
 API version and then Mesa version (derived here from the list itself), and a run with no
---device measures exactly it.
+--device measures exactly it. Each run's context names the Debian package of its driver: the
+system's lavapipe as dpkg has it installed, an unpacked driver as .deps/drivers.json lists it.
 
 usage: test_devices.py ROTBENCH_BINARY
 """
@@ -13,6 +14,49 @@ import sys
 import tempfile
 
 from rotbench_tools import devices
+
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+
+
+def run_context(binary, flags):
+    """The JSON context of a one-case run with the flags."""
+    with tempfile.TemporaryDirectory() as tmp:
+        out = os.path.join(tmp, "run.json")
+        command = [binary, "run", "--kernels", "copy", "--layouts", "soa", "--points", "1Ki"]
+        command += ["--no-cpu", "--repetitions", "1", "--json", out, *flags]
+        subprocess.run(command, capture_output=True, check=True, timeout=300, cwd=tmp)
+        with open(out) as f:
+            return json.load(f)["context"]
+
+
+def expected_package(context):
+    """The package a run's driver came from, found here without rotbench: the unpacked driver
+    whose name begins the driver_info (or the device's name), else the system's Mesa by dpkg."""
+    listing = os.environ.get("ROTBENCH_DRIVERS") or os.path.join(ROOT, ".deps", "drivers.json")
+    unpacked = []
+    if os.path.exists(listing):
+        with open(listing) as f:
+            unpacked = json.load(f)
+    info, device = context["rotbench_driver_info"], context["rotbench_device"]
+    for d in unpacked:
+        if info.startswith(d["name"]) or device.startswith(d["name"]):
+            return f"{d['deb']} {d['package']}"
+    if context["rotbench_driver_info"].startswith("Mesa "):
+        version = subprocess.run(
+            ["dpkg-query", "-W", "-f=${Version}", "mesa-vulkan-drivers"],
+            capture_output=True,
+            text=True,
+            check=True,
+        ).stdout
+        return f"mesa-vulkan-drivers {version}"
+    return None
+
+
+def package_problems(context):
+    named, wanted = context.get("rotbench_driver_package"), expected_package(context)
+    if named != wanted:
+        return [f"a run on {context['rotbench_device']} names package {named}, not {wanted}"]
+    return []
 
 
 def main():
@@ -37,35 +81,15 @@ def main():
         problems.append(
             f"default is #{marked[0]['index']}, the newest CPU device #{newest['index']}"
         )
-    with tempfile.TemporaryDirectory() as tmp:
-        out = os.path.join(tmp, "run.json")
-        subprocess.run(
-            [
-                binary,
-                "run",
-                "--kernels",
-                "copy",
-                "--layouts",
-                "soa",
-                "--points",
-                "1Ki",
-                "--no-cpu",
-                "--repetitions",
-                "1",
-                "--json",
-                out,
-            ],
-            capture_output=True,
-            check=True,
-            timeout=300,
-            cwd=tmp,
-        )
-        with open(out) as f:
-            context = json.load(f)["context"]
+    context = run_context(binary, [])
     ran = devices.spelling(context["rotbench_driver_info"], context["rotbench_driver_name"])
     spelled = devices.spelling(newest["driver_info"], newest["driver_name"])
     if ran != spelled:
         problems.append(f"a run without --device ran on {ran}, the list's default is {spelled}")
+    problems += package_problems(context)
+    system = [d for d in listed if re.fullmatch(r"Mesa \d+\.\d+\.\d+ \(.*\)", d["driver_info"])]
+    if system:  # the system's lavapipe: no Debian revision in its driver_info
+        problems += package_problems(run_context(binary, ["--device", str(system[0]["index"])]))
     print("devices: ok" if not problems else f"devices: FAIL: {problems}")
     sys.exit(1 if problems else 0)
 

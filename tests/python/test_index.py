@@ -93,20 +93,29 @@ class Index(unittest.TestCase):
         self.git("commit", "-q", "-m", message)
         return self.git("rev-parse", "--short=12", "HEAD")
 
-    def run_of(self, folder, commit, driver="Mesa 26.2.6-1 (LLVM 22.1.8)"):
+    def run_of(self, folder, commit, driver="Mesa 26.2.6-1 (LLVM 22.1.8)", package=None):
         specs = fx.suite(kernels=("mat3",), families=("gpu",), layouts=("soa",))
         context = {"rotbench_git_commit": commit, "rotbench_driver_info": driver}
+        if package:
+            context["rotbench_driver_package"] = package
         doc, _ = fx.build(specs, reps=3, context=context)
         os.makedirs(os.path.join(self.root, "results", folder), exist_ok=True)
         fx.write(os.path.join(self.root, "results", folder, "run.json"), doc)
 
+    def serve(self, version):
+        """What `apt-cache policy mesa-vulkan-drivers` answers the index: apt's candidate."""
+        fake = os.path.join(self.root, ".bin", "apt-cache")
+        self.write(".bin/apt-cache", f"#!/bin/sh\necho '  Candidate: {version}'\n")
+        os.chmod(fake, 0o755)
+
     def index(self, *args):
+        path = os.path.join(self.root, ".bin") + os.pathsep + os.environ["PATH"]
         result = subprocess.run(
             [*fx.tool_command("index"), *args],
             cwd=self.root,
             capture_output=True,
             text=True,
-            env=dict(fx.tool_env(), **GIT_ENV),
+            env=dict(fx.tool_env(), PATH=path, **GIT_ENV),
             timeout=60,
         )
         return result
@@ -140,6 +149,27 @@ class Index(unittest.TestCase):
         self.assertIn("uncommitted changes", states["reference"])
         self.assertIn(
             "ran on Mesa 26.2.6-2; scripts/setup.sh installs 26.2.6-1", states["catalogue"]
+        )
+
+    def test_the_system_mesa_is_current_while_apt_serves_the_package_it_ran_on(self):
+        code = self.git("rev-parse", "--short=12", "HEAD")
+        system = "Mesa 22.3.6 (LLVM 15.0.6)"  # no Debian revision: the run names its package
+        self.run_of("ref", code, driver=system, package="mesa-vulkan-drivers 22.3.6-1+deb12u2")
+        self.run_of("catalogue", code, driver=system)
+        self.write(".gitignore", ".bin/\n")
+        self.commit("measure")
+        self.serve("22.3.6-1+deb12u2")
+        states = self.states()
+        self.assertEqual(states["reference"], "current")
+        self.assertEqual(
+            states["catalogue"],
+            "stale: its runs on the system's Mesa 22.3.6 name no mesa-vulkan-drivers package",
+        )
+        self.serve("22.3.6-1+deb12u3")  # a security update: a fresh machine gets another
+        self.assertEqual(
+            self.states()["reference"],
+            "stale: ran on mesa-vulkan-drivers 22.3.6-1+deb12u2; a fresh machine gets "
+            "22.3.6-1+deb12u3",
         )
 
     def test_archived_reports_keep_their_conclusion_apart(self):

@@ -7,8 +7,10 @@ Usage:
 For each report it gives the question the report answers, the command that remakes it, the
 commit and the devices its runs name (their JSON contexts), and its state:
   current   every path of its `measured` set has the same content in this tree as at that
-            commit, the commit was clean, and each Mesa package it ran on is the
-            one scripts/setup.sh installs now;
+            commit, the commit was clean, and each Mesa package it ran on is the one a fresh
+            machine gets now: for an unpacked Mesa the one scripts/setup.sh pins, for the
+            system's the candidate of `apt-cache policy mesa-vulkan-drivers` (the version
+            `apt-get install` takes, which scripts/setup.sh --upgrade brings CI's machine to);
   stale     otherwise, saying what changed;
   archived  a finished experiment, kept for its conclusion.
 Nothing is measured: the index costs a few git commands, so CI checks it (--check: exit 1 if
@@ -33,6 +35,7 @@ from rotbench_tools.markdown import md_table, unique
 
 PROG = "rotbench-index"
 SETUP = "scripts/setup.sh"
+SYSTEM_MESA = "mesa-vulkan-drivers"  # the package of the system's lavapipe
 # The layout of results/: a folder per report, archived experiments under ARCHIVE, and the
 # inputs of CI and the tests under INPUTS (the gate's ledger in results/baseline/).
 ARCHIVE = "results/archive/"
@@ -122,10 +125,11 @@ class Provenance:
     commits: list  # as the runs name them, "-dirty" kept
     devices: list  # "device, driver"
     mesa: list  # the Mesa versions the runs name ("26.2.6-1")
+    packages: list = field(default_factory=list)  # "mesa-vulkan-drivers 22.3.6-1+deb12u2"
 
 
 def provenance(report: Report) -> Provenance:
-    commits, devices, mesa = [], [], []
+    commits, devices, mesa, packages = [], [], [], []
     paths = sorted({p for pattern in report.runs for p in glob.glob(pattern, recursive=True)})
     for path in paths:
         try:
@@ -136,6 +140,12 @@ def provenance(report: Report) -> Provenance:
         if not isinstance(doc, dict):
             continue
         context = doc.get("context", {})
+        # A run's context, or claims.json's device.
+        package = context.get("rotbench_driver_package") or doc.get("device", {}).get(
+            "driver_package"
+        )
+        if package:
+            packages.append(package)
         commit = context.get("rotbench_git_commit") or doc.get("commit")
         if commit:
             commits.append(commit)
@@ -145,7 +155,12 @@ def provenance(report: Report) -> Provenance:
             found = re.match(r"Mesa (\S+)", driver)
             if found:
                 mesa.append(found.group(1))
-    return Provenance(sorted(unique(commits)), sorted(unique(devices)), sorted(unique(mesa)))
+    return Provenance(
+        sorted(unique(commits)),
+        sorted(unique(devices)),
+        sorted(unique(mesa)),
+        sorted(unique(packages)),
+    )
 
 
 def pinned_mesa() -> dict:
@@ -159,7 +174,37 @@ def pinned_mesa() -> dict:
     return {upstream: upstream + revision for upstream, revision in pins}
 
 
-def state(report: Report, made: Provenance, pins: dict) -> str:
+def system_mesa() -> str:
+    """The version of the system's mesa-vulkan-drivers that a fresh machine gets: apt's
+    candidate, "" where apt has none."""
+    result = subprocess.run(
+        ["apt-cache", "policy", SYSTEM_MESA], capture_output=True, text=True, check=False
+    )
+    found = re.search(r"Candidate: (\S+)", result.stdout)
+    return found.group(1) if found and found.group(1) != "(none)" else ""
+
+
+def package_changes(made: Provenance, pins: dict, system: str) -> list:
+    """Why the Mesa packages the runs name are not the ones a fresh machine gets."""
+    why = []
+    for version in made.mesa:
+        upstream = version.split("-")[0]
+        if upstream in pins:  # an unpacked Mesa: its driver_info names the package
+            if pins[upstream] != version:
+                why.append(f"ran on Mesa {version}; {SETUP} installs {pins[upstream]}")
+            continue
+        # The system's Mesa: its driver_info has no Debian revision, the run's package has.
+        named = [p.split()[1] for p in made.packages if p.startswith(f"{SYSTEM_MESA} {upstream}")]
+        if not named:
+            why.append(f"its runs on the system's Mesa {upstream} name no {SYSTEM_MESA} package")
+        for ran in named:
+            if ran != system:
+                now = f"a fresh machine gets {system}" if system else "apt has no candidate here"
+                why.append(f"ran on {SYSTEM_MESA} {ran}; {now}")
+    return why
+
+
+def state(report: Report, made: Provenance, pins: dict, system: str) -> str:
     """ "current", "archived", or "stale: why"."""
     if report.archived:
         return "archived"
@@ -178,10 +223,7 @@ def state(report: Report, made: Provenance, pins: dict) -> str:
         changed += [p for p in report.measured if differs(sha, p)]
     if changed:
         why.append("changed since: " + ", ".join(unique(changed)))
-    for version in made.mesa:
-        upstream = version.split("-")[0]
-        if upstream in pins and pins[upstream] != version:
-            why.append(f"ran on Mesa {version}; {SETUP} installs {pins[upstream]}")
+    why += package_changes(made, pins, system)
     if len(made.commits) > 1:
         why.append(f"its runs come from {len(made.commits)} commits")
     return "stale: " + "; ".join(why) if why else "current"
@@ -194,11 +236,11 @@ def link(page: str) -> str:
 
 def render(reports: list, inputs: list) -> tuple:
     """The page, and the names of the stale reports it lists."""
-    pins = pinned_mesa()
+    pins, system = pinned_mesa(), system_mesa()
     rows, archived, stale = [], [], []
     for r in reports:
         made = provenance(r)
-        s = state(r, made, pins)
+        s = state(r, made, pins, system)
         cells = [
             f"{r.name}: " + ", ".join(link(p) for p in r.pages),
             r.question,
@@ -219,8 +261,9 @@ def render(reports: list, inputs: list) -> tuple:
         "Every committed report, the question it answers, the command that remakes it, and the "
         "commit and devices its runs name. *Current*: the files it measured (the "
         "`measured` sets of [reports.toml](reports.toml)) have the same content now as at that "
-        "commit, the commit was clean, and each Mesa package it ran on is the one "
-        "scripts/setup.sh installs; *stale* says what differs. `bash scripts/reports.sh "
+        "commit, the commit was clean, and each Mesa package it ran on is the one a fresh "
+        "machine gets (an unpacked one as scripts/setup.sh pins it, the system's as apt "
+        "serves it now); *stale* says what differs. `bash scripts/reports.sh "
         "[NAME ...]` remakes them; `rotbench_tool index` (scripts/tools.sh) remakes this page "
         "and CI checks it (`--check`).",
         "",
