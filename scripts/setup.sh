@@ -6,6 +6,9 @@
 # --lint also installs clang-format, clang-tidy, black and flake8, and actionlint from npm into
 # .deps/npm (scripts/lint.sh); --package dpkg-dev and file, which cpack's DEB generator runs, and
 # leaves the other drivers out: the package runs on the system's (scripts/package.sh).
+# --upgrade first refreshes apt's lists and brings every package of the list that is installed
+# in another version to the one Debian serves now, one line each: what a fresh machine would
+# install today, which CI tests (.ci/run; docs/drivers.md, "What a fresh machine gets").
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -17,17 +20,23 @@ packages=(cmake ninja-build g++ pkg-config git
   valgrind)
 lint=0
 drivers=1
-case "${1:-}" in
-  "") ;;
-  --lint)
-    lint=1
-    packages+=(clang-format clang-tidy black flake8)
-    # A node of the system's own (here NodeSource's, which brings npm) is kept.
-    command -v npm >/dev/null || packages+=(nodejs npm)
-    ;;
-  --package) packages+=(dpkg-dev file); drivers=0 ;;
-  *) echo "setup: unknown argument '$1' (the options are --lint and --package)" >&2; exit 2 ;;
-esac
+upgrade=0
+for option in "$@"; do
+  case "$option" in
+    --lint)
+      lint=1
+      packages+=(clang-format clang-tidy black flake8)
+      # A node of the system's own (here NodeSource's, which brings npm) is kept.
+      command -v npm >/dev/null || packages+=(nodejs npm)
+      ;;
+    --package) packages+=(dpkg-dev file); drivers=0 ;;
+    --upgrade) upgrade=1 ;;
+    *)
+      echo "setup: unknown argument '$option' (the options are --lint, --package and --upgrade)" >&2
+      exit 2
+      ;;
+  esac
+done
 
 missing=()
 for p in "${packages[@]}"; do
@@ -43,10 +52,43 @@ as_root() {
   fi
 }
 
+# The installed packages of the list whose version is not the one apt serves now.
+outdated() {
+  local p installed candidate
+  for p in "${packages[@]}"; do
+    installed=$(dpkg-query -W -f='${Version}' "$p" 2>/dev/null) || continue
+    [ -n "$installed" ] || continue
+    candidate=$(apt-cache policy "$p" 2>/dev/null | awk '$1 == "Candidate:" {print $2}')
+    if [ -n "$candidate" ] && [ "$candidate" != "(none)" ] && [ "$candidate" != "$installed" ]; then
+      echo "$p $installed $candidate"
+    fi
+  done
+}
+
+updated=0
+if [ ${#missing[@]} -gt 0 ] || [ "$upgrade" = 1 ]; then
+  as_root apt-get update -qq
+  updated=1
+fi
 if [ ${#missing[@]} -gt 0 ]; then
   echo "setup: installing ${missing[*]}" >&2
-  as_root apt-get update -qq
   as_root env DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+fi
+mapfile -t stale < <(outdated)
+if [ ${#stale[@]} -gt 0 ]; then
+  if [ "$upgrade" = 1 ]; then
+    for line in "${stale[@]}"; do
+      read -r p installed candidate <<<"$line"
+      echo "setup: $p $installed installed, $candidate served: upgrading" >&2
+    done
+    as_root env DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends \
+      --only-upgrade "${stale[@]%% *}" >/dev/null
+  else
+    for line in "${stale[@]}"; do
+      read -r p installed candidate <<<"$line"
+      echo "setup: $p $installed installed, $candidate served (--upgrade takes it)" >&2
+    done
+  fi
 fi
 
 # actionlint, compiled to WebAssembly (scripts/actionlint.cjs runs it): the version is pinned so
@@ -64,7 +106,7 @@ fi
 debian_uri() {
   apt-cache policy 2>/dev/null | awk '$3 == "bookworm/main" {print $2; exit}'
 }
-if [ -z "$(debian_uri)" ]; then as_root apt-get update -qq; fi
+if [ -z "$(debian_uri)" ] && [ "$updated" = 0 ]; then as_root apt-get update -qq; fi
 uri=$(debian_uri)
 if [ -z "$uri" ]; then
   echo "setup: the system's apt sources have no bookworm suite to take a mirror from" >&2
