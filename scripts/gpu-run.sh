@@ -1,20 +1,20 @@
 #!/usr/bin/env bash
-# rotbench on a machine with a discrete GPU that has no build tools and no network (the device
-# tool's NVIDIA H100): one folder, .gpu/ (git ignores it), carries everything the run needs, and
-# one command runs it there within about 8 minutes, each stage under its own time limit, every
-# file it writes in $OUT. docs/gpu.md says what each stage measures.
+# rotbench on a machine with a discrete GPU that has no build tools and no network: one folder,
+# .gpu/ (git ignores it), copied there, carries everything the run needs, and one command runs it
+# there within about 8 minutes, each stage under its own time limit, every file it writes in
+# $OUT. docs/gpu.md says what each stage measures.
 #
 #   bash scripts/gpu-run.sh prepare   # here: build the release preset, gather .gpu/
 #   bash scripts/gpu-run.sh test      # here: prepare, then the runner on lavapipe at small
 #                                     # sizes into a fresh OUT, and check what it wrote
+# GPU_DIR gathers into another folder than .gpu/, ROTBENCH_BINARY takes that binary instead of
+# building the release preset (ctest gpu_run_local runs `test` so, on the build under test).
 #   OUT=dir bash .gpu/gpu-run.sh --device   # there: the run
 #   OUT=dir bash .gpu/gpu-run.sh --local    # here: the same stages on lavapipe, small sizes
 #
-# From the device tool, after `prepare` here (one call; the run takes about 8 minutes):
-#   run  command: bash .gpu/gpu-run.sh --device
-#        carry:   [".gpu"]
-#        timeout_s: 600
-# What comes back, at most 7 files: gpu-run.log (every stage's command, output, exit status and
+# There, in the folder .gpu/ was copied to, after `prepare` here (the run takes about 8 minutes):
+#   OUT=out bash .gpu/gpu-run.sh --device
+# What it leaves in $OUT, at most 7 files: gpu-run.log (every stage's command, output, exit status and
 # time, then a check of each JSON), one JSON per `rotbench run` stage (points-16Mi,
 # catalogue-4Mi, memory-16Mi, points-256Mi), claims.tar.gz (`rotbench claims --out`)
 # and, when a stage ran out of time, partial.tar.gz: its journal FILE.partial with the cases it
@@ -35,22 +35,25 @@ here=$(cd "$(dirname "$0")" && pwd)
 prepare() {
   set -e
   cd "$here/.."
-  local root=$PWD gpu=$PWD/.gpu
+  local root=$PWD gpu=${GPU_DIR:-$PWD/.gpu} bin=${ROTBENCH_BINARY:-}
   export XDG_RUNTIME_DIR=${XDG_RUNTIME_DIR:-/tmp}
-  cmake --preset release >/dev/null
-  cmake --build --preset release -j "${JOBS:-2}"
+  if [ -z "$bin" ]; then
+    cmake --preset release >/dev/null
+    cmake --build --preset release -j "${JOBS:-2}"
+    bin=build/release/rotbench
+  fi
   mkdir -p "$gpu/bin" "$gpu/debs"
   rm -rf "${gpu:?}/lib" && mkdir -p "$gpu/lib"
-  install -m 755 build/release/rotbench "$gpu/bin/rotbench"
+  install -m 755 "$bin" "$gpu/bin/rotbench"
   strip "$gpu/bin/rotbench"
   # Every library the binary loads beyond the C library's own (libc, libm, the dynamic loader).
-  ldd build/release/rotbench | awk '$3 ~ /^\// {print $3}' | while read -r lib; do
+  ldd "$bin" | awk '$3 ~ /^\// {print $3}' | while read -r lib; do
     case "$(basename "$lib")" in
       libc.so.* | libm.so.* | libpthread.so.* | libdl.so.* | librt.so.* | ld-linux*) ;;
       *) cp -L "$lib" "$gpu/lib/" ;;
     esac
   done
-  # The loader packages, with an apt state of their own (the device tool's README): once.
+  # The loader packages, with an apt state of their own (the system's is left alone): once.
   if ! ls "$gpu"/debs/libvulkan1_*.deb >/dev/null 2>&1; then
     local lists=/tmp/rotbench-gpu-apt
     local o=(-oAPT::Architecture=amd64 -oAPT::Architectures=amd64 "-oDir::State::Lists=$lists")
@@ -68,18 +71,20 @@ prepare() {
   } >"$gpu/MANIFEST"
   local size
   size=$(du -sm "$gpu" | cut -f1)
-  echo "gpu-run: .gpu/ ready ($size MiB of the 64 MiB a call carries)"
-  [ "$size" -lt 60 ] || { echo "gpu-run: .gpu/ is too large to carry" >&2; exit 1; }
+  echo "gpu-run: $gpu ready ($size MiB)"
+  [ "$size" -lt 60 ] || { echo "gpu-run: $gpu is $size MiB, over the 60 MiB it is kept to" >&2; exit 1; }
 }
 
-# The runner here on lavapipe into a fresh OUT, then a check of every file it wrote.
+# The runner here on lavapipe into a fresh OUT, which checks every file it wrote; OUT is kept
+# when it fails.
 self_test() {
   prepare
-  local out
+  local out gpu=${GPU_DIR:-$here/../.gpu}
   out=$(mktemp -d /tmp/gpu-run-test.XXXXXX)
-  OUT=$out bash "$here/../.gpu/gpu-run.sh" --local || { echo "gpu-run: runner failed" >&2; exit 1; }
-  echo "gpu-run: the local run's files, in $out:"
+  OUT=$out bash "$gpu/gpu-run.sh" --local || { echo "gpu-run: runner failed; its files: $out" >&2; exit 1; }
+  echo "gpu-run: the local run's files:"
   ls -l "$out"
+  rm -rf "$out"
 }
 
 # ---------------------------------------------------------------------------------------------
@@ -155,7 +160,7 @@ runner() {
   log "$(head -n 2 "$gpu/MANIFEST" | tr '\n' ' ')- running on $(uname -n), $(nproc) CPUs"
 
   if [ "$local_run" = 0 ]; then
-    # The loader, where the machine has none (the device tool's README).
+    # The loader, where the machine has none.
     if ! ldconfig -p | grep -q 'libvulkan\.so\.1'; then
       for f in "$gpu"/debs/*.deb; do dpkg -x "$f" /; done
       ldconfig
@@ -180,7 +185,8 @@ runner() {
   if [ "$local_run" = 1 ]; then
     # Here every library is found on the system: check that the carried set alone would do.
     local unresolved
-    unresolved=$(LD_LIBRARY_PATH=$gpu/lib ldd "$bin" | awk '$3 ~ /^\// && $3 !~ /\.gpu\/lib/ {print $1}' |
+    unresolved=$(LD_LIBRARY_PATH=$gpu/lib ldd "$bin" |
+      awk -v carried="$gpu/lib/" '$3 ~ /^\// && index($3, carried) != 1 {print $1}' |
       grep -Ev '^(libc|libm|libpthread|libdl|librt)\.so|ld-linux' || true)
     if [ -n "$unresolved" ]; then
       log "carried libraries incomplete: $(echo "$unresolved" | tr '\n' ' ')"

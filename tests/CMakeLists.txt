@@ -112,6 +112,15 @@ if(ROTBENCH_SANITIZE)
   set_tests_properties(sanitizer_leaks PROPERTIES COST 15 TIMEOUT 600 ENVIRONMENT "XDG_RUNTIME_DIR=/tmp")
 endif()
 
+# The prepared run for a discrete GPU (scripts/gpu-run.sh, docs/gpu.md): its folder gathered from
+# this build, then its runner on lavapipe at small sizes, every JSON it writes checked. The
+# release build's: the folder carries a stripped release binary.
+if(NOT ROTBENCH_SANITIZE)
+  add_test(NAME gpu_run_local COMMAND bash ${CMAKE_SOURCE_DIR}/scripts/gpu-run.sh test)
+  set_tests_properties(gpu_run_local PROPERTIES COST 60 TIMEOUT 600 ENVIRONMENT
+    "XDG_RUNTIME_DIR=/tmp;GPU_DIR=${CMAKE_BINARY_DIR}/gpu-run;ROTBENCH_BINARY=$<TARGET_FILE:rotbench>")
+endif()
+
 # `rotbench devices --json` marks the device a run without --device takes, as scripts read it.
 add_test(NAME cli_devices
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_devices.py $<TARGET_FILE:rotbench>)
