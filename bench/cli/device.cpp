@@ -3,6 +3,7 @@
 #include <cstdio>
 
 #include "common/error.hpp"
+#include "report/output.hpp"
 #include "vk/driver_process.hpp"
 
 namespace rotbench {
@@ -21,7 +22,10 @@ std::string device_in_this_process(const std::string& wanted,
       throw;
     }
   }();
-  if (device.driver) exec_for_device(device, {argv.begin() + 1, argv.end()});
+  if (device.driver) {
+    keep_locks_across_exec();  // the run goes on in the driver's own process, the same pid
+    exec_for_device(device, {argv.begin() + 1, argv.end()});
+  }
   return std::to_string(device.local_index);
 }
 

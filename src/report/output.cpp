@@ -14,6 +14,7 @@
 #include <fstream>
 #include <iterator>
 #include <optional>
+#include <set>
 #include <sstream>
 #include <vector>
 
@@ -190,6 +191,12 @@ bool held_by(int fd, ::pid_t pid) {
   return holder == who || holder.starts_with(who + ":");
 }
 
+// The descriptors of the locks this process holds.
+std::set<int>& held_locks() {
+  static std::set<int> fds;
+  return fds;
+}
+
 }  // namespace
 
 OutputTarget output_target(const std::filesystem::path& given, const std::string& flag) {
@@ -273,12 +280,11 @@ OutputLock::OutputLock(const std::filesystem::path& path, const std::string& wha
     struct stat st {};
     const bool folder = ::stat(path.c_str(), &st) == 0 && S_ISDIR(st.st_mode);
     file_ = !folder;
-    // Not O_CLOEXEC: a run that goes on in a driver's own process (execve, the same pid) keeps
-    // the lock through the exec.
-    fd_ = folder ? ::open(path.c_str(), O_RDONLY | O_DIRECTORY)
-                 : ::open(path.c_str(), O_RDWR | O_CREAT | O_EXCL, 0666);
+    fd_ = folder ? ::open(path.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC)
+                 : ::open(path.c_str(), O_RDWR | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
     if (fd_ < 0 && !folder && errno == EEXIST) {
-      fd_ = ::open(path.c_str(), O_RDONLY);  // a flock needs no more, even on another's file
+      // A flock needs no more, even on another's file.
+      fd_ = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
     }
     if (fd_ < 0) {
       throw Error(ExitCode::usage,
@@ -289,6 +295,7 @@ OutputLock::OutputLock(const std::filesystem::path& path, const std::string& wha
       // Its own, from before an exec; or its parent's, which waits for this process.
       if (error == EWOULDBLOCK &&
           (held_by(fd_, ::getpid()) || (parent_holds_it && held_by(fd_, ::getppid())))) {
+        held_locks().insert(fd_);
         return;
       }
       const std::string holder = error == EWOULDBLOCK ? holder_of(fd_) : "";
@@ -307,6 +314,7 @@ OutputLock::OutputLock(const std::filesystem::path& path, const std::string& wha
     }, now{};
     if (::fstat(fd_, &locked) == 0 && ::stat(path.c_str(), &now) == 0 &&
         locked.st_ino == now.st_ino && locked.st_dev == now.st_dev) {
+      held_locks().insert(fd_);
       return;
     }
     ::close(fd_);
@@ -343,8 +351,16 @@ void OutputLock::release() {
       now.st_ino == st.st_ino) {
     ::unlink(path_.c_str());
   }
+  held_locks().erase(fd_);
   ::close(fd_);
   fd_ = -1;
+}
+
+void keep_locks_across_exec() {
+  for (const int fd : held_locks()) {
+    const int flags = ::fcntl(fd, F_GETFD);
+    if (flags >= 0) ::fcntl(fd, F_SETFD, flags & ~FD_CLOEXEC);
+  }
 }
 
 }  // namespace rotbench

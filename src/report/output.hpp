@@ -47,7 +47,10 @@ void route_stdout_to_stderr();
 // Error(usage) "WHAT is being written by another run (pid N, COMMAND): ..." when another process
 // holds it. A lock this same process already holds (inherited across exec) is accepted, and with
 // `parent_holds_it` one its parent holds: a run that its parent re-executes under callgrind
-// (`--count-instructions`), which keeps the lock for it.
+// (`--count-instructions`), which keeps the lock for it. The lock is close-on-exec: a child the
+// run starts (a driver's `devices --json`, dpkg-query) must not hold it when the run is killed,
+// or the next run is refused while the orphan lives on. keep_locks_across_exec() makes every held
+// lock survive an exec of this same process (the run going on in a driver's own process).
 class OutputLock {
  public:
   OutputLock() = default;
@@ -66,5 +69,8 @@ class OutputLock {
   int fd_ = -1;
   bool file_ = false;  // a file, not a folder: removed if the lock ends with it empty
 };
+
+// Clears close-on-exec on every OutputLock this process holds: call just before it execs itself.
+void keep_locks_across_exec();
 
 }  // namespace rotbench
