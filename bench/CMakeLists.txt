@@ -16,6 +16,7 @@ add_library(rotbench_cli STATIC
   output/gb_json.cpp
   output/interrupt.cpp
   output/journal.cpp
+  output/journal_check.cpp
   output/progress.cpp
   output/results_table.cpp
   output/run_reporter.cpp)

@@ -12,24 +12,39 @@
 namespace rotbench {
 namespace {
 
+// The journal --resume goes on with. One that keeps no identity line is that of a run killed
+// before its first line was whole (the lock makes an empty one): every case runs, as `note` says.
+// A last line cut by a kill is dropped, as `note` says: its case runs again.
+std::optional<Journal> resumed_journal(const std::filesystem::path& journal, std::string& note) {
+  std::optional<Journal> kept = read_journal(journal);
+  const std::string of = "--resume: the journal '" + journal.string() + "' ";
+  std::error_code ec;
+  if (!kept) {
+    const bool empty = std::filesystem::file_size(journal, ec) == 0 && !ec;
+    note = of + (empty ? "is empty" : "ends inside its identity line") +
+           ": its run was killed before its first line was whole, so every case runs";
+  } else if (kept->torn_line > 0) {
+    note = of + "line " + std::to_string(kept->torn_line) +
+           " was cut by a kill during its write: dropped, its case runs again";
+  }
+  return kept;
+}
+
 // FILE's journal: the one to go on with under --resume, else refused when it keeps cases.
 void open_journal(JsonOutput& out, const RunRequest& r, OutputLock& lock) {
   const std::filesystem::path journal = journal_path(out.path);
   std::error_code ec;
   const bool exists = std::filesystem::exists(journal, ec);
   lock = OutputLock(journal, "--json '" + r.json + "'", counting_instructions());
-  // The lock made the journal empty, or found one a kill left so (no case kept): none.
-  const bool keeps = std::filesystem::file_size(journal, ec) > 0 && !ec;
   if (r.resume) {
     if (!exists) {
       throw Error(ExitCode::usage, "--resume: there is no journal '" + journal.string() +
                                        "' (no run with this --json was interrupted)");
     }
-    if (keeps) {
-      out.resumed = read_journal(journal);
-      check_same_run(journal, out.resumed->identity, out.identity, false);
-    }
-  } else if (keeps && !read_journal(journal).cases.empty()) {
+    out.resumed = resumed_journal(journal, out.note);
+    if (out.resumed) check_same_run(journal, out.resumed->identity, out.identity, false);
+  } else if (const std::optional<Journal> kept = read_journal(journal);
+             kept && !kept->cases.empty()) {
     throw Error(ExitCode::usage,
                 "'" + journal.string() + "' keeps the finished cases of an " +
                     "interrupted run: add --resume to go on with it, or remove it");

@@ -12,6 +12,8 @@
 #include "cli/identity.hpp"
 #include "cli/resume.hpp"
 #include "common/error.hpp"
+#include "output/gb_json.hpp"
+#include "output/journal_check.hpp"
 #include "output/progress.hpp"
 #include "output/results_table.hpp"
 #include "output/run_reporter.hpp"
@@ -54,6 +56,15 @@ int run_cases(Suite& suite, std::vector<std::string>& benchmark_args,
               std::optional<JsonOutput> output) {
   std::vector<char*> benchmark_argv;
   start_benchmark(benchmark_args, benchmark_argv);
+  if (output && output->resumed) {
+    // Before any case runs: what the journal carries into the file must be this run's.
+    check_journal(journal_path(output->path), *output->resumed,
+                  run_shape(suite.case_names(), benchmark_args,
+                            context_text(benchmark::BenchmarkReporter::Context())));
+  }
+  // Said here, not where the journal was read: choosing the device may start this program again,
+  // and a journal refused says only why.
+  if (output && !output->note.empty()) std::fprintf(stderr, "rotbench: %s\n", output->note.c_str());
   ResultsTable table(counting_instructions());
   const std::size_t total = suite.case_names().size();
   Progress progress(total, total - suite.cases());

@@ -6,10 +6,14 @@
 // is written in place when the run completes, and such a run cannot be resumed. The journal is
 // also the run's lock (OutputLock): one run per FILE at a time.
 //
-// Its first line says whose it is: {"rotbench_journal": 1, "arguments": [...], "build": ...,
+// Its first line says whose it is: {"rotbench_journal": 2, "arguments": [...], "build": ...,
 // "device": ..., "cases": N, "started": ..., "context": ...}; each further line {"case": NAME,
 // "runs": TEXT}, TEXT the case's entries exactly as they stand in FILE's "benchmarks" list
-// (gb_json.hpp).
+// (gb_json.hpp). Every line begins with a checksum of the rest of it, as a write-ahead log's
+// records do: {"fnv1a":"<16 hex digits>", then the payload's fields, the digest the 64-bit FNV-1a
+// of the line's bytes after that field's comma (without the newline). FNV-1a tells apart any two
+// lines that differ in one byte, so an edited or damaged line is refused rather than trusted; a
+// last line without its newline is one a kill cut while it was written, and is dropped.
 #pragma once
 
 #include <cstddef>
@@ -18,6 +22,8 @@
 #include <optional>
 #include <string>
 #include <vector>
+
+#include "common/error.hpp"
 
 namespace rotbench {
 
@@ -33,13 +39,15 @@ struct RunIdentity {
 
 struct JournalCase {
   std::string name;
-  std::string runs;  // JSON text of the case's entries
+  std::string runs;      // JSON text of the case's entries
+  std::size_t line = 0;  // the journal line it was read from, for messages (1 is the identity)
 };
 
 struct Journal {
   RunIdentity identity;
   std::vector<JournalCase> cases;
   std::size_t complete_bytes = 0;  // the length of its complete lines (a kill can cut the last)
+  std::size_t torn_line = 0;       // the number of a last line a kill cut, dropped; 0 if none
 };
 
 // FILE.partial.
@@ -48,9 +56,15 @@ std::filesystem::path journal_path(const std::filesystem::path& results);
 // This program's build: ROTBENCH_GIT_COMMIT and a hash of the program file itself.
 std::string this_build();
 
-// Reads a journal; one-line Error (usage) when it is not one. An incomplete last line (a kill
-// during its write) is left out of it.
-Journal read_journal(const std::filesystem::path& path);
+// Reads a journal; one-line Error (usage), naming the line, when it is not one of this format
+// version or a line fails its checksum or holds other fields or types than rotbench writes. An
+// incomplete last line (a kill during its write) is left out of it (Journal::torn_line). None
+// when it keeps no identity line: empty, or cut inside its first line by a kill.
+std::optional<Journal> read_journal(const std::filesystem::path& path);
+
+// The one-line Error (usage) for line `line` of the journal `path`: "... line N: what".
+Error journal_line_error(const std::filesystem::path& path, std::size_t line,
+                         const std::string& what);
 
 // Throws a one-line Error (usage) naming what differs when `journal` is not this run's.
 void check_same_run(const std::filesystem::path& path, const RunIdentity& journal,

@@ -30,6 +30,7 @@ struct JsonOutput {
   std::optional<Journal> resumed;       // the interrupted run this one goes on with
   std::vector<std::string> case_order;  // every case of the run, in its order
   std::size_t kill_during_append = 0;   // test hook (JournalWriter::kill_during_append)
+  std::string note;  // what --resume makes of its journal, said once the run's process is known
 };
 
 class RunReporter : public benchmark::BenchmarkReporter {

@@ -341,6 +341,15 @@ def write(path, doc):
     return path
 
 
+def journal_line(fields):
+    """A journal line as rotbench writes it: the fields after the 64-bit FNV-1a of their text."""
+    text = json.dumps(fields, separators=(",", ":"))[1:]
+    digest = 14695981039346656037
+    for byte in text.encode("utf-8"):
+        digest = ((digest ^ byte) * 1099511628211) % 2**64
+    return f'{{"fnv1a":"{digest:016x}",' + text
+
+
 def write_journal(path, doc, arguments=("run",), cut=False):
     """Write `doc` as the journal of an unfinished `rotbench run --json` (bench/output/journal.hpp):
     the identity line, then one line per case; with `cut`, the last case's line is cut halfway,
@@ -349,13 +358,13 @@ def write_journal(path, doc, arguments=("run",), cut=False):
     cases = {}
     for entry in doc["benchmarks"]:
         cases.setdefault(entry["run_name"].split("/manual_time")[0], []).append(entry)
-    identity = {"rotbench_journal": 1, "arguments": list(arguments), "build": "0 0"}
+    identity = {"rotbench_journal": 2, "arguments": list(arguments), "build": "0 0"}
     identity.update(device="none", cases=len(cases) + 1, started="2026-01-01T00:00:00Z")
     identity["context"] = head
-    lines = [json.dumps(identity)]
+    lines = [journal_line(identity)]
     for name, entries in cases.items():
         runs = ",\n".join(json.dumps(e, indent=2, allow_nan=True) for e in entries)
-        lines.append(json.dumps({"case": name, "runs": runs}))
+        lines.append(journal_line({"case": name, "runs": runs}))
     text = "\n".join(lines) + "\n"
     if cut:
         text = text[: len(text) - len(lines[-1]) // 2 - 1]
