@@ -48,7 +48,16 @@ set_tests_properties(cli_bad_input PROPERTIES COST 25 TIMEOUT 600
 add_test(NAME cli_interrupt
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_interrupt.py $<TARGET_FILE:rotbench>)
 set_tests_properties(cli_interrupt PROPERTIES COST 70 TIMEOUT 900
-                     ENVIRONMENT "XDG_RUNTIME_DIR=/tmp;${ROTBENCH_TOOLS_PATH}")
+                     ENVIRONMENT "XDG_RUNTIME_DIR=/tmp;${ROTBENCH_TOOLS_PATH}:${CMAKE_CURRENT_SOURCE_DIR}/python")
+
+# --resume over edited and damaged journals: the table of docs/bad-input.md's journal rows, then
+# 1000 seeded single-byte edits (about a minute); none may give exit 0 with a file an
+# uninterrupted run could not have written.
+add_test(NAME cli_journal
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_journal.py
+                 $<TARGET_FILE:rotbench> ${CMAKE_SOURCE_DIR}/docs/bad-input.md)
+set_tests_properties(cli_journal PROPERTIES COST 60 TIMEOUT 900
+                     ENVIRONMENT "XDG_RUNTIME_DIR=/tmp;${ROTBENCH_TOOLS_PATH}:${CMAKE_CURRENT_SOURCE_DIR}/python")
 
 # Output paths with spaces, through symlinks, on a disk that fills, in a read-only folder.
 add_test(NAME cli_disk

@@ -21,6 +21,7 @@ import sys
 import tempfile
 import time
 
+from fixtures import journal_line  # tests/python, on PYTHONPATH (tests/CMakeLists.txt)
 from rotbench_tools import rotbench_json as rj
 
 
@@ -157,9 +158,10 @@ def main():
             check(results, f"--resume refuses a journal of {says}", "" if ok else r.stderr.strip())
         first, _, rest = original.partition("\n")
         identity = json.loads(first)
+        del identity["fnv1a"]  # its checksum made again: the build is what differs
         identity["build"] = "0000000 0"
         with open(journal, "w") as f:
-            f.write(json.dumps(identity) + "\n" + rest)
+            f.write(journal_line(identity) + "\n" + rest)
         r = run(binary, ["--resume"], path, check=False)
         ok = r.returncode == 2 and "another build" in r.stderr
         check(
