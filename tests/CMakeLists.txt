@@ -51,13 +51,20 @@ set_tests_properties(cli_interrupt PROPERTIES COST 70 TIMEOUT 900
                      ENVIRONMENT "XDG_RUNTIME_DIR=/tmp;${ROTBENCH_TOOLS_PATH}:${CMAKE_CURRENT_SOURCE_DIR}/python")
 
 # --resume over edited and damaged journals: the table of docs/bad-input.md's journal rows, then
-# 1000 seeded single-byte edits (about a minute); none may give exit 0 with a file an
-# uninterrupted run could not have written.
+# seeded single-byte edits; none may give exit 0 with a file an uninterrupted run could not have
+# written.
 add_test(NAME cli_journal
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_journal.py
                  $<TARGET_FILE:rotbench> ${CMAKE_SOURCE_DIR}/docs/bad-input.md)
+# Its byte edits: 1000 in the release build (about a minute); 200 under the sanitizers, where
+# each costs five times as much (1000 took 415 s, 200 take 108 s with the table).
+if(ROTBENCH_SANITIZE)
+  set(journal_edits 200)
+else()
+  set(journal_edits 1000)
+endif()
 set_tests_properties(cli_journal PROPERTIES COST 60 TIMEOUT 900
-                     ENVIRONMENT "XDG_RUNTIME_DIR=/tmp;${ROTBENCH_TOOLS_PATH}:${CMAKE_CURRENT_SOURCE_DIR}/python")
+                     ENVIRONMENT "XDG_RUNTIME_DIR=/tmp;ROTBENCH_JOURNAL_EDITS=${journal_edits};${ROTBENCH_TOOLS_PATH}:${CMAKE_CURRENT_SOURCE_DIR}/python")
 
 # Output paths with spaces, through symlinks, on a disk that fills, in a read-only folder.
 add_test(NAME cli_disk
