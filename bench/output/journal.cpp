@@ -62,7 +62,7 @@ void sync(int fd, const std::filesystem::path& path) {
 constexpr int kFormatVersion = 2;
 
 // Every line's first field, the checksum of what follows it: {"fnv1a":"<16 hex digits>",
-constexpr std::string_view kChecksumField = "{\"fnv1a\":\"";
+constexpr std::string_view kChecksumField = R"({"fnv1a":")";
 constexpr std::size_t kDigits = 16;
 constexpr std::size_t kChecksumSize = kChecksumField.size() + kDigits + 2;  // and `",`
 
@@ -97,7 +97,7 @@ nlohmann::ordered_json identity_json(const RunIdentity& id) {
           {"context", id.context}};
 }
 
-constexpr const char* kNoChecksum = "has no checksum (a line begins {\"fnv1a\":\"...\",)";
+constexpr const char* kNoChecksum = R"(has no checksum (a line begins {"fnv1a":"...",))";
 
 // One line of a journal being read, for the messages that name it.
 struct Line {

@@ -92,7 +92,10 @@ void check_context(const std::filesystem::path& path, const std::string& head,
   for (const auto& [key, type] : want) {
     const auto it = have.find(key);
     if (it == have.end()) fail(path, 1, "its context has no \"" + key + "\"");
-    if (it->second != type) fail(path, 1, "its context's \"" + key + "\" is not a " + type);
+    if (it->second != type) {
+      std::string what = "its context's \"" + key + "\" is not a ";
+      fail(path, 1, what += type);
+    }
   }
   for (const auto& [key, type] : have) {
     if (!want.contains(key)) fail(path, 1, "its context has \"" + key + "\", which no run has");
