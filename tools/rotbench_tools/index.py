@@ -125,7 +125,7 @@ class Provenance:
     commits: list  # as the runs name them, "-dirty" kept
     devices: list  # "device, driver"
     mesa: list  # the Mesa versions the runs name ("26.2.6-1")
-    packages: list = field(default_factory=list)  # "mesa-vulkan-drivers 22.3.6-1+deb12u2"
+    packages: list  # "mesa-vulkan-drivers 22.3.6-1+deb12u2"
 
 
 def provenance(report: Report) -> Provenance:
@@ -177,9 +177,12 @@ def pinned_mesa() -> dict:
 def system_mesa() -> str:
     """The version of the system's mesa-vulkan-drivers that a fresh machine gets: apt's
     candidate, "" where apt has none."""
-    result = subprocess.run(
-        ["apt-cache", "policy", SYSTEM_MESA], capture_output=True, text=True, check=False
-    )
+    try:
+        result = subprocess.run(
+            ["apt-cache", "policy", SYSTEM_MESA], capture_output=True, text=True, check=False
+        )
+    except OSError:  # no apt: not a Debian machine
+        return ""
     found = re.search(r"Candidate: (\S+)", result.stdout)
     return found.group(1) if found and found.group(1) != "(none)" else ""
 
