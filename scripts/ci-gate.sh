@@ -1,39 +1,47 @@
 #!/usr/bin/env bash
-# The CI regression gate: this tree's quick device suite against the reference, the code that
-# last landed on main, both built and measured on this machine (docs/ci-gate.md).
+# The CI regression gate: a tree's quick device suite against the reference, the code that last
+# landed on main, both built and measured on this machine (docs/ci-gate.md). `.ci/run gate` runs
+# the reference's own copy of this file on the tree, so the gate that judges a change, and its
+# judge (scripts/gate-judge.sh) above all, are the landed code's; the tree's judge is run beside it
+# on the same measurements, and what it would have said is printed, not counted.
 #
 # The reference is the newest landing of results/baseline/landings.json, verified in git by
 # rotbench-landings (every rule in docs/ci-gate.md, "The reference"), or the commit --base names
-# (a CI system's base commit: a pull request's merge-base). rotbench-compare judges every case on
-# four verdicts:
-#   counts      exact, from one `rotbench run --count-instructions` per side (callgrind's
-#               instructions and estimated cycles per point) and the static instructions of
-#               each case's native JIT code (GALLIVM_DEBUG=asm, rotbench-codegen --dump): any
-#               increase above 1% fails;
-#   throughput  raw points/s over GATE_ROUNDS timed processes a side, alternating (ABBA...), by
-#               a U test over the process medians, the copy kernels included;
-#   fraction    each case's fraction of the copy kernel in the same process, as before;
-#   accuracy    any larger max error.
-# Then the tree's counts against the ledger's creep anchor (any count up by more than 2% since
-# then fails), and the reference's counts measured now against the ledger's (they must agree).
+# (a CI system's base commit: a pull request's merge-base). Both sides are measured here: exact
+# counts from one `rotbench run --count-instructions` a side (callgrind's instructions and
+# estimated cycles per point) and the static instructions of each case's native JIT code
+# (GALLIVM_DEBUG=asm, rotbench-codegen --dump); then GATE_ROUNDS timed processes a side,
+# alternating (ABBA...). gate-judge.sh then judges every case on four verdicts (counts,
+# throughput, fraction of copy, accuracy) and checks the ledger: the reference's counts against
+# its landing's, and the tree's against the creep anchor.
 #
-# Usage: ci-gate.sh [--base REF] [rotbench flags]
+# Usage: ci-gate.sh [--tree DIR] [--reference COMMIT] [--base REF] [rotbench flags]
+#   --tree DIR          the checkout to measure (default: the one this file is in); its
+#                       build/release/rotbench is the new side
+#   --reference COMMIT  the commit this copy of the gate was taken from (.ci/run): it must be the
+#                       reference that this copy's rules find, or the --base commit
 # The rotbench flags go to the new side's `rotbench run` only (the test hooks of
 # scripts/measure-gate.sh).
 #   GATE_ROUNDS  timed processes per side (default 4, at least 4: the U test's smallest p with
 #                n a side is 1 / C(2n, n), and 3 a side gives 0.05, above its 0.02)
-#   GATE_DIR     where the runs and summary.md go (default build/gate; the reference is built
-#                in build/gate/reference-<commit> whatever GATE_DIR, and kept for the next gate)
+#   GATE_DIR     where the runs and summary.md go, in the tree (default build/gate; the reference
+#                is built in build/gate/reference-<commit> whatever GATE_DIR, and kept for the
+#                next gate)
 #   GATE_DEVICE  the device both sides run on (default Mesa 25.0.7)
 set -euo pipefail
-cd "$(dirname "$0")/.."
+gate_root=$(cd "$(dirname "$0")/.." && pwd)
 export XDG_RUNTIME_DIR=${XDG_RUNTIME_DIR:-/tmp}
-source scripts/gate-lib.sh
-base_ref=""
-if [ "${1:-}" = --base ]; then
-  base_ref=${2:?ci-gate: --base needs a commit}
-  shift 2
-fi
+source "$gate_root/scripts/gate-lib.sh"
+tree=$gate_root base_ref="" taken_from=""
+while [ $# -gt 0 ]; do
+  case $1 in
+    --tree) tree=$(cd "${2:?ci-gate: --tree needs a folder}" && pwd); shift 2 ;;
+    --reference) taken_from=${2:?ci-gate: --reference needs a commit}; shift 2 ;;
+    --base) base_ref=${2:?ci-gate: --base needs a commit}; shift 2 ;;
+    *) break ;;
+  esac
+done
+cd "$tree"
 rounds=${GATE_ROUNDS:-4}
 if ! [[ $rounds =~ ^[0-9]+$ ]] || [ "$rounds" -lt 4 ]; then
   echo "ci-gate: GATE_ROUNDS must be an integer >= 4 (below it the U test can never reach p < 0.02), not '$rounds'" >&2
@@ -57,25 +65,27 @@ if [ -n "$base_ref" ]; then
     exit 2
   fi
   why="reference ${base_commit:0:12}: given by --base $base_ref"
-  # The ledger still holds the creep anchor, where it is verified.
-  have_ledger=1
-  "${landings[@]}" reference >/dev/null 2>"$dir/reference.txt" || have_ledger=0
 else
   if ! base_commit=$("${landings[@]}" reference 2>"$dir/reference.txt"); then
     echo "ci-gate: $(cat "$dir/reference.txt")" >&2
     exit 2
   fi
   why=$(cat "$dir/reference.txt")
-  have_ledger=1
+fi
+if [ -n "$taken_from" ] && [ "$taken_from" != "$base_commit" ]; then
+  echo "ci-gate: this gate was taken from ${taken_from:0:12}, but the reference is ${base_commit:0:12} ($why)" >&2
+  exit 2
 fi
 echo "ci-gate: $why" >&2
 # The gate's own code is part of the tree it judges: a change to it is said, for review.
-gate_code=(.ci scripts/ci-gate.sh scripts/gate-lib.sh scripts/tools.sh
+gate_code=(.ci scripts/ci-gate.sh scripts/gate-lib.sh scripts/gate-judge.sh scripts/tools.sh
            tools/rotbench_tools/{compare,landings,rotbench_json,merge_runs,codegen}.py)
 edited=$(git diff --name-only "$base_commit" -- "${gate_code[@]}" | tr '\n' ' ')
+judged_by="the reference's gate, the change's taking effect once it lands"
+[ "$gate_root" != "$tree" ] || judged_by="this tree's own gate"
 if [ -n "$edited" ]; then
-  why+="; this change edits the gate itself since the reference, review it: ${edited% }"
-  echo "ci-gate: this change edits the gate itself since the reference, review it: ${edited% }" >&2
+  why+="; this change edits the gate since the reference (judged by $judged_by): ${edited% }"
+  echo "ci-gate: this change edits the gate since the reference (judged by $judged_by): ${edited% }" >&2
 fi
 
 # Build the reference's commit unless nothing its binary is built from differs from this tree.
@@ -114,32 +124,30 @@ for i in $(seq 1 "$rounds"); do
 done
 echo "ci-gate: reference ${base_commit:0:12} against this tree, $rounds timed processes a side" \
      "and one count a side, on this machine ($((SECONDS - start)) s)"
+# The verdicts: this copy's judge, then the tree's on the same files, said beside and not counted.
 status=0
-gate_compare base new "$rounds" --json "$dir/verdict.json" --markdown "$dir/compare.md" ||
-  status=$?
+bash "$gate_root/scripts/gate-judge.sh" --reference "$base_commit" --rounds "$rounds" \
+  --out "$dir/judge" || status=$?
 [ "$status" -le 1 ] || exit "$status"
-
-# Against the ledger: the reference's counts as recorded, and the creep since the anchor.
-: >"$dir/ledger-checks.txt"
-# ledger_check ARGS: one check of rotbench-landings, shown and kept for the summary; a failure
-# fails the gate, bad input (a broken ledger) stops it.
-ledger_check() {
-  local s=0
-  "${landings[@]}" "$@" >"$dir/ledger-check.txt" || s=$?
-  tee -a "$dir/ledger-checks.txt" <"$dir/ledger-check.txt"
-  [ "$s" -le 1 ] || exit "$s"
-  [ "$s" = 0 ] || status=1
-}
-if [ "$have_ledger" = 1 ]; then
-  ledger_check check-reference --commit "$base_commit" --counts "$dir/base-counts.json" \
-    --jit "$dir/base-jit.json"
-  ledger_check creep --counts "$dir/new-counts.json" --jit "$dir/new-jit.json"
+cp "$dir/judge-verdict.json" "$dir/verdict.json"
+cp "$dir/judge-compare.md" "$dir/compare.md"
+cp "$dir/judge-ledger.txt" "$dir/ledger-checks.txt"
+if [ -n "$edited" ] && [ "$gate_root" != "$tree" ] && [ -f scripts/gate-judge.sh ]; then
+  theirs=0
+  bash scripts/gate-judge.sh --reference "$base_commit" --rounds "$rounds" \
+    --out "$dir/change-judge" >"$dir/change-judge.log" 2>&1 || theirs=$?
+  case $theirs in
+    0) said="passed" ;;
+    1) said="FAILED: $(head -n 1 "$dir/change-judge-compare.md" 2>/dev/null)" ;;
+    *) said="could not judge (exit $theirs): $(tail -n 1 "$dir/change-judge.log")" ;;
+  esac
+  echo "the change's own judge, not counted until it lands, would say: $said" |
+    tee -a "$dir/ledger-checks.txt"
+fi
+if "${landings[@]}" reference >/dev/null 2>&1; then
   "${landings[@]}" plot --counts "$dir/new-counts.json" --jit "$dir/new-jit.json" \
     --out "$dir/counts-history.png" >/dev/null
   echo "counts across the landings and this tree: $dir/counts-history.png" >>"$dir/ledger-checks.txt"
-else
-  echo "ci-gate: no verified ledger of landings: no creep check ($(cat "$dir/reference.txt"))" |
-    tee -a "$dir/ledger-checks.txt"
 fi
 
 # The summary a reviewer reads: the verdict, what it was held to, then the table.

@@ -1,6 +1,6 @@
-# The CI gate's measurements, sourced by scripts/ci-gate.sh and scripts/measure-gate.sh: one
-# side's exact counts, one timed process, and the judgement of two sides. A side is a name and
-# a rotbench binary; its files go to $GATE_DIR/<name>-*.
+# The CI gate's measurements, sourced by scripts/ci-gate.sh and the detection matrix's scripts:
+# one side's exact counts and one timed process (scripts/gate-judge.sh judges them). A side is a
+# name and a rotbench binary; its files go to $GATE_DIR/<name>-*.
 source "$(dirname "${BASH_SOURCE[0]}")/tools.sh"
 
 # What the rotbench binary is built from, as folders and files (bench/CMakeLists.txt): the
@@ -74,33 +74,4 @@ gate_time() {
     tail -n 3 "$GATE_DIR/$name-$index.log" >&2
     return 1
   fi
-}
-
-# gate_compare BASE NEW ROUNDS [rotbench-compare flags]: the two sides' timed processes merged, judged
-# with their counts by rotbench-compare at the gate's thresholds.
-gate_compare() {
-  local base=$1 new=$2 rounds=$3 side
-  shift 3
-  for side in "$base" "$new"; do
-    rotbench_tool merge-runs $(seq -f "$GATE_DIR/$side-%g.json" 1 "$rounds") \
-      --out "$GATE_DIR/$side.json" >/dev/null
-  done
-  gate_judge "$base" "$new" --threshold 0.20 --alpha 0.02 "$@" \
-    "$GATE_DIR/$base.json" "$GATE_DIR/$new.json"
-}
-
-# gate_compare_counts BASE NEW [rotbench-compare flags]: the two sides judged on their counts and
-# accuracy alone: the count files hold each case's errors, so no timed process is needed.
-gate_compare_counts() {
-  gate_judge "$1" "$2" --checks counts,accuracy "${@:3}" \
-    "$GATE_DIR/$1-counts.json" "$GATE_DIR/$2-counts.json"
-}
-
-# gate_judge BASE NEW [rotbench-compare arguments]: rotbench-compare with both sides' count files.
-gate_judge() {
-  local base=$1 new=$2
-  shift 2
-  rotbench_tool compare --families gpu --same-device \
-    --counts "$GATE_DIR/$base-counts.json" "$GATE_DIR/$new-counts.json" \
-    --jit "$GATE_DIR/$base-jit.json" "$GATE_DIR/$new-jit.json" "$@"
 }

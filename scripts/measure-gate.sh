@@ -4,7 +4,7 @@
 # new side and with each injected regression. A round counts the baseline and every new side once
 # (two at a time: counts do not depend on the load), then runs four timed processes of each,
 # alternating the order, and judges every new side against the round's baseline with
-# rotbench-compare as scripts/ci-gate.sh does (gate-lib.sh). Rounds accumulate in MATRIX_DIR
+# rotbench-compare as scripts/ci-gate.sh does (gate-judge.sh). Rounds accumulate in MATRIX_DIR
 # (default build/matrix), measured with one copy of the binary, so that a matrix can be measured
 # in parts; rotbench-gate-matrix then tabulates every round there: how often each injection was
 # caught, by which verdict, and what else was flagged. A round that times every side takes 20 to
@@ -16,13 +16,14 @@
 # the timed verdicts say: a round of counts for every side and timed processes for the baseline
 # and the unchanged side alone takes about 11 minutes. ROUNDS 0 measures nothing and judges
 # every round in MATRIX_DIR again from the runs it kept, with this tree's rotbench-compare and
-# the gate's thresholds (gate-lib.sh).
+# the gate's thresholds (gate-judge.sh).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 source scripts/committed-tree.sh "$@"
 set -- "${script_args[@]}"
 export XDG_RUNTIME_DIR=${XDG_RUNTIME_DIR:-/tmp}
 source scripts/gate-lib.sh
+source scripts/gate-judge.sh
 command="bash scripts/measure-gate.sh${*:+ $*}"
 rounds=10 timed=all
 while [ $# -gt 0 ]; do

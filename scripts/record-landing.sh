@@ -4,16 +4,19 @@
 # the commit that landed, before any change of the work that follows; it commits the record
 # itself, directly on top of that commit, as the ledger's rules require.
 #
-# Remaking the reference is gated: HEAD is measured by scripts/ci-gate.sh --base against the
-# newest landing, and a HEAD that the gate fails, or whose counts crept more than 2% past the
-# creep anchor, is refused unless --accept gives a reason, which the ledger keeps and the gate
-# prints. The gate's new side becomes the stored baseline: its counts go into the ledger, its
+# Remaking the reference is gated: HEAD is measured against the newest landing by that landing's
+# own gate (`.ci/run gate --base PREVIOUS`), and a HEAD that the gate fails, or whose counts crept
+# more than 2% past the creep anchor, is refused unless --accept gives a reason, which the ledger
+# keeps and the gate prints; the landing is recorded by that gate's rotbench-landings. A HEAD
+# whose .ci/run, the one file CI takes from a change, differs from the newest landing's is refused
+# before any work unless --accept says why. The gate's new side becomes the stored baseline: its counts go into the ledger, its
 # GATE_ROUNDS (4) timed processes, merged, into results/baseline/quick.json (for
 # `rotbench-compare results/baseline/quick.json RUN.json`), and results/baseline/counts-history.png
 # plots every case's counts across the landings.
 #
 # Usage: record-landing.sh [--accept REASON] [--anchor REASON]
-#   --accept REASON  record HEAD although the gate fails it; the creep anchor moves to it
+#   --accept REASON  record HEAD although the gate fails it (the creep anchor moves to it) or
+#                    its .ci/run differs from the newest landing's
 #   --anchor REASON  make HEAD the creep anchor (a release)
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -33,28 +36,38 @@ if [ -n "$(git status --porcelain --untracked-files=no)" ]; then
 fi
 head=$(git rev-parse HEAD)
 ledger=results/baseline/landings.json
-landings=(rotbench_tool landings)
 export GATE_DIR=build/record
-rm -rf "$GATE_DIR"
-mkdir -p "$GATE_DIR"
-cmake --preset release >/dev/null
-cmake --build --preset release >/dev/null
 
 against=()
 if git cat-file -e "HEAD:$ledger" 2>/dev/null; then
-  previous=$("${landings[@]}" reference)
+  said=$(mktemp)
+  previous=$(rotbench_tool landings reference 2>"$said") || { cat "$said" >&2; rm -f "$said"; exit 2; }
+  rm -f "$said"
   if [ "$previous" = "$head" ]; then
     echo "record-landing: HEAD ${head:0:12} is the newest landing already" >&2
+    exit 2
+  fi
+  accepted=0
+  for f in "${flags[@]}"; do [ "$f" != --accept ] || accepted=1; done
+  if ! git diff --quiet "$previous" HEAD -- .ci/run && [ "$accepted" = 0 ]; then
+    echo "record-landing: HEAD changes .ci/run, the one file CI takes from a change, since the landing ${previous:0:12}: refused unless --accept REASON says why" >&2
     exit 2
   fi
   against=(--against "$previous" --verdict "$GATE_DIR/verdict.json")
 else
   previous=$head  # the first landing: measured against itself, gated against nothing
 fi
+rm -rf "$GATE_DIR"
+mkdir -p "$GATE_DIR"
+cmake --preset release >/dev/null
+cmake --build --preset release >/dev/null
 status=0
-bash scripts/ci-gate.sh --base "$previous" || status=$?
+bash .ci/run gate --base "$previous" || status=$?
 [ "$status" -le 1 ] || exit "$status"
 
+# The landing is recorded by the judge that gated it, the previous landing's.
+read -r _ judge < <(bash .ci/run judge --base "$previous" 2>/dev/null)
+landings=(env PYTHONPATH="$judge/tools" /usr/bin/python3 -m rotbench_tools.landings)
 "${landings[@]}" record --commit "$head" --counts "$GATE_DIR/new-counts.json" \
   --jit "$GATE_DIR/new-jit.json" "${against[@]}" "${flags[@]}"
 rotbench_tool merge-runs $(seq -f "$GATE_DIR/new-%g.json" 1 "${GATE_ROUNDS:-4}") \

@@ -1,6 +1,7 @@
 # rotbench's CI for GitHub Actions, for a project to copy (docs/ci-gate.md, "On GitHub Actions"):
 # the README's test command, then the benchmark gate against the pull request's merge-base (or,
-# on a push, against the newest landing of results/baseline/landings.json). The gate writes its
+# on a push, against the newest landing of results/baseline/landings.json), measured and judged by
+# that commit's own gate (`.ci/run gate`, docs/ci-gate.md, "The judge"). The gate writes its
 # markdown summary to the job's page itself (scripts/ci-gate.sh appends build/gate/summary.md to
 # $GITHUB_STEP_SUMMARY). Both run as root in a Debian 12 container, the system the scripts set
 # up (scripts/setup.sh installs what is missing with apt-get).
@@ -47,11 +48,12 @@ jobs:
         env:
           BASE_SHA: ${{ github.event.pull_request.base.sha }}
           HEAD_SHA: ${{ github.event.pull_request.head.sha }}
-        run: bash scripts/ci-gate.sh --base "$(git merge-base "$BASE_SHA" "$HEAD_SHA")"
+        # The merge-base's own gate and judge measure and judge the pull request (.ci/run gate).
+        run: bash .ci/run gate --base "$(git merge-base "$BASE_SHA" "$HEAD_SHA")"
 
       - name: Gate against the newest landing
         if: github.event_name == 'push'
-        run: bash scripts/ci-gate.sh
+        run: bash .ci/run gate
 
       - name: Keep the gate's runs
         if: always()

@@ -102,12 +102,10 @@ class GateMatrix(MatrixCase):
         self.assertFalse(os.path.exists(out))
 
 
-if __name__ == "__main__":
-    unittest.main()
-
-
-def landing_trial(named=True, caught=("counts",), third_refused=True):
-    return {
+def landing_trial(named=True, caught=("counts",), third_refused=True, landed_judge=True):
+    """One round of scripts/measure-landings.sh; landed_judge None: a round older than the
+    loosened-judge scenario."""
+    doc = {
         "reference": "54c7969101856d78a1c69ab6d9a7ee93a98e8e3c",
         "committed-slowdown": {
             "reference named": named,
@@ -127,6 +125,16 @@ def landing_trial(named=True, caught=("counts",), third_refused=True):
             "record 3": 2 if third_refused else 0,
         },
     }
+    if landed_judge is not None:
+        doc["loosened-judge"] = {
+            "reference": "1111111111111111111111111111111111111111",
+            "landed judge used": landed_judge,
+            "landed judge failed": landed_judge,
+            "caught": ["counts"] if landed_judge else [],
+            "other cases flagged": [],
+            "own judge passed": True,
+        }
+    return doc
 
 
 class LandingScenarios(MatrixCase):
@@ -139,7 +147,12 @@ class LandingScenarios(MatrixCase):
         landings = os.path.join(self.tmp.name, "landings")
         os.makedirs(landings)
         for r, doc in enumerate(
-            [landing_trial(), landing_trial(named=False, caught=()), landing_trial()], start=1
+            [
+                landing_trial(landed_judge=None),
+                landing_trial(named=False, caught=(), landed_judge=False),
+                landing_trial(),
+            ],
+            start=1,
         ):
             with open(os.path.join(landings, f"r{r}.json"), "w") as f:
                 json.dump(doc, f)
@@ -158,7 +171,7 @@ class LandingScenarios(MatrixCase):
             for cells in (
                 [c.strip() for c in line.strip("|").split("|")]
                 for line in text.split("## Against the landed code")[1].splitlines()
-                if line.startswith("| committed") or line.startswith("| creep")
+                if line.startswith(("| committed", "| creep", "| loosened"))
             )
         }
         self.assertEqual(
@@ -171,3 +184,10 @@ class LandingScenarios(MatrixCase):
         self.assertEqual(
             rows[next(k for k in rows if k.startswith("landings 1 and 2"))], ["4", "4/4"]
         )
+        # The loosened-judge scenario is tallied over the three rounds that measured it.
+        self.assertEqual(rows[next(k for k in rows if "hands the change" in k)], ["3", "2/3"])
+        self.assertEqual(rows[next(k for k in rows if "own judge passes" in k)], ["3", "3/3"])
+
+
+if __name__ == "__main__":
+    unittest.main()

@@ -250,6 +250,26 @@ LANDING_CHECKS = (
         lambda t: t["committed-slowdown"]["record refused"],
     ),
     (
+        "loosened-judge",
+        "`.ci/run` hands the change to the landed code's judge",
+        lambda t: t["loosened-judge"]["landed judge used"],
+    ),
+    (
+        "loosened-judge",
+        "the landed judge fails it, on a quat_fast case",
+        lambda t: t["loosened-judge"]["landed judge failed"] and t["loosened-judge"]["caught"],
+    ),
+    (
+        "loosened-judge",
+        "no case but quat_fast's flagged",
+        lambda t: not t["loosened-judge"]["other cases flagged"],
+    ),
+    (
+        "loosened-judge",
+        "the change's own judge passes it (what judging itself would have let land)",
+        lambda t: t["loosened-judge"]["own judge passed"],
+    ),
+    (
         "creep",
         "landings 1 and 2 (+0.8%, +1.6%) pass the gate and their creep checks, and are recorded",
         lambda t: all(
@@ -286,13 +306,17 @@ def render_landings(folder: str) -> str:
         "## Against the landed code",
         "",
         "Two scenarios that fooled the gate when its reference was the commit that last wrote the "
-        "stored baseline, and the unchanged reference, each measured with the exact counts "
+        "stored baseline, one that fooled it when the change judged itself, and the unchanged "
+        "reference, each measured with the exact counts "
         '(docs/ci-gate.md, "The reference" and "Creep"). committed-slowdown: a clone with '
         "a device-only slowdown of `quat_fast` (one more sum per point, behind a test no input "
         "meets) committed, and the baseline remade from it and committed on top. creep: three "
         "landings of +0.8% each on `quat_fast` (`--slow-extra-work 0.008`, `0.016`, `0.024`), "
         "each gated against the one before and recorded in a scratch ledger by "
-        "`rotbench-landings`.",
+        "`rotbench-landings`. loosened-judge: the same slowdown committed on top of the measured "
+        "tree together with the judge's thresholds loosened (rotbench-compare's count threshold "
+        "and rotbench-landings' creep threshold from 0.01 and 0.02 to 0.50), judged on its "
+        "counts by the judge `.ci/run` hands it to and by its own.",
         "",
         "Reproduce with:",
         "",
@@ -304,13 +328,20 @@ def render_landings(folder: str) -> str:
         "| --- | --- | --- | --- |",
     ]
     for label, what, holds in LANDING_CHECKS:
-        held = sum(bool(holds(t)) for t in trials)
-        lines.append(f"| {label} | {what} | {len(trials)} | {held}/{len(trials)} |")
+        # A scenario newer than a kept round is tabulated over the rounds that measured it.
+        measured = [t for t in trials if label in t]
+        held = sum(bool(holds(t)) for t in measured)
+        lines.append(f"| {label} | {what} | {len(measured)} | {held}/{len(measured)} |")
     lines += [
         "",
         f"The verdicts that caught the committed slowdown: "
         f"{', '.join(sorted({v for c in changes for v in c})) or 'none'}. Reference measured: "
-        f"`{trials[-1]['reference'][:12]}`.",
+        f"`{trials[-1]['reference'][:12]}`"
+        + (
+            f"; the loosened commit's: `{trials[-1]['loosened-judge']['reference'][:12]}`."
+            if "loosened-judge" in trials[-1]
+            else "."
+        ),
         "",
     ]
     return "\n".join(lines)

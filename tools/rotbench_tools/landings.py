@@ -26,8 +26,9 @@ reference        verifies the ledger as committed in HEAD's history and prints t
 record           appends a landing to the working tree's ledger, refused when the gate's
                  verdict (rotbench-compare --json) or the creep check fails it, unless --accept.
 creep            judges counts against the anchor, the newest landing that is the first
-                 recorded, an accepted one or a release (--anchor): any count up by more than
-                 --threshold (2%) since then fails, however small each landing's step was.
+                 recorded, one accepted with a regression or a release (--anchor): any count
+                 up by more than --threshold (2%) since then fails, however small each
+                 landing's step was.
 check-reference  the counts of a landed commit, measured now, must agree with the ledger's
                  within 1%: the ledger describes the code it names.
 plot             each case's counts across the landings, relative to the first.
@@ -211,11 +212,12 @@ def anchor_of(landings: list) -> dict:
 
 def describe(landings: list) -> str:
     newest, anchor = landings[-1], anchor_of(landings)
-    accepted = (
-        f"; it was accepted with a regression: {newest['accepted']}"
-        if newest.get("accepted")
-        else ""
-    )
+    accepted = ""
+    if newest.get("accepted"):
+        # An acceptance moves the anchor only where it let a regression or a creep through.
+        let_through = str(newest.get("anchor") or "").startswith("accepted")
+        accepted = f"; it was accepted{' with a regression' if let_through else ''}: "
+        accepted += newest["accepted"]
     return (
         f"reference {short(newest['commit'])}: the newest of {len(landings)} landing"
         f"{'s' if len(landings) > 1 else ''} in {LEDGER}, each verified in git{accepted}; "
@@ -288,7 +290,7 @@ def cmd_record(args) -> int:
         )
     if not landings:
         entry["anchor"] = "the first landing recorded"
-    elif args.accept:
+    elif args.accept and problems:
         entry["anchor"] = f"accepted: {args.accept}"
     elif args.anchor:
         entry["anchor"] = f"a release: {args.anchor}"
@@ -433,7 +435,12 @@ def parse_args(argv):
     side(record)
     record.add_argument("--against", help="the landing the gate held it to")
     record.add_argument("--verdict", metavar="V.json", help="that gate's rotbench-compare --json")
-    record.add_argument("--accept", metavar="REASON", help="record it despite a regression")
+    record.add_argument(
+        "--accept",
+        metavar="REASON",
+        help="record it despite a regression (the creep anchor then moves to it) or a change "
+        "that scripts/record-landing.sh refuses",
+    )
     record.add_argument("--anchor", metavar="REASON", help="make it the creep anchor (a release)")
     record.add_argument("--threshold", type=float, default=CREEP_THRESHOLD)
     creep = command("creep", "judge counts against the creep anchor")
