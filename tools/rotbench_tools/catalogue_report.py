@@ -8,6 +8,7 @@ DIR holds claims.json, mandelbrot.png and julia.png from `rotbench claims --out 
 --suite file is `rotbench run --json` output; its `gpu/<kernel>/record/<n>` benchmarks (the
 catalogue) give the storage table, the comparisons, the catalogue table and the rooflines; --jit
 (rotbench-codegen --dump of a run of the catalogue) its JIT code. Writes DIR/CATALOGUE.md,
+headline.png (plots.headline_figure: each kernel against the copy kernel and its bound),
 drift.png and interpolation.png, each atomically. Bad input: one
 stderr line, exit status 2.
 """
@@ -16,7 +17,7 @@ from __future__ import annotations
 import math
 import os
 
-from rotbench_tools import kernel_table, markdown
+from rotbench_tools import grouping, kernel_table, markdown
 from rotbench_tools import plots
 from rotbench_tools import rotbench_json as rj
 
@@ -653,6 +654,39 @@ def fractal_section(claims: dict, records: dict) -> str:
     return "\n\n".join(parts) + "\n"
 
 
+HEADLINE_PNG = "headline.png"
+
+
+def headline_figure(records: dict, table: dict, device: str):
+    """The headline figure (plots.headline_figure): per catalogue kernel, its throughput over
+    the copy kernel measured beside it (the run's fraction_of_copy), and its bounded error over
+    its declared bound."""
+    bars = [
+        plots.HeadlineBar(
+            kernel,
+            device,
+            bench.median("fraction_of_copy"),
+            plots.error_fraction(bench.worst("bounded_err"), kernel_table.bound(table, bench)),
+        )
+        for kernel, (bench, _) in sorted(records.items())
+    ]
+    if not bars:
+        return None
+    return plots.headline_figure(
+        bars,
+        f"{device}: each catalogue kernel against the copy kernel and against its bound",
+        copy_label="throughput / copy kernel measured beside it",
+    )
+
+
+HEADLINE_TEXT = (
+    f"![each catalogue kernel against the copy kernel and its bound]({HEADLINE_PNG})\n\n"
+    "Left: each catalogue kernel's throughput at its largest point count over the copy kernel "
+    "measured beside it (1 = the copy). Right: its error in its own unit over its declared bound "
+    "(1 = the bound)."
+)
+
+
 def render(
     claims: dict,
     runs: list,
@@ -672,6 +706,8 @@ def render(
     head.append(markdown.made_by(command, runs))
     if rj.partial_notes(runs):
         head.append(rj.partial_notes(runs))
+    if records:
+        head.append(HEADLINE_TEXT)
     sections = [
         ("Per-point rotations: storage and bandwidth", storage_section(records, table, compute)),
         (
@@ -701,6 +737,10 @@ def main(argv) -> int:
     table = kernel_table.load(args.kernels)
     jit = rj.load_jit_counts(args.jit).cases if args.jit else None
     text = render(claims, runs, args.command, table, jit, args.jit_missing)
+    device = claims["device"]["name"]
+    figure = headline_figure(records_of(runs), table, grouping.short_name(device))
+    if figure is not None:
+        rj.write_atomic(os.path.join(args.folder, HEADLINE_PNG), plots.png_bytes(figure))
     rj.write_atomic(os.path.join(args.folder, "drift.png"), plot_drift(claims))
     rj.write_atomic(os.path.join(args.folder, "interpolation.png"), plot_interpolation(claims))
     page = os.path.join(args.folder, "CATALOGUE.md")

@@ -10,7 +10,9 @@ alike. Per layout and kernel, the table gives each driver's throughput as the me
 process medians with their range, and its fraction of the copy kernel in the same process; the
 accuracy table gives each driver's max error against the kernel's bound: the point kernels
 from the RUN files, the catalogue from the CAT files (one per driver, in the same
-order). Written atomically; bad input: one stderr line, exit status 2.
+order). Above the tables, headline.png (plots.headline_figure): per point kernel and driver,
+the best layout's throughput over its copy kernel beside the max error over the bound.
+Written atomically; bad input: one stderr line, exit status 2.
 """
 from __future__ import annotations
 
@@ -21,7 +23,7 @@ import re
 import numpy as np
 
 from rotbench_tools import grouping
-from rotbench_tools import kernel_table, markdown
+from rotbench_tools import kernel_table, markdown, plots, report
 from rotbench_tools import rotbench_json as rj
 
 PROG = "rotbench-drivers-report"
@@ -157,7 +159,36 @@ def driver_rows(runs: list, labels: list) -> list:
     return rows
 
 
-def render(runs: list, catalogues: list, command, table: dict) -> str:
+HEADLINE_PNG = "headline.png"
+
+
+def headline_figure(runs: list, labels: list, table: dict):
+    """The headline figure (plots.headline_figure) with one colour per driver: per point kernel,
+    each driver's fastest layout against its copy kernel, and its max error against its bound."""
+    bars = []
+    for label, run in zip(labels, runs):
+        group = grouping.group_runs([run])[0]
+        group.table = table
+        bars += report.headline_bars(group, label)
+    if not bars:
+        return None
+    return plots.headline_figure(
+        bars,
+        "Each point kernel's best layout against its copy ceiling, its max error against its "
+        "bound, per driver",
+    )
+
+
+def headline_text(labels: list) -> str:
+    return (
+        f"![each kernel's best layout against its copy ceiling and its bound]({HEADLINE_PNG})"
+        "\n\nLeft: each point kernel's fastest layout on each driver (named at its bar), its "
+        "throughput over the copy kernel of that layout in the same run (1 = the copy). Right: "
+        "its largest max error over every layout, over its declared bound (1 = the bound)."
+    )
+
+
+def render(runs: list, catalogues: list, command, table: dict, headline: bool = False) -> str:
     labels = [driver_label(run) for run in runs]
     parts = [
         "# rotbench: the Vulkan implementations side by side",
@@ -173,6 +204,7 @@ def render(runs: list, catalogues: list, command, table: dict) -> str:
         markdown.md_table(
             ["driver", "device", "driver info", "Vulkan", "processes"], driver_rows(runs, labels)
         ),
+        headline_text(labels) if headline else "",
         "## Throughput",
         throughput_section(runs, labels),
         "## Accuracy",
@@ -191,8 +223,12 @@ def main(argv) -> int:
     catalogues = (
         rj.load_runs(args.catalogue, journal_ok=True) if args.catalogue else [None] * len(runs)
     )
-    text = render(runs, catalogues, args.command, kernel_table.load(args.kernels))
+    table = kernel_table.load(args.kernels)
+    figure = headline_figure(runs, [driver_label(run) for run in runs], table)
+    text = render(runs, catalogues, args.command, table, headline=figure is not None)
     os.makedirs(args.out, exist_ok=True)
+    if figure is not None:
+        rj.write_atomic(os.path.join(args.out, HEADLINE_PNG), plots.png_bytes(figure))
     page = os.path.join(args.out, "DRIVERS.md")
     rj.write_atomic(page, text.encode())
     print(f"{PROG}: wrote {page}")

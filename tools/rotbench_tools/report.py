@@ -4,7 +4,11 @@ Usage:
     rotbench-report RUN.json [RUN2.json ...] [--out results] [--command "the command line"]
 
 Runs are grouped by device and driver (context rotbench_device, rotbench_driver_info);
-each group gets OUT/<slug>/REPORT.md with PNG plots beside it (OUT is --out). When one device
+each group gets OUT/<slug>/REPORT.md with PNG plots beside it (OUT is --out): first
+headline.png (each kernel's best layout against its copy ceiling, beside its max error against
+its bound), then plots drawn as lines over two or more point counts and as bars at one. A
+section the run has no data for is left out and named under "Not in this run" with the
+`rotbench run` flag that brings it. When one device
 name appears with more than one driver (say lavapipe on Mesa 22.3.6 and on Mesa 25.0.7),
 OUT/comparison/REPORT.md compares them and every report links to it.
 
@@ -23,7 +27,17 @@ from typing import Optional
 from rotbench_tools import kernel_table
 from rotbench_tools import rotbench_json as rj
 from rotbench_tools.markdown import DASH, fmt, fmt_err, points_text, md_table, code_block, unique
-from rotbench_tools.plots import pyplot, png_bytes, legend_outside, plain_log_ticks, series_colour
+from rotbench_tools.plots import (
+    HeadlineBar,
+    error_fraction,
+    headline_figure,
+    legend_outside,
+    plain_log_ticks,
+    png_bytes,
+    pyplot,
+    series_colour,
+    with_notes,
+)
 from rotbench_tools.grouping import (
     COMPARISON_DIR,
     FAMILY_ORDER,
@@ -272,6 +286,37 @@ def best_variant_section(group: Group) -> str:
     )
 
 
+def headline_bars(group: Group, series: str) -> list:
+    """The headline figure's bars of a group (plots.headline_figure): per point kernel of the
+    primary family, the best variant's (best_variants) fraction of its layout's copy kernel,
+    beside the kernel's largest max error over every layout and point count as a fraction of
+    its declared bound."""
+    storage = group.runs[0].context_str("rotbench_storage") if group.runs else ""
+    bars = []
+    for kernel, dim, _, (bench, run), _ in best_variants(group):
+        if bench.is_ceiling:
+            continue  # a copy over itself is 1, and copies have no error
+        errors = [
+            b.worst("max_err_eps")
+            for b, _ in group.entries()
+            if b.family == group.primary and b.kernel == kernel and b.dim == dim
+        ]
+        errors = [e for e in errors if math.isfinite(e)]
+        bars.append(
+            HeadlineBar(
+                kernel,
+                series,
+                pct_of_copy(bench, run) / 100.0 if run.ceiling_of(bench) else math.nan,
+                error_fraction(
+                    max(errors, default=math.nan),
+                    kernel_table.bound(group.table, bench, storage or "float32"),
+                ),
+                bench.layout,
+            )
+        )
+    return bars
+
+
 PLAIN_FAMILY = "gpu_plain"  # `rotbench run --plain`: each kernel's plain shader
 
 
@@ -410,27 +455,76 @@ def legend(group: Group) -> str:
     )
 
 
+def absent_lines(group: Group) -> list:
+    """One sentence per section this run has no data for, naming the `rotbench run` flag that
+    brings it."""
+    lines = []
+    counts = point_counts(group)
+    if len(counts) < 2:
+        lines.append(
+            f"Point-count sweep: the run measured one point count ({points_text(counts[0])}); "
+            "`--sweep` (2^12 to 2^26 in powers of 4) or several `--points` "
+            "(`--points 64Ki,1Mi,16Mi`) bring the sweep table and plots."
+            if counts
+            else "Point-count sweep: the run measured no point kernel."
+        )
+    if group.primary == "gpu" and not has_family(group, CPU_REFERENCES + ("cpu_copy",)):
+        lines.append(
+            f"CPU references and the CPU copy pass: {NO_CPU}; without it `rotbench run` "
+            "measures cpu_simd, cpu_glm and cpu_copy beside the device."
+        )
+    if group.primary == "gpu" and not has_family(group, (PLAIN_FAMILY,)):
+        lines.append(
+            "Against a plain shader: `--plain` also runs each kernel's plain shader "
+            "(family gpu_plain)."
+        )
+    return lines
+
+
+def headline_text(plots: list) -> str:
+    if not any(name == HEADLINE_PNG for name, _, _ in plots):
+        return ""
+    return (
+        "## At a glance\n\n"
+        f"![each kernel's best layout against its copy ceiling and its bound]({HEADLINE_PNG})"
+        "\n\nLeft: each point kernel's fastest layout (named at its bar) at its largest point "
+        "count, its throughput over the copy kernel of that layout in the same run (1 = the "
+        "copy). Right: its largest max error over every layout and point count, over its "
+        "declared bound (1 = the bound)."
+    )
+
+
 def render_report(group: Group, plots: list, command: Optional[str], comparison_link: bool) -> str:
     cmd = command_text(group, command)
+    sweep = len(point_counts(group)) > 1
+    absent = absent_lines(group)
+    pictures = [(name, title) for name, _, title in plots if name != HEADLINE_PNG]
+    plain = plain_section(group)
     parts = [
         f"# rotbench: {group.device} \u2014 {group.driver}",
         "Inputs: " + ", ".join(f"`{run.path}`" for run in group.runs),
         rj.partial_notes(group.runs),
         "## Command\n\n" + (code_block(cmd) if cmd else f"{DASH} (not recorded)"),
         "## Context\n\n" + md_table(["", ""], context_rows(group)),
+        headline_text(plots),
         "## How to read the tables\n\n" + legend(group),
         "## Results at the largest point count\n\n"
         + "\n\n".join(workload_section(group, layout) for layout in group.layouts()),
-        f"## Point-count sweep ({group.primary}, Gpoints/s)\n\n"
-        + "\n\n".join(sweep_section(group, layout) for layout in group.layouts()),
+        (
+            f"## Point-count sweep ({group.primary}, Gpoints/s)\n\n"
+            + "\n\n".join(sweep_section(group, layout) for layout in group.layouts())
+            if sweep
+            else ""
+        ),
         "## Best variant per kernel against the ceilings\n\n"
         + (best_variant_section(group) or f"{DASH} (no device runs)"),
-        ("## Against a plain shader\n\n" + plain) if (plain := plain_section(group)) else "",
+        ("## Against a plain shader\n\n" + plain) if plain else "",
         "## Plots\n\n"
         + (
-            "\n\n".join(f"![{title}]({name})" for name, _, title in plots)
+            "\n\n".join(f"![{title}]({name})" for name, title in pictures)
             or f"{DASH} (nothing to plot)"
         ),
+        ("## Not in this run\n\n" + "\n".join(f"- {line}" for line in absent)) if absent else "",
     ]
     if comparison_link:
         parts.append(
@@ -452,6 +546,10 @@ def failed_lines(group: Group) -> str:
 
 
 # --------------------------------------------------------------------------- plots
+#
+# Every plot takes its form from its data: over two or more point counts, lines against the
+# point count; at one point count, bars per kernel. Each legend entry is something drawn, and a
+# comparison the data lacks is said under the plot's title (plots.with_notes).
 
 
 def series(pairs: list) -> tuple:
@@ -462,48 +560,138 @@ def series(pairs: list) -> tuple:
     )
 
 
-def throughput_axes(ax, title: str, xlabel: str) -> None:
+def point_counts(group: Group, layout: Optional[str] = None) -> list:
+    """The primary family's point counts (of one layout): two or more make a sweep."""
+    return sorted(
+        {
+            b.points
+            for b, _ in group.entries()
+            if b.family == group.primary and (layout is None or b.layout == layout)
+        }
+    )
+
+
+def throughput_axes(ax, title: str, xlabel: str, notes: tuple = ()) -> None:
     """Log-log Gpoints/s against points, gridded, legend outside."""
     ax.set_xscale("log", base=2)
     ax.set_yscale("log")
     plain_log_ticks(ax)
-    ax.set_title(title)
+    with_notes(ax, title, list(notes))
     ax.set_xlabel(xlabel)
     ax.set_ylabel("throughput (Gpoints/s, median)")
     ax.grid(True, which="both", alpha=0.3)
     legend_outside(ax)
 
 
-def plot_throughput(group: Group, layout: str) -> Optional[bytes]:
-    """Gpoints/s vs points per kernel (log-log), with device and CPU copy ceilings."""
+def has_family(group: Group, families) -> bool:
+    return any(b.family in families for b, _ in group.entries())
+
+
+NO_CPU = "the run had `--no-cpu`"
+
+
+def cpu_reference_note(group: Group, layout: str, dim: int, missing: list, every: int) -> str:
+    """Why `missing` (kernel names) of a layout and dim have no CPU reference beside them."""
+    if not missing:
+        return ""
+    if not has_family(group, CPU_REFERENCES):
+        return f"no CPU reference: {NO_CPU}"
+    if layout and len(missing) == every:
+        return (
+            f"no CPU reference in {layout} for {dim}D: the CPU references run where their layout "
+            "is natural, cpu_glm on packed 3D and padded 2D points, cpu_simd on soa"
+        )
+    where = f" in {layout}" if layout else ""
+    return f"no CPU reference for {', '.join(missing)}{where}: cpu_simd and cpu_glm did not run it"
+
+
+def cpu_copy_note(group: Group) -> str:
+    return "" if has_family(group, ("cpu_copy",)) else f"no CPU copy pass: {NO_CPU}"
+
+
+def best_cpu(group: Group, kernel: str, layout: str, points: int, dim: int):
+    """The fastest CPU reference of a kernel in this layout at these points, or None."""
+    found = [
+        group.find(family, kernel, layout, points, dim)
+        for family in CPU_REFERENCES
+        if family != group.primary
+    ]
+    found = [b for b in found if b is not None]
+    return max(found, key=lambda b: b.median("points_per_second"), default=None)
+
+
+def throughput_bars(ax, group: Group, layout: str, dim: int, points: int) -> None:
+    """One point count: per kernel its Gpoints/s, its layout's copy ceiling, the CPU copy pass
+    over the same bytes and its best CPU reference in the same layout."""
+    kernels = [b for b, _ in group.at(group.primary, layout, points) if b.dim == dim]
+    kernels = [b for b in kernels if not b.is_ceiling] or kernels
+    ceiling = group.ceiling(dim)
+    copy = _gpts(group.find(group.primary, ceiling, layout, points, dim))
+    cpu_copy = _gpts(group.find("cpu_copy", ceiling, layout, points, dim))
+    cpu = [best_cpu(group, b.kernel, layout, points, dim) for b in kernels]
+    values = {
+        f"{group.primary} kernel": [_gpts(b) for b in kernels],
+        f"{group.primary} {ceiling} (copy ceiling)": [copy] * len(kernels),
+        "CPU copy pass (same bytes)": (
+            [cpu_copy] * len(kernels) if group.primary != "cpu_copy" else []
+        ),
+        "best CPU reference (same layout)": [_gpts(b) for b in cpu],
+    }
+    grouped_bars(ax, [b.kernel for b in kernels], values, log=True)
+    missing = [b.kernel for b, c in zip(kernels, cpu) if c is None and not b.is_ceiling]
+    notes = [cpu_reference_note(group, layout, dim, missing, len(kernels)), cpu_copy_note(group)]
+    with_notes(ax, f"{layout}, {dim}D points, {points:,} points", notes)
+    ax.set_ylabel("throughput (Gpoints/s, median, log)")
+    ax.set_xlabel("kernel")
+    legend_outside(ax)
+
+
+def throughput_lines(ax, group: Group, layout: str, dim: int) -> None:
+    """A sweep: Gpoints/s vs points per kernel, with the device and CPU copy ceilings."""
+    pairs = [p for p in group.at(group.primary, layout) if p[0].dim == dim]
+    for kernel in sorted({b.kernel for b, _ in pairs if not b.is_ceiling}):
+        ax.plot(*series([p for p in pairs if p[0].kernel == kernel]), marker="o", label=kernel)
+    ceiling = [p for p in pairs if p[0].kernel == group.ceiling(dim)]
+    if ceiling:
+        ax.plot(
+            *series(ceiling),
+            "k--",
+            marker="s",
+            linewidth=2,
+            label=f"{group.primary} {group.ceiling(dim)} (ceiling)",
+        )
+    cpu_copy = [p for p in group.at("cpu_copy", layout) if p[0].dim == dim]
+    if cpu_copy and group.primary != "cpu_copy":
+        ax.plot(
+            *series(cpu_copy),
+            color="grey",
+            linestyle="-.",
+            marker="D",
+            linewidth=2,
+            label="CPU copy pass",
+        )
+    notes = [cpu_copy_note(group)] if group.primary != "cpu_copy" else []
+    throughput_axes(ax, f"{layout}, {dim}D points", "points per dispatch", notes)
+
+
+def plot_throughput(group: Group, layout: str):
+    """Per dimension: lines over a sweep of point counts, bars at one point count."""
     pairs = group.at(group.primary, layout)
     dims = sorted({b.dim for b, _ in pairs}, reverse=True)
     if not dims:
         return None
+    counts = point_counts(group, layout)
     plt = pyplot()
     fig, axes = plt.subplots(1, len(dims), figsize=(6.4 * len(dims), 4.8), squeeze=False)
     for ax, dim in zip(axes[0], dims):
-        for kernel in sorted({b.kernel for b, _ in pairs if b.dim == dim and not b.is_ceiling}):
-            ax.plot(*series([p for p in pairs if p[0].kernel == kernel]), marker="o", label=kernel)
-        ceiling = [p for p in pairs if p[0].kernel == group.ceiling(dim)]
-        if ceiling:
-            ax.plot(
-                *series(ceiling),
-                "k--",
-                linewidth=2,
-                label=f"{group.primary} {group.ceiling(dim)} (ceiling)",
-            )
-        cpu_copy = [p for p in group.at("cpu_copy", layout) if p[0].dim == dim]
-        if cpu_copy and group.primary != "cpu_copy":
-            ax.plot(
-                *series(cpu_copy), color="grey", linestyle="-.", linewidth=2, label="CPU copy pass"
-            )
-        throughput_axes(ax, f"{layout}, {dim}D points", "points per dispatch")
-    fig.suptitle(
-        f"Throughput vs points \u2014 {short_name(group.device)}, " f"{short_name(group.driver)}"
-    )
+        if len(counts) > 1:
+            throughput_lines(ax, group, layout, dim)
+        else:
+            throughput_bars(ax, group, layout, dim, counts[0])
+    what = "Throughput vs points" if len(counts) > 1 else "Throughput per kernel"
+    fig.suptitle(f"{what} \u2014 {short_name(group.device)}, {short_name(group.driver)}")
     fig.tight_layout()
-    return png_bytes(fig)
+    return fig
 
 
 def common_points(group: Group, layout: str) -> Optional[int]:
@@ -524,8 +712,8 @@ def common_points(group: Group, layout: str) -> Optional[int]:
 def grouped_bars(ax, labels: list, series_by_name: dict, log: bool) -> None:
     """Side-by-side bars per label, one colour per series name in every subplot.
 
-    Series without any value are dropped (no empty slots); a missing single value leaves
-    its bar out rather than drawing it as zero.
+    Series without any value are dropped (no empty slots, no legend entry); a missing single
+    value leaves its bar out rather than drawing it as zero.
     """
     drawable = {
         name: values
@@ -545,13 +733,14 @@ def grouped_bars(ax, labels: list, series_by_name: dict, log: bool) -> None:
         )
     ax.set_xticks(range(len(labels)))
     ax.set_xticklabels(labels, rotation=30, ha="right")
+    ax.set_xlim(-0.5, len(labels) - 0.5)
     if log:
         ax.set_yscale("log")
         plain_log_ticks(ax)
     ax.grid(True, axis="y", which="both", alpha=0.3)
 
 
-def plot_device_vs_cpu(group: Group) -> Optional[bytes]:
+def plot_device_vs_cpu(group: Group):
     """Device and CPU reference Gpoints/s per kernel at the largest common point count."""
     layouts = [(layout, common_points(group, layout)) for layout in group.layouts()]
     layouts = [(layout, p) for layout, p in layouts if p]
@@ -567,7 +756,21 @@ def plot_device_vs_cpu(group: Group) -> Optional[bytes]:
             for f in families
         }
         grouped_bars(ax, [b.kernel for b in kernels], values, log=True)
-        ax.set_title(f"{layout}, {points:,} points")
+        notes = [
+            cpu_reference_note(
+                group,
+                layout,
+                dim,
+                [
+                    b.kernel
+                    for b in kernels
+                    if b.dim == dim and best_cpu(group, b.kernel, layout, points, dim) is None
+                ],
+                sum(1 for b in kernels if b.dim == dim),
+            )
+            for dim in sorted({b.dim for b in kernels}, reverse=True)
+        ]
+        with_notes(ax, f"{layout}, {points:,} points", notes)
         ax.set_ylabel("throughput (Gpoints/s, median, log)")
         ax.set_xlabel("kernel")
         legend_outside(ax)
@@ -576,7 +779,7 @@ def plot_device_vs_cpu(group: Group) -> Optional[bytes]:
         f"{short_name(group.driver)}"
     )
     fig.tight_layout()
-    return png_bytes(fig)
+    return fig
 
 
 def _gpts(bench: Optional[rj.Benchmark]) -> float:
@@ -592,7 +795,7 @@ def draw_bounds(ax, bounds: list) -> None:
             label = None
 
 
-def plot_accuracy(group: Group) -> Optional[bytes]:
+def plot_accuracy(group: Group):
     """Max and RMS error per kernel against its declared bound (log y)."""
     layouts = [(layout, group.workload_points(layout)) for layout in group.layouts()]
     layouts = [
@@ -624,7 +827,7 @@ def plot_accuracy(group: Group) -> Optional[bytes]:
         f"{short_name(group.driver)}"
     )
     fig.tight_layout()
-    return png_bytes(fig)
+    return fig
 
 
 def cache_edge(group: Group, dim: int) -> Optional[tuple]:
@@ -640,60 +843,121 @@ def cache_edge(group: Group, dim: int) -> Optional[tuple]:
     return (worst[1], worst[2]) if worst and worst[0] < 0.75 else None
 
 
-def plot_best_variants(group: Group) -> Optional[bytes]:
-    """Gpoints/s vs points of each kernel's best device layout (solid) and best CPU reference
-    (dashed, same colour), with both copy ceilings and the measured CPU cache edge."""
+def best_variant_lines(ax, group: Group, rows: list, dim: int) -> None:
+    """A sweep: each kernel's best device layout (solid) and best CPU reference (dashed, same
+    colour) against points, with the measured CPU cache edge."""
+    for i, (kernel, _, _, (device, _), cpu) in enumerate(rows):
+        colour = "black" if device.is_ceiling else f"C{i % 10}"
+        ax.plot(
+            *series([p for p in group.at(group.primary, device.layout) if p[0].kernel == kernel]),
+            color=colour,
+            marker="o",
+            linewidth=2.5 if device.is_ceiling else 1.5,
+            label=f"{kernel} {device.layout}" + (" (device ceiling)" if device.is_ceiling else ""),
+        )
+        if cpu:
+            ax.plot(
+                *series(
+                    [
+                        p
+                        for p in group.at(cpu[0].family, cpu[0].layout)
+                        if p[0].kernel == cpu[0].kernel and p[0].dim == dim
+                    ]
+                ),
+                color="grey" if device.is_ceiling else colour,
+                linestyle="--",
+                marker="x",
+                linewidth=2.5 if device.is_ceiling else 1.5,
+                label=f"{cpu[0].family} {cpu[0].kernel} {cpu[0].layout}",
+            )
+    edge = cache_edge(group, dim)
+    if edge:
+        ax.axvspan(*edge, color="tab:red", alpha=0.08, label="CPU copy leaves the cache (measured)")
+    missing = [r[0] for r in rows if not r[4] and not r[3][0].is_ceiling]
+    notes = [cpu_reference_note(group, "", dim, missing, len(rows))]
+    title = f"{dim}D points: best device layout vs best CPU reference"
+    throughput_axes(ax, title, "points", notes)
+
+
+def best_variant_bars(ax, group: Group, rows: list, dim: int) -> None:
+    """One point count: per kernel its best device layout, that layout's copy ceiling, the CPU
+    copy pass over the same bytes and the best CPU reference in any layout."""
+    ceiling = group.ceiling(dim)
+
+    def at(family, row):
+        _, _, points, (device, _), _ = row
+        return _gpts(group.find(family, ceiling, device.layout, points, dim))
+
+    kernel_rows = [r for r in rows if not r[3][0].is_ceiling]
+    values = {
+        f"{group.primary} kernel, best layout": [_gpts(r[3][0]) for r in rows],
+        f"{group.primary} {ceiling} (copy ceiling, same layout)": [
+            math.nan if r[3][0].is_ceiling else at(group.primary, r) for r in rows
+        ],
+        "CPU copy pass (same bytes)": [at("cpu_copy", r) for r in rows],
+        "best CPU reference (any layout)": [
+            math.nan if r[3][0].is_ceiling else _gpts(r[4][0] if r[4] else None) for r in rows
+        ],
+    }
+    labels = [f"{r[0]} ({r[3][0].layout})" for r in rows]
+    grouped_bars(ax, labels, values, log=True)
+    missing = [r[0] for r in kernel_rows if not r[4]]
+    notes = [cpu_reference_note(group, "", dim, missing, len(kernel_rows)), cpu_copy_note(group)]
+    points = sorted({r[2] for r in rows})
+    with_notes(
+        ax, f"{dim}D points at {', '.join(f'{p:,}' for p in points)}: best device layout", notes
+    )
+    ax.set_ylabel("throughput (Gpoints/s, median, log)")
+    ax.set_xlabel("kernel (its best layout)")
+    legend_outside(ax)
+
+
+def plot_best_variants(group: Group):
+    """Each kernel's best device layout beside both ceilings and its best CPU reference: lines
+    over a sweep of point counts, bars at one."""
     rows = best_variants(group) if group.primary == "gpu" else []
     dims = sorted({dim for _, dim, _, _, _ in rows}, reverse=True)
     if not dims:
         return None
+    sweep = len(point_counts(group)) > 1
     plt = pyplot()
     fig, axes = plt.subplots(1, len(dims), figsize=(6.4 * len(dims), 4.8), squeeze=False)
     for ax, dim in zip(axes[0], dims):
-        for i, (kernel, _, _, (device, _), cpu) in enumerate(r for r in rows if r[1] == dim):
-            colour = "black" if device.is_ceiling else f"C{i % 10}"
-            ax.plot(
-                *series(
-                    [p for p in group.at(group.primary, device.layout) if p[0].kernel == kernel]
-                ),
-                color=colour,
-                marker="o",
-                linewidth=2.5 if device.is_ceiling else 1.5,
-                label=f"{kernel} {device.layout}"
-                + (" (device ceiling)" if device.is_ceiling else ""),
-            )
-            if cpu:
-                ax.plot(
-                    *series(
-                        [
-                            p
-                            for p in group.at(cpu[0].family, cpu[0].layout)
-                            if p[0].kernel == cpu[0].kernel and p[0].dim == dim
-                        ]
-                    ),
-                    color="grey" if device.is_ceiling else colour,
-                    linestyle="--",
-                    linewidth=2.5 if device.is_ceiling else 1.5,
-                    label=f"{cpu[0].family} {cpu[0].kernel} {cpu[0].layout}",
-                )
-        edge = cache_edge(group, dim)
-        if edge:
-            ax.axvspan(
-                *edge, color="tab:red", alpha=0.08, label="CPU copy leaves the cache (measured)"
-            )
-        throughput_axes(ax, f"{dim}D points: best device layout vs best CPU reference", "points")
+        mine = [r for r in rows if r[1] == dim]
+        (best_variant_lines if sweep else best_variant_bars)(ax, group, mine, dim)
     fig.suptitle(f"Best variants \u2014 {short_name(group.device)}, {short_name(group.driver)}")
     fig.tight_layout()
-    return png_bytes(fig)
+    return fig
 
 
-def report_plots(group: Group) -> list:
-    """(file name, PNG bytes, title) of every plot that has data."""
-    candidates = [
+HEADLINE_PNG = "headline.png"
+
+
+def plot_headline(group: Group):
+    """The report's question in one picture (plots.headline_figure)."""
+    bars = headline_bars(group, short_name(group.driver))
+    if not bars:
+        return None
+    return headline_figure(
+        bars,
+        f"{short_name(group.device)}, {short_name(group.driver)}: each kernel's best layout "
+        "against its copy ceiling, its max error against its bound",
+    )
+
+
+def report_figures(group: Group) -> list:
+    """(file name, matplotlib Figure, title) of every plot that has data, the headline first."""
+    sweep = len(point_counts(group)) > 1
+    candidates = [(HEADLINE_PNG, plot_headline(group), "Best layout per kernel: copy and bound")]
+    candidates += [
         (
             f"throughput-{slugify(layout)}.png",
             plot_throughput(group, layout),
-            f"Throughput vs points, {layout}",
+            (
+                f"Throughput vs points, {layout}"
+                if len(point_counts(group, layout)) > 1
+                else f"Throughput per kernel, {layout}, with both copy ceilings"
+            ),
         )
         for layout in group.layouts()
     ]
@@ -701,7 +965,11 @@ def report_plots(group: Group) -> list:
         (
             "best-variants.png",
             plot_best_variants(group),
-            "Best variants vs points, with both ceilings",
+            (
+                "Best variants vs points, with both ceilings"
+                if sweep
+                else "Best variant per kernel, with both ceilings"
+            ),
         ),
         (
             "device-vs-cpu.png",
@@ -710,7 +978,12 @@ def report_plots(group: Group) -> list:
         ),
         ("accuracy.png", plot_accuracy(group), "Max and RMS error vs bound"),
     ]
-    return [(name, data, title) for name, data, title in candidates if data]
+    return [(name, fig, title) for name, fig, title in candidates if fig is not None]
+
+
+def report_plots(group: Group) -> list:
+    """(file name, PNG bytes, title) of every plot that has data, the headline first."""
+    return [(name, png_bytes(fig), title) for name, fig, title in report_figures(group)]
 
 
 # --------------------------------------------------------------------------- comparison
