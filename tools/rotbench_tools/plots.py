@@ -36,6 +36,9 @@ def plain_log_ticks(ax) -> None:
 
     def minor(value, _pos):
         mantissa = value / 10 ** math.floor(math.log10(value)) if value > 0 else 0
+        low, high = sorted(ax.get_ylim())
+        if low > 0 and high / low < 10:  # under a decade: every minor tick, or none would show
+            return f"{value:.2g}"
         return f"{value:g}" if round(mantissa, 6) in (2.0, 5.0) else ""
 
     ax.yaxis.set_major_formatter(FuncFormatter(lambda value, _pos: f"{value:g}"))
@@ -120,7 +123,7 @@ def headline_figure(bars: list, title: str, copy_label: str = HEADLINE_COPY):
                 color=series_colour(name, j) if len(series) > 1 else "tab:blue",
             )
             for y, value, bar in zip(ys, values, mine):
-                text = f"{value:.2g}" + (
+                text = (f"{value:.2f}" if value >= 0.01 or value == 0 else f"{value:.1g}") + (
                     f" {bar.layout}" if field == "of_copy" and bar.layout else ""
                 )
                 ax.text(value, y, " " + text, va="center", fontsize="x-small")

@@ -605,6 +605,14 @@ def cpu_reference_note(group: Group, layout: str, dim: int, missing: list, every
     return f"no CPU reference for {', '.join(missing)}{where}: cpu_simd and cpu_glm did not run it"
 
 
+def one_reason(notes: list) -> list:
+    """The notes, with those that --no-cpu explains said once."""
+    if sum(1 for note in notes if note.endswith(NO_CPU)) < 2:
+        return notes
+    rest = [note for note in notes if note and not note.endswith(NO_CPU)]
+    return [f"no CPU reference and no CPU copy pass: {NO_CPU}"] + rest
+
+
 def cpu_copy_note(group: Group) -> str:
     return "" if has_family(group, ("cpu_copy",)) else f"no CPU copy pass: {NO_CPU}"
 
@@ -640,7 +648,7 @@ def throughput_bars(ax, group: Group, layout: str, dim: int, points: int) -> Non
     grouped_bars(ax, [b.kernel for b in kernels], values, log=True)
     missing = [b.kernel for b, c in zip(kernels, cpu) if c is None and not b.is_ceiling]
     notes = [cpu_reference_note(group, layout, dim, missing, len(kernels)), cpu_copy_note(group)]
-    with_notes(ax, f"{layout}, {dim}D points, {points:,} points", notes)
+    with_notes(ax, f"{layout}, {dim}D points, {points:,} points", one_reason(notes))
     ax.set_ylabel("throughput (Gpoints/s, median, log)")
     ax.set_xlabel("kernel")
     legend_outside(ax)
@@ -905,7 +913,9 @@ def best_variant_bars(ax, group: Group, rows: list, dim: int) -> None:
     notes = [cpu_reference_note(group, "", dim, missing, len(kernel_rows)), cpu_copy_note(group)]
     points = sorted({r[2] for r in rows})
     with_notes(
-        ax, f"{dim}D points at {', '.join(f'{p:,}' for p in points)}: best device layout", notes
+        ax,
+        f"{dim}D points at {', '.join(f'{p:,}' for p in points)}: best device layout",
+        one_reason(notes),
     )
     ax.set_ylabel("throughput (Gpoints/s, median, log)")
     ax.set_xlabel("kernel (its best layout)")
