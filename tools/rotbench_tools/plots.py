@@ -38,7 +38,7 @@ def plain_log_ticks(ax) -> None:
         mantissa = value / 10 ** math.floor(math.log10(value)) if value > 0 else 0
         low, high = sorted(ax.get_ylim())
         if low > 0 and high / low < 10:  # under a decade: every minor tick, or none would show
-            return f"{value:.2g}"
+            return f"{value:.3g}"
         return f"{value:g}" if round(mantissa, 6) in (2.0, 5.0) else ""
 
     ax.yaxis.set_major_formatter(FuncFormatter(lambda value, _pos: f"{value:g}"))

@@ -645,11 +645,12 @@ def throughput_bars(ax, group: Group, layout: str, dim: int, points: int) -> Non
         ),
         "best CPU reference (same layout)": [_gpts(b) for b in cpu],
     }
-    grouped_bars(ax, [b.kernel for b in kernels], values, log=True)
+    # Bars on a linear axis from zero: their lengths are the throughputs, so ratios read true.
+    grouped_bars(ax, [b.kernel for b in kernels], values, log=False)
     missing = [b.kernel for b, c in zip(kernels, cpu) if c is None and not b.is_ceiling]
     notes = [cpu_reference_note(group, layout, dim, missing, len(kernels)), cpu_copy_note(group)]
     with_notes(ax, f"{layout}, {dim}D points, {points:,} points", one_reason(notes))
-    ax.set_ylabel("throughput (Gpoints/s, median, log)")
+    ax.set_ylabel("throughput (Gpoints/s, median)")
     ax.set_xlabel("kernel")
     legend_outside(ax)
 
@@ -908,7 +909,7 @@ def best_variant_bars(ax, group: Group, rows: list, dim: int) -> None:
         ],
     }
     labels = [f"{r[0]} ({r[3][0].layout})" for r in rows]
-    grouped_bars(ax, labels, values, log=True)
+    grouped_bars(ax, labels, values, log=False)  # linear from zero, as throughput_bars
     missing = [r[0] for r in kernel_rows if not r[4]]
     notes = [cpu_reference_note(group, "", dim, missing, len(kernel_rows)), cpu_copy_note(group)]
     points = sorted({r[2] for r in rows})
@@ -917,7 +918,7 @@ def best_variant_bars(ax, group: Group, rows: list, dim: int) -> None:
         f"{dim}D points at {', '.join(f'{p:,}' for p in points)}: best device layout",
         one_reason(notes),
     )
-    ax.set_ylabel("throughput (Gpoints/s, median, log)")
+    ax.set_ylabel("throughput (Gpoints/s, median)")
     ax.set_xlabel("kernel (its best layout)")
     legend_outside(ax)
 
