@@ -83,6 +83,13 @@ gate_code=(.ci scripts/ci-gate.sh scripts/gate-lib.sh scripts/gate-judge.sh scri
 edited=$(git diff --name-only "$base_commit" -- "${gate_code[@]}" | tr '\n' ' ')
 judged_by="the reference's gate, the change's taking effect once it lands"
 [ "$gate_root" != "$tree" ] || judged_by="this tree's own gate"
+# The summary names the copy of the gate that judged: the reference's, or the tree's.
+if [ "$gate_root" = "$tree" ]; then
+  why+="; judged by this tree's gate"
+else
+  from=${taken_from:-$base_commit}
+  why+="; judged by the gate of ${from:0:12} in ${gate_root#"$tree"/}"
+fi
 if [ -n "$edited" ]; then
   why+="; this change edits the gate since the reference (judged by $judged_by): ${edited% }"
   echo "ci-gate: this change edits the gate since the reference (judged by $judged_by): ${edited% }" >&2
