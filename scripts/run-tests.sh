@@ -17,12 +17,10 @@ if [ "${ROTBENCH_SKIP_SANITIZERS:-0}" != 1 ]; then
   # The 20M/64M-point cases are the release run's: under ASan they only repeat it, slower;
   # valgrind (cli_count) cannot run an ASan binary. The sanitizers check host code, which each
   # build (addressing, storage) shares between its kernels: every kernel runs in the default
-  # build, and copy, copy2 and quat_fast in the others. cli_outputs is the release run's too: under
-  # ASan it takes 500-600 s, and beside the other tests its two-runs check once found the second
-  # run's cases in the file (1 of 2 runs; alone it passed), a race not yet explained.
-  # cli_readme_commands checks the README's commands, one of them under valgrind.
+  # build, and copy, copy2 and quat_fast in the others. cli_readme_commands checks the README's
+  # commands, one of them under valgrind.
   others='(mat2|mat3|mat4|quat_sandwich|quat_fast_precise|axis_angle|complex)_[a-z]+_'
   builds='(descriptors|subgroup_uniform|vector_descriptors|float16)'
   ctest --preset debug -j"$(nproc)" \
-    -E "TwentyMillion|SixtyFourMillion|python_tools|cli_count|cli_outputs|cli_readme_commands|MatchesOracleWithinBound/$others$builds"
+    -E "TwentyMillion|SixtyFourMillion|python_tools|cli_count|cli_readme_commands|MatchesOracleWithinBound/$others$builds"
 fi
