@@ -210,6 +210,42 @@ class Index(unittest.TestCase):
         self.assertEqual([line.split("\t")[0] for line in everything], ["reference", "catalogue"])
         fx.assert_bad_input(self, self.index("--plan", "nosuch"), "results/reports.toml")
 
+    def test_plan_without_names_is_the_stale_reports_and_those_that_read_them(self):
+        code = self.git("rev-parse", "--short=12", "HEAD")
+        self.run_of("ref", code)
+        self.run_of("catalogue", code)
+        self.commit("measure")
+        result = self.index("--plan")
+        self.assertEqual(result.returncode, 0, result.stderr)
+        self.assertEqual(result.stdout, "")  # every report current: nothing to remake
+        self.run_of("ref", code + "-dirty")  # stale; the catalogue reads it, so comes after
+        plan = [line.split("\t")[0] for line in self.index("--plan").stdout.splitlines()]
+        self.assertEqual(plan, ["reference", "catalogue"])
+        self.run_of("ref", code)
+        self.run_of("catalogue", code + "-dirty")  # stale; nothing reads it
+        plan = [line.split("\t")[0] for line in self.index("--plan").stdout.splitlines()]
+        self.assertEqual(plan, ["catalogue"])
+
+    def test_without_a_build_it_judges_by_the_tree_and_says_so(self):
+        code = self.git("rev-parse", "--short=12", "HEAD")
+        self.run_of("ref", code)
+        self.run_of("catalogue", code)
+        self.commit("measure")
+        self.write("src/kernels/table.cpp", "// table, changed\n")
+        result = self.index("--check")
+        self.assertIn("reference: judged by the tree rule: it has no fingerprint", result.stderr)
+        self.assertIn("rotbench-index: reference: changed since: src/kernels", result.stdout)
+        self.write(
+            "results/reports.toml",
+            REPORTS.replace(
+                "minutes = 16\n", 'minutes = 16\nfingerprint = "results/ref/FINGERPRINT.json"\n'
+            ),
+        )
+        self.write("results/ref/FINGERPRINT.json", '{"commits": ["%s"], "digests": {}}' % code)
+        result = self.index("--check", "--build", "build/none")
+        self.assertIn("reference: judged by the tree rule: no build at build/none", result.stderr)
+        self.assertIn("rotbench-index: reference: changed since: src/kernels", result.stdout)
+
 
 if __name__ == "__main__":
     unittest.main()

@@ -2,35 +2,47 @@
 
 Usage:
     rotbench-index [--reports results/reports.toml] [--out results/README.md] [--check]
-    rotbench-index --plan [NAME ...]
+                   [--build build/release]
+    rotbench-index --plan [NAME ...] [--build build/release]
+    (--fingerprint FILE, the build's fingerprint as rotbench-fingerprint printed it, for --build)
 
 For each report it gives the question the report answers, the command that remakes it, the
 commit and the devices its runs name (their JSON contexts), and its state:
-  current   every path of its `measured` set has the same content in this tree as at that
-            commit, the commit was clean, and each Mesa package it ran on is the one a fresh
-            machine gets now: for an unpacked Mesa the one scripts/setup.sh pins, for the
-            system's the candidate of `apt-cache policy mesa-vulkan-drivers` (the version
-            `apt-get install` takes, which scripts/setup.sh --upgrade brings CI's machine to);
+  current   what it ran is what this tree runs, the commit was clean, and each Mesa package it
+            ran on is the one a fresh machine gets now: for an unpacked Mesa the one
+            scripts/setup.sh pins, for the system's the candidate of `apt-cache policy
+            mesa-vulkan-drivers` (the version `apt-get install` takes, which
+            scripts/setup.sh --upgrade brings CI's machine to);
   stale     otherwise, saying what changed;
   archived  a finished experiment, kept for its conclusion.
-Nothing is measured: the index costs a few git commands, so CI checks it (--check: exit 1 if
-the committed index is not what this tree gives, listing the stale reports).
+What it ran is its fingerprint (rotbench-fingerprint, the file reports.toml's `fingerprint`
+names): the SPIR-V of each kernel build it ran, the machine code of the program and of the CPU
+references it compared against, and the blob of each script and tool of its command. The index
+compares it with the fingerprint of the release build (--build, which must be up to date with
+this tree) and names what differs. A report without a fingerprint of its runs, or an index
+without a build, falls back to the tree rule: every path of the report's `measured` set has the
+same content in this tree as at the commit its runs name; the index says so on stderr.
+Nothing is measured: the index costs a few git commands and a few seconds of reading the
+build, so CI checks it (--check: exit 1 if the committed index is not what this tree gives,
+listing the stale reports and what changed for each).
 
---plan prints the reports to remake, the named ones or every report that is not archived, one
-"NAME<TAB>MINUTES<TAB>COMMAND" line each, each after the reports it reads (`after`); the
-commands are what scripts/reports.sh runs.
+--plan prints the reports to remake, the named ones or, with no names, every stale report and
+the reports that read one (`after`), one "NAME<TAB>MINUTES<TAB>COMMAND" line each, each after
+the reports it reads; the commands are what scripts/reports.sh runs.
 """
 from __future__ import annotations
 
-import glob
 import json
 import os
 import re
 import subprocess
+import sys
 import tomllib
 from dataclasses import dataclass, field
 
+from rotbench_tools import fingerprint as fp
 from rotbench_tools import rotbench_json as rj
+from rotbench_tools.grouping import LAYOUT_ORDER
 from rotbench_tools.markdown import md_table, unique
 
 PROG = "rotbench-index"
@@ -54,6 +66,7 @@ class Report:
     after: list = field(default_factory=list)
     archived: bool = False
     conclusion: str = ""
+    fingerprint: str = ""  # the file of the fingerprint of what its runs ran
 
 
 def load(path: str) -> tuple:
@@ -100,7 +113,7 @@ def load(path: str) -> tuple:
 def check_layout(path: str, reports: list, inputs: list) -> None:
     """An archived report's files lie under ARCHIVE and no other's do; inputs lie under INPUTS."""
     for r in reports:
-        for p in r.pages + r.runs:
+        for p in r.pages + r.runs + ([r.fingerprint] if r.fingerprint else []):
             if p.startswith("results/") and p.startswith(ARCHIVE) != r.archived:
                 where = "under" if r.archived else "outside"
                 raise rj.BadInput(path, f"report '{r.name}': {p} belongs {where} {ARCHIVE}")
@@ -130,8 +143,7 @@ class Provenance:
 
 def provenance(report: Report) -> Provenance:
     commits, devices, mesa, packages = [], [], [], []
-    paths = sorted({p for pattern in report.runs for p in glob.glob(pattern, recursive=True)})
-    for path in paths:
+    for path in fp.runs_of(report.runs):
         try:
             with open(path, encoding="utf-8") as f:
                 doc = json.load(f)
@@ -207,17 +219,107 @@ def package_changes(made: Provenance, pins: dict, system: str) -> list:
     return why
 
 
-def state(report: Report, made: Provenance, pins: dict, system: str) -> str:
-    """ "current", "archived", or "stale: why"."""
-    if report.archived:
-        return "archived"
-    if not made.commits:
-        return "stale: its runs name no commit"
-    why = []
-    dirty = [c for c in made.commits if c.endswith("-dirty")]
-    if dirty:
-        why.append(f"made from a tree with uncommitted changes ({', '.join(dirty)})")
-    changed = []
+class Build:
+    """The fingerprint of the release build of this tree, read once, on first use; `why_not`
+    says why there is none (no build, a build behind this tree, an unreadable one)."""
+
+    def __init__(self, path: str, fingerprint: str = ""):
+        self.path, self.fingerprint = path, fingerprint
+        self._digests, self.why_not, self._read = None, "", False
+
+    @property
+    def digests(self):
+        if not self._read and self.fingerprint:  # the build's, as rotbench-fingerprint printed it
+            self._read = True
+            try:
+                with open(self.fingerprint, encoding="utf-8") as f:
+                    self._digests = json.load(f)["digests"]
+            except (OSError, ValueError, KeyError, TypeError):
+                raise rj.BadInput(self.fingerprint, "not a fingerprint of rotbench-fingerprint")
+        if not self._read:
+            self._read = True
+            self.why_not = behind(self.path)
+            commit = fp.build_commit(self.path)
+            if not self.why_not and commit.endswith("-dirty"):
+                # Its program embeds a longer commit than a committed tree's build does.
+                self.why_not = f"{self.path} is a build of uncommitted changes ({commit})"
+            if not self.why_not:
+                try:
+                    self._digests = fp.build_fingerprint(self.path)
+                except fp.BadBuild as err:
+                    self.why_not = str(err)
+        return self._digests
+
+
+def behind(build: str) -> str:
+    """Why `build` is not the build of this tree: "" where it is."""
+    if not os.path.isfile(os.path.join(build, "build.ninja")):
+        return f"no build at {build}"
+    try:
+        stale = fp.out_of_date(build)
+    except (OSError, fp.BadBuild) as err:
+        return f"cannot tell whether {build} is up to date ({err})"
+    return f"{build} is behind this tree: {stale}" if stale else ""
+
+
+def fingerprint_changes(report: Report, made: Provenance, build: Build):
+    """What differs between what the report ran (its fingerprint) and what the build runs: a
+    list, or None and why the fingerprint cannot tell."""
+    if not report.fingerprint:
+        return None, "it has no fingerprint"
+    try:
+        with open(report.fingerprint, encoding="utf-8") as f:
+            stored = json.load(f)
+    except (OSError, ValueError):
+        return None, f"no fingerprint at {report.fingerprint}"
+    if sorted(stored.get("commits", [])) != made.commits:
+        return None, f"{report.fingerprint} is not of the runs it has"
+    if build.digests is None:
+        return None, build.why_not
+    now = fp.report_part(build.digests, fp.tool_digests(".", report.command), report.runs)
+    return differences(stored.get("digests", {}), now, fp.ran(report.runs)[0]), ""
+
+
+def differences(stored: dict, now: dict, layouts: dict) -> list:
+    """What differs between two fingerprints, by kind: "SPIR-V of quat_fast (padded, packed,
+    soa) differs" (the layouts the report ran it in), the CPU references, the machine code of
+    each source, the tools."""
+    spirv, cpu, host, tools = [], [], [], []
+    for key in sorted(set(stored) | set(now)):
+        if stored.get(key) == now.get(key):
+            continue
+        kind, _, rest = key.partition("/")
+        if kind == "spirv":
+            spirv.append(rest.split("/")[0])
+        elif kind == "cpu":
+            cpu.append(rest)
+        elif kind == "host":
+            host.append(rest)
+        else:
+            tools.append(rest)
+
+    def ran_in(kernel: str) -> str:
+        present = layouts.get(kernel, [])
+        ordered = [x for x in LAYOUT_ORDER if x in present] + sorted(
+            set(present) - set(LAYOUT_ORDER)
+        )
+        return f" ({', '.join(ordered)})" if ordered else ""
+
+    why = [f"SPIR-V of {k}{ran_in(k)} differs" for k in unique(spirv)]
+    if cpu:
+        why.append(f"CPU reference of {', '.join(cpu)} differs")
+    if host:
+        shown = ", ".join(host[:4]) + (f" and {len(host) - 4} more" if len(host) > 4 else "")
+        why.append(f"machine code of {shown} differs")
+    if tools:
+        why.append(f"{', '.join(tools)} {'differs' if len(tools) == 1 else 'differ'}")
+    return why
+
+
+def tree_changes(report: Report, made: Provenance) -> list:
+    """The tree rule: the paths of its `measured` set that differ from the commits its runs
+    name."""
+    why, changed = [], []
     for commit in made.commits:
         sha = commit.removesuffix("-dirty")
         if not git("rev-parse", "--verify", "--quiet", f"{sha}^{{commit}}"):
@@ -226,6 +328,27 @@ def state(report: Report, made: Provenance, pins: dict, system: str) -> str:
         changed += [p for p in report.measured if differs(sha, p)]
     if changed:
         why.append("changed since: " + ", ".join(unique(changed)))
+    return why
+
+
+def state(
+    report: Report, made: Provenance, pins: dict, system: str, build: Build, notes: list
+) -> str:
+    """ "current", "archived", or "stale: why"; `notes` gets why a report is judged by the
+    tree rule rather than by its fingerprint."""
+    if report.archived:
+        return "archived"
+    if not made.commits:
+        return "stale: its runs name no commit"
+    why = []
+    dirty = [c for c in made.commits if c.endswith("-dirty")]
+    if dirty:
+        why.append(f"made from a tree with uncommitted changes ({', '.join(dirty)})")
+    changes, why_not = fingerprint_changes(report, made, build)
+    if changes is None:
+        notes.append(f"{report.name}: judged by the tree rule: {why_not}")
+        changes = tree_changes(report, made)
+    why += changes
     why += package_changes(made, pins, system)
     if len(made.commits) > 1:
         why.append(f"its runs come from {len(made.commits)} commits")
@@ -237,13 +360,21 @@ def link(page: str) -> str:
     return f"[{os.path.basename(page)}]({os.path.relpath(page, 'results')})"
 
 
-def render(reports: list, inputs: list) -> tuple:
-    """The page, and the names of the stale reports it lists."""
+def states(reports: list, build: Build, notes: list) -> dict:
+    """Each report's provenance and state, by name."""
     pins, system = pinned_mesa(), system_mesa()
-    rows, archived, stale = [], [], []
+    out = {}
     for r in reports:
         made = provenance(r)
-        s = state(r, made, pins, system)
+        out[r.name] = (made, state(r, made, pins, system, build, notes))
+    return out
+
+
+def render(reports: list, inputs: list, judged: dict) -> tuple:
+    """The page, and the stale reports it lists, each with why."""
+    rows, archived, stale = [], [], []
+    for r in reports:
+        made, s = judged[r.name]
         cells = [
             f"{r.name}: " + ", ".join(link(p) for p in r.pages),
             r.question,
@@ -256,19 +387,24 @@ def render(reports: list, inputs: list) -> tuple:
         else:
             rows.append(cells + [s])
             if s != "current":
-                stale.append(r.name)
+                stale.append((r.name, s.removeprefix("stale: ")))
     lines = [
         "# Results",
         "",
-        "<!-- generated by rotbench-index from results/reports.toml and git; do not edit -->",
+        "<!-- generated by rotbench-index from results/reports.toml, the reports' fingerprints, "
+        "the release build and git; do not edit -->",
         "Every committed report, the question it answers, the command that remakes it, and the "
-        "commit and devices its runs name. *Current*: the files it measured (the "
-        "`measured` sets of [reports.toml](reports.toml)) have the same content now as at that "
-        "commit, the commit was clean, and each Mesa package it ran on is the one a fresh "
-        "machine gets (an unpacked one as scripts/setup.sh pins it, the system's as apt "
-        "serves it now); *stale* says what differs. `bash scripts/reports.sh "
-        "[NAME ...]` remakes them; `rotbench_tool index` (scripts/tools.sh) remakes this page "
-        "and CI checks it (`--check`).",
+        "commit and devices its runs name. *Current*: what it ran is what this tree runs, the "
+        "commit was clean, and each Mesa package it ran on is the one a fresh machine gets (an "
+        "unpacked one as scripts/setup.sh pins it, the system's as apt serves it now); *stale* "
+        "says what differs. What it ran is its fingerprint (`rotbench-fingerprint`, the "
+        "`fingerprint` file of [reports.toml](reports.toml)): the SPIR-V of each kernel build "
+        "it ran, the machine code of the program and of the CPU references it compared "
+        "against, and the scripts and tools of its command, compared with the release "
+        "build's; a report without one is judged by the files of its `measured` set, which "
+        "must have the same content now as at its commit. `bash scripts/reports.sh` remakes "
+        "the stale ones (`[NAME ...]`: the named ones); `rotbench_tool index` "
+        "(scripts/tools.sh) remakes this page and CI checks it (`--check`).",
         "",
         f"Each report has a folder of its own under results/, an archived experiment one under "
         f"{ARCHIVE}, and the inputs of CI and the tests lie under {' and '.join(INPUTS)}; "
@@ -278,7 +414,7 @@ def render(reports: list, inputs: list) -> tuple:
         "",
         md_table(["report", "question", "command", "commit", "devices", "state"], rows),
         "",
-        f"Stale: {', '.join(stale) if stale else 'none'}.",
+        f"Stale: {', '.join(n for n, _ in stale) if stale else 'none'}.",
         "",
         "## Archived experiments",
         "",
@@ -300,7 +436,9 @@ def render(reports: list, inputs: list) -> tuple:
     return "\n".join(lines) + "\n", stale
 
 
-def plan(reports: list, names: list) -> list:
+def plan(reports: list, names: list, judged: dict = None) -> list:
+    """The named reports, or every stale report and those that read one (`after`), each after
+    the reports it reads."""
     by_name = {r.name: r for r in reports}
     unknown = [n for n in names if n not in by_name]
     if unknown:
@@ -308,7 +446,21 @@ def plan(reports: list, names: list) -> list:
         raise rj.BadInput(
             "results/reports.toml", f"no report {', '.join(unknown)} (known: {known})"
         )
-    wanted = names or [r.name for r in reports if not r.archived]
+    if names:
+        wanted = list(names)
+    else:
+        wanted = [
+            r.name
+            for r in reports
+            if not r.archived and (judged is None or judged[r.name][1] != "current")
+        ]
+        grown = True
+        while grown:  # a report that reads a remade one is remade after it
+            grown = False
+            for r in reports:
+                if not r.archived and r.name not in wanted and set(r.after) & set(wanted):
+                    wanted.append(r.name)
+                    grown = True
     ordered, seen = [], set()
 
     def visit(name):
@@ -330,6 +482,8 @@ def main(argv) -> int:
     parser.add_argument("names", nargs="*", metavar="NAME", help="with --plan: the reports")
     parser.add_argument("--reports", default="results/reports.toml")
     parser.add_argument("--out", default="results/README.md")
+    parser.add_argument("--build", default="build/release", help="the release build of this tree")
+    parser.add_argument("--fingerprint", help="the build's fingerprint, read instead of --build")
     mode = parser.add_mutually_exclusive_group()
     mode.add_argument("--check", action="store_true", help="exit 1 if --out is not up to date")
     mode.add_argument("--plan", action="store_true", help="the reports to remake, in order")
@@ -337,18 +491,24 @@ def main(argv) -> int:
     if args.names and not args.plan:
         parser.error("report names go with --plan")
     reports, inputs = load(args.reports)
+    build, notes = Build(args.build, args.fingerprint or ""), []
+    judged = {} if args.plan and args.names else states(reports, build, notes)
+    for note in notes:
+        print(f"{PROG}: {note}", file=sys.stderr)
     if args.plan:
-        for r in plan(reports, args.names):
+        for r in plan(reports, args.names, judged or None):
             print(f"{r.name}\t{r.minutes}\t{r.command}")
         return 0
-    text, stale = render(reports, inputs)
+    text, stale = render(reports, inputs, judged)
     if args.check:
         try:
             with open(args.out, encoding="utf-8") as f:
                 committed = f.read()
         except OSError:
             committed = ""
-        print(f"{PROG}: stale reports: {', '.join(stale) if stale else 'none'}")
+        print(f"{PROG}: stale reports: {', '.join(n for n, _ in stale) if stale else 'none'}")
+        for name, why in stale:
+            print(f"{PROG}: {name}: {why}")
         if committed != text:
             print(
                 f"{PROG}: {args.out} is not up to date: run rotbench_tool index (scripts/tools.sh)"
