@@ -129,14 +129,14 @@ class Fingerprint(unittest.TestCase):
                     "digests": fp.report_part(self.full, tools, r.runs),
                 }
                 with open(r.fingerprint, "w", encoding="utf-8") as f:
-                    json.dump(doc, f)
+                    f.write(fp.dumps(doc))
         finally:
             os.chdir(cwd)
         if then:
             then(scratch)
         built = os.path.join(self.tmp, "current.json")
         with open(built, "w", encoding="utf-8") as f:
-            json.dump({"commits": [], "digests": current}, f)
+            f.write(fp.dumps({"commits": [], "digests": current}))
         bin_dir = os.path.join(self.tmp, "bin")  # apt serves the system Mesa the drivers ran
         os.makedirs(bin_dir)
         with open(os.path.join(bin_dir, "apt-cache"), "w", encoding="utf-8") as f:

@@ -238,10 +238,10 @@ class Index(unittest.TestCase):
         self.write(
             "results/reports.toml",
             REPORTS.replace(
-                "minutes = 16\n", 'minutes = 16\nfingerprint = "results/ref/FINGERPRINT.json"\n'
+                "minutes = 16\n", 'minutes = 16\nfingerprint = "results/ref/FINGERPRINT.toml"\n'
             ),
         )
-        self.write("results/ref/FINGERPRINT.json", '{"commits": ["%s"], "digests": {}}' % code)
+        self.write("results/ref/FINGERPRINT.toml", 'commits = ["%s"]\n[digests]\n' % code)
         result = self.index("--check", "--build", "build/none")
         self.assertIn("reference: judged by the tree rule: no build at build/none", result.stderr)
         self.assertIn("rotbench-index: reference: changed since: src/kernels", result.stdout)

@@ -48,7 +48,7 @@ from rotbench_tools import rotbench_json as rj
 
 PROG = "rotbench-fingerprint"
 PROGRAM = "rotbench"  # the program every report runs
-FINGERPRINT = "FINGERPRINT.json"  # a report's, in its folder (results/reports.toml)
+FINGERPRINT = "FINGERPRINT.toml"  # a report's, in its folder (results/reports.toml)
 SPIRV_DIR = "generated/rotbench/spirv"  # under the build folder (cmake/Shaders.cmake)
 COMMIT_HEADER = "generated/rotbench_git_commit.hpp"
 POINT_TABLE = "src/kernels/point_kernels.cpp"
@@ -685,6 +685,31 @@ def report_part(full: dict, tools: dict, runs: list) -> dict:
     return dict(sorted(part.items()))
 
 
+HEADER = """\
+# What the runs of the commits below ran, by rotbench-fingerprint: the SPIR-V of each kernel
+# build, the machine code of each object of the program and of each CPU reference, and the git
+# blob of each script and tool of the command. rotbench-index compares it with the release
+# build's; scripts/reports.sh writes it. Generated: do not edit.
+"""
+
+
+def dumps(doc: dict) -> str:
+    """A fingerprint as TOML: its commits and its digests, one a line, by name."""
+    lines = [HEADER, "commits = [" + ", ".join(json.dumps(c) for c in doc["commits"]) + "]", ""]
+    lines.append("[digests]")
+    lines += [f"{json.dumps(k)} = {json.dumps(v)}" for k, v in sorted(doc["digests"].items())]
+    return "\n".join(lines) + "\n"
+
+
+def read(path: str) -> dict:
+    """A fingerprint dumps() wrote: {"commits": [...], "digests": {name: digest}}."""
+    with open(path, "rb") as f:
+        doc = tomllib.load(f)
+    if not isinstance(doc.get("commits"), list) or not isinstance(doc.get("digests"), dict):
+        raise ValueError(f"{path}: not a fingerprint")
+    return doc
+
+
 def load_report(reports: str, name: str) -> dict:
     with open(reports, "rb") as f:
         doc = tomllib.load(f)
@@ -718,7 +743,7 @@ def main(argv) -> int:
             doc = {"commits": [build_commit(args.build)], "digests": full}
     except BadBuild as err:
         raise rj.BadInput(args.build, str(err).removeprefix(f"{args.build}: "))
-    text = json.dumps(doc, indent=1, sort_keys=True) + "\n"
+    text = dumps(doc)
     if out:
         rj.write_atomic(out, text.encode())
         print(f"{PROG}: wrote {out} ({len(doc['digests'])} digests)", file=sys.stderr)

@@ -232,9 +232,8 @@ class Build:
         if not self._read and self.fingerprint:  # the build's, as rotbench-fingerprint printed it
             self._read = True
             try:
-                with open(self.fingerprint, encoding="utf-8") as f:
-                    self._digests = json.load(f)["digests"]
-            except (OSError, ValueError, KeyError, TypeError):
+                self._digests = fp.read(self.fingerprint)["digests"]
+            except (OSError, ValueError):
                 raise rj.BadInput(self.fingerprint, "not a fingerprint of rotbench-fingerprint")
         if not self._read:
             self._read = True
@@ -268,8 +267,7 @@ def fingerprint_changes(report: Report, made: Provenance, build: Build):
     if not report.fingerprint:
         return None, "it has no fingerprint"
     try:
-        with open(report.fingerprint, encoding="utf-8") as f:
-            stored = json.load(f)
+        stored = fp.read(report.fingerprint)
     except (OSError, ValueError):
         return None, f"no fingerprint at {report.fingerprint}"
     if sorted(stored.get("commits", [])) != made.commits:
