@@ -51,25 +51,34 @@ class Fingerprint(unittest.TestCase):
         self.copy = os.path.join(self.tmp, "source")
         for folder in ("shaders", "src"):
             shutil.copytree(os.path.join(self.source, folder), os.path.join(self.copy, folder))
+        self.generated = os.path.join(self.tmp, "generated")  # the headers cmake generates
+        shutil.copytree(os.path.join(self.build, "generated"), self.generated)
+        self.spirv_headers = os.path.join(self.tmp, fp.SPIRV_DIR)
 
     # --- compiling the copy as the build does ----------------------------------------------
 
     def spirv(self, module: str) -> str:
         """The sha256 of `module` compiled from the copy by the build's glslangValidator
-        command."""
-        spv = os.path.join(self.build, fp.SPIRV_DIR, f"{module}.spv")
+        command; its embedded header too, into the copy of generated/ (`generated`)."""
+        header = os.path.join(self.build, fp.SPIRV_DIR, f"{module}.h")
         commands = subprocess.run(
             ["ninja", "-C", BUILD, "-t", "commands", os.path.join(fp.SPIRV_DIR, f"{module}.h")],
             capture_output=True,
             text=True,
             check=True,
         ).stdout
-        line = next(c for c in commands.splitlines() if f"-o {spv}" in c)
-        step = next(s for s in line.split(" && ") if f"-o {spv}" in s)
+        line = next(c for c in commands.splitlines() if f"-o {header}" in c)
         out = os.path.join(self.tmp, f"{module}.spv")
-        args = [a.replace(self.source, self.copy) for a in shlex.split(step)]
-        args[args.index("-o") + 1] = out
-        subprocess.run(args, check=True, capture_output=True)
+        for step in line.split(" && "):
+            if "glslangValidator" not in step:
+                continue
+            args = [a.replace(self.source, self.copy) for a in shlex.split(step)]
+            if "--vn" in args:  # the header the program embeds
+                args[args.index("-o") + 1] = os.path.join(self.spirv_headers, f"{module}.h")
+                args[args.index("--depfile") + 1] = os.path.join(self.tmp, f"{module}.h.d")
+            else:
+                args[args.index("-o") + 1] = out
+            subprocess.run(args, check=True, capture_output=True)
         with open(out, "rb") as f:
             return fp.sha256(f.read())
 
@@ -100,6 +109,7 @@ class Fingerprint(unittest.TestCase):
             elif a in ("-MT", "-MF"):
                 skip = True
             elif a != "-MD":
+                a = a.replace(os.path.join(self.build, "generated"), self.generated)
                 kept.append(
                     a.replace(os.path.join(self.source, "src"), os.path.join(self.copy, "src"))
                 )
@@ -214,6 +224,12 @@ class Fingerprint(unittest.TestCase):
         modules = {m: self.spirv(m) for m in self.modules_of("quat_fast.comp")}
         self.assertIn("quat_fast_descriptors", modules)
         self.assertNotEqual(modules["quat_fast"], self.full["spirv/quat_fast/default"])
+        # The program embeds the SPIR-V (src/kernels/spirv.cpp, with the registry of the
+        # modules' sizes): its code and data but those are as they were.
+        embedding = "src/kernels/spirv.cpp"
+        self.assertEqual(
+            self.host(embedding), {f"host/{embedding}": self.full[f"host/{embedding}"]}
+        )
         states = self.states(self.with_spirv(modules))
         self.assertEqual(states["catalogue"], "current")  # it ran the catalogue's kernels
         for name in ("reference", "drivers"):

@@ -14,8 +14,8 @@ was configured from:
                           sections but for unwind tables, without debug information, with each
                           instruction's and relocation's target named by symbol or content
                           rather than by offset, the source and build folders, the commit in
-                          string constants and the embedded SPIR-V arrays (named above) left
-                          out, and the CPU references below taken out;
+                          string constants and the embedded SPIR-V arrays and their registry
+                          (named above) left out, and the CPU references below taken out;
   cpu/<kernel>            a point kernel's CPU reference, the functions of
                           src/kernels/point_kernels.cpp named by its `.reference` (the function
                           and the apply_batch loop of it);
@@ -63,6 +63,9 @@ BUILDS = (
 )
 # The families that ran a point kernel's CPU reference (src/suite/families.hpp).
 CPU_REFERENCE_FAMILIES = ("cpu_glm", "cpu_simd")
+# The data cmake/Shaders.cmake generates from the SPIR-V, by symbol: each module's words and
+# the registry of their names and sizes (rotbench/spirv/registry.h).
+EMBEDDED_SPIRV = re.compile(r"\d+spirv_\w+|9generated6kSpirvE")
 # Allocated sections that are not the program's code or data: unwind tables and notes.
 SKIPPED_SECTIONS = re.compile(r"\.eh_frame|\.note|\.group")
 
@@ -323,7 +326,8 @@ def _data_section(elf: Elf, index: int, normalize: Normalizer) -> list:
         # content it reaches (target()), so a constant one function adds changes that one.
         return []
     # Split at the symbols of the section, so that an object that moves keeps its digest; the
-    # SPIR-V arrays (spirv_<name>, digested from their .spv) are left out.
+    # SPIR-V arrays (spirv_<name>, digested from their .spv) and their registry (the names and
+    # sizes of those arrays, rotbench::generated::kSpirv) are left out.
     cuts = sorted(
         {0, len(data)}
         | {
@@ -339,7 +343,7 @@ def _data_section(elf: Elf, index: int, normalize: Normalizer) -> list:
             break
         sym = elf.covering(index, begin)
         label = sym["name"] if sym else "-"
-        if sym and re.search(r"\d+spirv_\w+", label):
+        if sym and EMBEDDED_SPIRV.search(label):
             continue
         entry = [name, label, data[begin:end].hex()]
         for at, kind, target_sym, addend in relocs:
