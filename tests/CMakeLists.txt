@@ -89,10 +89,12 @@ add_test(NAME cli_memory
 set_tests_properties(cli_memory PROPERTIES COST 20 TIMEOUT 600 ENVIRONMENT "XDG_RUNTIME_DIR=/tmp")
 
 # The Python tools (tools/rotbench_tools/), by pytest as pyproject.toml configures it.
+# test_fingerprint.py reads this build (ROTBENCH_BUILD) and compiles edited copies of its sources.
 add_test(NAME python_tools
          COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python
          WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
-set_tests_properties(python_tools PROPERTIES COST 80 TIMEOUT 600)
+set_tests_properties(python_tools PROPERTIES COST 80 TIMEOUT 600
+                     ENVIRONMENT "ROTBENCH_BUILD=${CMAKE_BINARY_DIR}")
 
 # `rotbench claims --quick` and its report: the lecture's claims in the measured numbers.
 add_test(NAME cli_claims

@@ -39,6 +39,9 @@ def edit(root: str, path: str, old: str, new: str) -> None:
 class Fingerprint(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
+        behind = fp.out_of_date(BUILD)  # its objects must be of the sources the test edits
+        if behind:
+            raise unittest.SkipTest(f"the build is behind the sources: {behind}")
         cls.source = fp.cache_value(BUILD, "CMAKE_HOME_DIRECTORY")
         cls.build = os.path.abspath(BUILD)
         cls.full = fp.build_fingerprint(BUILD)
