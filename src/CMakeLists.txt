@@ -34,6 +34,7 @@ add_library(rotbench_core STATIC
   runner/record_run.cpp
   runner/submission.cpp
   vk/buffer.cpp
+  vk/checkout_paths.cpp
   vk/context.cpp
   vk/device_array.cpp
   vk/driver_process.cpp
@@ -46,9 +47,10 @@ target_include_directories(rotbench_core PUBLIC
   ${CMAKE_CURRENT_SOURCE_DIR}
   ${CMAKE_SOURCE_DIR}/shaders/lib
   ${CMAKE_BINARY_DIR}/generated)
-target_compile_definitions(rotbench_core PUBLIC
-  GLM_FORCE_XYZW_ONLY
-  ROTBENCH_DRIVERS="${ROTBENCH_DRIVERS}")
+target_compile_definitions(rotbench_core PUBLIC GLM_FORCE_XYZW_ONLY)
+# The checkout's path, in vk/checkout_paths.cpp alone: see there.
+set_source_files_properties(vk/checkout_paths.cpp PROPERTIES
+  COMPILE_DEFINITIONS ROTBENCH_DRIVERS="${ROTBENCH_DRIVERS}")
 target_link_libraries(rotbench_core PUBLIC Vulkan::Vulkan glm::glm nlohmann_json::nlohmann_json)
 # The sanitized build's runtime settings (sanitizer/runtime.cpp: the modules kept loaded, the
 # suppressions), in every program that links the library: nothing calls it, so the linker is told

@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "common/error.hpp"
+#include "vk/checkout_paths.hpp"
 #include "vk/context.hpp"
 
 namespace rotbench::vk {
@@ -24,7 +25,7 @@ std::filesystem::path drivers_file() {
   const std::filesystem::path data =
       (self.parent_path() / ROTBENCH_INSTALLED_DATA).lexically_normal();
   if (!ec && std::filesystem::is_directory(data, ec)) return data / "drivers.json";
-  return ROTBENCH_DRIVERS;
+  return checkout_drivers_file();
 }
 
 namespace {

@@ -52,6 +52,9 @@ FINGERPRINT = "FINGERPRINT.toml"  # a report's, in its folder (results/reports.t
 SPIRV_DIR = "generated/rotbench/spirv"  # under the build folder (cmake/Shaders.cmake)
 COMMIT_HEADER = "generated/rotbench_git_commit.hpp"
 POINT_TABLE = "src/kernels/point_kernels.cpp"
+# The object that holds the checkout's path (its length is compiled into the code using it): it
+# says where a build was made, not what it runs.
+CHECKOUT_PATHS = "src/vk/checkout_paths.cpp"
 # The builds cmake/Shaders.cmake makes of a kernel besides its default one, as name suffixes.
 BUILDS = (
     "descriptors",
@@ -540,7 +543,8 @@ def build_fingerprint(build: str) -> dict:
         raise BadBuild(f"{build}: not built ({os.path.relpath(missing[0], build)} missing)")
     insns = _disassemble(paths)
     for obj, path in zip(objects, paths):
-        digests.update(object_fingerprint(path, object_source(obj), insns, normalize, refs))
+        if object_source(obj) != CHECKOUT_PATHS:
+            digests.update(object_fingerprint(path, object_source(obj), insns, normalize, refs))
     return dict(sorted(digests.items()))
 
 
