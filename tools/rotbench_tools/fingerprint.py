@@ -646,18 +646,24 @@ def runs_of(patterns: list) -> list:
     )
 
 
-def ran(patterns: list) -> tuple:
-    """What a report's runs name: {kernel: [layouts]} of its device families, {kernel:
-    [families]} of its CPU references, and its commits."""
-    device, cpu, commits = {}, {}, set()
+def run_documents(patterns: list):
+    """The JSON objects of a report's runs; a file that is not one is left to the reader that
+    needs it (the index names a report whose runs name no commit)."""
     for path in runs_of(patterns):
         try:
             with open(path, encoding="utf-8") as f:
                 doc = json.load(f)
         except (OSError, ValueError):
             continue
-        if not isinstance(doc, dict):
-            continue
+        if isinstance(doc, dict):
+            yield doc
+
+
+def ran(patterns: list) -> tuple:
+    """What a report's runs name: {kernel: [layouts]} of its device families, {kernel:
+    [families]} of its CPU references, and its commits."""
+    device, cpu, commits = {}, {}, set()
+    for doc in run_documents(patterns):
         commit = doc.get("context", {}).get("rotbench_git_commit") or doc.get("commit")
         if commit:
             commits.add(commit)

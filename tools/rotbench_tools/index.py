@@ -32,7 +32,6 @@ the reports it reads; the commands are what scripts/reports.sh runs.
 """
 from __future__ import annotations
 
-import json
 import os
 import re
 import subprocess
@@ -143,14 +142,7 @@ class Provenance:
 
 def provenance(report: Report) -> Provenance:
     commits, devices, mesa, packages = [], [], [], []
-    for path in fp.runs_of(report.runs):
-        try:
-            with open(path, encoding="utf-8") as f:
-                doc = json.load(f)
-        except (OSError, ValueError):
-            continue
-        if not isinstance(doc, dict):
-            continue
+    for doc in fp.run_documents(report.runs):
         context = doc.get("context", {})
         # A run's context, or claims.json's device.
         package = context.get("rotbench_driver_package") or doc.get("device", {}).get(
