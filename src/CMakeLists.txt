@@ -6,8 +6,8 @@
 #   accuracy/  seeded inputs and error statistics against the oracles
 #   catalogue/ the catalogue: one file per group of record kernels
 #   runner/    one kernel run on a device
-#   claims/    `rotbench claims`: the lecture's claims that are not throughput
 #   report/    .npy files, and where every output goes (output.hpp)
+#   claims/    `rotbench claims`: the lecture's claims that are not throughput
 #   sanitizer/ the sanitized build only: which leaks LeakSanitizer leaves unreported, and why
 # and above it rotbench_suite (suite/): the benchmark suite on Google Benchmark.
 add_library(rotbench_core STATIC
