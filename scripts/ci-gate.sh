@@ -81,12 +81,12 @@ echo "ci-gate: $why" >&2
 gate_code=(.ci scripts/ci-gate.sh scripts/gate-lib.sh scripts/gate-judge.sh scripts/tools.sh
            tools/rotbench_tools/{compare,landings,rotbench_json,merge_runs,codegen}.py)
 edited=$(git diff --name-only "$base_commit" -- "${gate_code[@]}" | tr '\n' ' ')
-judged_by="the reference's gate, the change's taking effect once it lands"
-[ "$gate_root" != "$tree" ] || judged_by="this tree's own gate"
 # The summary names the copy of the gate that judged: the reference's, or the tree's.
 if [ "$gate_root" = "$tree" ]; then
+  judged_by="this tree's own gate"
   why+="; judged by this tree's gate"
 else
+  judged_by="the reference's gate, the change's taking effect once it lands"
   from=${taken_from:-$base_commit}
   why+="; judged by the gate of ${from:0:12} in ${gate_root#"$tree"/}"
 fi
