@@ -17,6 +17,11 @@ find_package(glm REQUIRED)
 find_package(benchmark REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json REQUIRED)
+# Kernel declaration files (src/declared/): TOML, their shaders compiled by glslang's library,
+# their digests by OpenSSL.
+find_package(glslang REQUIRED)
+find_package(tomlplusplus REQUIRED)
+find_package(OpenSSL REQUIRED)
 find_package(Threads REQUIRED)
 
 add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)

@@ -16,6 +16,7 @@ include(CMakePackageConfigHelpers)
 set(ROTBENCH_INSTALL_DATADIR ${CMAKE_INSTALL_DATADIR}/rotbench)
 set(ROTBENCH_INSTALL_GLSLDIR ${ROTBENCH_INSTALL_DATADIR}/glsl)
 set(ROTBENCH_INSTALL_CMAKEDIR ${ROTBENCH_INSTALL_DATADIR}/cmake)
+set(ROTBENCH_INSTALL_BINDIR ${CMAKE_INSTALL_BINDIR})
 
 # An installed rotbench knows it is one by this folder beside its bin/ (src/vk/drivers.cpp): it
 # then reads the prefix's driver list, never the checkout's it was built from.
@@ -45,13 +46,14 @@ install(EXPORT rotbenchTargets NAMESPACE rotbench:: DESTINATION ${ROTBENCH_INSTA
 configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/rotbenchConfig.cmake.in
                               ${PROJECT_BINARY_DIR}/rotbenchConfig.cmake
                               INSTALL_DESTINATION ${ROTBENCH_INSTALL_CMAKEDIR}
-                              PATH_VARS ROTBENCH_INSTALL_GLSLDIR)
+                              PATH_VARS ROTBENCH_INSTALL_GLSLDIR ROTBENCH_INSTALL_BINDIR)
 # 0.x: a minor version may change the library's functions, so only the same 0.minor matches.
 write_basic_package_version_file(${PROJECT_BINARY_DIR}/rotbenchConfigVersion.cmake
                                  COMPATIBILITY SameMinorVersion ARCH_INDEPENDENT)
 install(FILES ${PROJECT_BINARY_DIR}/rotbenchConfig.cmake
               ${PROJECT_BINARY_DIR}/rotbenchConfigVersion.cmake
               ${PROJECT_SOURCE_DIR}/cmake/rotbenchShader.cmake
+              ${PROJECT_SOURCE_DIR}/cmake/rotbenchKernelTest.cmake
         DESTINATION ${ROTBENCH_INSTALL_CMAKEDIR})
 
 # The Debian package (scripts/package.sh): the same files under /usr. Depends: what the

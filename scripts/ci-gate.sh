@@ -15,9 +15,12 @@
 # throughput, fraction of copy, accuracy) and checks the ledger: the reference's counts against
 # its landing's, and the tree's against the creep anchor.
 #
-# Usage: ci-gate.sh [--tree DIR] [--reference COMMIT] [--base REF] [rotbench flags]
+# Usage: ci-gate.sh [--tree DIR] [--reference COMMIT] [--base REF] [--kernel-file K.toml]...
+#                   [rotbench flags]
 #   --tree DIR          the checkout to measure (default: the one this file is in); its
 #                       build/release/rotbench is the new side
+#   --kernel-file K     a kernel declared in a file (docs/kernel-files.md), gated beside the
+#                       built-ins on both sides
 #   --reference COMMIT  the commit this copy of the gate was taken from (.ci/run): it must be the
 #                       reference that this copy's rules find, or the --base commit
 # The rotbench flags go to the new side's `rotbench run` only (the test hooks of
@@ -32,12 +35,15 @@ set -euo pipefail
 gate_root=$(cd "$(dirname "$0")/.." && pwd)
 export XDG_RUNTIME_DIR=${XDG_RUNTIME_DIR:-/tmp}
 source "$gate_root/scripts/gate-lib.sh"
-tree=$gate_root base_ref="" taken_from=""
+tree=$gate_root base_ref="" taken_from="" kernel_files=()
 while [ $# -gt 0 ]; do
   case $1 in
     --tree) tree=$(cd "${2:?ci-gate: --tree needs a folder}" && pwd); shift 2 ;;
     --reference) taken_from=${2:?ci-gate: --reference needs a commit}; shift 2 ;;
     --base) base_ref=${2:?ci-gate: --base needs a commit}; shift 2 ;;
+    --kernel-file)
+      [ -f "${2:-}" ] || { echo "ci-gate: --kernel-file '${2:-}' is not a file" >&2; exit 2; }
+      kernel_files+=(--kernel-file "$(realpath "$2")"); shift 2 ;;
     *) break ;;
   esac
 done
@@ -101,8 +107,13 @@ if git diff --quiet "$base_commit" -- "${gate_program_sources[@]}"; then
 else
   base_bin=$(gate_build "$base_commit")
 fi
-kernels=$(gate_kernels "$new_bin" "$base_bin")
-gate_suite_of "$kernels"
+# A declared kernel (--kernel-file) is gated as the built-ins are, on both sides.
+if [ ${#kernel_files[@]} -gt 0 ] && ! "$base_bin" kernels "${kernel_files[@]}" >/dev/null; then
+  echo "ci-gate: the reference's rotbench cannot run the --kernel-file kernels (above)" >&2
+  exit 2
+fi
+kernels=$(gate_kernels "$new_bin" "$base_bin" "${kernel_files[@]}")
+gate_suite_of "$kernels" "${kernel_files[@]}"
 echo "ci-gate: gating $kernels" >&2
 
 # The exact counts do not depend on what else the machine runs: both sides count at once.

@@ -9,15 +9,17 @@ source "$(dirname "${BASH_SOURCE[0]}")/tools.sh"
 gate_program_sources=(src shaders cmake CMakeLists.txt CMakePresets.json bench/CMakeLists.txt
                       bench/cli bench/output)
 
-# gate_kernels NEW_BINARY BASE_BINARY: the point kernels both sides have, of those the new side's
-# table has the gate measure (`rotbench kernels --names points`: all but the diagnostic builds).
+# gate_kernels NEW_BINARY BASE_BINARY [--kernel-file K]...: the point kernels both sides have, of
+# those the new side's table has the gate measure (`rotbench kernels --names points`: all but the
+# diagnostic builds), the declared kernels of the files among them.
 # A kernel the baseline lacks is gated from the next baseline on.
 gate_kernels() {
-  local theirs
-  theirs=$("$2" kernels --json | /usr/bin/python3 -c \
+  local theirs new=$1 base=$2
+  shift 2
+  theirs=$("$base" kernels --json "$@" | /usr/bin/python3 -c \
     'import json, sys; print(" ".join(k["name"] for k in json.load(sys.stdin) if k["table"] == "points"))')
   local kept=()
-  for k in $("$1" kernels --names points | tr , ' '); do
+  for k in $("$new" kernels --names points "$@" | tr , ' '); do
     [[ " $theirs " == *" $k "* ]] && kept+=("$k")
   done
   (IFS=,; echo "${kept[*]}")
@@ -41,11 +43,11 @@ gate_build() {
   echo "$src/build/rotbench"
 }
 
-# gate_suite KERNELS: the quick suite's arguments, on GATE_DEVICE (default Mesa 25.0.7: both
-# sides must run the same driver, and the newest lavapipes need a process of their own, which
-# valgrind follows but older baselines cannot start).
+# gate_suite_of KERNELS [--kernel-file K]...: the quick suite's arguments, on GATE_DEVICE
+# (default Mesa 25.0.7: both sides must run the same driver, and the newest lavapipes need a
+# process of their own, which valgrind follows but older baselines cannot start).
 gate_suite_of() {
-  gate_suite=(run --quick --no-cpu --device "${GATE_DEVICE:-Mesa 25.0.7}" --kernels "$1")
+  gate_suite=(run --quick --no-cpu --device "${GATE_DEVICE:-Mesa 25.0.7}" --kernels "$1" "${@:2}")
 }
 
 # gate_count NAME BINARY [rotbench flags]: callgrind's counts (<name>-counts.json) and the static

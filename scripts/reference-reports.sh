@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # The reference report: the main benchmark on the default device (the newest lavapipe, the one
-# `bash scripts/run-benchmark.sh` and `rotbench run` take), every point kernel in every layout
+# `bash scripts/run-benchmark.sh` and `rotbench run` take), every point kernel (and the example
+# declared in examples/rotor3/) in every layout
 # beside the CPU references at 2^16, 2^20 and 2^24 points, as results/reference/<device>.json and
 # results/reference/<device>/REPORT.md (rotbench-report), the device spelled as rotbench-devices
 # spells it.
@@ -14,9 +15,11 @@ mkdir -p results/reference
 json="results/reference/$device.json"
 resume=()  # an interrupted run kept its finished cases in $json.partial: go on with it
 [[ -e "$json.partial" ]] && resume=(--resume)
-"$rotbench" run --kernels "$("$rotbench" kernels --names points)" --points 64Ki,1Mi,16Mi \
-  --repetitions 5 --json "$json" "$@" "${resume[@]}"
+# Beside the built-ins, the example of a kernel declared in a file (docs/kernel-files.md).
+declared=(--kernel-file examples/rotor3/rotor3.toml)
+"$rotbench" run "${declared[@]}" --kernels "$("$rotbench" kernels --names points "${declared[@]}")" \
+  --points 64Ki,1Mi,16Mi --repetitions 5 --json "$json" "$@" "${resume[@]}"
 # The bounds the kernel tables of this code declare (a run's own, if another, is named beside).
-"$rotbench" kernels --json > build/kernels.json
+"$rotbench" kernels --json "${declared[@]}" > build/kernels.json
 rotbench_tool report "$json" --out results/reference --kernels build/kernels.json \
   --command "bash scripts/reference-reports.sh $*"

@@ -5,6 +5,7 @@
 #   kernels/   data layouts, the point kernel table, the record kernel type, the SPIR-V
 #   accuracy/  seeded inputs and error statistics against the oracles
 #   catalogue/ the catalogue: one file per group of record kernels
+#   declared/  point kernels declared in files (--kernel-file), compiled at run time
 #   runner/    one kernel run on a device
 #   report/    .npy files, and where every output goes (output.hpp)
 #   claims/    `rotbench claims`: the lecture's claims that are not throughput
@@ -22,8 +23,11 @@ add_library(rotbench_core STATIC
   catalogue/maps.cpp
   catalogue/per_point.cpp
   catalogue/records.cpp
+  declared/kernel_file.cpp
   kernels/gather_copy.cpp
+  kernels/glsl_compiler.cpp
   kernels/layout.cpp
+  kernels/params_encodings.cpp
   kernels/point_kernels.cpp
   kernels/shader_ops.cpp
   kernels/spirv.cpp
@@ -50,8 +54,11 @@ target_include_directories(rotbench_core PUBLIC
 target_compile_definitions(rotbench_core PUBLIC GLM_FORCE_XYZW_ONLY)
 # The checkout's path, in vk/checkout_paths.cpp alone: see there.
 set_source_files_properties(vk/checkout_paths.cpp PROPERTIES
-  COMPILE_DEFINITIONS ROTBENCH_DRIVERS="${ROTBENCH_DRIVERS}")
-target_link_libraries(rotbench_core PUBLIC Vulkan::Vulkan glm::glm nlohmann_json::nlohmann_json)
+  COMPILE_DEFINITIONS "ROTBENCH_DRIVERS=\"${ROTBENCH_DRIVERS}\";ROTBENCH_GLSL=\"${CMAKE_SOURCE_DIR}/shaders/lib\"")
+target_link_libraries(rotbench_core PUBLIC Vulkan::Vulkan glm::glm nlohmann_json::nlohmann_json
+                      PRIVATE glslang::glslang glslang::SPIRV
+                              glslang::glslang-default-resource-limits
+                              tomlplusplus::tomlplusplus OpenSSL::Crypto)
 # The sanitized build's runtime settings (sanitizer/runtime.cpp: the modules kept loaded, the
 # suppressions), in every program that links the library: nothing calls it, so the linker is told
 # to take it, and to export the two names the loader and LeakSanitizer look up.

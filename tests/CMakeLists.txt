@@ -2,7 +2,7 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 
 # Pure math: the lecture's identities and the CPU references against independent formulas.
-add_executable(rotbench_math_tests test_declarations.cpp test_defaults.cpp test_identities.cpp test_inputs.cpp
+add_executable(rotbench_math_tests test_declarations.cpp test_defaults.cpp test_identities.cpp test_inputs.cpp test_kernel_files.cpp
                                   test_lecture.cpp test_memory_types.cpp test_points_parsing.cpp
                                   test_rules_float.cpp)
 target_link_libraries(rotbench_math_tests PRIVATE rotbench_cli GTest::gtest_main)
@@ -82,6 +82,11 @@ set_tests_properties(cli_outputs PROPERTIES COST 90 TIMEOUT 900 ENVIRONMENT "XDG
 add_test(NAME cli_dump
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_dump.py $<TARGET_FILE:rotbench>)
 set_tests_properties(cli_dump PROPERTIES COST 25 TIMEOUT 600 ENVIRONMENT "XDG_RUNTIME_DIR=/tmp")
+
+# `rotbench run --kernel-file`: the example rotor measured as a built-in, and its bound judged.
+add_test(NAME cli_kernel_file
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_kernel_file.py $<TARGET_FILE:rotbench>)
+set_tests_properties(cli_kernel_file PROPERTIES COST 30 TIMEOUT 600 ENVIRONMENT "XDG_RUNTIME_DIR=/tmp")
 
 # `rotbench run --memory staged`, a discrete GPU's path, against --memory mapped, validation on.
 add_test(NAME cli_memory

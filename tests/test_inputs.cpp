@@ -116,9 +116,9 @@ TEST(KernelTable, CpuReferencesMeetTheirBounds) {
     auto points = random_points(20000, k.dim, 3);
     const auto special = special_points(k.dim);
     points.insert(points.end(), special.begin(), special.end());
-    for (const TransformCase& c : transform_cases(k.dim, 4, k.translates)) {
+    for (const TransformCase& c : transform_cases(k.dim, 4, k.translates())) {
       const Transform oracle = k.oracle_transform(c.transform);
-      const PointParams params = k.params(c.transform);
+      const PointParams params = k.encode(c.transform);
       std::vector<glm::vec3> out;
       out.reserve(points.size());
       for (const glm::vec3& v : points) out.push_back(k.reference(params, v));
@@ -176,8 +176,8 @@ TEST(KernelTable, Float16StorageMeetsItsBound) {
     const auto special = special_points(k.dim);
     points.insert(points.end(), special.begin(), special.end());
     points = to_float16_points(points);
-    for (const TransformCase& c : transform_cases(k.dim, 7, k.translates)) {
-      const PointParams params = k.params(c.transform);
+    for (const TransformCase& c : transform_cases(k.dim, 7, k.translates())) {
+      const PointParams params = k.encode(c.transform);
       for (bool toward_zero : {false, true}) {
         std::vector<glm::vec3> out;
         for (const glm::vec3& v : points) {

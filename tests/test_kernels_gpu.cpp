@@ -61,7 +61,7 @@ void check_kernel(vk::Context& context, const PointKernel& kernel, Layout layout
   KernelRun run(context, kernel, layout, points.size(), options);
   run.set_points(points);
   for (const TransformCase& c : rotations) {
-    run.set_params(kernel.params(c.transform));
+    run.set_params(kernel.encode(c.transform));
     run.poison_output();
     const Timing t = run.run();
     EXPECT_GT(t.host_seconds, 0.0);
@@ -101,7 +101,7 @@ TEST_P(KernelOnDevice, MatchesOracleWithinBound) {
     vk::Context& context = context_for(device);
     SCOPED_TRACE(context.info().driver_info);
     ASSERT_TRUE(context.validation());
-    const auto rotations = transform_cases(c.kernel->dim, 17, c.kernel->translates);
+    const auto rotations = transform_cases(c.kernel->dim, 17, c.kernel->translates());
     // Not multiples of the workgroup (256 x 4 points), and one a prime past a million (past
     // 100 000 under the sanitizers: test::kLargeCase).
     for (std::size_t n : {1UL, 63UL, 64UL, test::kLargeCase}) {
@@ -143,7 +143,7 @@ TEST(Smoke, EveryPointKernelInEveryLayout) {
       for (Layout layout : layouts_for(k.dim)) {
         SCOPED_TRACE(std::string(k.name) + " " + std::string(to_string(layout)));
         check_kernel(context, k, layout, points_with_specials(1000, k.dim), {},
-                     transform_cases(k.dim, 17, k.translates));
+                     transform_cases(k.dim, 17, k.translates()));
       }
     }
   }
@@ -174,7 +174,7 @@ TEST(Smoke, PlainShadersMatchTheOracleInEveryLayoutAndShape) {
           options.variant = v;
           for (std::size_t n : {1UL, 1000UL, 10007UL}) {
             check_kernel(context, k, layout, points_with_specials(n, k.dim), options,
-                         transform_cases(k.dim, 17, k.translates));
+                         transform_cases(k.dim, 17, k.translates()));
           }
         }
       }
@@ -224,7 +224,7 @@ TEST(KernelRun, ChunkedDispatchesAndSegmentsGiveTheSameResult) {
       const auto points = points_with_specials(100003, 3, storage);
       KernelRun probe(default_context(), *find_kernel("quat_fast"), layout, points.size(), options);
       probe.set_points(points);
-      probe.set_params(find_kernel("quat_fast")->params(rotations[1].transform));
+      probe.set_params(find_kernel("quat_fast")->encode(rotations[1].transform));
       probe.run();
       EXPECT_GT(probe.dispatches(), 20U);
       check_kernel(default_context(), *find_kernel("quat_fast"), layout, points, options,
@@ -249,7 +249,7 @@ TEST(KernelRun, StagedMemoryGivesTheSameBitsAsMapped) {
       options.memory = mode;
       KernelRun run(default_context(), k, Layout::soa, points.size(), options);
       run.set_points(points);
-      run.set_params(k.params(q));
+      run.set_params(k.encode(q));
       run.poison_output();
       run.run();
       results[i++] = run.output();
@@ -278,7 +278,7 @@ TEST(KernelRun, DeviceTimeIsInTicksOfTheDevicesTimestampPeriod) {
     EXPECT_DOUBLE_EQ(tick_ns, static_cast<double>(std::strtof(period, nullptr)));
     KernelRun run(context, k, Layout::soa, points.size());
     run.set_points(points);
-    run.set_params(k.params(transform_cases(3, 2)[1].transform));
+    run.set_params(k.encode(transform_cases(3, 2)[1].transform));
     for (int r = 0; r < 5; ++r) {
       const Timing t = run.run();
       ASSERT_TRUE(t.device_seconds.has_value());
@@ -349,7 +349,7 @@ TEST(KernelRun, TwentyMillionPointsEveryKernel) {
   for (const PointKernel& k : kernels()) {
     SCOPED_TRACE(std::string(k.name));
     check_kernel(default_context(), k, Layout::padded, points_with_specials(20000000, k.dim), {},
-                 {transform_cases(k.dim, 5, k.translates).back()});
+                 {transform_cases(k.dim, 5, k.translates()).back()});
   }
   for (const char* name : {"copy", "quat_fast"}) {
     SCOPED_TRACE(std::string(name) + " descriptors");
@@ -401,7 +401,7 @@ TEST(KernelRun, PreciseVariantIsAtLeastAsCloseToTheFormulaAsWritten) {
   const auto points = random_points(100003, 3, 21);
   const Transform q = transform_cases(3, 22).back().transform;
   const PointKernel& fast = *find_kernel("quat_fast");
-  const PointParams params = fast.params(q);
+  const PointParams params = fast.encode(q);
   std::vector<float> cpu(points.size() * 3);
   for (std::size_t i = 0; i < points.size(); ++i) {
     const glm::vec3 r = fast.reference(params, points[i]);

@@ -83,7 +83,7 @@ void check_point(const PointKernel& k, const nlohmann::json& c) {
     for (Layout layout : layouts_for(k.dim)) {
       KernelRun run(context, k, layout, 1);
       run.set_points(points);
-      run.set_params(k.params(t));
+      run.set_params(k.encode(t));
       run.poison_output();
       run.run();
       const ErrorStats e = measure_output(layout, k.dim, points, t, run.output());

@@ -65,7 +65,7 @@ int kernels_json_command() {
                    {"glsl", k.glsl},
                    {"shader", k.shader},
                    {"defines", k.defines},
-                   {"translates", k.translates},
+                   {"translates", k.translates()},
                    {"diagnostic", k.diagnostic},
                    {"builds", builds},
                    {"flops", k.flops_per_point},
@@ -77,7 +77,13 @@ int kernels_json_command() {
                    {"error_bound_gap", k.error_bound_gap},
                    {"precision_rules", precision_rules(shader_ops(k.spirv(
                                            Addressing::device_address, StorageFormat::float32)))},
-                   {"precision", "f32"}});
+                   {"precision", "f32"},
+                   {"params", k.params->name},
+                   {"cpu_reference", k.batch != nullptr}});
+    if (k.is_declared()) {
+      out.back()["declaration"] = k.declaration;
+      if (!k.has_error_bound) out.back()["error_bound"] = nullptr;
+    }
   }
   for (const RecordKernel& k : record_kernels()) {
     out.push_back({{"name", k.name},
@@ -131,8 +137,12 @@ int kernels_command() {
   std::printf("Point kernels: one transform of every point (bound in eps (|v| + |t|)):\n");
   std::printf("%-18s %-3s %-6s %-9s %s\n", "kernel", "dim", "FLOPs", "bound", "formula");
   for (const PointKernel& k : kernels()) {
-    std::printf("%-18s %-3d %-6d %-9.2f %s\n", std::string(k.name).c_str(), k.dim,
-                k.flops_per_point, k.error_bound_eps, std::string(k.formula).c_str());
+    char bound[32] = "-";
+    if (k.has_error_bound) std::snprintf(bound, sizeof bound, "%.2f", k.error_bound_eps);
+    std::string formula(k.formula);
+    if (k.is_declared()) formula += " [declared in " + std::string(k.declaration) + "]";
+    std::printf("%-18s %-3d %-6d %-9s %s\n", std::string(k.name).c_str(), k.dim, k.flops_per_point,
+                bound, formula.c_str());
   }
   std::printf(
       "\nRecord kernels, the catalogue (per element; chains per step, fractals per iteration; "

@@ -12,6 +12,7 @@
 #include "cli/plan.hpp"
 #include "cli/run.hpp"
 #include "common/error.hpp"
+#include "declared/kernel_file.hpp"
 #include "rotbench_git_commit.hpp"
 #include "vk/context.hpp"
 
@@ -38,6 +39,7 @@ CLI::App* add_claims(CLI::App& app, ClaimsFlags& f) {
 struct KernelsFlags {
   bool json = false;
   std::string names;
+  std::vector<std::string> kernel_files;
 };
 
 CLI::App* add_kernels(CLI::App& app, KernelsFlags& f) {
@@ -49,6 +51,7 @@ CLI::App* add_kernels(CLI::App& app, KernelsFlags& f) {
                    "gate measure (points) or of the catalogue (records)")
       ->check(CLI::IsMember({"points", "records"}))
       ->excludes(kernels->get_option("--json"));
+  add_kernel_file_flag(*kernels, f.kernel_files);
   return kernels;
 }
 
@@ -72,10 +75,14 @@ int main_impl(int argc, char** argv) {
   RunFlags flags;
   add_run_flags(*run, flags);
   const std::string first = argc > 1 ? argv[1] : "";
-  if (!first.empty() && first[0] != '-' && first != "devices" && first != "kernels" &&
-      first != "run" && first != "claims") {
-    throw Error(ExitCode::usage,
-                std::string("unknown command '") + argv[1] + "' (devices, kernels, run, claims)");
+  std::string commands;
+  bool known = first.empty() || first[0] == '-';
+  for (const CLI::App* command : app.get_subcommands({})) {
+    commands += (commands.empty() ? "" : ", ") + command->get_name();
+    known = known || command->get_name() == first;
+  }
+  if (!known) {
+    throw Error(ExitCode::usage, "unknown command '" + first + "' (" + commands + ")");
   }
   try {
     app.parse(argc, argv);
@@ -86,6 +93,7 @@ int main_impl(int argc, char** argv) {
   }
   if (app.got_subcommand("devices")) return devices_command(devices_json);
   if (app.got_subcommand("kernels")) {
+    for (const std::string& file : kernels.kernel_files) load_kernel_file(file);
     if (!kernels.names.empty()) return kernel_names_command(kernels.names);
     return kernels.json ? kernels_json_command() : kernels_command();
   }

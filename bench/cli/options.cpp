@@ -8,6 +8,7 @@
 
 #include "cli/arguments.hpp"
 #include "common/error.hpp"
+#include "declared/kernel_file.hpp"
 #include "math/rotation_input.hpp"
 #include "vk/drivers.hpp"
 
@@ -47,11 +48,25 @@ std::optional<vk::MemoryMode> parse_memory(std::string_view name) {
   return std::nullopt;
 }
 
+}  // namespace
+
+void add_kernel_file_flag(CLI::App& command, std::vector<std::string>& files) {
+  command
+      .add_option("--kernel-file", files,
+                  "a point kernel declared in a TOML file, its GLSL compiled at run time "
+                  "(docs/kernel-files.md); repeatable")
+      ->take_all()
+      ->allow_extra_args(false);
+}
+
+namespace {
+
 // Which kernels run, on which points and layouts.
 void add_selection_flags(CLI::App& run, RunFlags& f) {
   run.add_option("--device", f.device,
                  "device index or name/driver substring (default: newest lavapipe)");
   run.add_option("--kernels", f.kernels, "kernel names or globs, comma-separated");
+  add_kernel_file_flag(run, f.kernel_files);
   run.add_option("--layouts", f.layouts,
                  "padded, packed, soa (default: every layout a kernel has)");
   run.add_option("--points", f.points,
@@ -337,6 +352,8 @@ RunRequest run_request(const CLI::App& run, const RunFlags& flags, std::vector<s
       throw Error(ExitCode::usage, "unknown argument '" + e + "'");
   }
   copy_typed(r, run, flags);
+  // Before any kernel is looked up: a declared kernel joins the table that --kernels matches.
+  for (const std::string& file : flags.kernel_files) load_kernel_file(file);
   select_kernels(r);
   select_layouts(r, flags.layouts);
   // --points given empty is an error; --quick and --sweep exclude it (CLI11 said so).

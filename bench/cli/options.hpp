@@ -25,6 +25,7 @@ namespace rotbench {
 struct RunFlags {
   std::string device;
   std::string kernels = "*";
+  std::vector<std::string> kernel_files;
   std::string layouts;
   std::string points;
   int repetitions = 5;
@@ -54,6 +55,9 @@ struct RunFlags {
 
 // Adds every flag of `rotbench run` to `run`, bound to `flags`.
 void add_run_flags(CLI::App& run, RunFlags& flags);
+
+// --kernel-file FILE, repeatable: `run`'s and `kernels`'s (declared/kernel_file.hpp).
+void add_kernel_file_flag(CLI::App& command, std::vector<std::string>& files);
 
 // What `rotbench run` was asked, every value parsed and the flags checked against each other.
 struct RunRequest {

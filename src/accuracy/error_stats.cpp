@@ -51,7 +51,7 @@ double reference_error(const PointKernel& k, const glm::dquat& q, const glm::vec
   const Transform t{q, glm::dvec3(0)};
   ErrorAccumulator acc;
   acc.add(glm::dvec3(v), glm::dvec3(0), math::oracle_rotate(q, glm::dvec3(v)),
-          glm::dvec3(k.reference(k.params(t), v)));
+          glm::dvec3(k.reference(k.encode(t), v)));
   return acc.result().max_err_eps;
 }
 

@@ -19,6 +19,7 @@ inline constexpr double kEps = 0x1p-23;
 struct ErrorStats {
   std::size_t points = 0;
   std::size_t unwritten = 0;  // output floats still holding the poison pattern, or not finite
+  std::size_t past_end = 0;   // floats written after the output's end (KernelRun's guard)
   double max_err_eps = 0;     // max |out - oracle| / (eps (|v| + |t|))
   double rms_err_eps = 0;
   double max_abs_err = 0;       // max |out - oracle|

@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <optional>
 #include <span>
+#include <string>
 #include <string_view>
 
 #include <glm/glm.hpp>
@@ -31,6 +32,23 @@ struct Transform {
 };
 
 struct StridedArrays;  // kernels/batch.hpp
+
+// How a kernel receives the case's transform in its push constants: one of the built-in
+// encodings, which a kernel declaration file names in its `params` field ("quaternion").
+struct ParamsEncoding {
+  std::string_view name{};
+  int dim = 0;                // the points it transforms (2: rotations about z); 0: either
+  std::string_view layout{};  // what params[] holds, for `rotbench kernels` and docs/
+  PointParams (*encode)(const Transform& transform) = nullptr;
+  bool translates = false;  // adds the case's translation (mat4: v' = M (v, 1))
+};
+// The encodings by the names a declaration file uses (kernels/params_encodings.cpp).
+namespace encodings {
+extern const ParamsEncoding none, mat3, mat4, quaternion, axis_angle, mat2, unit_complex;
+}  // namespace encodings
+std::span<const ParamsEncoding* const> params_encodings();
+// nullptr when no encoding has that name.
+const ParamsEncoding* find_params_encoding(std::string_view name);
 
 // How a point kernel's shader reaches its buffers (shaders/lib/points.glsl): one build each.
 // subgroup_uniform: device addresses, each one the same in every lane of a subgroup.
@@ -64,6 +82,12 @@ inline constexpr std::array kPointBuilds{
     PointBuild{Addressing::vector_descriptors, StorageFormat::float32},
     PointBuild{Addressing::device_address, StorageFormat::float16}};
 bool is_built(Addressing addressing, StorageFormat storage);
+// A build's SPIR-V name: the kernel's, then '_' and the build's storage format or addressing
+// ('-' as '_') unless it is the first build: quat_fast, quat_fast_descriptors, quat_fast_float16.
+std::string spirv_name(std::string_view kernel, const PointBuild& build);
+// The definition that makes that build of a kernel's shader (shaders/lib/points.glsl), as
+// cmake/Shaders.cmake derives it from the same name: ROTBENCH_DESCRIPTORS; empty for the first.
+std::string build_define(const PointBuild& build);
 
 struct PointKernel {
   std::string_view name{};
@@ -85,18 +109,25 @@ struct PointKernel {
   double error_bound_eps = 0;
   std::string_view error_bound_why{};
   std::string_view error_bound_gap{};
-  PointParams (*params)(const Transform& transform) = nullptr;
+  const ParamsEncoding* params = nullptr;
   // The float CPU reference: the kernel's own formula (shaders/lib through math/glsl.hpp).
   glm::vec3 (*reference)(const PointParams& params, const glm::vec3& v) = nullptr;
   // The same reference over whole arrays, points [begin, end) (kernels/batch.hpp).
   void (*batch)(const PointParams& params, const StridedArrays& arrays, std::size_t begin,
                 std::size_t end, int dim) = nullptr;
-  bool translates = false;  // adds the case's translation (mat4: v' = M (v, 1))
   // A build of another kernel that answers one question the tests check (quat_fast_precise:
   // does the driver rewrite quat_fast's arithmetic?): not measured by the gate and the reports.
   bool diagnostic = false;
 
+  // A kernel a declaration file brought (`--kernel-file`, declared/kernel_file.hpp): compiled at
+  // run time, with no CPU reference; without a bound its error is measured, not judged.
+  std::string_view declaration{};
+  bool has_error_bound = true;
+
   bool is_copy() const { return flops_per_point == 0; }
+  bool is_declared() const { return !declaration.empty(); }
+  bool translates() const { return params->translates; }
+  PointParams encode(const Transform& transform) const { return params->encode(transform); }
   // The bound over a point array in this storage format. float16: the float error b on float16
   // inputs (exact in float) plus the one narrowing of each output coordinate, which Vulkan lets
   // round to either neighbour (fundamentals-fp-conversion): under one float16 ulp, 2^-10 |o_c|
@@ -108,7 +139,7 @@ struct PointKernel {
   // translation for a kernel that does not translate.
   Transform oracle_transform(const Transform& t) const {
     if (is_copy()) return {};
-    return {t.rotation, translates ? t.translation : glm::dvec3(0)};
+    return {t.rotation, translates() ? t.translation : glm::dvec3(0)};
   }
   // The SPIR-V of one of its builds (kPointBuilds), which check_build() makes sure of first.
   std::span<const std::uint32_t> spirv(Addressing addressing, StorageFormat storage) const;
@@ -119,9 +150,13 @@ struct PointKernel {
 std::string_view to_string(Addressing addressing);  // device-address, descriptors, subgroup-uniform
 std::optional<Addressing> parse_addressing(std::string_view name);
 
+// The built-in kernels in table order, then those add_kernel() added.
 std::span<const PointKernel> kernels();
 // nullptr when no kernel has that name.
 const PointKernel* find_kernel(std::string_view name);
+// Appends a declared kernel to kernels(). Called before any kernel is looked up (the command
+// line's --kernel-file, read first), as it moves the table.
+void add_kernel(const PointKernel& kernel);
 // The copy kernel that moves the same bytes: the ceiling this kernel is measured against.
 const PointKernel& ceiling_of(const PointKernel& kernel);
 

@@ -1,8 +1,10 @@
 // The point kernel table (kernel.hpp): each kernel's parameters (built in double, rounded once),
 // its float CPU reference (the shaders/lib formula through math/glsl.hpp) and its entry.
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <string>
+#include <vector>
 
 #include "kernels/batch.hpp"
 #include "kernels/error_bound.hpp"
@@ -19,57 +21,6 @@ using Lib = math::Glsl<float>;
 glm::vec3 xyz(const glm::vec4& v) { return {v.x, v.y, v.z}; }
 glm::vec2 xy(const glm::vec3& v) { return {v.x, v.y}; }
 glm::vec3 from2(const glm::vec2& v) { return {v.x, v.y, 0.0F}; }
-
-// --- parameters: double -> float, rounded once -------------------------------------------
-
-PointParams no_params(const Transform&) { return {}; }
-
-PointParams matrix_params(const Transform& t) {
-  const glm::dmat3 m = glm::mat3_cast(t.rotation);
-  return {glm::vec4(glm::vec3(m[0]), 0), glm::vec4(glm::vec3(m[1]), 0),
-          glm::vec4(glm::vec3(m[2]), 0), glm::vec4(0)};
-}
-
-// M = [R t; 0 1], column-major.
-PointParams affine_params(const Transform& t) {
-  PointParams p = matrix_params(t);
-  p[3] = glm::vec4(glm::vec3(t.translation), 1);
-  return p;
-}
-
-PointParams quaternion_params(const Transform& t) {
-  const glm::dquat& q = t.rotation;
-  return {glm::vec4(static_cast<float>(q.x), static_cast<float>(q.y), static_cast<float>(q.z),
-                    static_cast<float>(q.w)),
-          glm::vec4(0), glm::vec4(0), glm::vec4(0)};
-}
-
-// Axis k and angle t of q = cos(t/2) + sin(t/2) k, with cos t and sin t taken in double.
-PointParams axis_angle_params(const Transform& transform) {
-  const glm::dquat& q = transform.rotation;
-  const glm::dvec3 u{q.x, q.y, q.z};
-  const double s = glm::length(u);
-  const glm::dvec3 k = s > 0 ? u / s : glm::dvec3(1, 0, 0);
-  const double t = 2 * std::atan2(s, q.w);
-  return {glm::vec4(glm::vec3(k), static_cast<float>(std::cos(t))),
-          glm::vec4(static_cast<float>(std::sin(t)), 0, 0, 0), glm::vec4(0), glm::vec4(0)};
-}
-
-// The 2D kernels take rotations about z (math::rotation_about_z): t = 2 atan2(q.z, q.w).
-glm::dvec2 unit_complex(const glm::dquat& q) {
-  const double t = 2 * std::atan2(q.z, q.w);
-  return {std::cos(t), std::sin(t)};
-}
-
-PointParams matrix2_params(const Transform& t) {
-  const glm::dvec2 z = unit_complex(t.rotation);
-  return {glm::vec4(glm::dvec4(z.x, z.y, -z.y, z.x)), glm::vec4(0), glm::vec4(0), glm::vec4(0)};
-}
-
-PointParams complex_params(const Transform& t) {
-  const glm::dvec2 z = unit_complex(t.rotation);
-  return {glm::vec4(glm::dvec4(z.x, z.y, 0, 0)), glm::vec4(0), glm::vec4(0), glm::vec4(0)};
-}
 
 // --- float CPU references: the kernels' formulas ------------------------------------------
 
@@ -119,7 +70,7 @@ constexpr std::array kKernels{
                 .defines = "POINT_DIM=3",
                 .plain_shader = "plain/copy.comp",
                 .error_bound_why = kNoArithmetic,
-                .params = no_params,
+                .params = &encodings::none,
                 .reference = copy_reference,
                 .batch = apply_batch<copy_reference>},
     PointKernel{.name = "mat3",
@@ -131,7 +82,7 @@ constexpr std::array kKernels{
                 .error_bound_why = "per row (gamma_3 + u) sum_j |R_ij||v_j| <= 4u |v|; over 3 rows "
                                    "4u || |R| ||_2 |v| <= 4u sqrt(3) |v| = 3.46 eps |v|",
                 .error_bound_gap = ROTBENCH_MATRIX_GAP,
-                .params = matrix_params,
+                .params = &encodings::mat3,
                 .reference = matrix_reference,
                 .batch = apply_batch<matrix_reference>},
     PointKernel{
@@ -149,10 +100,9 @@ constexpr std::array kKernels{
             "the search turns the rotation and steps the point with no translation, where "
             "adding t_i = 0 is exact and mat4 computes mat3's very numbers (the same worst "
             "case): the fifth u per row is a translation's sum; beyond it, " ROTBENCH_MATRIX_GAP,
-        .params = affine_params,
+        .params = &encodings::mat4,
         .reference = affine_reference,
-        .batch = apply_batch<affine_reference>,
-        .translates = true},
+        .batch = apply_batch<affine_reference>},
     PointKernel{
         .name = "quat_sandwich",
         .formula = "v' = q (0, v) q*",
@@ -165,7 +115,7 @@ constexpr std::array kKernels{
             "products and |q|^2 = 1 +- 2u from rounding q: ~20u |v| = 10 eps |v|",
         .error_bound_gap =
             "two Hamilton products of 4-term sums and the scale of q: " ROTBENCH_FIRST_ORDER_GAP,
-        .params = quaternion_params,
+        .params = &encodings::quaternion,
         .reference = sandwich_reference,
         .batch = apply_batch<sandwich_reference>},
     PointKernel{.name = "quat_fast",
@@ -176,7 +126,7 @@ constexpr std::array kKernels{
                 .flops_per_point = 30,
                 .error_bound_eps = 8.0,
                 .error_bound_why = kFastBound,
-                .params = quaternion_params,
+                .params = &encodings::quaternion,
                 .reference = fast_reference,
                 .batch = apply_batch<fast_reference>},
     PointKernel{.name = "quat_fast_precise",
@@ -189,7 +139,7 @@ constexpr std::array kKernels{
                 .error_bound_why =
                     "as quat_fast, evaluated as written (GLSL precise: no reassociation, "
                     "no FMA)",
-                .params = quaternion_params,
+                .params = &encodings::quaternion,
                 .reference = fast_reference,
                 .batch = apply_batch<fast_reference>,
                 .diagnostic = true},
@@ -203,7 +153,7 @@ constexpr std::array kKernels{
         .error_bound_why =
             "rounding k, cos t, sin t moves the map by <= 5u |v|; the three terms err by <= "
             "3u, 4u, 4u of |v| and their sums 2u |v|: 16u |v| = 8 eps |v|",
-        .params = axis_angle_params,
+        .params = &encodings::axis_angle,
         .reference = rodrigues_reference,
         .batch = apply_batch<rodrigues_reference>},
     PointKernel{.name = "copy2",
@@ -213,7 +163,7 @@ constexpr std::array kKernels{
                 .shader = "copy.comp",
                 .defines = "POINT_DIM=2",
                 .error_bound_why = kNoArithmetic,
-                .params = no_params,
+                .params = &encodings::none,
                 .reference = copy_reference,
                 .batch = apply_batch<copy_reference>},
     PointKernel{.name = "mat2",
@@ -226,7 +176,7 @@ constexpr std::array kKernels{
                 .error_bound_why =
                     "per row (gamma_2 + u)(|c||x| + |s||y|); over 2 rows 3u || |M| ||_2 "
                     "|v| <= 3u sqrt(2) |v| = 2.12 eps |v|",
-                .params = matrix2_params,
+                .params = &encodings::mat2,
                 .reference = matrix2_reference,
                 .batch = apply_batch<matrix2_reference>},
     PointKernel{.name = "complex",
@@ -237,7 +187,7 @@ constexpr std::array kKernels{
                 .flops_per_point = 6,
                 .error_bound_eps = 2.2,
                 .error_bound_why = "the same products and sums as mat2: 2.12 eps |v|",
-                .params = complex_params,
+                .params = &encodings::unit_complex,
                 .reference = complex_reference,
                 .batch = apply_batch<complex_reference>},
 };
@@ -273,17 +223,30 @@ bool is_built(Addressing addressing, StorageFormat storage) {
 
 // The build's SPIR-V is named after the kernel and, for the other builds, the addressing or the
 // storage format with '-' as '_' (cmake/Shaders.cmake: ROTBENCH_POINT_BUILDS).
+std::string build_suffix(const PointBuild& build) {
+  if (build.storage != StorageFormat::float32) return std::string(to_string(build.storage));
+  if (build.addressing == Addressing::device_address) return {};
+  std::string a(to_string(build.addressing));
+  std::replace(a.begin(), a.end(), '-', '_');
+  return a;
+}
+
+std::string spirv_name(std::string_view kernel, const PointBuild& build) {
+  const std::string suffix = build_suffix(build);
+  return suffix.empty() ? std::string(kernel) : std::string(kernel) + "_" + suffix;
+}
+
+std::string build_define(const PointBuild& build) {
+  std::string define = build_suffix(build);
+  if (define.empty()) return define;
+  std::transform(define.begin(), define.end(), define.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::toupper(c)); });
+  return "ROTBENCH_" + define;
+}
+
 std::span<const std::uint32_t> PointKernel::spirv(Addressing addressing,
                                                   StorageFormat storage) const {
-  std::string build(name);
-  if (storage != StorageFormat::float32) {
-    build.append("_").append(to_string(storage));
-  } else if (addressing != Addressing::device_address) {
-    std::string a(to_string(addressing));
-    std::replace(a.begin(), a.end(), '-', '_');
-    build.append("_").append(a);
-  }
-  return spirv_named(build);
+  return spirv_named(spirv_name(name, {addressing, storage}));
 }
 
 std::span<const std::uint32_t> PointKernel::plain_spirv() const {
@@ -300,10 +263,22 @@ double PointKernel::error_bound_for(StorageFormat format) const {
          std::sqrt(3.0) * subnormal_ulp / (eps * kFloat16MinLength);
 }
 
-std::span<const PointKernel> kernels() { return kKernels; }
+namespace {
+
+// The built-ins, then the declared kernels: one array, so that table order is address order.
+std::vector<PointKernel>& table() {
+  static std::vector<PointKernel> all(kKernels.begin(), kKernels.end());
+  return all;
+}
+
+}  // namespace
+
+std::span<const PointKernel> kernels() { return table(); }
+
+void add_kernel(const PointKernel& kernel) { table().push_back(kernel); }
 
 const PointKernel* find_kernel(std::string_view name) {
-  for (const PointKernel& k : kKernels) {
+  for (const PointKernel& k : table()) {
     if (k.name == name) return &k;
   }
   return nullptr;

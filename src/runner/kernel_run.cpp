@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <cmath>
 #include <numeric>
 
@@ -106,8 +107,8 @@ KernelRun::KernelRun(const vk::Context& context, const PointKernel& kernel, Layo
       pipeline_(point_pipeline(context, kernel, layout, options_)),
       input_(context, array_shape(layout, kernel.dim, options.storage), count, options.memory,
              options.max_segment_bytes),
-      output_(context, array_shape(layout, kernel.dim, options.storage), count, options.memory,
-              options.max_segment_bytes),
+      output_(context, array_shape(layout, kernel.dim, options.storage), count + kGuardPoints,
+              options.memory, options.max_segment_bytes),
       commands_(allocate_commands(context)),
       queries_(options.timestamps ? make_timestamp_queries(context) : nullptr),
       fence_(context.device(), ::vk::FenceCreateInfo()) {
@@ -292,10 +293,45 @@ Timing KernelRun::run() {
   return t;
 }
 
-std::vector<float> KernelRun::output() const {
-  std::vector<float> data(count_ * shape_of(layout_, kernel_.dim).floats_per_point);
-  output_.read(data);
+namespace {
+
+// The output array as its planes hold it, each of count + kGuardPoints points.
+std::vector<float> read_whole(const vk::DeviceArray& output, Layout layout, int dim) {
+  std::vector<float> data(output.count() * shape_of(layout, dim).floats_per_point);
+  output.read(data);
   return data;
+}
+
+}  // namespace
+
+std::vector<float> KernelRun::output() const {
+  const std::vector<float> whole = read_whole(output_, layout_, kernel_.dim);
+  const std::size_t planes = array_shape(layout_, kernel_.dim, options_.storage).planes;
+  const std::size_t plane = whole.size() / planes;
+  const std::size_t kept = plane - kGuardPoints * output_.plane_stride();
+  std::vector<float> data;
+  data.reserve(planes * kept);
+  for (std::size_t p = 0; p < planes; ++p) {
+    data.insert(data.end(), whole.begin() + static_cast<std::ptrdiff_t>(p * plane),
+                whole.begin() + static_cast<std::ptrdiff_t>(p * plane + kept));
+  }
+  return data;
+}
+
+std::size_t KernelRun::floats_written_past_end() const {
+  const std::vector<float> whole = read_whole(output_, layout_, kernel_.dim);
+  const std::size_t planes = array_shape(layout_, kernel_.dim, options_.storage).planes;
+  const std::size_t plane = whole.size() / planes;
+  const std::size_t guard = kGuardPoints * output_.plane_stride();
+  std::size_t written = 0;
+  for (std::size_t p = 0; p < planes; ++p) {
+    for (std::size_t i = p * plane + plane - guard; i < (p + 1) * plane; ++i) {
+      // A float16 array reads a poisoned value back as a NaN (DeviceArray::fill).
+      const float f = whole[i];
+      if (std::bit_cast<std::uint32_t>(f) != kPoisonBits && !std::isnan(f)) ++written;
+    }
+  }
+  return written;
 }
 
 }  // namespace rotbench

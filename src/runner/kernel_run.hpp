@@ -114,6 +114,10 @@ class KernelRun {
   void poison_output();
   Timing run();
   std::vector<float> output() const;  // in encode_points()'s encoding
+  // Output floats written in the poisoned guard of kGuardPoints points after the end of each of
+  // the output's planes: a shader that writes past its own point (0 for a correct one).
+  std::size_t floats_written_past_end() const;
+  static constexpr std::size_t kGuardPoints = 64;
 
  private:
   struct Dispatch {

@@ -10,6 +10,7 @@
 #include <benchmark/benchmark.h>
 #include <nlohmann/json.hpp>
 
+#include "declared/kernel_file.hpp"
 #include "rotbench_git_commit.hpp"
 #include "suite/instruction_count.hpp"
 #include "vk/device_array.hpp"
@@ -110,6 +111,17 @@ void add_context(const vk::DeviceInfo& d, const SuiteOptions& options) {
     if (k.is_copy()) ceilings[std::to_string(k.dim)] = k.name;
   }
   benchmark::AddCustomContext("rotbench_ceilings", ceilings.dump());
+  // What ran of each declared kernel: its declaration as given, its shader and their digests.
+  if (!kernel_files().empty()) {
+    nlohmann::json declared = nlohmann::json::object();
+    for (const KernelFile& f : kernel_files()) {
+      declared[f.name] = {{"declaration", f.declaration.string()},
+                          {"shader", f.shader.string()},
+                          {"shader_sha256", f.shader_sha256},
+                          {"spirv_sha256", f.spirv_sha256}};
+    }
+    benchmark::AddCustomContext("rotbench_kernel_files", declared.dump());
+  }
   benchmark::AddCustomContext("rotbench_storage", std::string(to_string(run.storage)));
   benchmark::AddCustomContext("rotbench_isa", instruction_set());
   if (counting_instructions()) {

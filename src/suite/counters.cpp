@@ -23,10 +23,23 @@ void set_counters(benchmark::State& state, const PointKernel& kernel, Layout lay
   state.counters["rms_err_eps"] = e.rms_err_eps;
   state.counters["max_abs_err"] = e.max_abs_err;
   state.counters["max_norm_err_eps"] = e.max_norm_err_eps;
-  state.counters["error_bound_eps"] = kernel.error_bound_for(format);
+  if (kernel.has_error_bound) state.counters["error_bound_eps"] = kernel.error_bound_for(format);
+}
+
+std::string check_declared_bound(const PointKernel& kernel, StorageFormat format,
+                                 const ErrorStats& e) {
+  if (!kernel.is_declared() || !kernel.has_error_bound) return {};
+  const double bound = kernel.error_bound_for(format);
+  if (e.max_err_eps <= bound) return {};
+  return "max error " + std::to_string(e.max_err_eps) + " eps (|v| + |t|) exceeds the bound " +
+         std::to_string(bound) + " eps that " + std::string(kernel.declaration) + " declares";
 }
 
 std::string check_errors(const ErrorStats& e) {
+  if (e.past_end > 0) {
+    return std::to_string(e.past_end) + (e.past_end == 1 ? " float was" : " floats were") +
+           " written past the end of the output";
+  }
   if (e.unwritten > 0) return std::to_string(e.unwritten) + " output floats were not written";
   if (!std::isfinite(e.max_err_eps)) return "a zero input gave a nonzero output";
   return {};

@@ -43,7 +43,7 @@ RunOptions Injection::run_options(const PointKernel& kernel, RunOptions options)
 }
 
 PointParams Injection::params(const PointKernel& kernel, const Transform& transform) const {
-  PointParams p = kernel.params(transform);
+  PointParams p = kernel.encode(transform);
   if (kernel.name == inexact_kernel) {
     for (glm::vec4& v : p) {
       for (int c = 0; c < 4; ++c) {

@@ -69,6 +69,12 @@ void set_counters(benchmark::State& state, const PointKernel& kernel, Layout lay
 // Why a point case's checked run failed, or "" when it did not.
 std::string check_errors(const ErrorStats& e);
 
+// Why a declared kernel's case broke the bound its declaration states, or "" when it did not or
+// states none. The built-ins' bounds are held by the tests (tests/test_kernels_gpu.cpp); a
+// declared kernel's by its run, which is what a consumer's test runs.
+std::string check_declared_bound(const PointKernel& kernel, StorageFormat format,
+                                 const ErrorStats& e);
+
 // A record kernel's counters: rates per element, its errors in its own unit, and a chain's
 // drift; returns the bytes per element (for its fraction of copy).
 double set_record_counters(benchmark::State& state, const RecordKernel& kernel,

@@ -67,8 +67,9 @@ Suite::CheckedRun Suite::checked_run(const std::string& family, const PointKerne
   run.run();
   const std::vector<float> out = run.output();
   const Inputs& in = inputs(kernel.dim, n);
-  const ErrorStats e =
+  ErrorStats e =
       measure_output(layout, kernel.dim, in.points, kernel.oracle_transform(in.transform), out);
+  e.past_end = run.floats_written_past_end();
   if (options_.dump && family != kGpuSubmit) {  // a floor computes nothing to dump
     dump_point_case(*options_.dump, case_name(family, kernel.name, to_string(layout), n), kernel,
                     layout, in.points, kernel.oracle_transform(in.transform),
@@ -122,6 +123,10 @@ void Suite::gpu_case(benchmark::State& state, const std::string& name, const std
                       std::to_string(floats - errors.unwritten) + " poisoned output floats");
     }
     if (const std::string why = check_errors(errors); !floor && !why.empty()) {
+      return fail(state, name, why);
+    }
+    if (const std::string why = check_declared_bound(kernel, options_.run.storage, errors);
+        !floor && !why.empty()) {
       return fail(state, name, why);
     }
     if (counting_instructions()) {

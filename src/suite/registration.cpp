@@ -64,15 +64,16 @@ void Suite::plan_device_case(std::vector<PlannedCase>& plan, const std::string& 
                   }});
 }
 
-// The CPU families run where their layout is natural: the reference loop on packed points, the
-// vectorised loop on soa; the copy passes over the bytes of every layout (the gather/scatter one
-// where the CPU has AVX-512).
+// The CPU families run where their layout is natural, for a kernel with a CPU reference: the
+// reference loop on packed points, the vectorised loop on soa; the copy passes over the bytes of
+// every layout (the gather/scatter one where the CPU has AVX-512).
 void Suite::plan_cpu_cases(std::vector<PlannedCase>& plan, const PointKernel* k, Layout layout,
                            std::size_t n) {
   const Layout packed = k->dim == 3 ? Layout::packed : Layout::padded;
+  const bool reference = k->batch != nullptr;  // a declared kernel has none
   const std::vector<std::pair<const std::string*, bool>> cpu_families{
-      {&kCpuGlm, layout == packed},
-      {&kCpuSimd, layout == Layout::soa},
+      {&kCpuGlm, reference && layout == packed},
+      {&kCpuSimd, reference && layout == Layout::soa},
       {&kCpuCopy, k->is_copy()},
       {&kCpuGather, k->is_copy() && gather_copy_supported()}};
   for (const auto& [family_of, wanted] : cpu_families) {

@@ -14,18 +14,28 @@
 
 namespace rotbench::vk {
 
-std::filesystem::path drivers_file() {
-  if (const char* env = std::getenv("ROTBENCH_DRIVERS")) return env;
+std::optional<std::filesystem::path> installed_data_dir() {
   // An installed program has its data folder beside its bin/ (cmake/Install.cmake); one in the
-  // build tree, or copied from it, has none there and reads the checkout's list. A driver's own
-  // process is started under the driver's loader, which /proc/self/exe then names: its parent
-  // passes the list it read (bench/driver_process.cpp).
+  // build tree, or copied from it, has none there.
   std::error_code ec;
   const std::filesystem::path self = std::filesystem::read_symlink("/proc/self/exe", ec);
   const std::filesystem::path data =
       (self.parent_path() / ROTBENCH_INSTALLED_DATA).lexically_normal();
-  if (!ec && std::filesystem::is_directory(data, ec)) return data / "drivers.json";
+  if (!ec && std::filesystem::is_directory(data, ec)) return data;
+  return std::nullopt;
+}
+
+std::filesystem::path drivers_file() {
+  if (const char* env = std::getenv("ROTBENCH_DRIVERS")) return env;
+  // A driver's own process is started under the driver's loader, which /proc/self/exe then
+  // names: its parent passes the list it read (bench/driver_process.cpp).
+  if (const auto data = installed_data_dir()) return *data / "drivers.json";
   return checkout_drivers_file();
+}
+
+std::filesystem::path glsl_dir() {
+  if (const auto data = installed_data_dir()) return *data / "glsl";
+  return checkout_glsl_dir();
 }
 
 namespace {

@@ -29,6 +29,13 @@ struct Driver {
 // .deps/drivers.json (the ROTBENCH_DRIVERS cache variable of the build).
 std::filesystem::path drivers_file();
 
+// An installed rotbench's data folder, <prefix>/share/rotbench; none for one in its build tree.
+std::optional<std::filesystem::path> installed_data_dir();
+
+// The GLSL library a shader compiled at run time includes: an installed rotbench's
+// <prefix>/share/rotbench/glsl, else the checkout's shaders/lib.
+std::filesystem::path glsl_dir();
+
 // What drivers_file() lists: nothing when there is none. A file that cannot be read is an Error.
 const std::vector<Driver>& installed_drivers();
 

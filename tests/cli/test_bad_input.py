@@ -16,6 +16,7 @@ import subprocess
 import sys
 import tempfile
 
+import bad_kernel_files
 import fixtures  # tests/python, on PYTHONPATH (tests/CMakeLists.txt)
 
 HERE = os.path.dirname(os.path.abspath(__file__))
@@ -73,6 +74,7 @@ def write_files(tmp):
     files["notdir"] = os.path.join(tmp, "notdir")
     open(files["notdir"], "w").close()
     files["tmp"] = tmp
+    files.update(bad_kernel_files.write(tmp))
     # Outputs: a FIFO, a device only root may write and a full one (made here, never in /dev;
     # without root, FIFOs and no full device), and a results file and a --dump folder that
     # another run holds, in a folder the user nobody can write in.

@@ -5,8 +5,9 @@ Usage: test_consumer.py BUILD_DIR VERSION GENERATOR DRIVER_LIST
 
 It checks the installed tree (cmake/Install.cmake), that the installed rotbench prints VERSION
 and reads no driver list but the one ROTBENCH_DRIVERS names (never the checkout's DRIVER_LIST),
-and that the consumer's shader, compiled by rotbench_add_shader, keeps the bounds the installed
-docs state (consumer.cpp).
+that the consumer's shader, compiled by rotbench_add_shader, keeps the bounds the installed
+docs state (consumer.cpp), and that rotbench_add_kernel_test holds the consumer's declared kernel
+to its bound: passing where it keeps it, failing, naming the bound, where it does not.
 """
 
 import json
@@ -146,6 +147,13 @@ class InstalledPrefix(unittest.TestCase):
         print(out)
         for function in ("portable_sin", "portable_atan2", "quat_rotate_fast"):
             self.assertRegex(out, rf"{function} +max .*: ok")
+        # Its declared kernel through rotbench_add_kernel_test: kept, and the tight one broken.
+        tests = subprocess.run(
+            ["ctest", "--test-dir", build, "-V"], capture_output=True, text=True, env=env
+        )
+        self.assertEqual(tests.returncode, 0, tests.stdout[-3000:])
+        self.assertRegex(tests.stdout, r"consumer_rotate \.+ +Passed")
+        self.assertRegex(tests.stdout, r"gpu/consumer_tight/\w+/4096 failed: max error .* exceeds")
 
 
 if __name__ == "__main__":

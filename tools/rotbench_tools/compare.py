@@ -645,11 +645,28 @@ def legend(args) -> str:
     )
 
 
+def declared_notes(base_run: rj.Run, new_run: rj.Run) -> list:
+    """The kernels declared in files, which are not rotbench's, and whose shader changed."""
+    base, new = base_run.declared(), new_run.declared()
+    out = []
+    for name in sorted(set(base) | set(new)):
+        b, n = base.get(name, {}), new.get(name, {})
+        where = n.get("declaration") or b.get("declaration")
+        out.append(f"note: {name} is a kernel declared in {where}, not one of rotbench's")
+        if b and n and b.get("shader_sha256") != n.get("shader_sha256"):
+            out.append(
+                f"note: {name}'s shader differs: sha256 {str(b.get('shader_sha256'))[:12]} "
+                f"in the baseline, {str(n.get('shader_sha256'))[:12]} in the new run"
+            )
+    return out
+
+
 def notes(base_run: rj.Run, new_run: rj.Run, args) -> list:
     """Warnings that do not change the verdict but change how to read it."""
     out = []
     if device_of(base_run) != device_of(new_run):
         out.append(f"note: baseline ran on {device_of(base_run)}, new on {device_of(new_run)}")
+    out += declared_notes(base_run, new_run)
     benches = [
         (base_run.benchmarks[n], new_run.benchmarks[n])
         for n in base_run.select(args.families)

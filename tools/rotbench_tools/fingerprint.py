@@ -580,7 +580,8 @@ def object_fingerprint(path: str, src: str, insns: dict, normalize: Normalizer, 
 def tool_files(source: str, command: str) -> list:
     """The scripts and modules a command runs, relative to the checkout: the scripts it names,
     those they name in turn (outside comments), scripts/tools.sh's `rotbench_tool NAME`
-    modules and the rotbench_tools modules those import."""
+    modules and the rotbench_tools modules those import, and the kernel declarations under
+    examples/ that they name, with their shaders."""
     found, todo = set(), []
 
     def add(path: str):
@@ -590,7 +591,9 @@ def tool_files(source: str, command: str) -> list:
             todo.append(path)
 
     def scan(text: str):
-        for m in re.finditer(r"(?<![\w./-])(scripts/[\w./-]+\.(?:sh|py|toml|cjs))", text):
+        for m in re.finditer(
+            r"(?<![\w./-])((?:scripts|examples)/[\w./-]+\.(?:sh|py|toml|cjs))", text
+        ):
             add(m.group(1))
         for m in re.finditer(r"\brotbench_tool\s+([a-z][\w-]*)", text):
             add(f"tools/rotbench_tools/{m.group(1).replace('-', '_')}.py")
@@ -612,6 +615,10 @@ def tool_files(source: str, command: str) -> list:
                 names = [m.group(1)] if m.group(1) else re.findall(r"\w+", m.group(2))
                 for name in names:
                     add(f"tools/rotbench_tools/{name}.py")
+        elif path.startswith("examples/") and path.endswith(".toml"):
+            # A kernel declaration (docs/kernel-files.md): its shader, beside it, ran too.
+            for m in re.finditer(r'^shader\s*=\s*"([^"/][^"]*)"', text, re.M):
+                add(os.path.join(os.path.dirname(path), m.group(1)))
         elif not path.endswith(".toml"):
             scan("\n".join(line for line in text.splitlines() if not line.lstrip().startswith("#")))
     return sorted(found)

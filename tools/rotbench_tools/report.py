@@ -131,7 +131,7 @@ def result_table(group: Group, pairs: list, copy_header: str, with_family: bool)
         rows.append(
             ([bench.family] if with_family else [])
             + [
-                bench.kernel,
+                run.kernel_label(bench.kernel),
                 bench.dim,
                 fmt(n.gpts, ".4g"),
                 fmt(n.gbps, ".4g"),
@@ -423,10 +423,18 @@ def context_rows(group: Group) -> list:
         ("Host", "host_name"),
         ("CPUs", "num_cpus"),
     ]
-    return [
+    rows = [
         [label, "; ".join(unique(run.context_str(key) for run in group.runs)) or DASH]
         for label, key in items
     ]
+    declared = {
+        f"{name}: {d.get('declaration')}, shader sha256 {d.get('shader_sha256')}"
+        for run in group.runs
+        for name, d in run.declared().items()
+    }
+    if declared:
+        rows.append(["Declared kernels (--kernel-file)", "; ".join(sorted(declared))])
+    return rows
 
 
 def command_text(group: Group, command: Optional[str]) -> str:
@@ -602,6 +610,12 @@ def cpu_reference_note(group: Group, layout: str, dim: int, missing: list, every
             "is natural, cpu_glm on packed 3D and padded 2D points, cpu_simd on soa"
         )
     where = f" in {layout}" if layout else ""
+    declared = {name for run in group.runs for name in run.declared()}
+    if set(missing) <= declared:
+        return (
+            f"no CPU reference for {', '.join(missing)}: a kernel declared in a file brings "
+            "none, and is checked against the float64 oracle alone"
+        )
     return f"no CPU reference for {', '.join(missing)}{where}: cpu_simd and cpu_glm did not run it"
 
 

@@ -271,6 +271,20 @@ class Run:
         value = self.context.get(key)
         return "" if value is None else str(value).strip()
 
+    def declared(self) -> dict:
+        """The kernels declared in files (`rotbench run --kernel-file`), not rotbench's own:
+        name -> {declaration, shader, shader_sha256, spirv_sha256}."""
+        text = self.context_str("rotbench_kernel_files")
+        try:
+            found = json.loads(text) if text else {}
+        except ValueError:
+            raise BadInput(self.path, "its context's rotbench_kernel_files is not JSON")
+        return found if isinstance(found, dict) else {}
+
+    def kernel_label(self, kernel: str) -> str:
+        """The kernel's name as a table shows it: a declared kernel marked as one."""
+        return f"{kernel} (declared)" if kernel in self.declared() else kernel
+
 
 def fraction_of_ceiling(bench: Benchmark, ceiling: Benchmark) -> np.ndarray:
     """Per-repetition bytes/s divided by the ceiling's bytes/s at the same repetition_index.
