@@ -63,6 +63,10 @@ target_link_libraries(rotbench_core PUBLIC Vulkan::Vulkan glm::glm nlohmann_json
 # suppressions), in every program that links the library: nothing calls it, so the linker is told
 # to take it, and to export the two names the loader and LeakSanitizer look up.
 if(ROTBENCH_SANITIZE)
+  # glslang is built without RTTI, so UBSan's vptr check has no type information to check its
+  # classes against (undefined typeinfo for glslang::TShader at link time).
+  set_source_files_properties(kernels/glsl_compiler.cpp PROPERTIES COMPILE_OPTIONS
+                              -fno-sanitize=vptr)
   target_sources(rotbench_core PRIVATE sanitizer/runtime.cpp)
   target_link_options(rotbench_core INTERFACE
     "LINKER:--undefined=rotbench_sanitizer_runtime"

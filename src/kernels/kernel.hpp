@@ -154,8 +154,7 @@ std::optional<Addressing> parse_addressing(std::string_view name);
 std::span<const PointKernel> kernels();
 // nullptr when no kernel has that name.
 const PointKernel* find_kernel(std::string_view name);
-// Appends a declared kernel to kernels(). Called before any kernel is looked up (the command
-// line's --kernel-file, read first), as it moves the table.
+// Appends a declared kernel to kernels(); no kernel moves (room for 64 is made once).
 void add_kernel(const PointKernel& kernel);
 // The copy kernel that moves the same bytes: the ceiling this kernel is measured against.
 const PointKernel& ceiling_of(const PointKernel& kernel);

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "common/error.hpp"
 #include "kernels/batch.hpp"
 #include "kernels/error_bound.hpp"
 #include "kernels/kernel.hpp"
@@ -265,9 +266,17 @@ double PointKernel::error_bound_for(StorageFormat format) const {
 
 namespace {
 
-// The built-ins, then the declared kernels: one array, so that table order is address order.
+// The built-ins, then the declared kernels: one array, so that table order is address order, and
+// its room made once, so that no kernel ever moves.
+constexpr std::size_t kMaxDeclaredKernels = 64;
+
 std::vector<PointKernel>& table() {
-  static std::vector<PointKernel> all(kKernels.begin(), kKernels.end());
+  static std::vector<PointKernel> all = [] {
+    std::vector<PointKernel> t;
+    t.reserve(kKernels.size() + kMaxDeclaredKernels);
+    t.assign(kKernels.begin(), kKernels.end());
+    return t;
+  }();
   return all;
 }
 
@@ -275,7 +284,13 @@ std::vector<PointKernel>& table() {
 
 std::span<const PointKernel> kernels() { return table(); }
 
-void add_kernel(const PointKernel& kernel) { table().push_back(kernel); }
+void add_kernel(const PointKernel& kernel) {
+  if (table().size() == table().capacity()) {
+    throw Error(ExitCode::usage, "at most " + std::to_string(kMaxDeclaredKernels) +
+                                     " kernels can be declared in files");
+  }
+  table().push_back(kernel);
+}
 
 const PointKernel* find_kernel(std::string_view name) {
   for (const PointKernel& k : table()) {

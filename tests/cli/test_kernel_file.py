@@ -50,7 +50,8 @@ def rotation_matrix(x, y, z, w):
 
 
 def failures(stderr):
-    return [line for line in stderr.splitlines() if not line.startswith("[")]
+    """What rotbench said on stderr, without its progress lines (or a sanitizer's statistics)."""
+    return [line for line in stderr.splitlines() if line.startswith("rotbench: ")]
 
 
 class Rotor(unittest.TestCase):
@@ -128,7 +129,16 @@ class Judged(unittest.TestCase):
         self.assertIn(f"eps that {tight} declares", failures(r.stderr)[0])
 
     def test_a_shader_that_writes_past_its_point_fails(self):
-        r = run("--kernel-file", self.files["kpastend"], "--kernels", "pastend", "--no-cpu")
+        # Through the device addresses, which its store uses (a descriptor build has none set).
+        r = run(
+            "--kernel-file",
+            self.files["kpastend"],
+            "--kernels",
+            "pastend",
+            "--addressing",
+            "device-address",
+            "--no-cpu",
+        )
         self.assertEqual(r.returncode, 1, r.stderr[-2000:])
         said = failures(r.stderr)
         self.assertEqual(len(said), 4, said)  # one per layout, then the count
