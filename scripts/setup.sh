@@ -4,7 +4,7 @@
 # Mesa 22.3.6 (Mesa 25.0.7, 26.1.6 and 26.2.6's lavapipe, and SwiftShader), listed in
 # .deps/drivers.json.
 # --lint also installs clang-format, clang-tidy, black and flake8, and actionlint from npm into
-# .deps/npm (scripts/lint.sh); --package dpkg-dev and file, which cpack's DEB generator runs, and
+# .deps/npm (scripts/lint.sh), and ccache, which CI's builds go through (.ci/run); --package dpkg-dev and file, which cpack's DEB generator runs, and
 # leaves the other drivers out: the package runs on the system's (scripts/package.sh).
 # --upgrade first refreshes apt's lists and brings every package of the list that is installed
 # in another version to the one Debian serves now, one line each: what a fresh machine would
@@ -26,7 +26,7 @@ for option in "$@"; do
   case "$option" in
     --lint)
       lint=1
-      packages+=(clang-format clang-tidy black flake8)
+      packages+=(clang-format clang-tidy black flake8 ccache)
       # A node of the system's own (here NodeSource's, which brings npm) is kept.
       command -v npm >/dev/null || packages+=(nodejs npm)
       ;;
