@@ -253,7 +253,7 @@ PADDING = re.compile(r"^(?:(?:data16|cs|ds)\s+)*(?:nop[wlq]?\b|xchg\s+%ax,%ax$)"
 def _function_text(function: str, body: list) -> list:
     """A function's instructions [(offset, text, relocations)] without what its place in the
     file decides: alignment padding left out, jumps within it by instruction number, other
-    call and jump targets and rip-relative displacements by symbol."""
+    call and jump targets and rip-relative displacements by symbol (their relocations')."""
     ordinal, kept = {}, []  # offset in the function -> the number of the instruction there
     for offset, text, relocs in body:
         ordinal[offset - body[0][0]] = len(kept)
@@ -268,6 +268,10 @@ def _function_text(function: str, body: list) -> list:
     lines = []
     for text, relocs in kept:
         text = inside.sub(local, text)
+        if relocs:
+            # The relocation names the target; objdump's guess from the unrelocated bytes
+            # (`<.LC15+0x3>`) numbers labels by where other functions' constants fell.
+            text = re.sub(r"\b[0-9a-f]+ <[^@>][^>]*>", "<>", text)
         text = re.sub(r"\b[0-9a-f]+ <", "<", text)
         text = re.sub(r"-?0x[0-9a-f]+\(%rip\)", "(%rip)", text)
         text = re.sub(r"\s+", " ", text.replace("#", "")).strip()
