@@ -19,11 +19,8 @@
 # the gate's thresholds (gate-judge.sh).
 set -euo pipefail
 cd "$(dirname "$0")/.."
-source scripts/committed-tree.sh "$@"
+source scripts/matrix-env.sh "$@"
 set -- "${script_args[@]}"
-export XDG_RUNTIME_DIR=${XDG_RUNTIME_DIR:-/tmp}
-source scripts/gate-lib.sh
-source scripts/gate-judge.sh
 command="bash scripts/measure-gate.sh${*:+ $*}"
 rounds=10 timed=all
 while [ $# -gt 0 ]; do

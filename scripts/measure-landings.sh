@@ -27,11 +27,8 @@
 # Usage: measure-landings.sh [ROUNDS]
 set -euo pipefail
 cd "$(dirname "$0")/.."
-source scripts/committed-tree.sh "$@"
+source scripts/matrix-env.sh "$@"
 set -- "${script_args[@]}"
-export XDG_RUNTIME_DIR=${XDG_RUNTIME_DIR:-/tmp}
-source scripts/gate-lib.sh
-source scripts/gate-judge.sh
 rounds=${1:-10}
 if ! [[ $rounds =~ ^[0-9]+$ ]]; then
   echo "measure-landings: ROUNDS must be a whole number, not '$rounds'" >&2
