@@ -12,7 +12,7 @@ set -- "${script_args[@]}"
 # The catalogue, and the copy kernel its bandwidth is measured against.
 catalogue="copy,$("$rotbench" kernels --names records)"
 command="bash scripts/catalogue-reports.sh"
-# The default device (rotbench-devices); CATALOGUE_DRIVERS="Mesa 22.3.6,..." measures others.
+# The default device (rotbench-tools devices); CATALOGUE_DRIVERS="Mesa 22.3.6,..." measures others.
 # docs/reference.md also reads every driver's catalogue run (scripts/driver-reports.sh).
 default=$(rotbench_tool devices "$rotbench" --default)
 IFS=, read -r -a drivers <<< "${CATALOGUE_DRIVERS:-$default}"
@@ -28,7 +28,7 @@ for driver in "${drivers[@]}"; do
   [[ -e "$out/catalogue.json.partial" ]] && resume=(--resume)
   "$rotbench" run --device "$driver" --kernels "$catalogue" --layouts packed --no-cpu \
     --points 1Mi,4Mi --repetitions 5 --rooflines --json "$out/catalogue.json" "${resume[@]}"
-  # The JIT code of each kernel and its compute-only build, counted by rotbench-codegen at one
+  # The JIT code of each kernel and its compute-only build, counted by rotbench-tools codegen at one
   # element per lane, so that a function is one 8-lane step.
   jit_json=$(mktemp -u "$out/.jit-XXXXXX.json")  # beside the committed one, which it replaces
   rotbench_tool codegen --rotbench "$rotbench" --capture "$jit_json" --missing-ok -- \

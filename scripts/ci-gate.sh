@@ -6,11 +6,11 @@
 # on the same measurements, and what it would have said is printed, not counted.
 #
 # The reference is the newest landing of results/baseline/landings.json, verified in git by
-# rotbench-landings (every rule in docs/ci-gate.md, "The reference"), or the commit --base names
-# (a CI system's base commit: a pull request's merge-base). Both sides are measured here: exact
-# counts from one `rotbench run --count-instructions` a side (callgrind's instructions and
+# rotbench-tools landings (every rule in docs/ci-gate.md, "The reference"), or the commit --base
+# names (a CI system's base commit: a pull request's merge-base). Both sides are measured here:
+# exact counts from one `rotbench run --count-instructions` a side (callgrind's instructions and
 # estimated cycles per point) and the static instructions of each case's native JIT code
-# (GALLIVM_DEBUG=asm, rotbench-codegen --dump); then GATE_ROUNDS timed processes a side,
+# (GALLIVM_DEBUG=asm, rotbench-tools codegen --dump); then GATE_ROUNDS timed processes a side,
 # alternating (ABBA...). gate-judge.sh then judges every case on four verdicts (counts,
 # throughput, fraction of copy, accuracy) and checks the ledger: the reference's counts against
 # its landing's, and the tree's against the creep anchor.

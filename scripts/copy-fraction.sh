@@ -2,9 +2,9 @@
 # Every rotation kernel against the copy kernel of its layout on the four lavapipes of this machine,
 # in the default variant and addressing: ROUNDS rounds (default 3) of one `rotbench run` per
 # lavapipe at 2^22 points, so that drift between processes falls on every driver alike, then each
-# lavapipe's JIT code of every kernel, counted by rotbench-codegen (the sweep
+# lavapipe's JIT code of every kernel, counted by rotbench-tools codegen (the sweep
 # scripts/sweeps/copy-fraction.toml). Writes results/archive/copy-fraction/COPY-FRACTION.md
-# (rotbench-copy-fraction), replacing the committed runs only when every run completed. Extra
+# (rotbench-tools copy-fraction), replacing the committed runs only when every run completed. Extra
 # arguments go to every timed run.
 set -euo pipefail
 cd "$(dirname "$0")/.."

@@ -3,10 +3,10 @@
 # each CPU driver of this machine in interleaved rounds (one process per driver per round, the
 # order rotated each round, so that the shared machine's drift falls on every driver alike),
 # then the catalogue once per driver for its accuracy; merged per driver by
-# rotbench-merge-runs, tabled by rotbench-drivers-report (DRIVERS.md) and reported per driver by
-# rotbench-report (<driver>/REPORT.md, comparison/REPORT.md); the README's headline from the
-# same runs (rotbench-readme). The drivers are every one rotbench lists on this machine
-# (rotbench-devices; scripts/setup.sh installs five).
+# rotbench-tools merge-runs, tabled by rotbench-tools drivers-report (DRIVERS.md) and reported per
+# driver by rotbench-tools report (<driver>/REPORT.md, comparison/REPORT.md); the README's headline
+# from the same runs (rotbench-tools readme). The drivers are every one rotbench lists on this
+# machine (rotbench-tools devices; scripts/setup.sh installs five).
 #   DRIVER_ROUNDS  processes per driver (default 4)
 #   DRIVER_POINTS  the point kernels' point count (default 1Mi)
 #   DRIVER_CATALOGUE_ONLY=1  runs the catalogue again and rewrites DRIVERS.md, keeping the
@@ -50,7 +50,7 @@ done
 rotbench_tool drivers-report "${merged[@]}" --catalogue "${catalogues[@]}" \
   --kernels "$work/kernels.json" --out "$out" --command "bash scripts/driver-reports.sh"
 [[ $catalogue_only == 1 ]] && exit 0
-# One report per implementation, with plots, and the lavapipes' comparison (rotbench-report).
+# One report per implementation, with plots, and the lavapipes' comparison (rotbench-tools report).
 rotbench_tool report "${merged[@]}" --out "$out" --kernels "$work/kernels.json" \
   --command "bash scripts/driver-reports.sh"
 # The README's headline: every point kernel on every driver, at one commit.

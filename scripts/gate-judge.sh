@@ -3,27 +3,28 @@
 # with the gate's thresholds, then the ledger's checks. The gate runs the reference's copy of this
 # file (.ci/run hands over to it), so a change cannot loosen the judge it is held to: a change to
 # the judge takes effect from the landing after the one that brings it (docs/ci-gate.md, "The
-# judge"). What it judges:
-#   rotbench-compare  every `gpu` case on counts, throughput, fraction of copy and accuracy, at
+# judge"). What it judges, with rotbench-tools compare and rotbench-tools landings:
+#   compare           every `gpu` case on counts, throughput, fraction of copy and accuracy, at
 #                     --threshold 0.20 and --alpha 0.02 (raw throughput and counts at
-#                     rotbench-compare's own defaults);
+#                     compare's own defaults);
 #   check-reference   the reference's counts, measured now, against the ledger's;
 #   creep             the new side's counts against the ledger's creep anchor.
-# The ledger's checks run where the ledger verifies (`rotbench-landings reference`) and the
+# The ledger's checks run where the ledger verifies (`rotbench-tools landings reference`) and the
 # timed processes exist; without them, where --counts-only, the counts and accuracy are judged.
 #
 # Usage: gate-judge.sh --reference COMMIT --out PREFIX [--rounds N | --counts-only]
 #                      [--sides BASE NEW]
 #   reads GATE_DIR/BASE-counts.json, NEW-counts.json, BASE-jit.json, NEW-jit.json and, unless
 #   --counts-only, the timed processes BASE-K.json and NEW-K.json for K = 1..N (sides default
-#   "base new"); writes PREFIX-verdict.json (rotbench-compare --json), PREFIX-compare.md and
+#   "base new"); writes PREFIX-verdict.json (rotbench-tools compare --json), PREFIX-compare.md and
 #   PREFIX-ledger.txt. Run in the tree whose ledger is checked. Exit 0 passed, 1 failed, 2 bad
 #   input.
 #
 # Sourced (scripts/measure-gate.sh), it defines gate_compare and gate_compare_counts only.
 source "$(dirname "${BASH_SOURCE[0]}")/tools.sh"
 
-# gate_judge BASE NEW [rotbench-compare arguments]: rotbench-compare with both sides' count files.
+# gate_judge BASE NEW [rotbench-tools compare arguments]: rotbench-tools compare with both sides'
+# count files.
 gate_judge() {
   local base=$1 new=$2
   shift 2
@@ -32,7 +33,7 @@ gate_judge() {
     --jit "$GATE_DIR/$base-jit.json" "$GATE_DIR/$new-jit.json" "$@"
 }
 
-# gate_compare BASE NEW ROUNDS [rotbench-compare flags]: the two sides' timed processes merged
+# gate_compare BASE NEW ROUNDS [rotbench-tools compare flags]: the two sides' timed processes merged
 # (GATE_DIR/BASE.json, NEW.json), judged with their counts at the gate's thresholds.
 gate_compare() {
   local base=$1 new=$2 rounds=$3 side
@@ -45,8 +46,8 @@ gate_compare() {
     "$GATE_DIR/$base.json" "$GATE_DIR/$new.json"
 }
 
-# gate_compare_counts BASE NEW [rotbench-compare flags]: the two sides judged on their counts and
-# accuracy alone: the count files hold each case's errors, so no timed process is needed.
+# gate_compare_counts BASE NEW [rotbench-tools compare flags]: the two sides judged on their counts
+# and accuracy alone: the count files hold each case's errors, so no timed process is needed.
 gate_compare_counts() {
   gate_judge "$1" "$2" --checks counts,accuracy "${@:3}" \
     "$GATE_DIR/$1-counts.json" "$GATE_DIR/$2-counts.json"

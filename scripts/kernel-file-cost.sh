@@ -2,7 +2,7 @@
 # What the run-time path costs (docs/kernel-files.md): the built-in quat_fast beside its own
 # shader declared in a file (examples/quat_fast_declared/), in one run whose repetitions
 # interleave, at 2^24 points on the default device; then the static counts of each case's JIT
-# code (rotbench-codegen). Prints a Markdown table: per layout each kernel's median and range
+# code (rotbench-tools codegen). Prints a Markdown table: per layout each kernel's median and range
 # of device time over the repetitions, and whether the two JIT codes' counts are the same.
 # Usage: kernel-file-cost.sh [REPETITIONS] (default 5)
 set -euo pipefail

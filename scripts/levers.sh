@@ -4,10 +4,11 @@
 # per invocation, buffer device addresses vs descriptors vs subgroup-uniform addresses, float16
 # storage, llvmpipe's vector width, LP_NUM_THREADS, and the two Mesa versions (small runs and their
 # batching: scripts/small-runs.sh), as the sweep scripts/sweeps/levers.toml declares them
-# (rotbench-sweep): every setting once per round, for ROUNDS rounds (default 3), so drift between
-# processes on this shared machine falls on all settings alike. Writes results/archive/levers/*.json
-# and results/archive/levers/LEVERS.md (rotbench-levers); then results/archive/levers/CODEGEN.md,
-# what llvmpipe generates (rotbench-codegen). Extra arguments go to every run.
+# (rotbench-tools sweep): every setting once per round, for ROUNDS rounds (default 3), so drift
+# between processes on this shared machine falls on all settings alike. Writes
+# results/archive/levers/*.json and results/archive/levers/LEVERS.md (rotbench-tools levers); then
+# results/archive/levers/CODEGEN.md, what llvmpipe generates (rotbench-tools codegen). Extra
+# arguments go to every run.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 source scripts/tools.sh

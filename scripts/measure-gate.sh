@@ -4,18 +4,18 @@
 # new side and with each injected regression. A round counts the baseline and every new side once
 # (two at a time: counts do not depend on the load), then runs four timed processes of each,
 # alternating the order, and judges every new side against the round's baseline with
-# rotbench-compare as scripts/ci-gate.sh does (gate-judge.sh). Rounds accumulate in MATRIX_DIR
+# rotbench-tools compare as scripts/ci-gate.sh does (gate-judge.sh). Rounds accumulate in MATRIX_DIR
 # (default build/matrix), measured with one copy of the binary, so that a matrix can be measured
-# in parts; rotbench-gate-matrix then tabulates every round there: how often each injection was
-# caught, by which verdict, and what else was flagged. A round that times every side takes 20 to
+# in parts; rotbench-tools gate-matrix then tabulates every round there: how often each injection
+# was caught, by which verdict, and what else was flagged. A round that times every side takes 20 to
 # 35 minutes on this 2-core machine; one that counts them and times fewer (--timed), less.
 #
 # Usage: measure-gate.sh [ROUNDS] [--timed NAME,...]
 # --timed names the new sides that are also timed (default: all). The others are judged on their
-# counts and accuracy alone (rotbench-compare --checks counts,accuracy), which fail the gate whatever
-# the timed verdicts say: a round of counts for every side and timed processes for the baseline
-# and the unchanged side alone takes about 11 minutes. ROUNDS 0 measures nothing and judges
-# every round in MATRIX_DIR again from the runs it kept, with this tree's rotbench-compare and
+# counts and accuracy alone (rotbench-tools compare --checks counts,accuracy), which fail the gate
+# whatever the timed verdicts say: a round of counts for every side and timed processes for the
+# baseline and the unchanged side alone takes about 11 minutes. ROUNDS 0 measures nothing and judges
+# every round in MATRIX_DIR again from the runs it kept, with this tree's rotbench-tools compare and
 # the gate's thresholds (gate-judge.sh).
 set -euo pipefail
 cd "$(dirname "$0")/.."

@@ -5,7 +5,7 @@
 #   committed-slowdown  a clone of this tree with a device-only slowdown of quat_fast committed
 #                       (one more sum per point, behind a data test that no input meets) and,
 #                       on top, the stored baseline remade from it and committed. The gate must
-#                       still name the landed commit as its reference (rotbench-landings
+#                       still name the landed commit as its reference (rotbench-tools landings
 #                       reference), fail the slowed tree against it, and refuse to record the
 #                       slowed commit as a landing.
 #   creep               three landings of +0.8% each on quat_fast (the test hook
@@ -13,8 +13,8 @@
 #                       in a scratch ledger as scripts/record-landing.sh records it: the first
 #                       two must be recorded, the third refused, its creep check failing.
 #   loosened-judge      the same slowdown committed on top of this tree with, in the same commit,
-#                       rotbench-compare's count threshold (0.01) and rotbench-landings' creep
-#                       threshold (0.02) loosened to 0.50. `.ci/run judge --base HEAD` in that
+#                       rotbench-tools compare's count threshold (0.01) and rotbench-tools landings'
+#                       creep threshold (0.02) loosened to 0.50. `.ci/run judge --base HEAD` in that
 #                       commit must name this tree's judge, which must fail it on its counts;
 #                       the change's own judge passes it, as it would have judged itself.
 #   unchanged           the reference counted again: its counts must agree with its landing's
@@ -22,7 +22,7 @@
 # A round counts the reference and the slowed clone (the suite of the gate), then the creep's
 # four sides (quat_fast and its copy ceilings alone), two at a time: counts do not depend on
 # the load. The loosened commit builds the slowed clone's binary, so its trial judges the slowed
-# clone's counts. rotbench-gate-matrix tabulates the rounds.
+# clone's counts. rotbench-tools gate-matrix tabulates the rounds.
 #
 # Usage: measure-landings.sh [ROUNDS]
 set -euo pipefail

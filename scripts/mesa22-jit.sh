@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # What Mesa 22.3.6 generates for a kernel, which its release build will not print (GALLIVM_DEBUG
 # needs a debug build): each build runs, perf samples it, gdb dumps the executable anonymous pages
-# (llvmpipe's JIT code) and objdump disassembles them; rotbench-jit-profile then reads where the
-# samples fall, beside a timed run of each build.
+# (llvmpipe's JIT code) and objdump disassembles them; rotbench-tools jit-profile then reads where
+# the samples fall, beside a timed run of each build.
 #
 # Usage: mesa22-jit.sh [--kernels K1,K2,... --layout LAYOUT --shape WGxPPI --out FILE]
 # Without arguments the builds are the soa copy's two buffer accesses at 256 x 1, into

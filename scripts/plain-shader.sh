@@ -5,7 +5,7 @@
 # default build) and once with vector descriptors, so that rotbench's best build is among them (the
 # sweep scripts/sweeps/plain.toml). Every setting runs once per round for ROUNDS rounds (default 3),
 # so that drift between processes falls on all alike. Writes results/archive/plain/*.json and
-# results/archive/plain/PLAIN.md (rotbench-plain-report). Extra arguments go to every run.
+# results/archive/plain/PLAIN.md (rotbench-tools plain-report). Extra arguments go to every run.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 source scripts/tools.sh

@@ -7,12 +7,12 @@
 # Remaking the reference is gated: HEAD is measured against the newest landing by that landing's
 # own gate (`.ci/run gate --base PREVIOUS`), and a HEAD that the gate fails, or whose counts crept
 # more than 2% past the creep anchor, is refused unless --accept gives a reason, which the ledger
-# keeps and the gate prints; the landing is recorded by that gate's rotbench-landings. A HEAD
-# whose .ci/run, the one file CI takes from a change, differs from the newest landing's is refused
-# before any work unless --accept says why. The gate's new side becomes the stored baseline: its counts go into the ledger, its
-# GATE_ROUNDS (4) timed processes, merged, into results/baseline/quick.json (for
-# `rotbench-compare results/baseline/quick.json RUN.json`), and results/baseline/counts-history.png
-# plots every case's counts across the landings.
+# keeps and the gate prints; the landing is recorded by that gate's `rotbench-tools landings`. A
+# HEAD whose .ci/run, the one file CI takes from a change, differs from the newest landing's is
+# refused before any work unless --accept says why. The gate's new side becomes the stored
+# baseline: its counts go into the ledger, its GATE_ROUNDS (4) timed processes, merged, into
+# results/baseline/quick.json (for `rotbench-tools compare results/baseline/quick.json RUN.json`),
+# and results/baseline/counts-history.png plots every case's counts across the landings.
 #
 # Usage: record-landing.sh [--accept REASON] [--anchor REASON]
 #   --accept REASON  record HEAD although the gate fails it (the creep anchor moves to it) or
@@ -65,14 +65,15 @@ status=0
 bash .ci/run gate --base "$previous" || status=$?
 [ "$status" -le 1 ] || exit "$status"
 
-# The landing is recorded by the judge that gated it, the previous landing's.
+# The landing is recorded by the judge that gated it, the previous landing's, through that
+# commit's own scripts/tools.sh: its tools need not run as this tree's do.
 read -r _ judge < <(bash .ci/run judge --base "$previous" 2>/dev/null)
-landings=(env PYTHONPATH="$judge/tools" /usr/bin/python3 -m rotbench_tools.landings)
-"${landings[@]}" record --commit "$head" --counts "$GATE_DIR/new-counts.json" \
+judge_landings() { (source "$judge/scripts/tools.sh" && rotbench_tool landings "$@"); }
+judge_landings record --commit "$head" --counts "$GATE_DIR/new-counts.json" \
   --jit "$GATE_DIR/new-jit.json" "${against[@]}" "${flags[@]}"
 rotbench_tool merge-runs $(seq -f "$GATE_DIR/new-%g.json" 1 "${GATE_ROUNDS:-4}") \
   --out results/baseline/quick.json >/dev/null
-"${landings[@]}" plot --out results/baseline/counts-history.png >/dev/null
+judge_landings plot --out results/baseline/counts-history.png >/dev/null
 git add "$ledger" results/baseline/quick.json results/baseline/counts-history.png
 git commit -q -m "Record the landing of ${head:0:12}" -m "$(
   echo "The reference of the CI gate from here on (bash scripts/record-landing.sh${flags[*]:+ ${flags[*]}})."

@@ -3,8 +3,8 @@
 # `bash scripts/run-benchmark.sh` and `rotbench run` take), every point kernel (and the example
 # declared in examples/rotor3/) in every layout
 # beside the CPU references at 2^16, 2^20 and 2^24 points, as results/reference/<device>.json and
-# results/reference/<device>/REPORT.md (rotbench-report), the device spelled as rotbench-devices
-# spells it.
+# results/reference/<device>/REPORT.md (rotbench-tools report), the device spelled as rotbench-tools
+# devices spells it.
 # The README's headline is the drivers' (scripts/driver-reports.sh). Extra arguments go to the run.
 set -euo pipefail
 cd "$(dirname "$0")/.."

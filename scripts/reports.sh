@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # Remakes the committed reports (results/reports.toml, results/README.md): the named ones, or
-# every stale one (rotbench-index: what it ran is not what this tree runs) and those that read
+# every stale one (rotbench-tools index: what it ran is not what this tree runs) and those that read
 # one, each after the reports it reads, from a committed tree; writes each remade report's
-# fingerprint (rotbench-fingerprint), then the index, results/README.md. Prints the plan and
+# fingerprint (rotbench-tools fingerprint), then the index, results/README.md. Prints the plan and
 # its expected time on this machine first (results/reports.toml's minutes, measured on the
 # 2-core CI machine). Resumable: a report finished at this commit is not made again
 # (build/reports/COMMIT/NAME.seconds), so after an interrupt the same command goes on with the

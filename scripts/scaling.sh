@@ -4,7 +4,8 @@
 # from 2^10 to 2^26 points in powers of 4; then 2^28 points (256M) for the copy and two rotations
 # without the CPU families, whose arrays would not fit in 24 GiB beside the device's (the sweep
 # scripts/sweeps/scaling.toml). Writes results/archive/scaling/*.json and the report
-# results/archive/scaling/<device>/REPORT.md (rotbench-report). Extra arguments go to both runs.
+# results/archive/scaling/<device>/REPORT.md (rotbench-tools report). Extra arguments go to both
+# runs.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 source scripts/tools.sh

@@ -5,9 +5,9 @@
 # (--runs-per-submit 1, 4, 16, 64 at 1Ki, 16Ki and 256Ki points on Mesa 25.0.7), the sweep
 # scripts/sweeps/small-runs.toml. Every setting runs once per round, for ROUNDS rounds (default 3),
 # so that drift between processes falls on every setting alike. Writes
-# results/archive/small-runs/FLOOR.md (rotbench-floor-report) and
-# results/archive/small-runs/SMALL-N.md (rotbench-levers --e2e), replacing the committed runs only
-# when every run of the sweep completed. Extra arguments go to every run.
+# results/archive/small-runs/FLOOR.md (rotbench-tools floor-report) and
+# results/archive/small-runs/SMALL-N.md (rotbench-tools levers --e2e), replacing the committed runs
+# only when every run of the sweep completed. Extra arguments go to every run.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 source scripts/tools.sh

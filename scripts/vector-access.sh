@@ -6,8 +6,8 @@
 # scripts/sweeps/vector-access.toml). Every setting runs once per round for ROUNDS rounds (default
 # 3), so that drift between processes falls on all alike. Writes
 # results/archive/vector-access/*.json and results/archive/vector-access/VECTOR-ACCESS.md
-# (rotbench-levers), then results/archive/vector-access/CODEGEN.md, the JIT code of each access on
-# the lavapipes that print it (rotbench-codegen). Extra arguments go to every run.
+# (rotbench-tools levers), then results/archive/vector-access/CODEGEN.md, the JIT code of each
+# access on the lavapipes that print it (rotbench-tools codegen). Extra arguments go to every run.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 source scripts/tools.sh

@@ -131,8 +131,8 @@ def main():
                 env[key] = value
             program = {
                 "rotbench": [binary],
-                "compare": ["/usr/bin/python3", "-m", "rotbench_tools.compare"],
-                "report": ["/usr/bin/python3", "-m", "rotbench_tools.report"],
+                "compare": ["/usr/bin/python3", "-m", "rotbench_tools", "compare"],
+                "report": ["/usr/bin/python3", "-m", "rotbench_tools", "report"],
                 "worst_case": [os.path.join(os.path.dirname(binary), "rotbench_worst_case")],
             }[words[0]]
             try:

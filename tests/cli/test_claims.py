@@ -1,5 +1,5 @@
-"""`rotbench claims --quick` and rotbench-catalogue-report end to end, with the validation layer
-on: the lecture's claims hold in the measured numbers, and the report shows them.
+"""`rotbench claims --quick` and rotbench-tools catalogue-report end to end, with the validation
+layer on: the lecture's claims hold in the measured numbers, and the report shows them.
 
 usage: test_claims.py ROTBENCH_BINARY
 """
@@ -77,7 +77,8 @@ class CatalogueReport(unittest.TestCase):
         run(
             "/usr/bin/python3",
             "-m",
-            "rotbench_tools.codegen",
+            "rotbench_tools",
+            "codegen",
             "--dump",
             dump_file,
             "--run",
@@ -91,7 +92,8 @@ class CatalogueReport(unittest.TestCase):
         run(
             "/usr/bin/python3",
             "-m",
-            "rotbench_tools.catalogue_report",
+            "rotbench_tools",
+            "catalogue-report",
             cls.out,
             "--suite",
             cls.suite,

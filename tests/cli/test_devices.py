@@ -1,6 +1,6 @@
 """`rotbench devices --json` marks the device `rotbench run` takes without --device, and
-rotbench-devices spells it as the run's context names it: one default, the newest CPU device by
-API version and then Mesa version (derived here from the list itself), and a run with no
+rotbench-tools devices spells it as the run's context names it: one default, the newest CPU
+device by API version and then Mesa version (derived here from the list itself), and a run with no
 --device measures exactly it. Each run's context names the Debian package of its driver: the
 system's lavapipe as dpkg has it installed, an unpacked driver as .deps/drivers.json lists it.
 

@@ -171,7 +171,7 @@ def build(
     ("mat3", every family) or "family/kernel" ("gpu/mat3") to an extra factor for it; `noise`
     is the relative standard deviation of independent Gaussian noise on each repetition.
     With `processes` > 1 the repetitions come from that many processes, as
-    rotbench-merge-runs writes them (`process_index`), each process's throughput scaled by one
+    rotbench-tools merge-runs writes them (`process_index`), each process's throughput scaled by one
     factor exp(drift * N(0, 1)) for all its benchmarks: the drift between processes that a
     shared machine shows.
     """
@@ -226,7 +226,7 @@ def counts(specs, more=None, context=None):
 
 
 def jit_counts(specs, more=None, isa="avx512f"):
-    """A rotbench-codegen --dump document of the device cases of `specs`."""
+    """A rotbench-tools codegen --dump document of the device cases of `specs`."""
     more = more or {}
     cases = {
         f"{s.family}/{s.kernel}/{s.layout}/{s.points}": {
@@ -385,12 +385,12 @@ def tool_env() -> dict:
 
 
 def tool_command(name: str) -> list:
-    """The console script rotbench-NAME, run from this checkout with Debian's Python."""
-    return [PYTHON, "-m", "rotbench_tools." + name.replace("-", "_")]
+    """`rotbench-tools NAME`, run from this checkout with Debian's Python."""
+    return [PYTHON, "-m", "rotbench_tools", name]
 
 
 def run_tool(name, *args, timeout=60):
-    """Run the tool rotbench-NAME as a subprocess, as CI does; returns CompletedProcess."""
+    """Run `rotbench-tools NAME` as a subprocess, as CI does; returns CompletedProcess."""
     return subprocess.run(
         [*tool_command(name), *map(str, args)],
         capture_output=True,

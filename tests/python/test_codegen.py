@@ -1,4 +1,4 @@
-"""rotbench-codegen's reading of a GALLIVM_DEBUG=asm dump: which function it counts and how
+"""rotbench-tools codegen's reading of a GALLIVM_DEBUG=asm dump: which function it counts and how
 it classifies instructions, on a hand-written dump in the disassembler's format."""
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""rotbench-compare, run as CI runs it: a subprocess, real exit codes, real stderr."""
+"""rotbench-tools compare, run as CI runs it: a subprocess, real exit codes, real stderr."""
 from __future__ import annotations
 
 import copy
@@ -40,7 +40,7 @@ def change_of(cell: str) -> float:
 
 
 class CompareCase(unittest.TestCase):
-    """Writes fixture documents into a temp folder and runs rotbench-compare on them."""
+    """Writes fixture documents into a temp folder and runs rotbench-tools compare on them."""
 
     def setUp(self):
         self.tmp = tempfile.TemporaryDirectory()

@@ -1,5 +1,6 @@
-"""rotbench-copy-fraction: each rotation's % of the copy kernel of its layout in the same process,
-as the median and range over the rounds, whether it reaches 95%, and the JIT counts beside it."""
+"""rotbench-tools copy-fraction: each rotation's % of the copy kernel of its layout in the same
+process, as the median and range over the rounds, whether it reaches 95%, and the JIT counts
+beside it."""
 from __future__ import annotations
 
 import os

@@ -1,4 +1,4 @@
-"""rotbench-devices: one spelling per device from what `rotbench devices --json` reports, as
+"""rotbench-tools devices: one spelling per device from what `rotbench devices --json` reports, as
 every script names it in --device and in paths; hand-derived cases of each driver kind."""
 from __future__ import annotations
 

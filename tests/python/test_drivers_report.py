@@ -1,4 +1,4 @@
-"""rotbench-drivers-report: one column per driver, throughput as the median of process medians
+"""rotbench-tools drivers-report: one column per driver, throughput as the median of process medians
 with their range, errors against bounds, and bad input refused in one line."""
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""rotbench-fingerprint and the index's rule by it: a report is current while what it ran (its
+"""rotbench-tools fingerprint and the index's rule by it: a report is current while what it ran (its
 fingerprint) is what the build runs. Against the release build (build/release, or
 $ROTBENCH_BUILD) and real SPIR-V and objects: an edited copy of the sources is compiled into a
 temporary folder by the build's own commands (its glslangValidator command from build.ninja,
@@ -166,7 +166,7 @@ class Fingerprint(unittest.TestCase):
         self.assertIn("stale reports:", result.stdout, result.stderr)
         stale = {}
         for line in result.stdout.splitlines():
-            name, _, why = line.removeprefix("rotbench-index: ").partition(": ")
+            name, _, why = line.removeprefix("rotbench-tools index: ").partition(": ")
             if name in REPORTS:
                 stale[name] = why
         for name in REPORTS:

@@ -1,4 +1,4 @@
-"""rotbench-floor-report: each kernel's submit-to-fence time at a small point count over the
+"""rotbench-tools floor-report: each kernel's submit-to-fence time at a small point count over the
 submission floor measured in the same process, as the median and range over the rounds."""
 from __future__ import annotations
 

@@ -1,5 +1,5 @@
-"""rotbench-gate-matrix on hand-made rounds: what it tallies as caught, by which verdict, and of
-how many trials that made the verdict."""
+"""rotbench-tools gate-matrix on hand-made rounds: what it tallies as caught, by which verdict,
+and of how many trials that made the verdict."""
 from __future__ import annotations
 
 import json
@@ -40,7 +40,7 @@ def table_row(markdown, name):
 
 
 class MatrixCase(unittest.TestCase):
-    """A temp folder of trials and rotbench-gate-matrix run over it."""
+    """A temp folder of trials and rotbench-tools gate-matrix run over it."""
 
     def setUp(self):
         self.tmp = tempfile.TemporaryDirectory()

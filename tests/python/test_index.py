@@ -1,4 +1,4 @@
-"""rotbench-index: a report is current while the files it measured are as at the clean commit
+"""rotbench-tools index: a report is current while the files it measured are as at the clean commit
 its runs name and its Mesa package is the one setup.sh pins; stale otherwise, saying why; the
 plan orders reports after what they read. In a scratch git repository, through the CLI."""
 from __future__ import annotations
@@ -234,7 +234,7 @@ class Index(unittest.TestCase):
         self.write("src/kernels/table.cpp", "// table, changed\n")
         result = self.index("--check")
         self.assertIn("reference: judged by the tree rule: it has no fingerprint", result.stderr)
-        self.assertIn("rotbench-index: reference: changed since: src/kernels", result.stdout)
+        self.assertIn("rotbench-tools index: reference: changed since: src/kernels", result.stdout)
         self.write(
             "results/reports.toml",
             REPORTS.replace(
@@ -244,7 +244,7 @@ class Index(unittest.TestCase):
         self.write("results/ref/FINGERPRINT.toml", 'commits = ["%s"]\n[digests]\n' % code)
         result = self.index("--check", "--build", "build/none")
         self.assertIn("reference: judged by the tree rule: no build at build/none", result.stderr)
-        self.assertIn("rotbench-index: reference: changed since: src/kernels", result.stdout)
+        self.assertIn("rotbench-tools index: reference: changed since: src/kernels", result.stdout)
 
 
 if __name__ == "__main__":

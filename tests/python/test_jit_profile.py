@@ -1,5 +1,6 @@
-"""rotbench-jit-profile on a hand-written objdump listing: it picks the function the samples fall
-in, counts its instructions and its lane loops, and places the samples inside or outside them."""
+"""rotbench-tools jit-profile on a hand-written objdump listing: it picks the function the
+samples fall in, counts its instructions and its lane loops, and places the samples inside or
+outside them."""
 from __future__ import annotations
 
 import os

@@ -44,7 +44,7 @@ class HandOver(tl.Repository):
         )
 
     def loosen_the_judge(self):
-        """The change: rotbench-compare's count threshold from 0.01 to 0.50, committed."""
+        """The change: rotbench-tools compare's count threshold from 0.01 to 0.50, committed."""
         path = os.path.join(self.root, "tools/rotbench_tools/compare.py")
         with open(path, encoding="utf-8") as f:
             text = f.read()

@@ -1,4 +1,4 @@
-"""rotbench-landings: the gate's reference, held in a git history it verifies.
+"""rotbench-tools landings: the gate's reference, held in a git history it verifies.
 
 Each test builds a small git repository of its own, records landings in it as
 scripts/record-landing.sh does (on top of the landed commit, touching results/baseline/ only),
@@ -94,8 +94,8 @@ class Repository(unittest.TestCase):
         )
 
     def record_only(self, commit, more=None, *extra):
-        """`rotbench-landings record` of `commit`, gated against the newest landing with a verdict
-        of no regression, without committing the ledger it writes."""
+        """`rotbench-tools landings record` of `commit`, gated against the newest landing with a
+        verdict of no regression, without committing the ledger it writes."""
         counts, jit = self.side(more)
         return self.landings(
             "record", "--commit", commit, "--counts", counts, "--jit", jit,

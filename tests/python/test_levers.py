@@ -1,4 +1,4 @@
-"""rotbench-levers: one row per setting over its rounds, a column per kernel, layout and point
+"""rotbench-tools levers: one row per setting over its rounds, a column per kernel, layout and point
 count, and rates from the device time or, with --e2e, from submit to fence."""
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""rotbench-merge-runs: a baseline merged from several processes keeps every repetition, keeps
+"""rotbench-tools merge-runs: a baseline merged from several processes keeps every repetition, keeps
 each kernel paired with its copy ceiling, and refuses runs that do not belong together."""
 from __future__ import annotations
 

@@ -1,5 +1,6 @@
-"""rotbench-plain-report: rotbench / plain per driver, kernel and layout, as the median and range
-over the rounds of ratios of medians taken in one process, and the best build round by round."""
+"""rotbench-tools plain-report: rotbench / plain per driver, kernel and layout, as the median and
+range over the rounds of ratios of medians taken in one process, and the best build round by
+round."""
 from __future__ import annotations
 
 import os

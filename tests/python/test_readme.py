@@ -1,4 +1,4 @@
-"""The README's headline numbers are the committed drivers' runs': rotbench-readme --check."""
+"""The README's headline numbers are the committed drivers' runs': rotbench-tools readme --check."""
 
 from __future__ import annotations
 

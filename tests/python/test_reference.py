@@ -1,4 +1,4 @@
-"""rotbench-reference, run as the lecture script runs it: docs/reference.md from the kernel
+"""rotbench-tools reference, run as the lecture script runs it: docs/reference.md from the kernel
 tables, each GLSL function quoted with the file and line where it is defined in shaders/lib
 (checked here against the file itself), and a --repo that is no checkout refused in one line."""
 from __future__ import annotations

@@ -1,4 +1,4 @@
-"""rotbench-report, run as a subprocess on synthetic runs; expected numbers come from the
+"""rotbench-tools report, run as a subprocess on synthetic runs; expected numbers come from the
 fixture's generated samples, computed here independently of the script."""
 from __future__ import annotations
 
@@ -20,7 +20,7 @@ KERNELS = ("mat3", "quat_fast", "complex")
 LAYOUTS = ("padded", "soa")
 POINTS = (1 << 16, 1 << 20)
 LARGEST = max(POINTS)
-SLUG = "Mesa-25.0.7"  # the folder of a run on it: the device as rotbench-devices spells it
+SLUG = "Mesa-25.0.7"  # the folder of a run on it: the device as rotbench-tools devices spells it
 OLD_DRIVER = {
     "rotbench_device": "llvmpipe (LLVM 14.0.6, 256 bits)",
     "rotbench_driver_info": "Mesa 22.3.6 (LLVM 14.0.6)",

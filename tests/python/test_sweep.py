@@ -1,4 +1,4 @@
-"""rotbench-sweep against a stand-in for rotbench that logs each run: what a declared sweep
+"""rotbench-tools sweep against a stand-in for rotbench that logs each run: what a declared sweep
 expands to, in what order, that the committed runs are replaced only by a complete sweep, that an
 interrupted one goes on where it stopped, and that bad declarations stop before any run."""
 from __future__ import annotations

@@ -1,12 +1,13 @@
 """What llvmpipe generates for rotbench's point kernels: x86 instruction counts per kernel.
 
 Usage:
-    rotbench-codegen --rotbench build/release/rotbench --device "Mesa 25.0.7[,Mesa 26.2.6...]" \
+    rotbench-tools codegen --rotbench build/release/rotbench \
+        --device "Mesa 25.0.7[,Mesa 26.2.6...]" \
         --kernels copy,mat3,quat_fast --layouts padded,soa \
         [--addressing device-address,descriptors,subgroup-uniform] [--storage float32,float16] \
         --out results/archive/levers/CODEGEN.md
-    rotbench-codegen --dump STDERR.txt --run RUN.json --json JIT.json
-    rotbench-codegen --rotbench build/release/rotbench --capture JIT.json [--missing-ok] \
+    rotbench-tools codegen --dump STDERR.txt --run RUN.json --json JIT.json
+    rotbench-tools codegen --rotbench build/release/rotbench --capture JIT.json [--missing-ok] \
         -- --device "Mesa 26.2.6" --kernels copy,quat_fast [RUN-ARGUMENTS...]
 
 The second form counts the JIT code of every case of one `rotbench run --json RUN.json`
@@ -14,7 +15,7 @@ made with GALLIVM_DEBUG=asm and MESA_SHADER_CACHE_DISABLE=true, from its stderr:
 names each case's pipeline on a line of its own before llvmpipe compiles it, and each case's
 counts are those of the first compute function after that line, in the variant the run used.
 JIT.json holds the run's context and, per case, the counts by class: the static, exact cost
-measure of the CI gate (rotbench-compare --jit). The third form makes that run itself (in the
+measure of the CI gate (rotbench-tools compare --jit). The third form makes that run itself (in the
 variant of the first form, below) and writes its counts; where the driver prints no code (Mesa
 22.3.6's release build), --missing-ok says so and writes nothing.
 
@@ -38,7 +39,7 @@ import tempfile
 
 from rotbench_tools import rotbench_json as rj
 
-PROG = "rotbench-codegen"
+PROG = "rotbench-tools codegen"
 # The variant every kernel is compiled in, pinned so that every count is of the same step: one
 # point per lane, so that no loop over points per invocation is left for the count to miss
 # (gallivm unrolls some and not others) and the function's static count is per 8 points.
@@ -235,8 +236,8 @@ def render(rows: list, devices: list, command: str, silent: list = ()) -> str:
             f"# What llvmpipe generates: {', '.join(devices)}",
             "",
             "x86 instructions in each kernel's compute function per 8 points, counted from the "
-            "`GALLIVM_DEBUG=asm` disassembly by `rotbench-codegen`. The function (`cs_co_variant`) "
-            f"runs one 8-lane step of a {WORKGROUP_SIZE}-invocation workgroup at "
+            "`GALLIVM_DEBUG=asm` disassembly by `rotbench-tools codegen`. The function "
+            f"(`cs_co_variant`) runs one 8-lane step of a {WORKGROUP_SIZE}-invocation workgroup at "
             f"{POINTS_PER_INVOCATION} point per lane (the kernels are compiled so for this count), "
             "so its static counts are per 8 points; the few instructions of its set-up and of "
             "untaken branches are counted too. Scalar loads and stores exclude the stack; over "
@@ -385,7 +386,4 @@ def main(argv) -> int:
     return 0
 
 
-run = rj.console_script(PROG, main)  # pyproject.toml's console script
-
-if __name__ == "__main__":
-    run()
+run = rj.command(PROG, main)  # rotbench-tools codegen (__main__.py)

@@ -1,7 +1,7 @@
 """CI regression gate: compare two rotbench runs, each benchmark on four verdicts.
 
 Usage:
-    rotbench-compare BASELINE.json NEW.json [--counts BASE_COUNTS.json NEW_COUNTS.json]
+    rotbench-tools compare BASELINE.json NEW.json [--counts BASE_COUNTS.json NEW_COUNTS.json]
                [--jit BASE_JIT.json NEW_JIT.json] [--threshold 0.05] [--alpha 0.05]
                [--raw-threshold 0.25] [--raw-alpha 0.02] [--count-threshold 0.01]
                [--families gpu,cpu_simd,...] [--same-device] [--checks counts,accuracy]
@@ -10,7 +10,7 @@ Usage:
 The verdicts, each in its own column:
 
 counts      Exact costs, from `rotbench run --count-instructions` files (--counts: callgrind's
-            instructions and estimated cycles per point) and rotbench-codegen --dump files
+            instructions and estimated cycles per point) and rotbench-tools codegen --dump files
             (--jit: static instructions of each kernel's native JIT code). They do not vary
             between processes (spread < 0.1%), so any increase beyond --count-threshold (1%)
             is MORE, a regression; no statistics are needed.
@@ -18,8 +18,8 @@ throughput  Raw points per second, the copy ceilings included, by the device's c
             the host's from submit to fence (which holds the host's part of a run: the quick
             suite's copies at 2^10 points are mostly that). Processes drift up to 1.4x
             apart on a shared machine, more than repetitions within one, so a file merged from
-            several processes (rotbench-merge-runs) is judged by its processes' medians: SLOWER
-            when the median drops by more than --raw-threshold and a one-sided Mann-Whitney U
+            several processes (rotbench-tools merge-runs) is judged by its processes' medians:
+            SLOWER when the median drops by more than --raw-threshold and a one-sided Mann-Whitney U
             test over the process medians gives p < --raw-alpha. A file of one process is
             judged by its repetitions, and a note says so. A row "all cases" judges the
             geometric mean over every benchmark per process: what a change that slows every
@@ -62,7 +62,7 @@ import numpy as np
 
 from rotbench_tools import rotbench_json as rj
 
-PROG = "rotbench-compare"
+PROG = "rotbench-tools compare"
 REGRESSIONS = ("MORE", "SLOWER", "ACCURACY", "ERROR")
 SUITE_ROW = "all cases (geometric mean)"
 GPOINTS = 1e-9  # throughput is shown in Gpoint/s
@@ -128,7 +128,7 @@ def parse_args(argv):
         "--jit",
         nargs=2,
         metavar=("BASE_JIT.json", "NEW_JIT.json"),
-        help="rotbench-codegen --dump files of both sides",
+        help="rotbench-tools codegen --dump files of both sides",
     )
     parser.add_argument(
         "--threshold",
@@ -216,7 +216,7 @@ def one_sided_p(new: np.ndarray, base: np.ndarray, alternative: str) -> float:
     """Mann-Whitney U p-value that `new` is stochastically less/greater than `base`.
 
     Identical samples make the statistic degenerate (NaN); that is "no evidence", p = 1.
-    scipy is imported here: the gate's count-only tools (rotbench-landings) never need it.
+    scipy is imported here: the gate's count-only tools (rotbench-tools landings) never need it.
     """
     from scipy.stats import mannwhitneyu
 
@@ -340,7 +340,7 @@ COUNT_LABELS = ("instr", "cycles", "jit")
 
 def count_table(counts: Optional[rj.Run], jit: Optional[rj.JitCounts]) -> dict:
     """case -> {label: value} of the count files given: callgrind's instructions and estimated
-    cycles per point, and the JIT code's static instructions. The form rotbench-landings keeps
+    cycles per point, and the JIT code's static instructions. The form rotbench-tools landings keeps
     a landed commit's counts in."""
     table = {}
     if counts is not None:
@@ -712,7 +712,7 @@ def notes(base_run: rj.Run, new_run: rj.Run, args) -> list:
                 f"note: {' and '.join(single)} hold{'s' if len(single) == 1 else ''} one process: "
                 f"{' and '.join(sorted(timed))} are judged over its repetitions, which share "
                 "that process's state and cannot show the drift between processes "
-                "(rotbench-merge-runs merges several)"
+                "(rotbench-tools merge-runs merges several)"
             )
     if not args.counts and not args.jit and "counts" in args.checks:
         out.append("note: no count files (--counts, --jit): the counts verdict is not made")
@@ -772,7 +772,4 @@ def main(argv) -> int:
     return 1 if any(r.regressions for r in rows) else 0
 
 
-run = rj.console_script(PROG, main)  # pyproject.toml's console script
-
-if __name__ == "__main__":
-    run()
+run = rj.command(PROG, main)  # rotbench-tools compare (__main__.py)

@@ -1,10 +1,10 @@
 """One spelling per device, from what `rotbench devices --json` reports of it: "Mesa 26.2.6" for
 a Mesa driver (its upstream version, which `rotbench run --device` matches), else the driver's
 first word and its version ("SwiftShader", "NVIDIA 580.95.05"). Paths spell it with dashes
-("Mesa-26.2.6"). Scripts list the devices to measure with `rotbench-devices ROTBENCH`, so that
+("Mesa-26.2.6"). Scripts list the devices to measure with `rotbench-tools devices ROTBENCH`, so that
 no script names a driver version the device list already knows.
 
-Usage: rotbench-devices ROTBENCH [--default | --lavapipes] [--paths]
+Usage: rotbench-tools devices ROTBENCH [--default | --lavapipes] [--paths]
 """
 from __future__ import annotations
 
@@ -14,7 +14,7 @@ import subprocess
 
 from rotbench_tools import rotbench_json as rj
 
-PROG = "rotbench-devices"
+PROG = "rotbench-tools devices"
 
 
 def spelling(driver_info: str, driver_name: str) -> str:
@@ -81,7 +81,4 @@ def main(argv) -> int:
     return 0
 
 
-run = rj.console_script(PROG, main)  # pyproject.toml's console script
-
-if __name__ == "__main__":
-    run()
+run = rj.command(PROG, main)  # rotbench-tools devices (__main__.py)

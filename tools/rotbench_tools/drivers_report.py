@@ -1,10 +1,10 @@
 """The Vulkan implementations side by side: results/drivers/DRIVERS.md.
 
 Usage:
-    rotbench-drivers-report RUN.json [RUN.json ...] [--catalogue CAT.json ...] --out DIR
+    rotbench-tools drivers-report RUN.json [RUN.json ...] [--catalogue CAT.json ...] --out DIR
                       [--command "..."]
 
-Each RUN.json is one driver's runs merged by rotbench-merge-runs from interleaved rounds (one
+Each RUN.json is one driver's runs merged by rotbench-tools merge-runs from interleaved rounds (one
 process per driver per round), so that a drift of the shared machine falls on every driver
 alike. Per layout and kernel, the table gives each driver's throughput as the median of its
 process medians with their range, and its fraction of the copy kernel in the same process; the
@@ -26,7 +26,7 @@ from rotbench_tools import grouping
 from rotbench_tools import kernel_table, markdown, plots, report
 from rotbench_tools import rotbench_json as rj
 
-PROG = "rotbench-drivers-report"
+PROG = "rotbench-tools drivers-report"
 
 
 def parse_args(argv):
@@ -235,7 +235,4 @@ def main(argv) -> int:
     return 0
 
 
-run = rj.console_script(PROG, main)  # pyproject.toml's console script
-
-if __name__ == "__main__":
-    run()
+run = rj.command(PROG, main)  # rotbench-tools drivers-report (__main__.py)

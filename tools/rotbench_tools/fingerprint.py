@@ -1,8 +1,8 @@
 """The fingerprint of what a report ran: named digests of a release build and of the scripts.
 
 Usage:
-    rotbench-fingerprint [--build build/release] [--report NAME] [--reports results/reports.toml]
-                         [--out FILE]
+    rotbench-tools fingerprint [--build build/release] [--report NAME]
+                               [--reports results/reports.toml] [--out FILE]
 
 A fingerprint is a JSON object of named digests, read from a build folder and the checkout it
 was configured from:
@@ -30,7 +30,7 @@ With --report NAME it writes the part that report ran (results/reports.toml's `f
 the SPIR-V of the kernels its runs name, the CPU references of the kernels its cpu_glm and
 cpu_simd families ran, every host object, and the tools of its command, with the commit its
 runs name. Without it, it prints the whole build's fingerprint. scripts/reports.sh writes each
-report's after making it; rotbench-index compares it with the current build's.
+report's after making it; rotbench-tools index compares it with the current build's.
 """
 from __future__ import annotations
 
@@ -46,7 +46,7 @@ import tomllib
 
 from rotbench_tools import rotbench_json as rj
 
-PROG = "rotbench-fingerprint"
+PROG = "rotbench-tools fingerprint"
 PROGRAM = "rotbench"  # the program every report runs
 FINGERPRINT = "FINGERPRINT.toml"  # a report's, in its folder (results/reports.toml)
 SPIRV_DIR = "generated/rotbench/spirv"  # under the build folder (cmake/Shaders.cmake)
@@ -579,9 +579,10 @@ def object_fingerprint(path: str, src: str, insns: dict, normalize: Normalizer, 
 
 def tool_files(source: str, command: str) -> list:
     """The scripts and modules a command runs, relative to the checkout: the scripts it names,
-    those they name in turn (outside comments), scripts/tools.sh's `rotbench_tool NAME`
-    modules and the rotbench_tools modules those import, and the kernel declarations under
-    examples/ that they name, with their shaders."""
+    those they name in turn (outside comments), the module of each `rotbench_tool NAME` of
+    scripts/tools.sh with the dispatcher that runs it (__main__.py), the rotbench_tools modules
+    those import, and the kernel declarations under examples/ that they name, with their
+    shaders."""
     found, todo = set(), []
 
     def add(path: str):
@@ -597,6 +598,7 @@ def tool_files(source: str, command: str) -> list:
             add(m.group(1))
         for m in re.finditer(r"\brotbench_tool\s+([a-z][\w-]*)", text):
             add(f"tools/rotbench_tools/{m.group(1).replace('-', '_')}.py")
+            add("tools/rotbench_tools/__main__.py")
             add("scripts/tools.sh")
 
     scan(command)
@@ -707,9 +709,9 @@ def report_part(full: dict, tools: dict, runs: list) -> dict:
 
 
 HEADER = """\
-# What the runs of the commits below ran, by rotbench-fingerprint: the SPIR-V of each kernel
+# What the runs of the commits below ran, by rotbench-tools fingerprint: the SPIR-V of each kernel
 # build, the machine code of each object of the program and of each CPU reference, and the git
-# blob of each script and tool of the command. rotbench-index compares it with the release
+# blob of each script and tool of the command. rotbench-tools index compares it with the release
 # build's; scripts/reports.sh writes it. Generated: do not edit.
 """
 
@@ -773,8 +775,4 @@ def main(argv) -> int:
     return 0
 
 
-run = rj.console_script(PROG, main)  # pyproject.toml's console script
-
-
-if __name__ == "__main__":
-    run()
+run = rj.command(PROG, main)  # rotbench-tools fingerprint (__main__.py)

@@ -1,11 +1,12 @@
 """The CI gate's detection matrix: how often each injected regression was caught, and how.
 
-Usage: rotbench-gate-matrix TRIALS_FOLDER --out DETECTION.md [--landings LANDING_TRIALS_FOLDER]
+Usage: rotbench-tools gate-matrix TRIALS_FOLDER --out DETECTION.md
+                                  [--landings LANDING_TRIALS_FOLDER]
 
 TRIALS_FOLDER is what scripts/measure-gate.sh writes: configs.json (each new side's name, the
-kernel its injection affects, `*` for every kernel, and its flags), one `rotbench-compare --json`
-file per round and new side, r<round>-<name>.json, and rounds.json, the commit each round
-measured. A trial catches an injection when the gate
+kernel its injection affects, `*` for every kernel, and its flags), one
+`rotbench-tools compare --json` file per round and new side, r<round>-<name>.json, and
+rounds.json, the commit each round measured. A trial catches an injection when the gate
 fails with a regression on a case the injection affects; a regression on any other case is a
 false alarm (every case, for the unchanged side). Writes the Markdown atomically; bad input: one
 stderr line, exit status 2.
@@ -18,12 +19,12 @@ import re
 
 from rotbench_tools import rotbench_json as rj
 
-PROG = "rotbench-gate-matrix"
+PROG = "rotbench-tools gate-matrix"
 VERDICTS = ("counts", "throughput", "fraction", "accuracy")
 COUNTS = ("instr", "cycles", "jit")
 
 
-SUITE_ROW = "all cases (geometric mean)"  # rotbench-compare's row over every case
+SUITE_ROW = "all cases (geometric mean)"  # rotbench-tools compare's row over every case
 
 
 def affects(config: dict, row_name: str) -> bool:
@@ -40,7 +41,7 @@ def load(folder: str):
         match = re.match(r"^r(\d+)-(.+)\.json$", os.path.basename(path))
         doc = rj.read_json(path)
         if not match or not isinstance(doc, dict) or not isinstance(doc.get("rows"), list):
-            raise rj.BadInput(path, "not a rotbench-compare --json file of a round")
+            raise rj.BadInput(path, "not a rotbench-tools compare --json file of a round")
         doc["round"] = f"r{match.group(1)}"
         trials.setdefault(match.group(2), []).append(doc)
         if "throughput" not in judged(doc):
@@ -189,7 +190,7 @@ def render(configs: dict, trials: dict) -> str:
         "",
         "Each trial is one round of the gate's measurements (`scripts/gate-lib.sh`) of this tree "
         "against itself: a count of each side and four timed processes of each, alternating, "
-        "judged by `rotbench-compare` at the gate's thresholds. A trial of counts "
+        "judged by `rotbench-tools compare` at the gate's thresholds. A trial of counts "
         "(`measure-gate.sh --timed`) has no timed processes of its new side and is judged on the "
         "counts and accuracy alone; the gate fails whenever either does, so its `gate failed` "
         "is what the gate would say or fewer. A trial catches an injection "
@@ -313,10 +314,10 @@ def render_landings(folder: str) -> str:
         "meets) committed, and the baseline remade from it and committed on top. creep: three "
         "landings of +0.8% each on `quat_fast` (`--slow-extra-work 0.008`, `0.016`, `0.024`), "
         "each gated against the one before and recorded in a scratch ledger by "
-        "`rotbench-landings`. loosened-judge: the same slowdown committed on top of the measured "
-        "tree together with the judge's thresholds loosened (rotbench-compare's count threshold "
-        "and rotbench-landings' creep threshold from 0.01 and 0.02 to 0.50), judged on its "
-        "counts by the judge `.ci/run` hands it to and by its own.",
+        "`rotbench-tools landings`. loosened-judge: the same slowdown committed on top of the "
+        "measured tree together with the judge's thresholds loosened (rotbench-tools compare's "
+        "count threshold and rotbench-tools landings' creep threshold from 0.01 and 0.02 to "
+        "0.50), judged on its counts by the judge `.ci/run` hands it to and by its own.",
         "",
         "Reproduce with:",
         "",
@@ -366,7 +367,4 @@ def main(argv) -> int:
     return 0
 
 
-run = rj.console_script(PROG, main)  # pyproject.toml's console script
-
-if __name__ == "__main__":
-    run()
+run = rj.command(PROG, main)  # rotbench-tools gate-matrix (__main__.py)

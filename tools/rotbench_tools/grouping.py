@@ -126,7 +126,7 @@ def group_runs(runs: list) -> list:
 
 
 def assign_slugs(groups: list) -> None:
-    """The device as rotbench-devices spells it ("Mesa-26.2.6", the spelling of every path of
+    """The device as rotbench-tools devices spells it ("Mesa-26.2.6", the spelling of every path of
     results/); `<device>-<driver>` without parenthesised detail where two groups share it or a
     group has no run to read it from; fuller or numbered on collision."""
     taken = {COMPARISON_DIR}

@@ -1,8 +1,9 @@
 """Where a running llvmpipe kernel spends its time, from its JIT code and perf samples.
 
 Usage:
-    rotbench-jit-profile --build NAME DISASSEMBLY SAMPLES RUN.json [--build ...] --out MESA22-JIT.md
-                   [--command "..."] [--subject "a running soa copy"] [--points-per-lane 1]
+    rotbench-tools jit-profile --build NAME DISASSEMBLY SAMPLES RUN.json [--build ...]
+                   --out MESA22-JIT.md [--command "..."] [--subject "a running soa copy"]
+                   [--points-per-lane 1]
 
 DISASSEMBLY is `objdump -D -b binary -m i386:x86-64 --adjust-vma=...` of the executable pages
 the JIT code lives in, SAMPLES the sampled instruction pointers (`perf script -F ip`), one per
@@ -24,7 +25,7 @@ from rotbench_tools import codegen
 from rotbench_tools import markdown
 from rotbench_tools import rotbench_json as rj
 
-PROG = "rotbench-jit-profile"
+PROG = "rotbench-tools jit-profile"
 INSTRUCTION = re.compile(r"^\s*([0-9a-f]+):\s+(?:[0-9a-f]{2} )+\s*(\S+)\s*(.*)$")
 SHORT_LOOP_BYTES = 256
 LANES = 8  # llvmpipe's 256-bit vectors of 32-bit lanes
@@ -179,14 +180,14 @@ def render(builds: list, command: str, subject: str, points_per_lane: int) -> st
         "Mesa 22.3.6's release build prints no disassembly (`GALLIVM_DEBUG` needs a debug "
         f"build), so `scripts/mesa22-jit.sh` samples {subject} "
         "with `perf record -e cpu-clock`, dumps the JIT code pages with gdb and "
-        "disassembles them with objdump; `rotbench-jit-profile` takes the function that "
+        "disassembles them with objdump; `rotbench-tools jit-profile` takes the function that "
         "holds most samples (the kernel: one 8-lane step of "
         f"{points_per_lane} point{'s' if points_per_lane > 1 else ''} per lane), counts "
         "its instructions and where the samples fall; the rate is of a separate timed run of "
         "the same build (all cores), so the time of 8 points splits as the kernel's samples "
         "do. A short loop is a backward jump of "
         f"under {SHORT_LOOP_BYTES} bytes: gallivm's loops over the 8 lanes, one per load "
-        "or store. The instruction classes are `rotbench-codegen`'s; a stack access reads or "
+        "or store. The instruction classes are `rotbench-tools codegen`'s; a stack access reads or "
         "writes the frame: a spill, a reload, or an array kept in memory. See "
         "docs/performance.md.",
         "",
@@ -241,7 +242,4 @@ def main(argv) -> int:
     return 0
 
 
-run = rj.console_script(PROG, main)  # pyproject.toml's console script
-
-if __name__ == "__main__":
-    run()
+run = rj.command(PROG, main)  # rotbench-tools jit-profile (__main__.py)

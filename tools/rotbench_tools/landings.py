@@ -7,14 +7,15 @@ instructions), the machine they were counted on, the gate's verdict against the 
 and, where a regression was let through, the acceptance and its reason.
 
 Usage:
-    rotbench-landings reference [--ledger PATH] [--head REV]
-    rotbench-landings record --commit SHA --counts C.json --jit J.json
+    rotbench-tools landings reference [--ledger PATH] [--head REV]
+    rotbench-tools landings record --commit SHA --counts C.json --jit J.json
                       [--against SHA --verdict V.json] [--accept REASON] [--anchor REASON]
                       [--ledger PATH]
-    rotbench-landings creep --counts C.json --jit J.json [--threshold 0.02] [--ledger PATH]
+    rotbench-tools landings creep --counts C.json --jit J.json [--threshold 0.02] [--ledger PATH]
                       [--head REV]
-    rotbench-landings check-reference --commit SHA --counts C.json --jit J.json [--ledger PATH]
-    rotbench-landings plot --out PNG [--counts C.json --jit J.json] [--ledger PATH]
+    rotbench-tools landings check-reference --commit SHA --counts C.json --jit J.json
+                      [--ledger PATH]
+    rotbench-tools landings plot --out PNG [--counts C.json --jit J.json] [--ledger PATH]
 
 reference        verifies the ledger as committed in HEAD's history and prints the commit the
                  gate holds the tree to: the newest landing. The rules (docs/ci-gate.md):
@@ -24,7 +25,8 @@ reference        verifies the ledger as committed in HEAD's history and prints t
                  gated against the one before it and passed, or carries an acceptance; and its
                  counts are no MORE than the landing before's, unless accepted.
 record           appends a landing to the working tree's ledger, refused when the gate's
-                 verdict (rotbench-compare --json) or the creep check fails it, unless --accept.
+                 verdict (rotbench-tools compare --json) or the creep check fails it, unless
+                 --accept.
 creep            judges counts against the anchor, the newest landing that is the first
                  recorded, one accepted with a regression or a release (--anchor): any count
                  up by more than --threshold (2%) since then fails, however small each
@@ -50,7 +52,7 @@ from typing import Optional
 from rotbench_tools import compare
 from rotbench_tools import rotbench_json as rj
 
-PROG = "rotbench-landings"
+PROG = "rotbench-tools landings"
 LEDGER = "results/baseline/landings.json"
 RECORDING_ROOM = "results/baseline/"
 CREEP_THRESHOLD = 0.02
@@ -239,7 +241,7 @@ def cmd_record(args) -> int:
     path = args.ledger
     ledger = ledger_at("HEAD", path) or {
         "about": "The commits recorded as landed on main, oldest first, with their exact counts "
-        "(rotbench-landings, docs/ci-gate.md). Written by scripts/record-landing.sh only.",
+        "(rotbench-tools landings, docs/ci-gate.md). Written by scripts/record-landing.sh only.",
         "landings": [],
     }
     landings = ledger["landings"]
@@ -425,7 +427,7 @@ def parse_args(argv):
             help="`rotbench run --count-instructions` file",
         )
         sub.add_argument(
-            "--jit", required=required, metavar="J.json", help="rotbench-codegen --dump file"
+            "--jit", required=required, metavar="J.json", help="rotbench-tools codegen --dump file"
         )
 
     reference = command("reference", "verify the ledger and print the gate's reference")
@@ -434,7 +436,9 @@ def parse_args(argv):
     record.add_argument("--commit", required=True)
     side(record)
     record.add_argument("--against", help="the landing the gate held it to")
-    record.add_argument("--verdict", metavar="V.json", help="that gate's rotbench-compare --json")
+    record.add_argument(
+        "--verdict", metavar="V.json", help="that gate's rotbench-tools compare --json"
+    )
     record.add_argument(
         "--accept",
         metavar="REASON",
@@ -477,7 +481,4 @@ def main(argv) -> int:
     }[args.command](args)
 
 
-run = rj.console_script(PROG, main)  # pyproject.toml's console script
-
-if __name__ == "__main__":
-    run()
+run = rj.command(PROG, main)  # rotbench-tools landings (__main__.py)

@@ -1,15 +1,15 @@
 """Merge rotbench runs of the same suite into one file, as if one process had run every
 repetition: the CI gate's baseline drawn from several processes.
 
-Usage: rotbench-merge-runs RUN.json RUN2.json [...] --out BASELINE.json
+Usage: rotbench-tools merge-runs RUN.json RUN2.json [...] --out BASELINE.json
 
 Raw throughput and even a kernel's fraction of the copy kernel drift between processes on a
 shared machine, more than between the repetitions of one; a baseline from one process can sit
 at the edge of that drift and make the gate false-alarm. Merged, the baseline's repetitions
 span several processes and its medians sit in the middle. Every input is validated as
-rotbench-compare validates it and must hold the same benchmarks on the same device; repetition
+rotbench-tools compare validates it and must hold the same benchmarks on the same device; repetition
 indices are renumbered file after file (a kernel and its copy ceiling keep their pairing),
-each entry records the process it came from as `process_index` (rotbench-compare judges raw
+each entry records the process it came from as `process_index` (rotbench-tools compare judges raw
 throughput by process), aggregates are dropped (the tools compute medians from the
 repetitions), and the context is the first file's, with the merge command added. Written
 atomically; bad input: one stderr line, exit status 2.
@@ -22,7 +22,7 @@ import tempfile
 
 from rotbench_tools import rotbench_json as rj
 
-PROG = "rotbench-merge-runs"
+PROG = "rotbench-tools merge-runs"
 
 
 def main(argv) -> int:
@@ -74,7 +74,4 @@ def main(argv) -> int:
     return 0
 
 
-run = rj.console_script(PROG, main)  # pyproject.toml's console script
-
-if __name__ == "__main__":
-    run()
+run = rj.command(PROG, main)  # rotbench-tools merge-runs (__main__.py)

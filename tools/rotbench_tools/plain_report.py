@@ -1,6 +1,6 @@
 """rotbench's own builds against the plain shaders, per driver and layout (scripts/plain-shader.sh).
 
-Usage: rotbench-plain-report RUN.json [RUN.json ...] --out PLAIN.md [--command "..."]
+Usage: rotbench-tools plain-report RUN.json [RUN.json ...] --out PLAIN.md [--command "..."]
 
 Each run is one `rotbench run --plain` process: its gpu cases (the run's addressing, named in
 its context) and its gpu_plain cases (each kernel's plain shader, shaders/kernels/plain/) ran
@@ -19,7 +19,7 @@ from rotbench_tools import grouping
 from rotbench_tools import markdown
 from rotbench_tools import rotbench_json as rj
 
-PROG = "rotbench-plain-report"
+PROG = "rotbench-tools plain-report"
 PLAIN = "gpu_plain"
 
 
@@ -117,7 +117,4 @@ def main(argv) -> int:
     return 0
 
 
-run = rj.console_script(PROG, main)  # pyproject.toml's console script
-
-if __name__ == "__main__":
-    run()
+run = rj.command(PROG, main)  # rotbench-tools plain-report (__main__.py)

@@ -1,7 +1,7 @@
 """Generate docs/reference.md, the GPU math reference, from the kernel tables and results.
 
 Usage:
-    rotbench-reference KERNELS.json [RUN.json ...] [--out docs/reference.md] [--command "..."]
+    rotbench-tools reference KERNELS.json [RUN.json ...] [--out docs/reference.md] [--command "..."]
                  [--worst-cases results/inputs/worst-cases.json]
 
 KERNELS.json is `rotbench kernels --json`; each RUN.json is `rotbench run --json` output from one
@@ -21,7 +21,7 @@ import struct
 from rotbench_tools import markdown
 from rotbench_tools import rotbench_json as rj
 
-PROG = "rotbench-reference"
+PROG = "rotbench-tools reference"
 # The checkout the reference describes: its shaders/lib, docs/ and results/ (--repo, default the
 # current folder, where the scripts run it).
 LIB = os.path.join("shaders", "lib")
@@ -335,7 +335,7 @@ def render(
         "",
         "Every kernel rotbench runs, generated from its one declaration (the point kernels in "
         "`src/kernels/point_kernels.cpp`, the catalogue in `src/catalogue/`, one file "
-        "per group) by `rotbench-reference`. Each GLSL function is written once in "
+        "per group) by `rotbench-tools reference`. Each GLSL function is written once in "
         "`shaders/lib/` in the common subset of GLSL and C++, so the same text is the shader "
         "and the float CPU reference; the float64 oracles are independent "
         "(`src/math/oracle.hpp`, and each group's file in `src/catalogue/`). eps = 2^-23. "
@@ -392,7 +392,4 @@ def main(argv) -> int:
     return 0
 
 
-run = rj.console_script(PROG, main)  # pyproject.toml's console script
-
-if __name__ == "__main__":
-    run()
+run = rj.command(PROG, main)  # rotbench-tools reference (__main__.py)

@@ -1,7 +1,7 @@
 """Turn rotbench Google Benchmark JSON files into per-device Markdown reports with plots.
 
 Usage:
-    rotbench-report RUN.json [RUN2.json ...] [--out results] [--command "the command line"]
+    rotbench-tools report RUN.json [RUN2.json ...] [--out results] [--command "the command line"]
 
 Runs are grouped by device and driver (context rotbench_device, rotbench_driver_info);
 each group gets OUT/<slug>/REPORT.md with PNG plots beside it (OUT is --out): first
@@ -53,7 +53,7 @@ from rotbench_tools.grouping import (
     pct_of_copy,
 )
 
-PROG = "rotbench-report"
+PROG = "rotbench-tools report"
 
 
 # --------------------------------------------------------------------------- grouping
@@ -1159,7 +1159,4 @@ def main(argv) -> int:
     return 0
 
 
-run = rj.console_script(PROG, main)  # pyproject.toml's console script
-
-if __name__ == "__main__":
-    run()
+run = rj.command(PROG, main)  # rotbench-tools report (__main__.py)

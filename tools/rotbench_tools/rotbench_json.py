@@ -1,8 +1,8 @@
 """Load and validate rotbench's Google Benchmark 1.7.1 JSON (see docs/benchmark-json.md).
 
-rotbench-compare and rotbench-report both import this module so that they accept and reject exactly
-the same files, find a benchmark's copy ceiling the same way, and compute the fraction of
-ceiling the same way. Everything a user can get wrong about an input file surfaces as
+rotbench-tools compare and rotbench-tools report both import this module so that they accept
+and reject exactly the same files, find a benchmark's copy ceiling the same way, and compute the
+fraction of ceiling the same way. Everything a user can get wrong about an input file surfaces as
 BadInput, which the scripts print as one line and turn into exit status 2.
 """
 from __future__ import annotations
@@ -179,8 +179,8 @@ class Benchmark:
 
     def medians_by_process(self, values: np.ndarray) -> np.ndarray:
         """The median of `values` (one per repetition, in repetition order) over each process's
-        repetitions (rotbench-merge-runs records each repetition's `process_index`; a file without
-        it is one process), in process order."""
+        repetitions (rotbench-tools merge-runs records each repetition's `process_index`; a file
+        without it is one process), in process order."""
         process = np.array([self.reps[i].get("process_index", 0.0) for i in sorted(self.reps)])
         return np.array(
             [np.median(values[process == p]) for p in sorted(set(process.tolist()))], dtype=float
@@ -474,7 +474,7 @@ def load_counts(path: str) -> Run:
 
 @dataclass
 class JitCounts:
-    """Static instruction counts of each case's JIT code (rotbench-codegen --dump)."""
+    """Static instruction counts of each case's JIT code (rotbench-tools codegen --dump)."""
 
     path: str
     context: dict
@@ -488,7 +488,7 @@ class JitCounts:
 def load_jit_counts(path: str) -> JitCounts:
     doc = read_json(path)
     if not isinstance(doc, dict) or not isinstance(doc.get("cases"), dict) or not doc["cases"]:
-        raise BadInput(path, "no 'cases' object (not a rotbench-codegen --dump file)")
+        raise BadInput(path, "no 'cases' object (not a rotbench-tools codegen --dump file)")
     for name, counts in doc["cases"].items():
         if not isinstance(counts, dict) or not isinstance(counts.get("total"), int):
             raise BadInput(path, f"case {name!r} has no integer 'total'")
@@ -774,8 +774,8 @@ def run_main(prog: str, main: Callable[[list], int]) -> None:
     sys.exit(status)
 
 
-def console_script(prog: str, main: Callable[[list], int]) -> Callable[[], None]:
-    """A tool's entry point: run_main(prog, main), as pyproject.toml's console scripts call it."""
+def command(prog: str, main: Callable[[list], int]) -> Callable[[], None]:
+    """A command's entry point: run_main(prog, main), as `rotbench-tools NAME` calls it."""
     return lambda: run_main(prog, main)
 
 

@@ -2,8 +2,8 @@
 `rotbench run` per device, once per round, so that the drift of a shared machine between
 processes falls on every setting alike.
 
-Usage: rotbench-sweep SWEEP.toml --rotbench ROTBENCH --out DIR [--rounds N] [--set KEY=VALUE ...]
-           [--plan] [-- RUN-ARGUMENTS ...]
+Usage: rotbench-tools sweep SWEEP.toml --rotbench ROTBENCH --out DIR [--rounds N]
+                            [--set KEY=VALUE ...] [--plan] [-- RUN-ARGUMENTS ...]
 
 A sweep file holds:
     rounds = 3                 # how often each setting runs (--rounds overrides)
@@ -20,14 +20,15 @@ A sweep file holds:
     each = { wg = [64, 256] }            # optional: every combination, or a list of tables
     once = true                          # optional: one run after the rounds: NAME.json
     jit = true                           # optional: once, with the JIT code captured
-                                         # (rotbench-codegen's capture): NAME.json holds its counts
+                                         # (rotbench-tools codegen's capture): NAME.json
+                                         # holds its counts
 
 Placeholders in names, arguments and env (an argument that is one placeholder of a list of
 strings becomes those arguments): the keys of `each` and `[values]`, `{device}` ("Mesa
 25.0.7"), `{device_path}` ("Mesa-25.0.7"), `{point_kernels}` and `{record_kernels}` (`rotbench
-kernels --names points|records`). Devices are those `rotbench devices --json` lists (one spelling,
-rotbench-devices); a sweep naming one this machine lacks stops before any run. RUN-ARGUMENTS go
-to every run but the JIT captures.
+kernels --names points|records`). Devices are those `rotbench devices --json` lists (one
+spelling, rotbench-tools devices); a sweep naming one this machine lacks stops before any run.
+RUN-ARGUMENTS go to every run but the JIT captures.
 
 The runs go to DIR/.sweep-partial first; the committed runs of each folder (its *.json) are
 replaced only when every run of the sweep completed. A sweep interrupted or failed keeps its
@@ -54,7 +55,7 @@ from rotbench_tools import codegen
 from rotbench_tools import devices as device_list
 from rotbench_tools import rotbench_json as rj
 
-PROG = "rotbench-sweep"
+PROG = "rotbench-tools sweep"
 PARTIAL = ".sweep-partial"
 SWEEP_KEYS = {"rounds", "order", "run", "values", "setting"}
 SETTING_KEYS = {"name", "folder", "devices", "run", "env", "each", "once", "jit"}
@@ -396,7 +397,4 @@ def main(argv) -> int:
     return 0
 
 
-run = rj.console_script(PROG, main)  # pyproject.toml's console script
-
-if __name__ == "__main__":
-    run()
+run = rj.command(PROG, main)  # rotbench-tools sweep (__main__.py)
