@@ -46,6 +46,7 @@ archived = true
 pages = ["results/archive/old/OLD.md"]
 question = "What did we try?"
 command = "bash scripts/old.sh"
+commit = "OLD_COMMIT"
 runs = ["results/archive/old/*.json"]
 measured = "device"
 conclusion = "It did not pay."
@@ -67,10 +68,16 @@ class Index(unittest.TestCase):
             "src/kernels/table.cpp": "// table\n",
             "docs/notes.md": "notes\n",
             "scripts/setup.sh": 'fetch x "sid" "mesa-vulkan-drivers=26.2.6-1" 1\n',
-            "results/reports.toml": REPORTS,
+            "scripts/old.sh": "echo the old experiment\n",
         }.items():
             self.write(path, text)
-        self.commit("code")
+        # The archived experiment's code, then its leaving: what made it stays in history.
+        self.old = self.commit("code")
+        self.git("rm", "-q", "scripts/old.sh")
+        self.reports = REPORTS.replace("OLD_COMMIT", self.old)
+        self.write("results/reports.toml", self.reports)
+        self.write("results/archive/old/NOTES.md", "# The old experiment\n")
+        self.commit("reports")
 
     def git(self, *args):
         return subprocess.run(
@@ -176,9 +183,44 @@ class Index(unittest.TestCase):
         self.states()
         with open(os.path.join(self.root, "results", "README.md"), encoding="utf-8") as f:
             text = f.read()
-        self.assertIn("### old", text.split("## Archived experiments", 1)[1])
+        archived = text.split("## Archived experiments", 1)[1]
+        self.assertIn("### old", archived)
         self.assertIn("It did not pay.", text)
+        self.assertIn("[NOTES.md](archive/old/NOTES.md)", archived)
+        again = f"git worktree add ../old {self.old} && cd ../old && bash scripts/old.sh"
+        self.assertIn(f"Made at {self.old}: `{again}` (", archived)
         self.assertIn("`results/baseline/`: the gate's ledger", text)
+
+    def test_an_archived_report_needs_its_commit_and_its_notes(self):
+        self.write("results/reports.toml", self.reports.replace(f'commit = "{self.old}"\n', ""))
+        result = self.index()
+        fx.assert_bad_input(self, result, "results/reports.toml")
+        self.assertIn("archived report 'old' names no commit", result.stderr)
+        self.write("results/reports.toml", self.reports)
+        os.unlink(os.path.join(self.root, "results/archive/old/NOTES.md"))
+        result = self.index()
+        fx.assert_bad_input(self, result, "results/reports.toml")
+        self.assertIn("has no results/archive/old/NOTES.md", result.stderr)
+
+    def test_check_fails_on_an_archived_report_this_history_cannot_make_again(self):
+        self.states()
+        self.commit("index")
+        self.assertEqual(self.index("--check").returncode, 0)
+        for old, new, says in [
+            (self.old, "0" * 12, f"its commit {'0' * 12} is not in this history"),
+            (
+                "bash scripts/old.sh",
+                "bash scripts/older.sh",
+                f"its commit {self.old} has no scripts/older.sh",
+            ),
+        ]:
+            self.write("results/reports.toml", self.reports.replace(old, new))
+            result = self.index("--check")
+            self.assertEqual(result.returncode, 1, result.stdout + result.stderr)
+            self.assertIn(f"rotbench-tools index: old: archived: {says}", result.stdout)
+            self.index()
+            with open(os.path.join(self.root, "results", "README.md"), encoding="utf-8") as f:
+                self.assertIn(f"Not from this history: {says}.", f.read())
 
     def test_check_fails_on_an_index_that_is_not_what_the_tree_gives(self):
         code = self.git("rev-parse", "--short=12", "HEAD")
@@ -198,7 +240,7 @@ class Index(unittest.TestCase):
             ('"results/ref/REPORT.md"', '"results/archive/ref/REPORT.md"', "archive/ref"),
             ('path = "results/baseline/"', 'path = "results/worst.json"', "results/worst.json"),
         ]:
-            self.write("results/reports.toml", REPORTS.replace(old, new))
+            self.write("results/reports.toml", self.reports.replace(old, new))
             fx.assert_bad_input(self, self.index(), named)
 
     def test_plan_puts_each_report_after_what_it_reads(self):
@@ -237,7 +279,7 @@ class Index(unittest.TestCase):
         self.assertIn("rotbench-tools index: reference: changed since: src/kernels", result.stdout)
         self.write(
             "results/reports.toml",
-            REPORTS.replace(
+            self.reports.replace(
                 "minutes = 16\n", 'minutes = 16\nfingerprint = "results/ref/FINGERPRINT.toml"\n'
             ),
         )

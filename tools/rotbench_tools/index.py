@@ -15,7 +15,9 @@ commit and the devices its runs name (their JSON contexts), and its state:
             mesa-vulkan-drivers` (the version `apt-get install` takes, which
             scripts/setup.sh --upgrade brings CI's machine to);
   stale     otherwise, saying what changed;
-  archived  a finished experiment, kept for its conclusion.
+  archived  a finished experiment, kept for its conclusion; its code lives in history: its
+            `commit` is the commit whose tree made it with its `command`, whose scripts that
+            commit must hold, and its folder's NOTES.md says how it was made and checked.
 What it ran is its fingerprint (rotbench-tools fingerprint, the file reports.toml's `fingerprint`
 names): the SPIR-V of each kernel build it ran, the machine code of the program and of the CPU
 references it compared against, and the blob of each script and tool of its command. The index
@@ -67,6 +69,7 @@ class Report:
     archived: bool = False
     conclusion: str = ""
     fingerprint: str = ""  # the file of the fingerprint of what its runs ran
+    commit: str = ""  # archived: the commit whose tree made it with `command`
 
 
 def load(path: str) -> tuple:
@@ -100,6 +103,9 @@ def load(path: str) -> tuple:
             raise rj.BadInput(path, f"report '{name}': {err}")
     inputs = doc.get("input", [])
     check_layout(path, reports, inputs)
+    for r in reports:
+        if r.archived:
+            check_archived(path, r)
     names = {r.name for r in reports}
     for r in reports:
         for a in r.after:
@@ -120,6 +126,33 @@ def check_layout(path: str, reports: list, inputs: list) -> None:
     for i in inputs:
         if not i.get("path", "").startswith(INPUTS):
             raise rj.BadInput(path, f"input {i.get('path')} belongs under {' or '.join(INPUTS)}")
+
+
+def notes(report: Report) -> str:
+    """An archived report's NOTES.md: how it was made, at which commit, and whether it builds."""
+    return f"{ARCHIVE}{report.name}/NOTES.md"
+
+
+def check_archived(path: str, report: Report) -> None:
+    """An archived report names the commit that made it and has its NOTES.md."""
+    where = f"archived report '{report.name}'"
+    if not report.commit:
+        raise rj.BadInput(path, f"{where} names no commit (the commit whose tree made it)")
+    if not os.path.isfile(notes(report)):
+        raise rj.BadInput(path, f"{where} has no {notes(report)}")
+
+
+def history_changes(report: Report) -> list:
+    """Why an archived report cannot be made again from this history: its commit is not in it,
+    or lacks a script its command runs. The code that made it is to be one checkout away."""
+    if not git("rev-parse", "--verify", "--quiet", f"{report.commit}^{{commit}}"):
+        return [f"its commit {report.commit} is not in this history"]
+    scripts = re.findall(r"(?<![\w./-])(scripts/[\w./-]+\.(?:sh|py))", report.command)
+    return [
+        f"its commit {report.commit} has no {s}"
+        for s in scripts
+        if not git("ls-tree", "--name-only", report.commit, "--", s)
+    ]
 
 
 def git(*args: str) -> str:
@@ -329,10 +362,12 @@ def tree_changes(report: Report, made: Provenance) -> list:
 def state(
     report: Report, made: Provenance, pins: dict, system: str, build: Build, notes: list
 ) -> str:
-    """ "current", "archived", or "stale: why"; `notes` gets why a report is judged by the
-    tree rule rather than by its fingerprint."""
+    """ "current", "archived", "stale: why", or "archived: why" where an archived report
+    cannot be made again from this history; `notes` gets why a report is judged by the tree
+    rule rather than by its fingerprint."""
     if report.archived:
-        return "archived"
+        why = history_changes(report)
+        return "archived: " + "; ".join(why) if why else "archived"
     if not made.commits:
         return "stale: its runs name no commit"
     why = []
@@ -413,15 +448,27 @@ def render(reports: list, inputs: list, judged: dict) -> tuple:
         "",
         "## Archived experiments",
         "",
-        "Finished experiments, kept for their conclusions; their code has moved on since, and "
-        "they are not remade.",
+        "Finished experiments, kept for their conclusions and not remade. Their code is in "
+        "history, not in this tree: each was made by its command in the tree of the commit "
+        "named, after that commit's release build (`cmake --preset release && cmake --build "
+        "--preset release`); its NOTES.md says how, and that the commit still builds.",
         "",
     ]
     for r, cells in archived:
+        again = f"git worktree add ../{r.name} {r.commit} && cd ../{r.name} && {r.command}"
+        made = judged[r.name][1]
         lines += [
             f"### {r.name}",
             "",
-            cells[0].split(": ", 1)[1] + f" ({cells[2]}; {cells[3]})",
+            cells[0].split(": ", 1)[1] + f"; {link(notes(r))}",
+            "",
+            f"Made at {r.commit}: `{again}` (the experiment: about {r.minutes} min; its runs "
+            f"name {cells[3]})"
+            + (
+                f". Not from this history: {made.removeprefix('archived: ')}."
+                if ": " in made
+                else ""
+            ),
             "",
             f"{r.question} {r.conclusion}",
             "",
@@ -504,6 +551,9 @@ def main(argv) -> int:
         print(f"{PROG}: stale reports: {', '.join(n for n, _ in stale) if stale else 'none'}")
         for name, why in stale:
             print(f"{PROG}: {name}: {why}")
+        for r in reports:
+            if r.archived and judged[r.name][1] != "archived":
+                print(f"{PROG}: {r.name}: {judged[r.name][1]}")
         if committed != text:
             print(
                 f"{PROG}: {args.out} is not up to date: run rotbench_tool index (scripts/tools.sh)"
