@@ -2,7 +2,7 @@
 the rules of src/report/output.hpp): a FIFO gets the bytes and stays a FIFO, `-` and /dev/stdout
 send the data alone to stdout (what the tool prints goes to stderr), a file keeps its mode, a
 symlink to a file stays a link, and a folder is refused in one line. Through a real tool,
-rotbench-tools merge-runs, and rotbench-tools levers for a Markdown --out."""
+rotbench-tools merge-runs, and rotbench-tools compare for a Markdown page (--markdown)."""
 from __future__ import annotations
 
 import json
@@ -70,11 +70,10 @@ class Outputs(unittest.TestCase):
             self.assert_merged(f.read())
 
     def test_a_markdown_page_to_stdout(self):
-        result = fx.run_tool("levers", self.run_path, "--out", "-")
-        if result.returncode != 0:
-            self.skipTest(f"rotbench-tools levers takes other input: {result.stderr.strip()[:120]}")
-        self.assertTrue(result.stdout.startswith("# "), result.stdout[:80])
-        self.assertIn("wrote -", result.stderr)  # what it prints, out of the page
+        result = fx.run_tool("compare", self.run_path, self.run_path, "--markdown", "-")
+        self.assertEqual(result.returncode, 0, result.stderr)
+        self.assertTrue(result.stdout.startswith("### "), result.stdout[:80])
+        self.assertIn("gpu/mat3/soa", result.stderr)  # what it prints, out of the page
 
     def test_a_folder_is_refused_in_one_line(self):
         result = self.merge(self.tmp.name)

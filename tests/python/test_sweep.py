@@ -262,7 +262,7 @@ class Sweep(unittest.TestCase):
     def test_every_committed_sweep_is_a_valid_declaration(self):
         folder = os.path.join(fx.REPO, "scripts", "sweeps")
         sweeps = sorted(f for f in os.listdir(folder) if f.endswith(".toml"))
-        self.assertGreaterEqual(len(sweeps), 7)
+        self.assertIn("drivers.toml", sweeps)  # scripts/driver-reports.sh's
         for name in sweeps:
             with self.subTest(sweep=name):
                 result = fx.run_tool(

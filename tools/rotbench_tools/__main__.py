@@ -32,11 +32,6 @@ COMMANDS = {
     "sweep": ("sweep", "runs a declared sweep: every setting once per round, resumable"),
     "codegen": ("codegen", "llvmpipe's JIT code per kernel: instruction counts"),
     "devices": ("devices", "one spelling per device, from `rotbench devices --json`"),
-    "levers": ("levers", "an experiment's report: one row per setting"),
-    "copy-fraction": ("copy_fraction", "an experiment's report: each rotation against its copy"),
-    "plain-report": ("plain_report", "an experiment's report: rotbench against plain shaders"),
-    "floor-report": ("floor_report", "an experiment's report: small runs against their floor"),
-    "jit-profile": ("jit_profile", "where a running llvmpipe kernel spends its time"),
 }
 
 

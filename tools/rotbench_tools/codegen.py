@@ -5,7 +5,7 @@ Usage:
         --device "Mesa 25.0.7[,Mesa 26.2.6...]" \
         --kernels copy,mat3,quat_fast --layouts padded,soa \
         [--addressing device-address,descriptors,subgroup-uniform] [--storage float32,float16] \
-        --out results/archive/levers/CODEGEN.md
+        --out CODEGEN.md
     rotbench-tools codegen --dump STDERR.txt --run RUN.json --json JIT.json
     rotbench-tools codegen --rotbench build/release/rotbench --capture JIT.json [--missing-ok] \
         -- --device "Mesa 26.2.6" --kernels copy,quat_fast [RUN-ARGUMENTS...]

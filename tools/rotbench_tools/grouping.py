@@ -2,7 +2,6 @@
 benchmarks' counterparts (the copy ceiling, the CPU references), and its folder's slug."""
 from __future__ import annotations
 
-import os
 import re
 from dataclasses import dataclass, field
 from typing import Optional
@@ -160,9 +159,3 @@ def comparison_sets(groups: list) -> list:
 def pct_of_copy(bench: rj.Benchmark, run: rj.Run) -> float:
     """Median of per-repetition bytes/s over the same-family copy ceiling, in percent."""
     return float(np.median(rj.fraction_of_ceiling(bench, run.ceiling_of(bench)))) * 100.0
-
-
-def round_of(run: rj.Run) -> str:
-    """The round of a run whose file name ends in -rN (the scripts that alternate settings)."""
-    found = re.search(r"-r(\d+)$", os.path.splitext(os.path.basename(run.path))[0])
-    return found.group(1) if found else "1"

@@ -1,11 +1,8 @@
-"""Markdown for the generated pages: numbers as table cells, tables, code blocks, and a page
-written atomically with the command that made it (every report's header)."""
+"""Markdown for the generated pages: numbers as table cells, tables and code blocks."""
 from __future__ import annotations
 
 import math
 import re
-
-from rotbench_tools import rotbench_json as rj
 
 DASH = "\u2014"  # a missing number
 
@@ -45,15 +42,6 @@ def md_table(header: list, rows: list) -> str:
 def code_block(text: str) -> str:
     fence = "`" * max(3, 1 + max((len(m) for m in re.findall(r"`+", text)), default=0))
     return f"{fence}\n{text}\n{fence}"
-
-
-def write_markdown(prog: str, out: str, title: str, intro: str, command, body: list) -> None:
-    """A generated page: its title, what it holds, the command that made it, then `body`."""
-    lines = [f"# {title}", "", intro, ""]
-    if command:
-        lines += ["Reproduce with:", "", code_block(command), ""]
-    rj.write_atomic(out, ("\n".join(lines + body) + "\n").encode())
-    print(f"{prog}: wrote {out}")
 
 
 def unique(values) -> list:
