@@ -1,10 +1,11 @@
 """results/README.md, the index of the committed reports, from results/reports.toml and git.
 
 Usage:
-    rotbench-index [--reports results/reports.toml] [--out results/README.md] [--check]
+    rotbench-tools index [--reports results/reports.toml] [--out results/README.md] [--check]
                    [--build build/release]
-    rotbench-index --plan [NAME ...] [--build build/release]
-    (--fingerprint FILE, the build's fingerprint as rotbench-fingerprint printed it, for --build)
+    rotbench-tools index --plan [NAME ...] [--build build/release]
+    (--fingerprint FILE, the build's fingerprint as rotbench-tools fingerprint printed it, for
+    --build)
 
 For each report it gives the question the report answers, the command that remakes it, the
 commit and the devices its runs name (their JSON contexts), and its state:
@@ -14,8 +15,10 @@ commit and the devices its runs name (their JSON contexts), and its state:
             mesa-vulkan-drivers` (the version `apt-get install` takes, which
             scripts/setup.sh --upgrade brings CI's machine to);
   stale     otherwise, saying what changed;
-  archived  a finished experiment, kept for its conclusion.
-What it ran is its fingerprint (rotbench-fingerprint, the file reports.toml's `fingerprint`
+  archived  a finished experiment, kept for its conclusion; its code lives in history: its
+            `commit` is the commit whose tree made it with its `command`, whose scripts that
+            commit must hold, and its folder's NOTES.md says how it was made and checked.
+What it ran is its fingerprint (rotbench-tools fingerprint, the file reports.toml's `fingerprint`
 names): the SPIR-V of each kernel build it ran, the machine code of the program and of the CPU
 references it compared against, and the blob of each script and tool of its command. The index
 compares it with the fingerprint of the release build (--build, which must be up to date with
@@ -44,7 +47,7 @@ from rotbench_tools import rotbench_json as rj
 from rotbench_tools.grouping import LAYOUT_ORDER
 from rotbench_tools.markdown import md_table, unique
 
-PROG = "rotbench-index"
+PROG = "rotbench-tools index"
 SETUP = "scripts/setup.sh"
 SYSTEM_MESA = "mesa-vulkan-drivers"  # the package of the system's lavapipe
 # The layout of results/: a folder per report, archived experiments under ARCHIVE, and the
@@ -66,6 +69,7 @@ class Report:
     archived: bool = False
     conclusion: str = ""
     fingerprint: str = ""  # the file of the fingerprint of what its runs ran
+    commit: str = ""  # archived: the commit whose tree made it with `command`
 
 
 def load(path: str) -> tuple:
@@ -99,6 +103,9 @@ def load(path: str) -> tuple:
             raise rj.BadInput(path, f"report '{name}': {err}")
     inputs = doc.get("input", [])
     check_layout(path, reports, inputs)
+    for r in reports:
+        if r.archived:
+            check_archived(path, r)
     names = {r.name for r in reports}
     for r in reports:
         for a in r.after:
@@ -119,6 +126,33 @@ def check_layout(path: str, reports: list, inputs: list) -> None:
     for i in inputs:
         if not i.get("path", "").startswith(INPUTS):
             raise rj.BadInput(path, f"input {i.get('path')} belongs under {' or '.join(INPUTS)}")
+
+
+def notes(report: Report) -> str:
+    """An archived report's NOTES.md: how it was made, at which commit, and whether it builds."""
+    return f"{ARCHIVE}{report.name}/NOTES.md"
+
+
+def check_archived(path: str, report: Report) -> None:
+    """An archived report names the commit that made it and has its NOTES.md."""
+    where = f"archived report '{report.name}'"
+    if not report.commit:
+        raise rj.BadInput(path, f"{where} names no commit (the commit whose tree made it)")
+    if not os.path.isfile(notes(report)):
+        raise rj.BadInput(path, f"{where} has no {notes(report)}")
+
+
+def history_changes(report: Report) -> list:
+    """Why an archived report cannot be made again from this history: its commit is not in it,
+    or lacks a script its command runs. The code that made it is to be one checkout away."""
+    if not git("rev-parse", "--verify", "--quiet", f"{report.commit}^{{commit}}"):
+        return [f"its commit {report.commit} is not in this history"]
+    scripts = re.findall(r"(?<![\w./-])(scripts/[\w./-]+\.(?:sh|py))", report.command)
+    return [
+        f"its commit {report.commit} has no {s}"
+        for s in scripts
+        if not git("ls-tree", "--name-only", report.commit, "--", s)
+    ]
 
 
 def git(*args: str) -> str:
@@ -221,12 +255,16 @@ class Build:
 
     @property
     def digests(self):
-        if not self._read and self.fingerprint:  # the build's, as rotbench-fingerprint printed it
+        if (
+            not self._read and self.fingerprint
+        ):  # the build's, as rotbench-tools fingerprint printed it
             self._read = True
             try:
                 self._digests = fp.read(self.fingerprint)["digests"]
             except (OSError, ValueError):
-                raise rj.BadInput(self.fingerprint, "not a fingerprint of rotbench-fingerprint")
+                raise rj.BadInput(
+                    self.fingerprint, "not a fingerprint of rotbench-tools fingerprint"
+                )
         if not self._read:
             self._read = True
             self.why_not = behind(self.path)
@@ -324,10 +362,12 @@ def tree_changes(report: Report, made: Provenance) -> list:
 def state(
     report: Report, made: Provenance, pins: dict, system: str, build: Build, notes: list
 ) -> str:
-    """ "current", "archived", or "stale: why"; `notes` gets why a report is judged by the
-    tree rule rather than by its fingerprint."""
+    """ "current", "archived", "stale: why", or "archived: why" where an archived report
+    cannot be made again from this history; `notes` gets why a report is judged by the tree
+    rule rather than by its fingerprint."""
     if report.archived:
-        return "archived"
+        why = history_changes(report)
+        return "archived: " + "; ".join(why) if why else "archived"
     if not made.commits:
         return "stale: its runs name no commit"
     why = []
@@ -381,13 +421,13 @@ def render(reports: list, inputs: list, judged: dict) -> tuple:
     lines = [
         "# Results",
         "",
-        "<!-- generated by rotbench-index from results/reports.toml, the reports' fingerprints, "
-        "the release build and git; do not edit -->",
+        "<!-- generated by rotbench-tools index from results/reports.toml, the reports' "
+        "fingerprints, the release build and git; do not edit -->",
         "Every committed report, the question it answers, the command that remakes it, and the "
         "commit and devices its runs name. *Current*: what it ran is what this tree runs, the "
         "commit was clean, and each Mesa package it ran on is the one a fresh machine gets (an "
         "unpacked one as scripts/setup.sh pins it, the system's as apt serves it now); *stale* "
-        "says what differs. What it ran is its fingerprint (`rotbench-fingerprint`, the "
+        "says what differs. What it ran is its fingerprint (`rotbench-tools fingerprint`, the "
         "`fingerprint` file of [reports.toml](reports.toml)): the SPIR-V of each kernel build "
         "it ran, the machine code of the program and of the CPU references it compared "
         "against, and the scripts and tools of its command, compared with the release "
@@ -408,15 +448,27 @@ def render(reports: list, inputs: list, judged: dict) -> tuple:
         "",
         "## Archived experiments",
         "",
-        "Finished experiments, kept for their conclusions; their code has moved on since, and "
-        "they are not remade.",
+        "Finished experiments, kept for their conclusions and not remade. Their code is in "
+        "history, not in this tree: each was made by its command in the tree of the commit "
+        "named, after that commit's release build (`cmake --preset release && cmake --build "
+        "--preset release`); its NOTES.md says how, and that the commit still builds.",
         "",
     ]
     for r, cells in archived:
+        again = f"git worktree add ../{r.name} {r.commit} && cd ../{r.name} && {r.command}"
+        made = judged[r.name][1]
         lines += [
             f"### {r.name}",
             "",
-            cells[0].split(": ", 1)[1] + f" ({cells[2]}; {cells[3]})",
+            cells[0].split(": ", 1)[1] + f"; {link(notes(r))}",
+            "",
+            f"Made at {r.commit}: `{again}` (the experiment: about {r.minutes} min; its runs "
+            f"name {cells[3]})"
+            + (
+                f". Not from this history: {made.removeprefix('archived: ')}."
+                if ": " in made
+                else ""
+            ),
             "",
             f"{r.question} {r.conclusion}",
             "",
@@ -499,6 +551,9 @@ def main(argv) -> int:
         print(f"{PROG}: stale reports: {', '.join(n for n, _ in stale) if stale else 'none'}")
         for name, why in stale:
             print(f"{PROG}: {name}: {why}")
+        for r in reports:
+            if r.archived and judged[r.name][1] != "archived":
+                print(f"{PROG}: {r.name}: {judged[r.name][1]}")
         if committed != text:
             print(
                 f"{PROG}: {args.out} is not up to date: run rotbench_tool index (scripts/tools.sh)"
@@ -511,7 +566,4 @@ def main(argv) -> int:
     return 0
 
 
-run = rj.console_script(PROG, main)  # pyproject.toml's console script
-
-if __name__ == "__main__":
-    run()
+run = rj.command(PROG, main)  # rotbench-tools index (__main__.py)
