@@ -4,7 +4,7 @@
 //
 // Buffers are reached in one of three ways, one build each (cmake/Shaders.cmake builds every
 // point kernel of src/kernels/point_kernels.cpp in each), so their cost can be measured
-// (scripts/levers.sh):
+// (results/archive/levers/NOTES.md):
 // - by default through buffer device addresses (GL_EXT_buffer_reference), one base address per
 //   coordinate: the host splits a large run into dispatches that each stay inside one
 //   allocation and within maxComputeWorkGroupCount, so no binding range limit

@@ -1,5 +1,5 @@
 // `rotbench claims`: the lecture's claims that are not throughput, measured on a device and
-// written as one JSON file (rotbench-catalogue-report renders it) plus the fractal images:
+// written as one JSON file (`rotbench-tools catalogue-report` renders it) plus the fractal images:
 // composition drift, interpolation paths and speeds, the gimbal-lock demonstration.
 #pragma once
 
