@@ -300,7 +300,10 @@ class Pictures(unittest.TestCase):
                 )
                 block = section(rendered.text, head)
                 device = table_rows(block.split("CPU references")[0])
-                kernels = {row["kernel"] for row in device} - set(COPIES)
+                # A declared kernel's row is marked "(declared)"; its plot names it bare.
+                kernels = {row["kernel"].removesuffix(" (declared)") for row in device} - set(
+                    COPIES
+                )
                 with self.subTest(case=case, layout=layout):
                     self.assertTrue(kernels, block)
                     shown = set()
