@@ -185,6 +185,19 @@ TEST(Shepperd, UserMatricesThatAreNotRotationsAreRejected) {
   rejects(nan, "not finite");
 }
 
+// The distance between two rotations is the angle of the rotation from one to the other: a turn
+// by t about any axis is t from the identity and from its own negative's, at any t in [0, pi].
+TEST(RotationDistance, IsTheAngleOfTheRelativeRotation) {
+  Random random(11);
+  for (double t : {0.0, 1e-7, 0.5, 2.0, 3.14159}) {
+    const glm::dquat r = uniform_rotation(random);
+    const glm::dvec3 k = glm::normalize(glm::dvec3(r.x, r.y, r.z));
+    const glm::dquat q = r * glm::angleAxis(t, k);
+    EXPECT_NEAR(catalogue::rotation_distance(r, q), t, 1e-12);
+    EXPECT_NEAR(catalogue::rotation_distance(-r, 3.0 * q), t, 1e-12);
+  }
+}
+
 // SLERP (Shoemake): on the shorter arc, at constant angular speed, q0 at t = 0, q1 at t = 1,
 // and q1 = -q0 is no motion at all.
 TEST(Slerp, ConstantSpeedShortestPathAndEdgeCases) {

@@ -35,8 +35,10 @@ RecordParams chain_params(int steps, int every);
 RecordParams fractal_params(int iterations, glm::dvec2 julia_c = {-0.8, 0.156});
 Records pixel_inputs(std::size_t width, std::size_t height, const glm::dvec4& view);
 
-// The angle between two rotations given as quaternions of any length and sign, 2 atan2(|a - b|,
-// |a + b|) on the normalised, same-side pair; and SLERP in double, q0 (q0^-1 q1)^t.
+// The angle between two rotations given as quaternions of any length and sign: the angle a^-1 b
+// turns by, 4 atan2(|a - b|, |a + b|) on the normalised, same-side pair (twice the angle between
+// the unit quaternions, accurate near 0 and near pi where an acos of a.b is not); and SLERP in
+// double, q0 (q0^-1 q1)^t.
 double rotation_distance(glm::dquat a, glm::dquat b);
 glm::dquat slerp(const glm::dquat& q0, const glm::dquat& q1, double t);
 

@@ -155,9 +155,6 @@ const std::array kKernels{
             "atan2 of a result <= pi/2 (w >= 0: 2 x 6.5u = 13u) and quotient (5u t <= 16u); "
             "the product u f (u t): ~67u = 33.5 eps rad (~29u = 14.5 eps rad with correctly "
             "rounded sqrt and division). " ROTBENCH_ATAN_ACCURACY ". " ROTBENCH_SQRT_DIV_ACCURACY,
-        .error_bound_gap =
-            "the atan2's 13u is taken at its derived 4.5u + 1 ulp, which trig.glsl's "
-            "worst over its dense sample stays below (docs/trig.md); and " ROTBENCH_FIRST_ORDER_GAP,
         .record_of_rotation = quat_record,
         .inputs = quat_inputs,
         .reference = so3_log_ref<float>,

@@ -98,7 +98,9 @@ double rotation_distance(glm::dquat a, glm::dquat b) {
   if (glm::dot(a, b) < 0) b = -b;
   const glm::dvec4 u(a.x, a.y, a.z, a.w);
   const glm::dvec4 v(b.x, b.y, b.z, b.w);
-  return 2 * std::atan2(glm::length(u - v), glm::length(u + v));
+  // The quaternions lie at 4D angle t = 2 atan2(|u - v|, |u + v|) apart; a^-1 b has scalar part
+  // u.v = cos t, so it turns by 2t.
+  return 4 * std::atan2(glm::length(u - v), glm::length(u + v));
 }
 
 RecordKernel with_builtin_atan(std::span<const RecordKernel> group, std::string_view base,
