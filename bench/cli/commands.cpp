@@ -169,7 +169,8 @@ int claims_command(const ClaimsFlags& f, const std::vector<std::string>& argv) {
   std::printf("rotbench: device %s (%s)\n", context.info().name.c_str(),
               context.info().driver_info.c_str());
   claims::run_all(context, {f.out, f.quick, f.seed});
-  std::printf("rotbench: wrote %s/claims.json, mandelbrot.png, julia.png\n", f.out.c_str());
+  std::printf("rotbench: wrote %s/claims.json, mandelbrot.png, julia.png, quat_julia.png\n",
+              f.out.c_str());
   if (context.validation() && context.validation_messages() > 0) {
     throw Error(ExitCode::failure,
                 std::to_string(context.validation_messages()) + " validation messages");

@@ -34,6 +34,15 @@ RecordParams chain_params(int steps, int every);
 // width x height image of `view` (x0, y0, x1, y1), row-major from the top.
 RecordParams fractal_params(int iterations, glm::dvec2 julia_c = {-0.8, 0.156});
 Records pixel_inputs(std::size_t width, std::size_t height, const glm::dvec4& view);
+// The quaternion Julia set: params 0 = iteration limit, 1-4 = c's i, j, k and real part, 5 = the
+// slice's k; a point (x, y, z) of the slice is q = x + y i + z j + k k. Its samples: each pixel
+// of a width x height image of `view`, at `depth` values of z from z_front down to -z_front, a
+// pixel's samples consecutive.
+RecordParams quat_julia_params(int iterations,
+                               const glm::dquat& c = glm::dquat(-0.291, -0.399, 0.339, 0.437),
+                               double slice_k = 0);
+Records volume_inputs(std::size_t width, std::size_t height, std::size_t depth,
+                      const glm::dvec4& view, double z_front);
 
 // The angle between two rotations given as quaternions of any length and sign: the angle a^-1 b
 // turns by, 4 atan2(|a - b|, |a + b|) on the normalised, same-side pair (twice the angle between

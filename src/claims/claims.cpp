@@ -218,6 +218,87 @@ nlohmann::json gimbal_lock(const vk::Context& context) {
       {"angles", {base.x, "theta_y", base.z}}, {"jacobian", jacobian}, {"extraction", extraction}};
 }
 
+namespace {
+
+void write_png(const std::filesystem::path& png, std::size_t width, std::size_t height,
+               const std::vector<unsigned char>& rgb) {
+  write_file_atomically(png, [&](std::ostream& os) {
+    const auto sink = [](void* stream, void* data, int size) {
+      static_cast<std::ostream*>(stream)->write(static_cast<const char*>(data), size);
+    };
+    if (stbi_write_png_to_func(sink, &os, static_cast<int>(width), static_cast<int>(height), 3,
+                               rgb.data(), static_cast<int>(width * 3)) == 0) {
+      throw Error(ExitCode::failure, "cannot encode " + png.string());
+    }
+  });
+}
+
+// Escape counts coloured by a smooth polynomial palette (black at 0 and at the limit, so points of
+// the set are black), brightness on a log scale of the count: most pixels escape within a few
+// iterations.
+std::array<double, 3> palette(double count, double limit) {
+  const double t = count >= limit ? 1.0 : std::log1p(count) / std::log1p(limit);
+  const double u = 1 - t;
+  return {9 * u * t * t * t, 15 * u * u * t * t, 8.5 * u * u * u * t};
+}
+
+unsigned char byte_of(double v) {
+  return static_cast<unsigned char>(std::clamp(v * 255.0, 0.0, 255.0));
+}
+
+// The quaternion Julia set's slice k = 0 seen from z = +1.5 down the z axis: each pixel's depth
+// samples, front to back; the first that stays bounded for the whole limit is the surface, shaded
+// by its depth (near is bright); a pixel whose ray meets no such sample shows, dimmed, the
+// palette of its longest orbit.
+nlohmann::json quat_julia_image(const vk::Context& context, const Options& options) {
+  const std::size_t width = options.quick ? 160 : 480;
+  const std::size_t height = options.quick ? 100 : 300;
+  const std::size_t depth = options.quick ? 48 : 96;
+  const RecordKernel& k = *find_record_kernel("quat_julia");
+  const RecordParams& params = k.default_params;
+  const Records r = catalogue::volume_inputs(width, height, depth, {-1.6, -1.0, 1.6, 1.0}, 1.5);
+  const std::vector<double> out = run_on_device(context, k, params, r);
+  const RecordErrors e = measure_records(k, params, r, out);
+  std::vector<double> surface(width * height, -1);  // depth index of the surface, or -1
+  std::vector<double> deepest(width * height, 0);
+  double iterations = 0;
+  for (std::size_t p = 0; p < width * height; ++p) {
+    for (std::size_t d = 0; d < depth; ++d) {
+      const double count = out[p * depth + d];
+      iterations += count;
+      deepest[p] = std::max(deepest[p], count);
+      if (surface[p] < 0 && count >= params[0]) surface[p] = static_cast<double>(d);
+    }
+  }
+  std::vector<unsigned char> rgb(width * height * 3);
+  for (std::size_t y = 0; y < height; ++y) {
+    for (std::size_t x = 0; x < width; ++x) {
+      const std::size_t p = y * width + x;
+      std::array<double, 3> c{};
+      if (surface[p] >= 0) {
+        const double near = 1 - surface[p] / static_cast<double>(depth);
+        c = {0.15 + 0.85 * near * near, 0.25 + 0.7 * near * near, 0.45 + 0.55 * near};
+      } else {
+        c = palette(deepest[p], params[0]);
+        for (double& ch : c) ch *= 0.6;
+      }
+      for (std::size_t ch = 0; ch < 3; ++ch) rgb[3 * p + ch] = byte_of(c[ch]);
+    }
+  }
+  const std::filesystem::path png = options.out / "quat_julia.png";
+  write_png(png, width, height, rgb);
+  return {{"kernel", k.name},
+          {"png", png.filename().string()},
+          {"width", width},
+          {"height", height},
+          {"depth_samples", depth},
+          {"iterations_limit", params[0]},
+          {"iterations_total", iterations},
+          {"pixels_differing_from_float64", e.mean}};
+}
+
+}  // namespace
+
 nlohmann::json fractal_images(const vk::Context& context, const Options& options) {
   const std::size_t width = options.quick ? 320 : 1280;
   const std::size_t height = options.quick ? 200 : 800;
@@ -229,30 +310,15 @@ nlohmann::json fractal_images(const vk::Context& context, const Options& options
     const Records r = catalogue::pixel_inputs(width, height, view);
     const std::vector<double> out = run_on_device(context, k, params, r);
     const RecordErrors e = measure_records(k, params, r, out);
-    // Escape counts coloured by a smooth polynomial palette (black at 0 and at the limit, so
-    // points of the set are black).
     std::vector<unsigned char> rgb(width * height * 3);
     double iterations = 0;
     for (std::size_t i = 0; i < out.size(); ++i) {
       iterations += out[i];
-      // Brightness on a log scale of the count: most pixels escape within a few iterations.
-      const double t = out[i] >= params[0] ? 1.0 : std::log1p(out[i]) / std::log1p(params[0]);
-      const double u = 1 - t;
-      const std::array<double, 3> c{9 * u * t * t * t, 15 * u * u * t * t, 8.5 * u * u * u * t};
-      for (std::size_t ch = 0; ch < 3; ++ch) {
-        rgb[3 * i + ch] = static_cast<unsigned char>(std::clamp(c[ch] * 255.0, 0.0, 255.0));
-      }
+      const std::array<double, 3> c = palette(out[i], params[0]);
+      for (std::size_t ch = 0; ch < 3; ++ch) rgb[3 * i + ch] = byte_of(c[ch]);
     }
     const std::filesystem::path png = options.out / (std::string(name) + ".png");
-    write_file_atomically(png, [&](std::ostream& os) {
-      const auto sink = [](void* stream, void* data, int size) {
-        static_cast<std::ostream*>(stream)->write(static_cast<const char*>(data), size);
-      };
-      if (stbi_write_png_to_func(sink, &os, static_cast<int>(width), static_cast<int>(height), 3,
-                                 rgb.data(), static_cast<int>(width * 3)) == 0) {
-        throw Error(ExitCode::failure, "cannot encode " + png.string());
-      }
-    });
+    write_png(png, width, height, rgb);
     images.push_back({{"kernel", name},
                       {"png", png.filename().string()},
                       {"width", width},
@@ -261,6 +327,7 @@ nlohmann::json fractal_images(const vk::Context& context, const Options& options
                       {"iterations_total", iterations},
                       {"pixels_differing_from_float64", e.mean}});
   }
+  images.push_back(quat_julia_image(context, options));
   return images;
 }
 

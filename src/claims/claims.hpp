@@ -13,7 +13,7 @@
 namespace rotbench::claims {
 
 struct Options {
-  std::filesystem::path out;  // claims.json, mandelbrot.png, julia.png go here
+  std::filesystem::path out;  // claims.json, mandelbrot.png, julia.png, quat_julia.png go here
   bool quick = false;         // chains to K = 1000 and small images (the CI and test size)
   std::uint64_t seed = 1;
 };
@@ -22,7 +22,8 @@ struct Options {
 nlohmann::json composition_drift(const vk::Context& context, const Options& options);
 nlohmann::json interpolation_paths(const vk::Context& context, const Options& options);
 nlohmann::json gimbal_lock(const vk::Context& context);
-// Renders both fractals on the device into out/<name>.png.
+// Renders the fractals on the device into out/<name>.png: the two complex ones and a slice of
+// the quaternion Julia set.
 nlohmann::json fractal_images(const vk::Context& context, const Options& options);
 
 // All of the above into out/claims.json (written atomically).
