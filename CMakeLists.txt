@@ -22,6 +22,8 @@ find_package(nlohmann_json REQUIRED)
 find_package(glslang REQUIRED)
 find_package(tomlplusplus REQUIRED)
 find_package(OpenSSL REQUIRED)
+# The chordal mean's 4x4 eigenproblem (src/means/means.cpp), header-only.
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(Threads REQUIRED)
 
 add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
@@ -39,11 +41,13 @@ set(ROTBENCH_DRIVERS "${CMAKE_SOURCE_DIR}/.deps/drivers.json" CACHE FILEPATH
     "the list of unpacked Vulkan drivers (scripts/drivers.py)")
 
 # Every kernel's SPIR-V, from the kernel tables (cmake/Shaders.cmake reads their .name, .shader
-# and .defines fields): the point kernels in each of their builds, the catalogue by group.
+# and .defines fields): the point kernels in each of their builds, the catalogue by group, the
+# means' reductions.
 include(cmake/Shaders.cmake)
 rotbench_kernel_table(KIND point FILES ${CMAKE_SOURCE_DIR}/src/kernels/point_kernels.cpp)
 file(GLOB ROTBENCH_CATALOGUE_GROUPS CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/catalogue/*.cpp)
 rotbench_kernel_table(KIND record FILES ${ROTBENCH_CATALOGUE_GROUPS})
+rotbench_kernel_table(KIND reduction FILES ${CMAKE_SOURCE_DIR}/src/means/reductions.cpp)
 rotbench_spirv_registry()
 add_custom_target(rotbench_shaders DEPENDS ${ROTBENCH_SPIRV_HEADERS})
 

@@ -9,6 +9,7 @@ add_library(rotbench_cli STATIC
   cli/counting.cpp
   cli/device.cpp
   cli/identity.cpp
+  cli/mean.cpp
   cli/options.cpp
   cli/plan.cpp
   cli/resume.cpp

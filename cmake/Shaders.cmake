@@ -3,7 +3,7 @@
 # read no file at run time (cmake/rotbenchShader.cmake: the command line, which an installed
 # rotbench_add_shader shares).
 #
-# The tables (src/kernels/point_kernels.cpp, src/catalogue/*.cpp) declare every kernel once, with
+# The tables (src/kernels/point_kernels.cpp, src/catalogue/*.cpp, src/means/reductions.cpp) declare every kernel once, with
 # designated initializers; this file reads three of their fields, in table order:
 #   .name = "quat_fast"            a kernel, and the name of its SPIR-V
 #   .shader = "quat_fast.comp"     its source in shaders/kernels/
@@ -46,7 +46,8 @@ function(rotbench_shader NAME SOURCE DEFINES)
   set(ROTBENCH_SPIRV_NAMES ${ROTBENCH_SPIRV_NAMES} ${NAME} PARENT_SCOPE)
 endfunction()
 
-# rotbench_kernel_table(KIND point|record FILES table.cpp...): every kernel the tables declare.
+# rotbench_kernel_table(KIND point|record|reduction FILES table.cpp...): every kernel the tables
+# declare. A reduction kernel (src/means/reductions.cpp) has its one build.
 macro(rotbench_kernel_table)
   cmake_parse_arguments(TABLE "" "KIND" "FILES" ${ARGN})
   foreach(table IN LISTS TABLE_FILES)
@@ -96,7 +97,7 @@ macro(rotbench_kernel_table)
         if(plain)
           rotbench_shader(${name}_plain ${plain} "")
         endif()
-      else()
+      elseif(TABLE_KIND STREQUAL "record")
         rotbench_shader(${name}_compute_only ${shader} "${defines};ROTBENCH_COMPUTE_ONLY")
       endif()
     endforeach()

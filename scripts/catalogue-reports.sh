@@ -46,4 +46,5 @@ for driver in "${drivers[@]}"; do
 done
 rotbench_tool reference results/inputs/kernels.json "results/reference/${default// /-}.json" \
   "${catalogues[@]}" results/drivers/*-catalogue.json --out docs/reference.md \
+  --claims "results/catalogue/${default// /-}/claims.json" \
   --command "bash scripts/driver-reports.sh; $command"

@@ -15,7 +15,7 @@ cd "$(dirname "$0")/.."
 packages=(cmake ninja-build g++ pkg-config git
   libvulkan-dev mesa-vulkan-drivers vulkan-validationlayers vulkan-tools
   glslang-tools spirv-tools libglm-dev libbenchmark-dev libgtest-dev libgmock-dev
-  libcli11-dev nlohmann-json3-dev libstb-dev glslang-dev libtomlplusplus-dev libssl-dev
+  libcli11-dev nlohmann-json3-dev libstb-dev glslang-dev libtomlplusplus-dev libssl-dev libeigen3-dev
   python3-matplotlib python3-numpy python3-scipy
   python3-pytest python3-venv python3-pip python3-setuptools
   valgrind)

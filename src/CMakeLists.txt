@@ -7,6 +7,7 @@
 #   catalogue/ the catalogue: one file per group of record kernels
 #   declared/  point kernels declared in files (--kernel-file), compiled at run time
 #   runner/    one kernel run on a device
+#   means/     the mean of many rotations: the reduction kernels, their runs, the float64 oracles
 #   report/    .npy files, and where every output goes (output.hpp)
 #   claims/    `rotbench claims`: the lecture's claims that are not throughput
 #   sanitizer/ the sanitized build only: which leaks LeakSanitizer leaves unreported, and why
@@ -31,7 +32,12 @@ add_library(rotbench_core STATIC
   kernels/point_kernels.cpp
   kernels/shader_ops.cpp
   kernels/spirv.cpp
+  means/means.cpp
+  means/reduction_run.cpp
+  means/reductions.cpp
+  means/sets.cpp
   claims/claims.cpp
+  claims/means.cpp
   report/npy.cpp
   report/output.cpp
   runner/kernel_run.cpp
@@ -58,7 +64,7 @@ set_source_files_properties(vk/checkout_paths.cpp PROPERTIES
 target_link_libraries(rotbench_core PUBLIC Vulkan::Vulkan glm::glm nlohmann_json::nlohmann_json
                       PRIVATE glslang::glslang glslang::SPIRV
                               glslang::glslang-default-resource-limits
-                              tomlplusplus::tomlplusplus OpenSSL::Crypto)
+                              tomlplusplus::tomlplusplus OpenSSL::Crypto Eigen3::Eigen)
 # The sanitized build's runtime settings (sanitizer/runtime.cpp: the modules kept loaded, the
 # suppressions), in every program that links the library: nothing calls it, so the linker is told
 # to take it, and to export the two names the loader and LeakSanitizer look up.

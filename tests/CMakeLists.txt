@@ -9,8 +9,8 @@ target_link_libraries(rotbench_math_tests PRIVATE rotbench_cli GTest::gtest_main
 gtest_discover_tests(rotbench_math_tests DISCOVERY_TIMEOUT 60)
 
 # Every kernel on lavapipe (every CPU Vulkan device present), with the validation layer on.
-add_executable(rotbench_gpu_tests gpu_test_devices.cpp test_kernels_gpu.cpp test_records_gpu.cpp
-                                 test_worst_cases_gpu.cpp)
+add_executable(rotbench_gpu_tests gpu_test_devices.cpp test_kernels_gpu.cpp test_means_gpu.cpp
+                                 test_records_gpu.cpp test_worst_cases_gpu.cpp)
 if(ROTBENCH_SANITIZE)
   target_compile_definitions(rotbench_gpu_tests PRIVATE ROTBENCH_SANITIZED)
 endif()
@@ -87,6 +87,12 @@ set_tests_properties(cli_dump PROPERTIES COST 25 TIMEOUT 600 ENVIRONMENT "XDG_RU
 add_test(NAME cli_kernel_file
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_kernel_file.py $<TARGET_FILE:rotbench>)
 set_tests_properties(cli_kernel_file PROPERTIES COST 30 TIMEOUT 600 ENVIRONMENT "XDG_RUNTIME_DIR=/tmp")
+
+# `rotbench mean`: the chordal mean within its printed bound of scipy's Rotation.mean, the Karcher
+# mean within 1e-5 rad of a float64 iteration, neither moved by q -> -q, validation on.
+add_test(NAME cli_mean
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_mean.py $<TARGET_FILE:rotbench>)
+set_tests_properties(cli_mean PROPERTIES COST 10 TIMEOUT 600 ENVIRONMENT "XDG_RUNTIME_DIR=/tmp")
 
 # `rotbench run --memory staged`, a discrete GPU's path, against --memory mapped, validation on.
 add_test(NAME cli_memory

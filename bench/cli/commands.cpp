@@ -12,6 +12,7 @@
 #include "common/error.hpp"
 #include "kernels/kernel.hpp"
 #include "kernels/shader_ops.hpp"
+#include "means/reductions.hpp"
 #include "report/output.hpp"
 #include "vk/driver_process.hpp"
 
@@ -110,6 +111,24 @@ int kernels_json_command() {
                    {"scalars_out", k.out},
                    {"bytes_per_element", k.bytes_per_element()}});
   }
+  for (const ReductionKernel& k : means::reduction_kernels()) {
+    out.push_back({{"name", k.name},
+                   {"table", "reductions"},
+                   {"mean", k.mean},
+                   {"formula", k.formula},
+                   {"glsl", k.glsl},
+                   {"shader", k.shader},
+                   {"defines", k.defines},
+                   {"workgroup_sum", to_string(k.workgroup_sum)},
+                   {"accumulator", to_string(k.accumulator)},
+                   {"sum_size", k.sum_size},
+                   {"flops", k.flops},
+                   {"transcendentals", k.transcendentals},
+                   {"bytes_per_rotation", ReductionKernel::kRotationBytes},
+                   {"bytes_per_weight", ReductionKernel::kWeightBytes},
+                   {"default", k.default_build},
+                   {"error_bound_why", k.error_bound_why}});
+  }
   std::printf("%s\n", out.dump(2).c_str());
   return 0;
 }
@@ -155,6 +174,18 @@ int kernels_command() {
     std::printf("%-19s %-13s %-5s %-6zu %-6g %-5d %-26s %s\n", std::string(k.name).c_str(),
                 std::string(k.group).c_str(), std::string(to_string(k.precision)).c_str(),
                 k.bytes_per_element(), k.flops, k.transcendentals, bound,
+                std::string(k.formula).c_str());
+  }
+  std::printf(
+      "\nReduction kernels, the means (per rotation; 16 bytes read, 20 with weights; the default "
+      "build of each mean marked *):\n");
+  std::printf("%-21s %-8s %-9s %-5s %-6s %-5s %s\n", "kernel", "mean", "sum", "acc", "FLOPs",
+              "trig", "term");
+  for (const ReductionKernel& k : means::reduction_kernels()) {
+    std::printf("%-21s %-8s %-9s %-5s %-6g %-5d %s\n",
+                (std::string(k.name) + (k.default_build ? " *" : "")).c_str(),
+                std::string(k.mean).c_str(), std::string(to_string(k.workgroup_sum)).c_str(),
+                std::string(to_string(k.accumulator)).c_str(), k.flops, k.transcendentals,
                 std::string(k.formula).c_str());
   }
   return 0;

@@ -1,5 +1,6 @@
 // rotbench: `devices` lists the Vulkan devices, `kernels` the kernel tables, `claims`
-// measures the lecture's claims that are not throughput, and `run` benchmarks kernels on a device
+// measures the lecture's claims that are not throughput, `mean` averages a set of rotations on a
+// device, and `run` benchmarks kernels on a device
 // beside native CPU references (Google Benchmark underneath: every --benchmark_* flag passes
 // through). A run goes one way: options.hpp parses and checks its flags, plan.hpp plans its
 // cases, run.hpp runs them.
@@ -8,6 +9,7 @@
 #include <CLI/CLI.hpp>
 
 #include "cli/commands.hpp"
+#include "cli/mean.hpp"
 #include "cli/options.hpp"
 #include "cli/plan.hpp"
 #include "cli/run.hpp"
@@ -69,6 +71,8 @@ int main_impl(int argc, char** argv) {
   add_kernels(app, kernels);
   ClaimsFlags claims;
   add_claims(app, claims);
+  MeanFlags mean;
+  add_mean(app, mean);
   CLI::App* run = app.add_subcommand(
       "run", "benchmark kernels on a device (Google Benchmark --benchmark_* flags pass through)");
   run->allow_extras();
@@ -98,6 +102,7 @@ int main_impl(int argc, char** argv) {
     return kernels.json ? kernels_json_command() : kernels_command();
   }
   if (app.got_subcommand("claims")) return claims_command(claims, args);
+  if (app.got_subcommand("mean")) return mean_command(mean, args);
   return run_plan(plan_run(run_request(*run, flags, args, run->remaining())));
 }
 

@@ -345,6 +345,7 @@ void run_all(const vk::Context& context, const Options& options) {
   j["interpolation"] = interpolation_paths(context, options);
   j["gimbal_lock"] = gimbal_lock(context);
   j["fractals"] = fractal_images(context, options);
+  j["means"] = rotation_means(context, options);
   write_file_atomically(options.out / "claims.json",
                         [&](std::ostream& os) { os << j.dump(2) << "\n"; });
 }

@@ -1,6 +1,7 @@
 // `rotbench claims`: the lecture's claims that are not throughput, measured on a device and
 // written as one JSON file (`rotbench-tools catalogue-report` renders it) plus the fractal images:
-// composition drift, interpolation paths and speeds, the gimbal-lock demonstration.
+// composition drift, interpolation paths and speeds, the gimbal-lock demonstration, the means of
+// many rotations.
 #pragma once
 
 #include <cstdint>
@@ -22,6 +23,8 @@ struct Options {
 nlohmann::json composition_drift(const vk::Context& context, const Options& options);
 nlohmann::json interpolation_paths(const vk::Context& context, const Options& options);
 nlohmann::json gimbal_lock(const vk::Context& context);
+// The means of many rotations (claims/means.cpp): accuracy at each spread, and throughput.
+nlohmann::json rotation_means(const vk::Context& context, const Options& options);
 // Renders the fractals on the device into out/<name>.png: the two complex ones and a slice of
 // the quaternion Julia set.
 nlohmann::json fractal_images(const vk::Context& context, const Options& options);

@@ -6,6 +6,7 @@
 
 #include "common/error.hpp"
 #include "kernels/record_kernel.hpp"
+#include "kernels/reduction_kernel.hpp"
 #include "rotbench/spirv/registry.h"
 
 namespace rotbench {
@@ -42,6 +43,7 @@ std::span<const std::uint32_t> spirv_named(std::string_view name) {
 }
 
 std::span<const std::uint32_t> RecordKernel::spirv() const { return spirv_named(name); }
+std::span<const std::uint32_t> ReductionKernel::spirv() const { return spirv_named(name); }
 
 std::span<const std::uint32_t> RecordKernel::compute_only_spirv() const {
   return spirv_named(std::string(name) + "_compute_only");

@@ -93,6 +93,7 @@ struct Glsl {
 #include "fractal.glsl"
 #include "interpolation.glsl"
 #include "maps.glsl"
+#include "means.glsl"
 #include "rotation.glsl"
 #undef PRECISE
   // NOLINTEND

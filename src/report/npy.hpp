@@ -22,4 +22,13 @@ void write_npy(const std::filesystem::path& path, std::span<const float> data,
 void write_npy(const std::filesystem::path& path, std::span<const double> data,
                const std::vector<std::size_t>& shape);
 
+// A C-order float32 or float64 array read from a .npy file (format version 1, 2 or 3), as
+// doubles. Throws Error(usage) with one line naming the file and the problem: missing, not .npy,
+// another dtype, Fortran order, or shorter than its shape.
+struct NpyArray {
+  std::vector<std::size_t> shape;
+  std::vector<double> values;
+};
+NpyArray read_npy(const std::filesystem::path& path);
+
 }  // namespace rotbench

@@ -118,11 +118,7 @@ void RecordRun::record() {
   std::vector<const vk::DeviceArray*> streams = inputs;
   streams.push_back(&out_);
   for (std::size_t first = 0; first < count_;) {
-    std::size_t n = std::min(count_ - first, max_points);
-    for (const vk::DeviceArray* s : streams) {
-      const std::size_t seg = s->segment_points();
-      n = std::min(n, (first / seg + 1) * seg - first);
-    }
+    const std::size_t n = dispatch_elements(first, count_, max_points, streams);
     vk::RecordPushConstants push{
         params_, {}, out_.address(0, first), static_cast<std::uint32_t>(n), 0};
     push.src[0] = in0_.address(0, first);

@@ -1,5 +1,6 @@
 #include "runner/submission.hpp"
 
+#include <algorithm>
 #include <bit>
 
 #include "common/error.hpp"
@@ -130,6 +131,16 @@ Timing timed_submit(const vk::Context& context, const ::vk::raii::Fence& fence,
     }
   }
   return t;
+}
+
+std::size_t dispatch_elements(std::size_t first, std::size_t count, std::size_t max_points,
+                              std::span<const vk::DeviceArray* const> streams) {
+  std::size_t n = std::min(count - first, max_points);
+  for (const vk::DeviceArray* s : streams) {
+    const std::size_t seg = s->segment_points();
+    n = std::min(n, (first / seg + 1) * seg - first);
+  }
+  return n;
 }
 
 }  // namespace rotbench

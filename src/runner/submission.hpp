@@ -38,6 +38,11 @@ void record_run_start(const ::vk::raii::CommandBuffer& cmd,
 void record_run_end(const ::vk::raii::CommandBuffer& cmd, const vk::DeviceArray& output,
                     const ::vk::raii::QueryPool& queries);
 
+// The elements from `first` (of `count`) that the next dispatch covers: at most max_points, and
+// within one allocation of every stream, so that no dispatch crosses a segment boundary.
+std::size_t dispatch_elements(std::size_t first, std::size_t count, std::size_t max_points,
+                              std::span<const vk::DeviceArray* const> streams);
+
 // Submits cmd and waits for `fence`; throws Error with `what` and `case_name` in its message on
 // a timeout (ExitCode::timeout), a lost device or exhausted device memory.
 void submit_and_wait(const vk::Context& context, const ::vk::raii::Fence& fence,

@@ -93,6 +93,9 @@ DeviceInfo describe(const ::vk::raii::PhysicalDevice& pd, std::uint32_t index) {
   info.subgroup_shuffle =
       (p11.subgroupSupportedStages & ::vk::ShaderStageFlagBits::eCompute) &&
       (p11.subgroupSupportedOperations & ::vk::SubgroupFeatureFlagBits::eShuffle);
+  info.subgroup_arithmetic =
+      (p11.subgroupSupportedStages & ::vk::ShaderStageFlagBits::eCompute) &&
+      (p11.subgroupSupportedOperations & ::vk::SubgroupFeatureFlagBits::eArithmetic);
   if (p.apiVersion >= VK_API_VERSION_1_3) {
     info.full_subgroups =
         pd.getFeatures2<::vk::PhysicalDeviceFeatures2, ::vk::PhysicalDeviceVulkan13Features>()

@@ -21,9 +21,10 @@ struct DeviceInfo {
   std::string api_version;  // e.g. 1.4.305
   std::uint32_t api_version_raw = 0;
   std::uint32_t subgroup_size = 0;
-  bool subgroup_shuffle = false;  // subgroupShuffle in compute shaders
-  bool full_subgroups = false;    // computeFullSubgroups (Vulkan 1.3): enabled when present
-  std::string float_controls;     // denormal and rounding-mode support for fp32
+  bool subgroup_shuffle = false;     // subgroupShuffle in compute shaders
+  bool subgroup_arithmetic = false;  // subgroupAdd in compute shaders (the means' reductions)
+  bool full_subgroups = false;       // computeFullSubgroups (Vulkan 1.3): enabled when present
+  std::string float_controls;        // denormal and rounding-mode support for fp32
   // shaderRoundingModeRTEFloat32 / ...Float64: the kernels' RoundingModeRTE may be given
   // (vk/rounding_mode.hpp).
   bool rounding_rte_f32 = false;

@@ -16,6 +16,8 @@ import subprocess
 import sys
 import tempfile
 
+import numpy as np
+
 import bad_kernel_files
 import fixtures  # tests/python, on PYTHONPATH (tests/CMakeLists.txt)
 
@@ -75,6 +77,7 @@ def write_files(tmp):
     open(files["notdir"], "w").close()
     files["tmp"] = tmp
     files.update(bad_kernel_files.write(tmp))
+    files.update(write_npy(tmp))
     # Outputs: a FIFO, a device only root may write and a full one (made here, never in /dev;
     # without root, FIFOs and no full device), and a results file and a --dump folder that
     # another run holds, in a folder the user nobody can write in.
@@ -103,6 +106,30 @@ def write_files(tmp):
         fcntl.flock(fd, fcntl.LOCK_EX)
     files["held"] = held  # open, and so locked, until the test ends
     files["pid"] = str(os.getpid())
+    return files
+
+
+def write_npy(tmp):
+    """The sets of rotations and weights of the `rotbench mean` rows: an empty set (shape (0, 4)),
+    eight unit quaternions, and their weights with weight 3 negative, weight 5 NaN, or all zero."""
+    q = np.zeros((8, 4), dtype=np.float32)
+    q[:, 3] = 1
+    q[::2] = [0.6, 0.0, 0.0, 0.8]  # a rotation of 2 atan(3/4) about x
+    negative = np.ones(8, dtype=np.float32)
+    negative[3] = -1
+    nan = np.ones(8, dtype=np.float32)
+    nan[5] = np.nan
+    arrays = {
+        "npyempty": np.zeros((0, 4), dtype=np.float32),
+        "npyrotations": q,
+        "npynegative": negative,
+        "npynan": nan,
+        "npyzero": np.zeros(8, dtype=np.float32),
+    }
+    files = {}
+    for name, array in arrays.items():
+        files[name] = os.path.join(tmp, name + ".npy")
+        np.save(files[name], array)
     return files
 
 

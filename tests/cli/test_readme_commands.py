@@ -82,14 +82,17 @@ def what_it_says(args, comment, r, tmp):
         return "" if all(n in text for n in need) else f"not both tables: {need}"
     if args[0] == "claims":
         folder = os.path.join(tmp, "claims")
-        want = ("claims.json", "mandelbrot.png", "julia.png")
+        want = ("claims.json", "mandelbrot.png", "julia.png", "quat_julia.png")
         missing = [w for w in want if not os.path.exists(os.path.join(folder, w))]
         if missing:
             return f"no {missing}"
         with open(os.path.join(folder, "claims.json")) as f:
             doc = json.load(f)
-        keys = ("composition_drift", "interpolation", "gimbal_lock")
-        return "" if all(k in doc for k in keys) else "claims.json lacks drift/SLERP/gimbal lock"
+        keys = ("composition_drift", "interpolation", "gimbal_lock", "means")
+        return "" if all(k in doc for k in keys) else f"claims.json lacks one of {keys}"
+    if args[0] == "mean":
+        methods = [line.split()[0] for line in r.stdout.splitlines() if " mean (" in line]
+        return "" if methods == ["chordal", "karcher"] else f"means printed: {methods}"
     if "--json" in args:
         with open(os.path.join(tmp, "out.json")) as f:
             doc = json.load(f)

@@ -325,6 +325,140 @@ def _entries(spec, bps, family_index, process_of=None):
     return out
 
 
+#: The means' reductions, as src/means/reductions.cpp declares them (docs: the means spec):
+#: name, mean, workgroup sum, accumulator, default.
+REDUCTIONS = (
+    ("chordal_sum", "chordal", "subgroup", "f32", True),
+    ("chordal_sum_shared", "chordal", "shared", "f32", False),
+    ("chordal_sum_f64", "chordal", "subgroup", "f64", False),
+    ("karcher_step", "karcher", "subgroup", "f32", True),
+    ("karcher_step_shared", "karcher", "shared", "f32", False),
+    ("karcher_step_f64", "karcher", "subgroup", "f64", False),
+)
+MEAN_SPREADS = (1, 10, 30, 60, 90)
+MEAN_KINDS = ((False, False), (True, False), (False, True))  # (weighted, antipodal)
+
+
+def reductions():
+    """The "reductions" entries of `rotbench kernels --json`, as the list form marks them."""
+    out = []
+    for name, mean, workgroup_sum, accumulator, default in REDUCTIONS:
+        chordal = mean == "chordal"
+        out.append(
+            {
+                "name": name,
+                "table": "reductions",
+                "mean": mean,
+                "formula": "w q q^T, its 10 distinct entries summed"
+                if chordal
+                else "(w log(mu^-1 q), w) summed; mu <- mu exp(sum w v / sum w)",
+                "glsl": "chordal_term" if chordal else "karcher_term",
+                "shader": "chordal_sum.comp" if chordal else "karcher_step.comp",
+                "defines": {"shared": "ROTBENCH_REDUCE_SHARED"}.get(workgroup_sum, "")
+                or {"f64": "ROTBENCH_ACCUMULATE_DOUBLE"}.get(accumulator, ""),
+                "workgroup_sum": workgroup_sum,
+                "accumulator": accumulator,
+                "sum_size": 10 if chordal else 4,
+                "flops": 24 if chordal else 47,
+                "transcendentals": 0 if chordal else 1,
+                "bytes_per_rotation": 16,
+                "bytes_per_weight": 4,
+                "default": default,
+                "error_bound_why": "derived for each set: 2 asin(2 |dM| / (gap - 2 |dM|))"
+                if chordal
+                else "measured, not derived: the iteration's fixed point moves with each step's "
+                "log and atan2 error",
+            }
+        )
+    return out
+
+
+def means(seed=3, rates=None, skipped=(), counts=(1024, 16384, 65536), reps=3):
+    """A claims.json "means" section (the means spec, section 2) drawn from `seed`: every set
+    of MEAN_SPREADS x MEAN_KINDS, and the throughput of each build of REDUCTIONS not in
+    `skipped` at each count. `rates` maps a build to its rotations per second (default: drawn);
+    the 60-degree antipodal set's chordal bound is null (Infinity) and the 90-degree plain set's
+    chordal error is over its bound, so that both show."""
+    rng = np.random.default_rng(seed)
+    rates = dict(rates or {})
+    sets = []
+    for spread in MEAN_SPREADS:
+        theta = np.radians(spread)
+        for weighted, antipodal in MEAN_KINDS:
+            chordal_error = float(rng.uniform(1, 5) * 1e-7)
+            bound = chordal_error * float(rng.uniform(3, 30))
+            if spread == 90 and not (weighted or antipodal):
+                bound = chordal_error / 2
+            apart = float(theta**3 * rng.uniform(0.01, 0.05))
+            sets.append(
+                {
+                    "spread_deg": spread,
+                    "weighted": weighted,
+                    "antipodal": antipodal,
+                    "chordal": {
+                        "kernel": "chordal_sum",
+                        "error_rad": chordal_error,
+                        "error_bound_rad": None if (spread, antipodal) == (60, True) else bound,
+                    },
+                    "karcher": {
+                        "kernel": "karcher_step",
+                        "error_rad": float(rng.uniform(1, 5) * 1e-7),
+                        "iterations": int(rng.integers(3, 12)),
+                        "converged": spread != 90 or not antipodal,
+                        "oracle_iterations": int(rng.integers(5, 20)),
+                    },
+                    "chordal_to_karcher_rad": apart,
+                    "device_chordal_to_karcher_rad": apart + float(rng.uniform(-1, 1) * 1e-7),
+                    "naive_error_rad": float(rng.uniform(0.5, 2.5))
+                    if antipodal
+                    else apart * float(rng.uniform(0.5, 2)),
+                }
+            )
+    rows = []
+    copy_rate = 2e9  # bytes/s of the copy kernel
+    for name, mean, workgroup_sum, accumulator, _ in REDUCTIONS:
+        if name in skipped:
+            continue
+        rate = rates.setdefault(name, float(rng.uniform(0.5, 2.0) * 1e8))
+        error = float(rng.uniform(1, 5) * (1e-13 if accumulator == "f64" else 1e-7))
+        for n in counts:
+            median = n / rate
+            low, high = median * (1 - rng.uniform(0, 0.05)), median * (1 + rng.uniform(0, 0.05))
+            rows.append(
+                {
+                    "kernel": name,
+                    "mean": mean,
+                    "workgroup_sum": workgroup_sum,
+                    "accumulator": accumulator,
+                    "rotations": n,
+                    "bytes_read": 16 * n,
+                    "seconds_median": median,
+                    "seconds_min": low,
+                    "seconds_max": high,
+                    "rotations_per_second": n / median,
+                    "copy_seconds_median": 24 * n / copy_rate,
+                    "copy_points": n,
+                    "fraction_of_copy": (16 * n / median) / copy_rate,
+                    "error_rad": error * (1 + 0.1 * np.log2(n / counts[0])),
+                }
+            )
+    return {
+        "rotations": 4096,
+        "tolerance_rad": 1e-6,
+        "max_iterations": 50,
+        "sets": sets,
+        "throughput": {
+            "repetitions": reps,
+            "rows": rows,
+            "rotations": list(counts),
+            "skipped": [
+                {"kernel": k, "reason": f"device 'llvmpipe' lacks shaderFloat64, which {k} needs"}
+                for k in skipped
+            ],
+        },
+    }
+
+
 def table_rows(text, first_cell="| Mesa"):
     """The cells of each row of a Markdown table in `text` that starts with `first_cell`."""
     return [

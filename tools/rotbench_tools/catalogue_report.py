@@ -4,12 +4,14 @@ Usage:
     rotbench-tools catalogue-report DIR [--suite RUN.json ...] [--kernels KERNELS.json]
                               [--jit JIT.json] [--command "the commands"]
 
-DIR holds claims.json, mandelbrot.png and julia.png from `rotbench claims --out DIR`. Each
+DIR holds claims.json, mandelbrot.png, julia.png and quat_julia.png from `rotbench claims --out
+DIR`. Each
 --suite file is `rotbench run --json` output; its `gpu/<kernel>/record/<n>` benchmarks (the
 catalogue) give the storage table, the comparisons, the catalogue table and the rooflines; --jit
 (rotbench-tools codegen --dump of a run of the catalogue) its JIT code. Writes DIR/CATALOGUE.md,
 headline.png (plots.headline_figure: each kernel against the copy kernel and its bound),
-drift.png and interpolation.png, each atomically. Bad input: one
+drift.png, interpolation.png and, where claims.json has the means, means.png (the two means'
+distance and the naive average's error against the spread), each atomically. Bad input: one
 stderr line, exit status 2.
 """
 from __future__ import annotations
@@ -74,6 +76,13 @@ def load_claims(folder: str) -> dict:
     for key in ("device", "composition_drift", "interpolation", "gimbal_lock", "fractals"):
         if not isinstance(doc, dict) or key not in doc:
             raise rj.BadInput(path, f"no {key!r} section (not `rotbench claims` output)")
+    means = doc.get("means")
+    if means is not None:  # rotbench claims since the means (the reductions) came
+        throughput = means.get("throughput") if isinstance(means, dict) else None
+        if not isinstance(means.get("sets") if isinstance(means, dict) else None, list) or not (
+            isinstance(throughput, dict) and isinstance(throughput.get("rows"), list)
+        ):
+            raise rj.BadInput(path, "its 'means' section has no 'sets' or no 'throughput' rows")
     return doc
 
 
@@ -635,6 +644,10 @@ def gimbal_section(claims: dict) -> str:
     )
 
 
+#: The map each fractal iterates, where it is not the complex z <- z^2 + c.
+ITERATION = {"quat_julia": "q <- q^2 + c over the quaternions"}
+
+
 def fractal_section(claims: dict, records: dict) -> str:
     parts = []
     for f in claims["fractals"]:
@@ -644,14 +657,380 @@ def fractal_section(claims: dict, records: dict) -> str:
             rate = (
                 f", {bench.median('iterations_per_second') * 1e-9:.2f} G iterations/s in the suite"
             )
+        iteration = ITERATION.get(f["kernel"], "z <- z^2 + c")
         parts.append(
             f"![{f['kernel']}]({f['png']})\n\n`{f['kernel']}`: {f['width']}x{f['height']}, at most "
-            f"{f['iterations_limit']:g} iterations of z <- z^2 + c, "
+            f"{f['iterations_limit']:g} iterations of {iteration}, "
             f"{f['iterations_total']:,.0f} in all"
             f"{rate}; {f['pixels_differing_from_float64'] * 100:.2f}% of pixels escape at a "
             "different count than in float64."
         )
     return "\n\n".join(parts) + "\n"
+
+
+MEANS_PNG = "means.png"
+MEAN_NAMES = {"chordal": "chordal", "karcher": "Karcher"}
+#: The kinds of set `rotbench claims` averages, in the order the tables list them.
+SET_KINDS = ("plain", "weighted", "antipodal", "weighted, antipodal")
+
+
+def set_kind(s: dict) -> str:
+    """A set's kind as the tables name it: plain, weighted, antipodal (half stored as -q)."""
+    return ", ".join(k for k in ("weighted", "antipodal") if s.get(k)) or "plain"
+
+
+def sorted_sets(means: dict) -> list:
+    kinds = {k: i for i, k in enumerate(SET_KINDS)}
+    return sorted(means["sets"], key=lambda s: (s["spread_deg"], kinds.get(set_kind(s), 9)))
+
+
+def bound_value(value) -> float:
+    """A bound from the JSON: null is Infinity (JSON has none): no bound could be derived."""
+    return math.inf if value is None else float(value)
+
+
+def degrees(value: float) -> str:
+    return f"{value:g} degree" + ("" if value == 1 else "s")
+
+
+def times(ratio: float) -> str:
+    """A ratio as "1.37x" or, from 100 up, "458,000x"."""
+    return f"{ratio:.3g}x" if ratio < 100 else f"{float(f'{ratio:.3g}'):,.0f}x"
+
+
+def means_sets_table(means: dict) -> str:
+    rows = []
+    for s in sorted_sets(means):
+        chordal, karcher = s["chordal"], s["karcher"]
+        bound = bound_value(chordal.get("error_bound_rad"))
+        iterations = f"{karcher['iterations']} / {karcher['oracle_iterations']}"
+        rows.append(
+            [
+                markdown.fmt(s["spread_deg"], "g"),
+                "yes" if s["weighted"] else "no",
+                "yes" if s["antipodal"] else "no",
+                markdown.fmt_err(chordal["error_rad"], bound),
+                markdown.fmt(bound, ".3g") if math.isfinite(bound) else "none: gap too small",
+                markdown.fmt(karcher["error_rad"], ".3g"),
+                "not derived (measured)",
+                iterations + ("" if karcher["converged"] else " (not converged)"),
+                markdown.fmt(s["chordal_to_karcher_rad"], ".3g"),
+                markdown.fmt(s["device_chordal_to_karcher_rad"], ".3g"),
+                markdown.fmt(s["naive_error_rad"], ".3g"),
+            ]
+        )
+    return markdown.md_table(
+        [
+            "spread (deg)",
+            "weighted",
+            "antipodal",
+            "chordal error (rad)",
+            "chordal bound (rad)",
+            "Karcher error (rad)",
+            "Karcher bound",
+            "Karcher iterations (device / float64)",
+            "chordal to Karcher, float64 (rad)",
+            "chordal to Karcher, device (rad)",
+            "naive average's error (rad)",
+        ],
+        rows,
+    )
+
+
+def means_claim_text(means: dict) -> str:
+    """The lecture's claim as numbers: how far apart the two means are as the spread grows,
+    where that exceeds the device's own error, and what the naive average gets wrong."""
+    sets = sorted_sets(means)
+    plain = [s for s in sets if set_kind(s) == "plain"] or sets
+    low, high = plain[0], plain[-1]
+    parts = [
+        "The lecture: Lie groups are *very* useful for taking averages of rotations. Over the "
+        f"plain sets the two float64 means are {low['chordal_to_karcher_rad']:.3g} rad apart at "
+        f"a spread of {degrees(low['spread_deg'])} and {high['chordal_to_karcher_rad']:.3g} rad "
+        f"at {degrees(high['spread_deg'])}."
+    ]
+    device = max(max(s["chordal"]["error_rad"], s["karcher"]["error_rad"]) for s in sets)
+    apart = [s["spread_deg"] for s in plain if s["chordal_to_karcher_rad"] > device]
+    if apart:
+        parts.append(
+            f"From {degrees(min(apart))} up that is more than the device's largest error "
+            f"({device:.3g} rad): there the choice of mean matters more than the float "
+            "arithmetic."
+        )
+    else:
+        parts.append(
+            f"At every spread that is within the device's largest error ({device:.3g} rad): "
+            "on these sets the choice of mean is lost in the float arithmetic."
+        )
+    naive = {}
+    for s in sets:
+        kind = "the antipodal sets" if s["antipodal"] else "the sets stored with one sign"
+        naive[kind] = max(naive.get(kind, 0.0), s["naive_error_rad"])
+    said = [f"{v:.3g} rad on {k}" for k, v in naive.items()]
+    parts.append(
+        "The naive average, normalize(sum w q) with each q's sign as stored, is off the float64 "
+        "Karcher mean by up to " + " and ".join(said) + " (half of an antipodal set is stored as "
+        "-q, the same rotation: both means take q and -q alike, through q q^T and the log)."
+    )
+    return " ".join(parts)
+
+
+def throughput_builds(rows: list) -> list:
+    return list(dict.fromkeys(r["kernel"] for r in rows))
+
+
+def means_throughput_table(throughput: dict) -> str:
+    rows = throughput["rows"]
+    order = {k: i for i, k in enumerate(throughput_builds(rows))}
+    cells = []
+    for r in sorted(rows, key=lambda r: (order[r["kernel"]], r["rotations"])):
+        seconds = (
+            f"{markdown.fmt(r['seconds_median'], '.3g')} ("
+            f"{markdown.fmt(r['seconds_min'], '.3g')}-{markdown.fmt(r['seconds_max'], '.3g')})"
+        )
+        cells.append(
+            [
+                f"`{r['kernel']}`",
+                r["workgroup_sum"],
+                r["accumulator"],
+                markdown.points_text(int(r["rotations"])),
+                seconds,
+                markdown.fmt(r["rotations_per_second"] * 1e-6, ",.1f"),
+                markdown.fmt(r["fraction_of_copy"] * 100, ".0f", "%"),
+                markdown.fmt(r["error_rad"], ".3g"),
+            ]
+        )
+    return markdown.md_table(
+        [
+            "build",
+            "workgroup sum",
+            "accumulator",
+            "rotations",
+            "seconds: median (min-max)",
+            "M rotations/s",
+            "% of copy",
+            "error (rad)",
+        ],
+        cells,
+    )
+
+
+def default_build(mean: str, means: dict, table: dict) -> str | None:
+    """The build the kernel table marks default for this mean, else the one the sets ran."""
+    for name, entry in table.items():
+        if entry.get("table", "reductions") == "reductions" and entry.get("mean") == mean:
+            if entry.get("default"):
+                return name
+    ran = [s[mean]["kernel"] for s in means["sets"] if "kernel" in s.get(mean, {})]
+    return ran[0] if ran else None
+
+
+def compared_count(rows: list) -> int:
+    """The rotation count to compare builds at: the largest at which the most builds ran."""
+    counts = {}
+    for r in rows:
+        counts.setdefault(r["rotations"], set()).add(r["kernel"])
+    return max(counts, key=lambda n: (len(counts[n]), n))
+
+
+def clear_lead(a: dict, b: dict) -> bool:
+    """Whether a's slowest repetition was faster than b's fastest."""
+    return a["seconds_max"] < b["seconds_min"]
+
+
+def lead_text(a: dict, b: dict) -> str:
+    """Whether a's lead over b is clear of the repetitions' spread."""
+    if clear_lead(a, b):
+        return "its slowest repetition faster than the other's fastest"
+    return "within the spread of the repetitions"
+
+
+def compare_errors(a: float, b: float) -> str:
+    """a against b, where a factor of 2 either way is "about the same as" (rounding noise)."""
+    if a < b / 2:
+        return "smaller than"
+    if a > 2 * b:
+        return "larger than"
+    return "about the same as"
+
+
+def default_text(mean: str, means: dict, table: dict) -> str:
+    """Which build of one mean is the default, whether it is the fastest measured, and what the
+    f64 accumulator costs and buys beside its f32 build: every word from the rows."""
+    throughput = means["throughput"]
+    rows = [r for r in throughput["rows"] if r["mean"] == mean]
+    skipped = {s["kernel"]: s["reason"] for s in throughput.get("skipped", [])}
+    default = default_build(mean, means, table)
+    name = MEAN_NAMES.get(mean, mean)
+    if not rows:
+        return f"No {name} build was timed."
+    n = compared_count(rows)
+    at = {r["kernel"]: r for r in rows if r["rotations"] == n}
+    ranked = sorted(at.values(), key=lambda r: -r["rotations_per_second"])
+    fastest = ranked[0]
+    where = f"at {markdown.points_text(n)} rotations"
+
+    def rate(r):
+        return f"{r['rotations_per_second'] * 1e-6:,.1f} M rotations/s"
+
+    def build(r):
+        return f"`{r['kernel']}` ({r['workgroup_sum']} sum, {r['accumulator']} accumulator)"
+
+    if default is None:
+        parts = [f"No default {name} build is declared (no --kernels table, no sets)."]
+    elif default not in at:
+        why = f": skipped, {skipped[default]}" if default in skipped else ""
+        parts = [f"The default {name} build, `{default}`, was not timed {where}{why}."]
+    elif len(ranked) == 1:
+        parts = [f"The default {name} build, {build(fastest)}, is the only one timed {where}."]
+    elif fastest["kernel"] == default:
+        second = ranked[1]
+        ratio = fastest["rotations_per_second"] / second["rotations_per_second"]
+        parts = [
+            f"The default {name} build, {build(fastest)}, is the fastest {where}: "
+            f"{rate(fastest)}, {ratio:.2f}x "
+            f"the next, `{second['kernel']}` ({rate(second)}), {lead_text(fastest, second)}."
+        ]
+    else:
+        mine = at[default]
+        parts = [
+            f"The default {name} build, {build(mine)}, is not the fastest {where}: "
+            f"{build(fastest)} runs at {rate(fastest)}, "
+            f"{fastest['rotations_per_second'] / mine['rotations_per_second']:.2f}x the "
+            f"default's {rate(mine)}, {lead_text(fastest, mine)}."
+        ]
+        errors = f"({mine['error_rad']:.3g} rad against {fastest['error_rad']:.3g})"
+        compared = compare_errors(mine["error_rad"], fastest["error_rad"])
+        if not clear_lead(fastest, mine):
+            parts.append(f"The default's error is {compared} the other's {errors}.")
+        elif compared == "smaller than":
+            parts.append(
+                f"The default's error is smaller {errors}: it is the default for accuracy, not "
+                "speed."
+            )
+        else:
+            parts.append(
+                f"Its error is {compared} the other's {errors}: on this device the measurements "
+                "do not bear the declared default out."
+            )
+    base = at.get(default) if default in at else None
+    doubles = [r for r in at.values() if r["accumulator"] == "f64"]
+    if base is not None and base["accumulator"] == "f32":
+        doubles = [r for r in doubles if r["workgroup_sum"] == base["workgroup_sum"]] or doubles
+    if doubles and base is not None and base["accumulator"] == "f32":
+        double = doubles[0]
+        cost = double["seconds_median"] / base["seconds_median"]
+        overlap = not (clear_lead(double, base) or clear_lead(base, double))
+        if compare_errors(double["error_rad"], base["error_rad"]) == "smaller than":
+            buys = (
+                f"an error of {double['error_rad']:.3g} rad in place of "
+                f"{base['error_rad']:.3g}"
+                + (
+                    f", {times(base['error_rad'] / double['error_rad'])} smaller"
+                    if double["error_rad"] > 0
+                    else ""
+                )
+            )
+        else:
+            buys = (
+                f"no smaller error ({double['error_rad']:.3g} rad against "
+                f"{base['error_rad']:.3g})"
+            )
+        parts.append(
+            f"The f64 accumulator (`{double['kernel']}`) takes {cost:.2f}x the time of "
+            f"`{base['kernel']}` {where} and buys {buys}"
+            + ("; the two times are within the spread of the repetitions" if overlap else "")
+            + "."
+        )
+    else:
+        f64 = [
+            k
+            for k in skipped
+            if table.get(k, {}).get("mean", k.split("_")[0]) == mean
+            and table.get(k, {}).get("accumulator", k.rsplit("_", 1)[-1]) == "f64"
+        ]
+        if f64:
+            parts.append(f"The f64 accumulator (`{f64[0]}`) was skipped: {skipped[f64[0]]}.")
+    return " ".join(parts)
+
+
+def means_section(claims: dict, table: dict) -> str:
+    means = claims["means"]
+    throughput = means["throughput"]
+    skipped = "".join(
+        f"\n\nSkipped `{s['kernel']}`: {s['reason']}." for s in throughput.get("skipped", [])
+    )
+    means_of = list(dict.fromkeys(r["mean"] for r in throughput["rows"])) or [
+        "chordal",
+        "karcher",
+    ]
+    return (
+        f"{means['rotations']:,} rotations per set, clustered within the spread of a random "
+        "centre; weighted sets draw each weight uniform in [0.25, 1.75), antipodal ones store "
+        "every other rotation as -q. The chordal mean is the top eigenvector of "
+        "M = sum w q q^T (scipy's `Rotation.mean`), M summed on the device; the Karcher "
+        "(geodesic) mean iterates mu <- mu exp(sum w log(mu^-1 q) / sum w) on the device until "
+        f"its step is below {means['tolerance_rad']:g} rad (at most "
+        f"{means['max_iterations']} steps); `shaders/lib/means.glsl`. Errors are angles against "
+        "the float64 means of the same float rotations; the chordal bound is derived per set "
+        "(`rotbench kernels`), the Karcher mean has none.\n\n"
+        + means_sets_table(means)
+        + "\n\n"
+        + means_claim_text(means)
+        + f"\n\n![means]({MEANS_PNG})\n\n"
+        + f"Each build of each mean at each rotation count, {throughput['repetitions']} "
+        "repetitions; % of copy is its bytes read per second over the copy kernel's; the error "
+        "is the build's mean against float64 (for a Karcher build, the whole iteration with "
+        "it):\n\n"
+        + means_throughput_table(throughput)
+        + skipped
+        + "\n\n"
+        + " ".join(default_text(m, means, table) for m in means_of)
+        + "\n"
+    )
+
+
+def means_figure(claims: dict):
+    """Against the spread, log y: how far apart the two float64 means are, and how far the
+    naive average is from the Karcher mean, one colour per kind of set."""
+    plt = plots.pyplot()
+    fig, ax = plt.subplots(figsize=(7.5, 4.5))
+    sets = sorted_sets(claims["means"])
+    values = [v for s in sets for v in (s["chordal_to_karcher_rad"], s["naive_error_rad"]) if v > 0]
+    floor = min(values) / 10 if values else 1e-16
+    kinds = list(dict.fromkeys(set_kind(s) for s in sets))
+    for i, kind in enumerate(kinds):
+        mine = [s for s in sets if set_kind(s) == kind]
+        xs = [s["spread_deg"] for s in mine]
+        for field, style, what in (
+            ("chordal_to_karcher_rad", "-", "chordal to Karcher"),
+            ("naive_error_rad", "--", "naive average's error"),
+        ):
+            ax.plot(
+                xs,
+                [max(s[field], floor) for s in mine],
+                style,
+                marker="o" if style == "-" else "s",
+                color=plots.series_colour(kind, i),
+                label=f"{what} ({kind})",
+            )
+    ax.set_yscale("log")
+    ax.set_xlabel("spread (degrees)")
+    ax.set_ylabel("angle (rad)")
+    plots.with_notes(
+        ax,
+        "The two means of many rotations, float64, on " + claims["device"]["driver_info"],
+        [f"a zero is drawn at {floor:.2g}"]
+        if any(v <= 0 for s in sets for v in (s["chordal_to_karcher_rad"], s["naive_error_rad"]))
+        else [],
+    )
+    ax.grid(True, which="both", alpha=0.3)
+    plots.legend_outside(ax)
+    return fig
+
+
+def plot_means(claims: dict) -> bytes:
+    return plots.png_bytes(means_figure(claims))
 
 
 HEADLINE_PNG = "headline.png"
@@ -723,8 +1102,10 @@ def render(
             interpolation_section(claims) + "\n![interpolation](interpolation.png)\n",
         ),
         ("Gimbal lock", gimbal_section(claims)),
-        ("Complex iteration", fractal_section(claims, records)),
     ]
+    if "means" in claims:
+        sections.append(("Means", means_section(claims, table)))
+    sections.append(("Complex iteration", fractal_section(claims, records)))
     return (
         "\n\n".join(head) + "\n\n" + "\n".join(f"## {title}\n\n{body}" for title, body in sections)
     )
@@ -743,6 +1124,8 @@ def main(argv) -> int:
         rj.write_atomic(os.path.join(args.folder, HEADLINE_PNG), plots.png_bytes(figure))
     rj.write_atomic(os.path.join(args.folder, "drift.png"), plot_drift(claims))
     rj.write_atomic(os.path.join(args.folder, "interpolation.png"), plot_interpolation(claims))
+    if "means" in claims:
+        rj.write_atomic(os.path.join(args.folder, MEANS_PNG), plot_means(claims))
     page = os.path.join(args.folder, "CATALOGUE.md")
     rj.write_atomic(page, text.encode())
     print(f"{PROG}: wrote {page}")

@@ -14,14 +14,36 @@ from rotbench_tools.markdown import fmt
 HELP = "`rotbench kernels --json` of the code: the bounds to report (default: the runs' own)"
 
 
+def split(doc) -> Optional[tuple]:
+    """(kernels, reductions) of a `rotbench kernels --json` document, or None if it is none: a
+    list of entries, the means' reductions among them marked "table": "reductions", or an object
+    whose arrays hold them, the reductions in its "reductions" array."""
+    if isinstance(doc, dict):
+        reductions = doc.get("reductions", [])
+        kernels = [
+            k for key, v in doc.items() if key != "reductions" and isinstance(v, list) for k in v
+        ]
+    elif isinstance(doc, list):
+        reductions = [k for k in doc if isinstance(k, dict) and k.get("table") == "reductions"]
+        kernels = [k for k in doc if not (isinstance(k, dict) and k.get("table") == "reductions")]
+    else:
+        return None
+    if not isinstance(reductions, list) or not all(
+        isinstance(k, dict) for k in kernels + reductions
+    ):
+        return None
+    return kernels, reductions
+
+
 def load(path: Optional[str]) -> dict:
-    """name -> entry; {} without a path (the reports then use the bounds the runs recorded)."""
+    """name -> entry, the reductions' too; {} without a path (the reports then use the bounds the
+    runs recorded)."""
     if not path:
         return {}
-    kernels = rj.read_json(path)
-    if not isinstance(kernels, list) or not all(isinstance(k, dict) for k in kernels):
+    tables = split(rj.read_json(path))
+    if tables is None:
         raise rj.BadInput(path, "not `rotbench kernels --json` output (a list of kernels)")
-    return {k["name"]: k for k in kernels if "name" in k}
+    return {k["name"]: k for k in tables[0] + tables[1] if "name" in k}
 
 
 def recorded(bench: rj.Benchmark) -> float:

@@ -2,14 +2,16 @@
 
 Usage:
     rotbench-tools reference KERNELS.json [RUN.json ...] [--out docs/reference.md] [--command "..."]
-                 [--worst-cases results/inputs/worst-cases.json]
+                 [--worst-cases results/inputs/worst-cases.json] [--claims CLAIMS.json]
 
 KERNELS.json is `rotbench kernels --json`; each RUN.json is `rotbench run --json` output from one
 device. For every kernel the reference gives its formula, the shaders/lib function to read and
 copy (with file and line, found by scanning shaders/lib), the bytes it moves and FLOPs it costs,
 its declared error bound and why, and per device the measured error and throughput at the
 largest point count in the runs, and the worst case that `rotbench_worst_case` found for it.
-Written atomically; bad input: one stderr line, exit 2.
+The means' reductions (the kernel table's "reductions") get a section of their own: each build's
+term, cost, workgroup sum, accumulator and bound, and with --claims (`rotbench claims` output)
+the error measured at each spread. Written atomically; bad input: one stderr line, exit 2.
 """
 from __future__ import annotations
 
@@ -18,7 +20,7 @@ import os
 import re
 import struct
 
-from rotbench_tools import markdown
+from rotbench_tools import kernel_table, markdown
 from rotbench_tools import rotbench_json as rj
 
 PROG = "rotbench-tools reference"
@@ -48,6 +50,12 @@ def parse_args(argv):
         "--worst-cases",
         default=None,
         help="rotbench_worst_case --json output (default: REPO/results/inputs/worst-cases.json)",
+    )
+    parser.add_argument(
+        "--claims",
+        default=None,
+        metavar="CLAIMS.json",
+        help="`rotbench claims` output: the means' errors measured at each spread",
     )
     args = parser.parse_args(argv)
     args.out = args.out or os.path.join(args.repo, "docs", "reference.md")
@@ -80,7 +88,7 @@ def glsl_definitions(repo: str) -> dict:
         with open(path) as f:
             lines = f.read().splitlines()
         for i, line in enumerate(lines):
-            m = re.match(r"^(?:real|vec[234]|mat[23]|bool|int)\s+(\w+)\(", line)
+            m = re.match(r"^(?:real|vec[234]|mat[234]|bool|int)\s+(\w+)\(", line)
             if not m:
                 continue
             comment = []
@@ -244,20 +252,7 @@ def kernel_entry(
     k: dict, defs: dict, runs: list, worst: dict | None = None, driver: dict | None = None
 ) -> str:
     lines = [f"### `{k['name']}`", "", f"**Formula:** {k['formula']}", ""]
-    fn = k["glsl"]
-    if fn in defs:
-        path, line, comment, text = defs[fn]
-        lines += [
-            f"**GLSL:** [`{fn}`](../{path}#L{line}) in `{path}`, line {line}."
-            + (f" {comment}" if comment else ""),
-            "",
-            "```glsl",
-            text,
-            "```",
-            "",
-        ]
-    elif fn not in ("-", ""):
-        lines += [f"**GLSL:** `{fn}` (a GLSL built-in operation).", ""]
+    lines += glsl_quote(k["glsl"], defs, "a GLSL built-in operation")
     if k.get("variant_of"):
         lines += [
             f"**Build:** `{k['variant_of']}` with `{k['defines']}`: the driver's own "
@@ -323,10 +318,156 @@ def kernel_entry(
     return "\n".join(lines)
 
 
+def glsl_quote(fn: str, defs: dict, undefined: str = "") -> list:
+    """The function's definition quoted from shaders/lib/, linked to its line; for one defined
+    nowhere there, its name and what it is (`undefined`)."""
+    if fn not in defs:
+        what = f" ({undefined})" if undefined else ""
+        return [f"**GLSL:** `{fn}`{what}.", ""] if fn not in ("-", "") else []
+    path, line, comment, text = defs[fn]
+    return [
+        f"**GLSL:** [`{fn}`](../{path}#L{line}) in `{path}`, line {line}."
+        + (f" {comment}" if comment else ""),
+        "",
+        "```glsl",
+        text,
+        "```",
+        "",
+    ]
+
+
+def per_build(builds: list, field: str, label: str) -> list:
+    """A field that every build of a mean shares as one line; else a line per build."""
+    values = list(dict.fromkeys(k[field] for k in builds))
+    if len(values) == 1:
+        return [f"**{label}:** {values[0]}" + ("" if values[0].endswith(".") else "."), ""]
+    return [
+        f"**{label}** of `{k['name']}`: {k[field]}" + ("" if k[field].endswith(".") else ".")
+        for k in builds
+    ] + [""]
+
+
+WORKGROUP_SUMS = {
+    "subgroup": "subgroupAdd, a shared slot per subgroup",
+    "shared": "a tree in shared memory",
+}
+MEAN_TITLES = {"chordal": "The chordal L2 mean", "karcher": "The Karcher (geodesic) mean"}
+
+
+def builds_table(reductions: list, means: dict | None) -> str:
+    rows_of = {}
+    for r in (means or {}).get("throughput", {}).get("rows", []):
+        if r["rotations"] >= rows_of.get(r["kernel"], {}).get("rotations", 0):
+            rows_of[r["kernel"]] = r
+    skipped = {
+        s["kernel"]: s["reason"] for s in (means or {}).get("throughput", {}).get("skipped", [])
+    }
+    rows = []
+    for k in reductions:
+        calls = k.get("transcendentals", 0)
+        row = [
+            f"`{k['name']}`" + (" (default)" if k.get("default") else ""),
+            k["mean"],
+            f"`{k['glsl']}`",
+            f"{k['flops']:g} + {calls}",
+            f"{k['bytes_per_rotation']} (+{k.get('bytes_per_weight', 0)})",
+            WORKGROUP_SUMS.get(k["workgroup_sum"], k["workgroup_sum"]),
+            k["accumulator"],
+            f"`{k['defines']}`" if k.get("defines") else "-",
+        ]
+        if means is not None:
+            r = rows_of.get(k["name"])
+            row.append(
+                f"{markdown.fmt(r['error_rad'], '.3g')} at {r['rotations']:,}"
+                if r
+                else ("skipped: " + skipped[k["name"]] if k["name"] in skipped else "-")
+            )
+        rows.append(row)
+    header = [
+        "build",
+        "mean",
+        "term",
+        "FLOPs + atan2 calls / rotation",
+        "bytes / rotation (+ weight)",
+        "workgroup sum",
+        "accumulator",
+        "defines",
+    ]
+    if means is not None:
+        header.append("error (rad) at rotations, timed")
+    return markdown.md_table(header, rows)
+
+
+def spread_table(mean: str, means: dict) -> list:
+    """A mean's error at each spread and kind of set, as the claims' sets measured it."""
+    sets = [s for s in means["sets"] if mean in s]
+    if not sets:
+        return []
+
+    def kind_of(s):
+        return ", ".join(k for k in ("weighted", "antipodal") if s.get(k)) or "plain"
+
+    kinds = list(dict.fromkeys(kind_of(s) for s in sets))
+    cells = {}
+    for s in sets:
+        error = markdown.fmt(s[mean]["error_rad"], ".3g")
+        if mean == "chordal":
+            bound = s[mean].get("error_bound_rad")
+            error = markdown.fmt_err(s[mean]["error_rad"], math.inf if bound is None else bound)
+            error += (
+                f" (bound {markdown.fmt(bound, '.3g')})" if bound is not None else " (no bound)"
+            )
+        cells[(s["spread_deg"], kind_of(s))] = error
+    spreads = sorted({s["spread_deg"] for s in sets})
+    built = ", ".join(f"`{k}`" for k in dict.fromkeys(s[mean]["kernel"] for s in sets))
+    return [
+        f"**Measured** with {built} (`rotbench claims`, {means['rotations']:,} rotations a set; "
+        "error in rad against the float64 mean of the same float rotations):",
+        "",
+        markdown.md_table(
+            ["spread (deg)"] + kinds,
+            [[f"{x:g}"] + [cells.get((x, kind), "-") for kind in kinds] for x in spreads],
+        ),
+        "",
+    ]
+
+
+def means_section(reductions: list, defs: dict, claims: dict | None) -> list:
+    means = claims.get("means") if claims else None
+    parts = [
+        "## Means of many rotations",
+        "",
+        "Each build sums one term per rotation (`shaders/lib/means.glsl`) in the frame "
+        "`shaders/lib/reduction.glsl`: 16 rotations an invocation, the workgroup's sum by its "
+        "build, one partial sum per workgroup added on the host in double; the host turns the "
+        "sum into the mean (`src/means/`). `rotbench mean` runs any build on a set of your own.",
+        "",
+        builds_table(reductions, means),
+        "",
+    ]
+    for mean in dict.fromkeys(k["mean"] for k in reductions):
+        builds = [k for k in reductions if k["mean"] == mean]
+        parts += [f"### {MEAN_TITLES.get(mean, mean)}", ""]
+        parts += per_build(builds, "formula", "Formula")
+        for fn in dict.fromkeys(k["glsl"] for k in builds):
+            parts += glsl_quote(fn, defs)
+        parts += per_build(builds, "error_bound_why", "Error bound")
+        if means is not None:
+            parts += spread_table(mean, means)
+    return parts
+
+
 def render(
-    kernels: list, runs: list, command: str | None, worst: dict | None = None, repo: str = "."
+    kernels: list,
+    runs: list,
+    command: str | None,
+    worst: dict | None = None,
+    repo: str = ".",
+    reductions: list | None = None,
+    claims: dict | None = None,
 ) -> str:
-    """worst: the rotbench_worst_case --json document, or None; repo: the checkout."""
+    """worst: the rotbench_worst_case --json document, or None; repo: the checkout; reductions:
+    the kernel table's means' reductions; claims: `rotbench claims` output, or None."""
     defs = glsl_definitions(repo)
     found = {w["kernel"]: w for w in worst["kernels"]} if worst else {}
     driver = {w["kernel"]: w for w in worst.get("worst_conformant_driver", [])} if worst else {}
@@ -377,17 +518,28 @@ def render(
             kernel_entry(k, defs, runs, found.get(k["name"]), driver.get(k["name"]))
             for k in members
         ]
+    if reductions:
+        parts += means_section(reductions, defs, claims)
     return "\n".join(parts)
 
 
 def main(argv) -> int:
     args = parse_args(argv)
-    doc = rj.read_json(args.kernels)
-    if not isinstance(doc, list) or not all(isinstance(k, dict) and "name" in k for k in doc):
+    tables = kernel_table.split(rj.read_json(args.kernels))
+    if tables is None or not all("name" in k for k in tables[0] + tables[1]):
         raise rj.BadInput(args.kernels, "not `rotbench kernels --json` output")
+    kernels, reductions = tables
+    claims = rj.read_json(args.claims) if args.claims else None
+    if claims is not None and not (
+        isinstance(claims, dict)
+        and isinstance(claims.get("means"), dict)
+        and isinstance(claims["means"].get("sets"), list)
+    ):
+        raise rj.BadInput(args.claims, "no 'means' sets (not `rotbench claims` output)")
     runs = rj.load_runs(args.runs)
     worst = rj.read_json(args.worst_cases) if os.path.exists(args.worst_cases) else None
-    rj.write_atomic(args.out, render(doc, runs, args.command, worst, args.repo).encode())
+    text = render(kernels, runs, args.command, worst, args.repo, reductions, claims)
+    rj.write_atomic(args.out, text.encode())
     print(f"{PROG}: wrote {args.out}")
     return 0
 
