@@ -73,7 +73,13 @@ def chordal_mean(q, w):
 
 
 def validation_lines(stderr: str) -> list:
-    return [line for line in stderr.splitlines() if "validation" in line.lower()]
+    """The validation layer's messages as rotbench prints them (src/vk/context.cpp), and its count
+    of them; not the sanitized build's leak summary, which names the layer's library."""
+    return [
+        line
+        for line in stderr.splitlines()
+        if line.startswith("rotbench: validation: ") or "validation messages" in line
+    ]
 
 
 def mean(folder: str, name: str, q, w, *extra) -> dict:
