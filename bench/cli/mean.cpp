@@ -57,15 +57,20 @@ means::RotationSet read_set(const MeanFlags& f) {
   return set;
 }
 
+// The mean's build with the workgroup sum and accumulator asked for, each the default build's
+// where not given.
 const ReductionKernel& build_of(std::string_view mean, const MeanFlags& f) {
+  const ReductionKernel& d = *means::default_reduction(mean);
+  const std::string sum =
+      f.workgroup_sum.empty() ? std::string(to_string(d.workgroup_sum)) : f.workgroup_sum;
+  const std::string acc =
+      f.accumulator.empty() ? std::string(to_string(d.accumulator)) : f.accumulator;
   for (const ReductionKernel& k : means::reduction_kernels()) {
-    if (k.mean == mean && to_string(k.workgroup_sum) == f.workgroup_sum &&
-        to_string(k.accumulator) == f.accumulator) {
+    if (k.mean == mean && to_string(k.workgroup_sum) == sum && to_string(k.accumulator) == acc) {
       return k;
     }
   }
-  throw Error(ExitCode::usage, "no " + std::string(mean) + " build sums by " + f.workgroup_sum +
-                                   " in " + f.accumulator);
+  throw Error(ExitCode::usage, "no " + std::string(mean) + " build sums by " + sum + " in " + acc);
 }
 
 nlohmann::json quat_json(const glm::dquat& q) { return {q.x, q.y, q.z, q.w}; }
@@ -96,9 +101,11 @@ CLI::App* add_mean(CLI::App& app, MeanFlags& f) {
       ->needs(count);
   mean->add_option("--seed", f.seed)->needs(count);
   mean->add_option("--method", f.method)->check(CLI::IsMember({"chordal", "karcher", "both"}));
-  mean->add_option("--workgroup-sum", f.workgroup_sum)
+  mean->add_option("--workgroup-sum", f.workgroup_sum,
+                   "how a workgroup adds its sums (default: the default build's, per_subgroup)")
       ->check(CLI::IsMember({"subgroup", "shared", "per_subgroup"}));
-  mean->add_option("--accumulator", f.accumulator)->check(CLI::IsMember({"f32", "f64"}));
+  mean->add_option("--accumulator", f.accumulator, "float or double accumulators (default f32)")
+      ->check(CLI::IsMember({"f32", "f64"}));
   mean->add_option("--tolerance", f.tolerance,
                    "the Karcher mean stops when its step is below this, in radians (1e-6)");
   mean->add_option("--max-iterations", f.max_iterations)->check(CLI::Range(1, 10000));
@@ -176,7 +183,7 @@ int mean_command(const MeanFlags& f, const std::vector<std::string>& argv) {
     j["iterations"] = m.iterations;
     j["converged"] = m.converged;
     j["device_seconds"] = m.device_seconds;
-    std::printf("%-8s %-20s mean (%.9f, %.9f, %.9f, %.9f)  error %.3g rad",
+    std::printf("%-8s %-26s mean (%.9f, %.9f, %.9f, %.9f)  error %.3g rad",
                 std::string(k->mean).c_str(), std::string(k->name).c_str(), m.mean.x, m.mean.y,
                 m.mean.z, m.mean.w, error);
     if (std::isfinite(m.error_bound_rad)) std::printf(" (bound %.3g)", m.error_bound_rad);

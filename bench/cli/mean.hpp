@@ -19,8 +19,8 @@ struct MeanFlags {
   bool antipodal = false;
   std::uint64_t seed = 1;
   std::string method = "both";
-  std::string workgroup_sum = "subgroup";
-  std::string accumulator = "f32";
+  std::string workgroup_sum;  // empty: the default build's (means/reductions.cpp)
+  std::string accumulator;
   std::string tolerance = "1e-6";
   int max_iterations = 50;
   std::string device;

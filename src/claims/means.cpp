@@ -150,13 +150,18 @@ nlohmann::json throughput(const vk::Context& context, const Options& options) {
       for (std::size_t b = 0; b < builds.size(); ++b)
         seconds[b].push_back(seconds_of(runs[b]->run()));
     }
-    // The host's part of a pass: the partials read back and added in double.
+    // The host's part of a pass: the partials read back and added in double, the median of
+    // `repetitions`.
     std::vector<double> host_sum_seconds;
     for (const auto& run : runs) {
-      const auto start = std::chrono::steady_clock::now();
-      static_cast<void>(run->sum());
-      host_sum_seconds.push_back(
-          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+      std::vector<double> t;
+      for (int r = 0; r < repetitions; ++r) {
+        const auto start = std::chrono::steady_clock::now();
+        static_cast<void>(run->sum());
+        t.push_back(
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+      }
+      host_sum_seconds.push_back(spread_of(t).median);
     }
     const Spread c = spread_of(copy_seconds);
     const double copy_bps = static_cast<double>(copy_points * 24) / c.median;

@@ -1,6 +1,7 @@
-// Each mean's reduction, once per build. The default is the subgroup sum in float: on lavapipe it
-// is the fastest, and float accumulation keeps the mean's error far below the spread of any set
-// (results/catalogue, "Means"); the other builds are the comparison.
+// Each mean's reduction, once per build. The default is the per-subgroup sum in float: on lavapipe
+// it is the fastest, the extra partials included, as llvmpipe runs each subgroup of a workgroup as
+// a coroutine that a barrier suspends; and float accumulation keeps the mean's error far below the
+// float inputs' own (results/catalogue, "Means"). The other builds are the comparison.
 #include "means/reductions.hpp"
 
 #include <algorithm>
@@ -30,8 +31,7 @@ const std::array kKernels{
                     .glsl = "chordal_term",
                     .shader = "chordal_sum.comp",
                     .sum_size = 10,
-                    .flops = 24,
-                    .default_build = true},
+                    .flops = 24},
     ReductionKernel{.name = "chordal_sum_shared",
                     .mean = "chordal",
                     .formula = kChordal,
@@ -51,7 +51,8 @@ const std::array kKernels{
                     .defines = "ROTBENCH_REDUCE_PER_SUBGROUP",
                     .workgroup_sum = WorkgroupSum::per_subgroup,
                     .sum_size = 10,
-                    .flops = 24},
+                    .flops = 24,
+                    .default_build = true},
     ReductionKernel{.name = "chordal_sum_f64",
                     .mean = "chordal",
                     .formula = kChordal,
@@ -70,8 +71,7 @@ const std::array kKernels{
                     .shader = "karcher_step.comp",
                     .sum_size = 4,
                     .flops = 47,
-                    .transcendentals = 1,
-                    .default_build = true},
+                    .transcendentals = 1},
     ReductionKernel{.name = "karcher_step_shared",
                     .mean = "karcher",
                     .formula = kKarcher,
@@ -93,7 +93,8 @@ const std::array kKernels{
                     .workgroup_sum = WorkgroupSum::per_subgroup,
                     .sum_size = 4,
                     .flops = 47,
-                    .transcendentals = 1},
+                    .transcendentals = 1,
+                    .default_build = true},
     ReductionKernel{.name = "karcher_step_f64",
                     .mean = "karcher",
                     .formula = kKarcher,

@@ -72,6 +72,13 @@ def chordal_mean(q, w):
     return Rotation.from_quat(np.asarray(q, dtype=np.float64)).mean(weights).as_quat()
 
 
+def default_builds() -> tuple:
+    """The chordal and Karcher builds `rotbench kernels --json` marks default."""
+    r = subprocess.run([BINARY, "kernels", "--json"], capture_output=True, text=True, check=True)
+    table = [k for k in json.loads(r.stdout) if k.get("table") == "reductions" and k["default"]]
+    return tuple(next(k["name"] for k in table if k["mean"] == m) for m in ("chordal", "karcher"))
+
+
 def validation_lines(stderr: str) -> list:
     """The validation layer's messages as rotbench prints them (src/vk/context.cpp), and its count
     of them; not the sanitized build's leak summary, which names the layer's library."""
@@ -129,9 +136,7 @@ class Mean(unittest.TestCase):
                 self.assertTrue(doc["device"]["name"] and doc["device"]["driver_info"])
                 self.assertEqual(set(doc["methods"]), {"chordal", "karcher"})
                 chordal, karcher = doc["methods"]["chordal"], doc["methods"]["karcher"]
-                self.assertEqual(
-                    (chordal["kernel"], karcher["kernel"]), ("chordal_sum", "karcher_step")
-                )
+                self.assertEqual((chordal["kernel"], karcher["kernel"]), default_builds())
                 self.assertEqual((chordal["iterations"], chordal["converged"]), (1, True))
                 self.assertTrue(karcher["converged"], karcher)
                 self.assertLess(karcher["last_step_rad"], 1e-6)  # the default --tolerance
@@ -200,7 +205,9 @@ class Mean(unittest.TestCase):
         q, w = self.sets[(45, True)]
         scipy_mean, reference = chordal_mean(q, w), karcher_mean(q, w)
         for workgroup_sum, accumulator, suffix in (
+            ("subgroup", "f32", ""),
             ("shared", "f32", "_shared"),
+            ("per_subgroup", "f32", "_per_subgroup"),
             ("subgroup", "f64", "_f64"),
         ):
             with self.subTest(workgroup_sum=workgroup_sum, accumulator=accumulator):

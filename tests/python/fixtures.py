@@ -325,14 +325,16 @@ def _entries(spec, bps, family_index, process_of=None):
     return out
 
 
-#: The means' reductions, as src/means/reductions.cpp declares them (docs: the means spec):
-#: name, mean, workgroup sum, accumulator, default.
+#: The means' reductions, as src/means/reductions.cpp declares them (`rotbench kernels --json`,
+#: table "reductions"): name, mean, workgroup sum, accumulator, default.
 REDUCTIONS = (
-    ("chordal_sum", "chordal", "subgroup", "f32", True),
+    ("chordal_sum", "chordal", "subgroup", "f32", False),
     ("chordal_sum_shared", "chordal", "shared", "f32", False),
+    ("chordal_sum_per_subgroup", "chordal", "per_subgroup", "f32", True),
     ("chordal_sum_f64", "chordal", "subgroup", "f64", False),
-    ("karcher_step", "karcher", "subgroup", "f32", True),
+    ("karcher_step", "karcher", "subgroup", "f32", False),
     ("karcher_step_shared", "karcher", "shared", "f32", False),
+    ("karcher_step_per_subgroup", "karcher", "per_subgroup", "f32", True),
     ("karcher_step_f64", "karcher", "subgroup", "f64", False),
 )
 MEAN_SPREADS = (1, 10, 30, 60, 90)
@@ -396,12 +398,12 @@ def means(seed=3, rates=None, skipped=(), counts=(1024, 16384, 65536), reps=3):
                     "weighted": weighted,
                     "antipodal": antipodal,
                     "chordal": {
-                        "kernel": "chordal_sum",
+                        "kernel": "chordal_sum_per_subgroup",
                         "error_rad": chordal_error,
                         "error_bound_rad": None if (spread, antipodal) == (60, True) else bound,
                     },
                     "karcher": {
-                        "kernel": "karcher_step",
+                        "kernel": "karcher_step_per_subgroup",
                         "error_rad": float(rng.uniform(1, 5) * 1e-7),
                         "iterations": int(rng.integers(3, 12)),
                         "converged": spread != 90 or not antipodal,

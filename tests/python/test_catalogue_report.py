@@ -23,12 +23,16 @@ HEADING = "## Means"
 NAMES = {"chordal": "chordal", "karcher": "Karcher"}
 #: Rotations per second: the chordal default is not the fastest build, the Karcher one is.
 RATES = {
-    "chordal_sum": 1.0e8,
+    "chordal_sum": 0.8e8,
     "chordal_sum_shared": 1.6e8,
+    "chordal_sum_per_subgroup": 1.0e8,
     "chordal_sum_f64": 0.6e8,
-    "karcher_step": 0.9e8,
+    "karcher_step": 0.7e8,
     "karcher_step_shared": 0.5e8,
+    "karcher_step_per_subgroup": 0.9e8,
 }
+#: The fixture's default builds (fixtures.REDUCTIONS).
+CHORDAL, KARCHER = "chordal_sum_per_subgroup", "karcher_step_per_subgroup"
 SKIPPED = ("karcher_step_f64",)
 
 
@@ -161,7 +165,7 @@ class MeansSection(unittest.TestCase):
 
     def test_the_default_sentence_names_the_fastest_build_of_the_rows(self):
         branches = set()
-        for mean, default in (("chordal", "chordal_sum"), ("karcher", "karcher_step")):
+        for mean, default in (("chordal", CHORDAL), ("karcher", KARCHER)):
             fastest, at, top = self.fastest(mean)
             found = re.search(
                 rf"The default {NAMES[mean]} build, `(\w+)` \([^)]*\), is (not )?the fastest "
@@ -188,12 +192,12 @@ class MeansSection(unittest.TestCase):
 
     def test_what_the_f64_accumulator_costs_and_buys(self):
         _, at, top = self.fastest("chordal")
-        cost = at["chordal_sum_f64"]["seconds_median"] / at["chordal_sum"]["seconds_median"]
+        cost = at["chordal_sum_f64"]["seconds_median"] / at[CHORDAL]["seconds_median"]
         self.assertIn(
             f"The f64 accumulator (`chordal_sum_f64`) takes {cost:.2f}x the time of "
-            f"`chordal_sum` at {top:,} (2^{top.bit_length() - 1}) rotations and buys an error of "
+            f"`{CHORDAL}` at {top:,} (2^{top.bit_length() - 1}) rotations and buys an error of "
             f"{at['chordal_sum_f64']['error_rad']:.3g} rad in place of "
-            f"{at['chordal_sum']['error_rad']:.3g}",
+            f"{at[CHORDAL]['error_rad']:.3g}",
             self.section,
         )
         self.assertIn("The f64 accumulator (`karcher_step_f64`) was skipped: ", self.section)
@@ -258,11 +262,11 @@ class MeansInputs(unittest.TestCase):
         self.assertFalse(os.path.exists(os.path.join(self.folder, "means.png")))
 
     def test_the_default_is_the_fastest_when_the_rows_say_so(self):
-        rates = dict(RATES, chordal_sum=2.0e8)
+        rates = dict(RATES, chordal_sum_per_subgroup=2.0e8)
         result, text = self.render(fx.means(seed=2, rates=rates), kernels_form="object")
         self.assertEqual(result.returncode, 0, result.stderr)
         self.assertIn(
-            "The default chordal build, `chordal_sum` (subgroup sum, f32 accumulator), is the "
+            f"The default chordal build, `{CHORDAL}` (per_subgroup sum, f32 accumulator), is the "
             "fastest at 65,536 (2^16) rotations",
             text,
         )
@@ -276,7 +280,7 @@ class MeansInputs(unittest.TestCase):
             for r in means["throughput"]["rows"]
             if r["rotations"] == max(means["throughput"]["rotations"])
         }
-        clear = at["chordal_sum_shared"]["seconds_max"] < at["chordal_sum"]["seconds_min"]
+        clear = at["chordal_sum_shared"]["seconds_max"] < at[CHORDAL]["seconds_min"]
         sentence = re.search(
             r"The default chordal build, .*?(?:the other's fastest|of the repetitions)\.", text
         )[0]
@@ -289,7 +293,7 @@ class MeansInputs(unittest.TestCase):
         self.assertEqual(result.returncode, 0, result.stderr)
         with open(os.path.join(self.folder, "CATALOGUE.md"), encoding="utf-8") as f:
             text = f.read()
-        self.assertIn("The default chordal build, `chordal_sum` (subgroup sum", text)
+        self.assertIn(f"The default chordal build, `{CHORDAL}` (per_subgroup sum", text)
         self.assertIn("is not the fastest", text)
 
     def test_a_means_section_without_sets_is_refused_in_one_line(self):

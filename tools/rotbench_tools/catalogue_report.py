@@ -658,11 +658,15 @@ def fractal_section(claims: dict, records: dict) -> str:
                 f", {bench.median('iterations_per_second') * 1e-9:.2f} G iterations/s in the suite"
             )
         iteration = ITERATION.get(f["kernel"], "z <- z^2 + c")
+        # A slice of the quaternion set is sampled at depths under each pixel.
+        depth = f.get("depth_samples")
+        size = f"{f['width']}x{f['height']}" + (f" pixels x {depth} depths" if depth else "")
+        what = "samples" if depth else "pixels"
         parts.append(
-            f"![{f['kernel']}]({f['png']})\n\n`{f['kernel']}`: {f['width']}x{f['height']}, at most "
+            f"![{f['kernel']}]({f['png']})\n\n`{f['kernel']}`: {size}, at most "
             f"{f['iterations_limit']:g} iterations of {iteration}, "
             f"{f['iterations_total']:,.0f} in all"
-            f"{rate}; {f['pixels_differing_from_float64'] * 100:.2f}% of pixels escape at a "
+            f"{rate}; {f['pixels_differing_from_float64'] * 100:.2f}% of {what} escape at a "
             "different count than in float64."
         )
     return "\n\n".join(parts) + "\n"
