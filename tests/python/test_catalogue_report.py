@@ -41,13 +41,16 @@ def write_inputs(folder: str, means: dict | None, kernels_form: str = "list") ->
     os.makedirs(folder, exist_ok=True)
     with open(CLAIMS, encoding="utf-8") as f:
         claims = json.load(f)
+    # The committed claims' own means and quaternion picture give way to the fixture's.
+    claims.pop("means", None)
     if means is not None:
         claims["means"] = means
+    claims["fractals"] = [f for f in claims["fractals"] if f["kernel"] != "quat_julia"]
     julia = next(f for f in claims["fractals"] if f["kernel"] == "julia")
     claims["fractals"].append(dict(julia, kernel="quat_julia", png="quat_julia.png"))
     fx.write(os.path.join(folder, "claims.json"), claims)
     with open(KERNELS, encoding="utf-8") as f:
-        kernels = json.load(f)
+        kernels = [k for k in json.load(f) if k.get("table") != "reductions"]
     table = (
         kernels + fx.reductions()
         if kernels_form == "list"

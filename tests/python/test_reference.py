@@ -47,7 +47,8 @@ class Means(unittest.TestCase):
         self.tmp = tempfile.TemporaryDirectory()
         self.addCleanup(self.tmp.cleanup)
         with open(KERNELS, encoding="utf-8") as f:
-            self.kernels = json.load(f)
+            # The committed table's point and record kernels; the reductions come from the fixture.
+            self.kernels = [k for k in json.load(f) if k.get("table") != "reductions"]
         self.means = fx.means(seed=11, skipped=("karcher_step_f64",))
 
     def reference(self, table, *extra):
