@@ -41,6 +41,7 @@ class CatalogueReport(unittest.TestCase):
             "65536",
             "--repetitions",
             "2",
+            "--benchmark_min_time=0.01",  # the report is checked, not the timings it reports
             "--rooflines",
             "--validation",
             "--json",
@@ -61,6 +62,7 @@ class CatalogueReport(unittest.TestCase):
             "4096",
             "--repetitions",
             "1",
+            "--benchmark_min_time=0.001",
             "--rooflines",
             "--workgroup-size",
             "256",

@@ -23,7 +23,8 @@ def run_context(binary, flags):
     with tempfile.TemporaryDirectory() as tmp:
         out = os.path.join(tmp, "run.json")
         command = [binary, "run", "--kernels", "copy", "--layouts", "soa", "--points", "1Ki"]
-        command += ["--no-cpu", "--repetitions", "1", "--json", out, *flags]
+        command += ["--no-cpu", "--repetitions", "1", "--benchmark_min_time=0.001", "--json", out]
+        command += flags
         subprocess.run(command, capture_output=True, check=True, timeout=300, cwd=tmp)
         with open(out) as f:
             return json.load(f)["context"]

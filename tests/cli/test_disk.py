@@ -17,7 +17,7 @@ import sys
 import tempfile
 
 RUN = ["run", "--kernels", "copy,quat_fast", "--layouts", "soa", "--points", "64"]
-RUN += ["--repetitions", "3", "--no-cpu"]
+RUN += ["--repetitions", "3", "--benchmark_min_time=0.001", "--no-cpu"]
 
 
 def rotbench(binary, args, user=None):

@@ -41,7 +41,8 @@ def dump(folder, kernels, *flags):
     run = subprocess.run(
         [BINARY, "run", "--kernels", ",".join(kernels), "--points", str(POINTS)]
         + list(flags)
-        + ["--repetitions", "1", "--no-cpu", "--validation", "--dump", folder],
+        + ["--repetitions", "1", "--benchmark_min_time=0.001", "--no-cpu", "--validation"]
+        + ["--dump", folder],
         capture_output=True,
         text=True,
         timeout=600,

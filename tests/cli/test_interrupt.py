@@ -25,9 +25,11 @@ from fixtures import journal_line  # tests/python, on PYTHONPATH (tests/CMakeLis
 from rotbench_tools import rotbench_json as rj
 
 
-# Four cases, each a few seconds: a kill can land between and inside them.
+# Six cases, each about half a second here (two repetitions of 0.1 s of device time, a third of
+# the wall time at 64Ki points, where Google Benchmark's default would take 0.5 s): a kill can
+# land between and inside them.
 ARGS = ["run", "--kernels", "copy,quat_fast", "--layouts", "soa,padded", "--points", "64Ki"]
-ARGS += ["--no-cpu", "--repetitions", "2"]
+ARGS += ["--no-cpu", "--repetitions", "2", "--benchmark_min_time=0.1"]
 # What does not depend on timing: the entry's identity and the accuracy counters.
 STABLE = ("name", "run_type", "aggregate_name", "repetitions", "repetition_index", "error_occurred")
 STABLE += ("max_err_eps", "rms_err_eps", "error_bound_eps", "bytes_per_point", "points", "dim")

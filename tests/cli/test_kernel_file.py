@@ -32,7 +32,9 @@ import bad_kernel_files  # noqa: E402  (tests/cli, beside this file)
 
 def run(*args):
     return subprocess.run(
-        [BINARY, "run", "--points", str(POINTS), "--repetitions", "1", "--validation"] + list(args),
+        [BINARY, "run", "--points", str(POINTS), "--repetitions", "1", "--validation"]
+        + ["--benchmark_min_time=0.001"]  # what ran and its accuracy are checked, not its time
+        + list(args),
         capture_output=True,
         text=True,
         timeout=600,

@@ -27,11 +27,14 @@ import tempfile
 import threading
 import time
 
+# Google Benchmark's minimum time per repetition is its default 0.5 s unless a run says: these
+# runs check where the JSON goes, not what the timings are, so they time no longer than they must.
 QUICK = ["run", "--kernels", "copy", "--layouts", "soa", "--points", "1Ki", "--no-cpu"]
-QUICK += ["--repetitions", "2"]
-# Four cases, each a few seconds: a signal or a second run lands while the first runs.
+QUICK += ["--repetitions", "2", "--benchmark_min_time=0.001"]
+# Six cases, each about half a second here (two repetitions of 0.1 s of device time, a third of
+# the wall time at 64Ki points): a signal or a second run lands while the first runs.
 SLOW = ["run", "--kernels", "copy,quat_fast", "--layouts", "soa,padded", "--points", "64Ki"]
-SLOW += ["--no-cpu", "--repetitions", "2"]
+SLOW += ["--no-cpu", "--repetitions", "2", "--benchmark_min_time=0.1"]
 ROOT = os.geteuid() == 0
 results = []
 
