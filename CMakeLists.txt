@@ -31,7 +31,11 @@ add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-con
 # contracts by default in C++), whatever vector ISA a function is compiled for.
 add_compile_options(-ffp-contract=off)
 if(ROTBENCH_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  # At -O1, as AddressSanitizer's documentation asks "to get a reasonable performance": every
+  # load and store is still checked, and the frames of a report stay whole (no frame pointer
+  # omitted, no call turned into a jump).
+  add_compile_options(-O1 -fno-omit-frame-pointer -fno-optimize-sibling-calls)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
