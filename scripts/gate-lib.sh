@@ -31,20 +31,20 @@ gate_kernels() {
 # ccache, which keys an object on its paths relative to the build folder (.ci/run), serves the
 # reference every object the tree's build compiled from the same source.
 gate_build() {
-  local commit=$1 builds=build/gate src
+  local commit=$1 builds=build/gate src build
   src=$builds/reference-${1:0:12}
-  if [ ! -x "$src/build/release/rotbench" ]; then
+  build=$src/build/release
+  if [ ! -x "$build/rotbench" ]; then
     echo "gate: building ${commit:0:12} in $src" >&2
     rm -rf "$src" && mkdir -p "$src"
     git archive "$commit" | tar -x -C "$src"
     # The archive has no history: keep git from finding this clone's around it.
-    GIT_CEILING_DIRECTORIES=$PWD/$builds cmake -S "$src" -B "$src/build/release" -G Ninja \
+    GIT_CEILING_DIRECTORIES=$PWD/$builds cmake -S "$src" -B "$build" -G Ninja \
       -DCMAKE_BUILD_TYPE=Release -DROTBENCH_GIT_COMMIT="${commit:0:12}" \
       -DROTBENCH_DRIVERS="$PWD/.deps/drivers.json" >/dev/null
-    GIT_CEILING_DIRECTORIES=$PWD/$builds cmake --build "$src/build/release" --target rotbench \
-      >/dev/null
+    GIT_CEILING_DIRECTORIES=$PWD/$builds cmake --build "$build" --target rotbench >/dev/null
   fi
-  echo "$src/build/release/rotbench"
+  echo "$build/rotbench"
 }
 
 # gate_suite_of KERNELS [--kernel-file K]...: the quick suite's arguments, on GATE_DEVICE

@@ -6,21 +6,17 @@
 # asserts a timing.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-# Each part says what it took, as .ci/run's stages do (docs/ci-gate.md, "Cost and spread").
-part() {
-  local name=$1 start=$SECONDS
-  shift
-  "$@"
-  echo "run-tests: $name took $((SECONDS - start)) s" >&2
-}
-part setup bash scripts/setup.sh
+# Each part says what it took, as .ci/run's stages do.
+stage_by=run-tests
+source scripts/stage.sh
+stage setup bash scripts/setup.sh
 export XDG_RUNTIME_DIR=${XDG_RUNTIME_DIR:-/tmp}
 cmake --preset release >/dev/null
-part "release build" cmake --build --preset release
-part "release tests" ctest --preset release -j"$(nproc)"
+stage "release build" cmake --build --preset release
+stage "release tests" ctest --preset release -j"$(nproc)"
 if [ "${ROTBENCH_SKIP_SANITIZERS:-0}" != 1 ]; then
   cmake --preset debug >/dev/null
-  part "sanitized build" cmake --build --preset debug
+  stage "sanitized build" cmake --build --preset debug
   # The 20M/64M-point cases are the release run's: under ASan they only repeat it, slower;
   # valgrind (cli_count) cannot run an ASan binary. The sanitizers check host code, which each
   # build (addressing, storage) shares between its kernels: every kernel runs in the default
@@ -28,6 +24,6 @@ if [ "${ROTBENCH_SKIP_SANITIZERS:-0}" != 1 ]; then
   # commands, one of them under valgrind.
   others='(mat2|mat3|mat4|quat_sandwich|quat_fast_precise|axis_angle|complex)_[a-z]+_'
   builds='(descriptors|subgroup_uniform|vector_descriptors|float16)'
-  part "sanitized tests" ctest --preset debug -j"$(nproc)" \
+  stage "sanitized tests" ctest --preset debug -j"$(nproc)" \
     -E "TwentyMillion|SixtyFourMillion|python_tools|cli_count|cli_readme_commands|MatchesOracleWithinBound/$others$builds"
 fi
